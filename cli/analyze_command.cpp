@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// lrpnoise analyze INPUT -o MODEL.lrp: example image -> spectral model.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "commands.h"
+#include "image_input.h"
+#include "lrp.h"
+
+namespace lrp::cli {
+
+void add_analyze(CLI::App& app, AnalyzeArgs& a) {
+    CLI::App* c = app.add_subcommand("analyze", "Analyse an example image into a model (.lrp)");
+    c->add_option("input", a.input, "Example image (any format OpenImageIO reads)")->required();
+    c->add_option("-o,--output", a.output, "Model file to write (.lrp)")->required();
+    c->add_option("--cosines", a.cosines, "J: cosines per local noise, all strata together")
+        ->check(CLI::Range(1u, kMaxCosines))
+        ->capture_default_str();
+    c->add_option("--strata", a.strata, "L: number of strata")
+        ->check(CLI::Range(1u, kMaxStrata))
+        ->capture_default_str();
+    c->add_option("--seed", a.seed, "Default render seed stored in the model")
+        ->capture_default_str();
+    c->add_option("--delta-scale", a.delta_scale,
+                  "Multiply the window size rule by this factor (supplement fig. 9-11)")
+        ->check(CLI::Range(0.01f, 100.0f))
+        ->capture_default_str();
+}
+
+int run_analyze(const AnalyzeArgs& a) {
+    Image image;
+    std::string colorspace, error;
+    if (!read_example(a.input, image, colorspace, error)) return report_error(error);
+    AnalysisOptions opt;
+    opt.cosines = a.cosines;
+    opt.strata = a.strata;
+    opt.seed = a.seed;
+    opt.delta_scale = a.delta_scale;
+    opt.source = std::filesystem::path(a.input).filename().string();
+    Model model;
+    if (!analyze(image, opt, model, error)) return report_error(a.input + ": " + error);
+    if (!write_model(a.output, model, error)) return report_error(error);
+
+    std::error_code ec;
+    auto bytes = std::filesystem::file_size(a.output, ec);
+    const NoiseChannel& ch = model.channels[0];
+    std::printf("%s: %dx%d %s -> %s (%.1f KB): J = %u, %zu strata, Welch blocks %u, variance %.6g\n",
+                a.input.c_str(), image.width, image.height, colorspace.c_str(), a.output.c_str(),
+                double(bytes) / 1024.0, model.cosines, ch.strata.size(), model.welch_block,
+                double(ch.variance));
+    return 0;
+}
+
+}  // namespace lrp::cli

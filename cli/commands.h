@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The lrpnoise subcommands. Each registers its options on a CLI11 subcommand and runs it; a run
+// returns the process exit status and reports errors as one line on stderr.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+namespace lrp::cli {
+
+struct AnalyzeArgs {
+    std::string input, output;
+    unsigned cosines = 50, strata = 4, seed = 0;
+    float delta_scale = 1.0f;
+};
+void add_analyze(CLI::App& app, AnalyzeArgs& args);
+int run_analyze(const AnalyzeArgs& args);
+
+struct RenderArgs {
+    std::string model, output, size, origin = "0,0";
+    double scale = 1.0;
+    long long seed = -1;  // -1: the model's default seed
+    int threads = 0;      // 0: all cores
+};
+void add_render(CLI::App& app, RenderArgs& args);
+int run_render(const RenderArgs& args);
+
+struct InfoArgs {
+    std::string model;
+};
+void add_info(CLI::App& app, InfoArgs& args);
+int run_info(const InfoArgs& args);
+
+// "lrpnoise: error: MESSAGE" on stderr; returns the exit status for errors (1).
+int report_error(const std::string& message);
+
+// Strict parsers for option values; false if the text is not exactly of the form.
+bool parse_size(const std::string& text, long long& width, long long& height);
+bool parse_pair(const std::string& text, double& x, double& y);
+
+}  // namespace lrp::cli

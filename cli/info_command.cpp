@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// lrpnoise info MODEL.lrp: what a model holds.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.h"
+#include "lrp.h"
+
+namespace lrp::cli {
+
+void add_info(CLI::App& app, InfoArgs& a) {
+    CLI::App* c = app.add_subcommand("info", "Print what a model file holds");
+    c->add_option("model", a.model, "Model file (.lrp)")->required();
+}
+
+int run_info(const InfoArgs& a) {
+    Model m;
+    std::string error;
+    if (!read_model(a.model, m, error)) return report_error(error);
+    std::error_code ec;
+    auto bytes = std::filesystem::file_size(a.model, ec);
+    std::printf("%s: lrpnoise model, format version %u, %.1f KB\n", a.model.c_str(),
+                Model::kFormatVersion, double(bytes) / 1024.0);
+    std::printf("  input          %s, %u x %u px\n", m.source.empty() ? "-" : m.source.c_str(),
+                m.input_width, m.input_height);
+    std::printf("  cosines J      %u asked, strata L %u asked\n", m.cosines, m.strata_asked);
+    std::printf("  Welch blocks   %u x %u (bins 1/%u cycle/px)\n", m.welch_block, m.welch_block,
+                m.welch_block);
+    std::printf("  table          %u frequencies per sub-stratum, delta scale %g\n", m.table_size,
+                double(m.delta_scale));
+    std::printf("  default seed   %u\n", m.seed);
+    for (const NoiseChannel& ch : m.channels) {
+        std::printf("  channel %s: mean %.6g, variance %.6g (std %.6g), %zu strata, %zu cosines\n",
+                    ch.name.c_str(), double(ch.mean), double(ch.variance),
+                    std::sqrt(double(ch.variance)), ch.strata.size(), ch.amplitude.size());
+        std::printf("    %-8s %10s %6s %10s %10s %12s %8s\n", "stratum", "Delta(px)", "J_S",
+                    "bins", "eff.bins", "energy", "share");
+        for (size_t s = 0; s < ch.strata.size(); ++s) {
+            const Stratum& st = ch.strata[s];
+            std::printf("    %-8zu %10.3f %6u %10u %10.1f %12.6g %7.1f%%\n", s,
+                        double(st.delta), st.count, st.bins, double(st.effective_bins),
+                        double(st.energy),
+                        100.0 * double(st.energy) / double(ch.variance));
+        }
+    }
+    return 0;
+}
+
+}  // namespace lrp::cli

@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// lrpnoise: analyse an example texture into a model, render the model to EXR, inspect a model.
+#include <iostream>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+    CLI::App app{"lrpnoise: Local Random-Phase noise by example (Gilet et al. 2014)", "lrpnoise"};
+    app.set_version_flag("--version", "lrpnoise 0.1.0");
+    app.require_subcommand(1);
+    lrp::cli::AnalyzeArgs analyze;
+    lrp::cli::RenderArgs render;
+    lrp::cli::InfoArgs info;
+    lrp::cli::add_analyze(app, analyze);
+    lrp::cli::add_render(app, render);
+    lrp::cli::add_info(app, info);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        // One line, naming the option; CLI11's own handler would add a second line.
+        std::cerr << "lrpnoise: error: " << e.what() << "\n";
+        return 2;
+    }
+    if (app.got_subcommand("analyze")) return lrp::cli::run_analyze(analyze);
+    if (app.got_subcommand("render")) return lrp::cli::run_render(render);
+    if (app.got_subcommand("info")) return lrp::cli::run_info(info);
+    return 2;
+}

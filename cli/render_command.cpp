@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// lrpnoise render MODEL.lrp -o OUT.exr --size WxH: a tiled float EXR of the texture.
+#include <tbb/info.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "commands.h"
+#include "exr_output.h"
+#include "lrp.h"
+#include "progress.h"
+
+namespace lrp::cli {
+
+namespace {
+
+constexpr long long kMaxSide = 1LL << 20;  // 1048576: the largest side lrpnoise renders
+constexpr int kTile = 64;
+
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void on_signal(int sig) {
+    g_interrupted.store(true);
+    std::signal(sig, SIG_DFL);  // a second signal ends the process at once
+}
+
+}  // namespace
+
+void add_render(CLI::App& app, RenderArgs& a) {
+    CLI::App* c = app.add_subcommand("render", "Render a model to a tiled float EXR");
+    c->add_option("model", a.model, "Model file (.lrp)")->required();
+    c->add_option("-o,--output", a.output, "EXR file to write")->required();
+    c->add_option("--size", a.size, "Image size WxH in pixels (each side 1..1048576)")->required();
+    c->add_option("--origin", a.origin,
+                  "Texture position X,Y of the image's top-left corner (texture units)")
+        ->capture_default_str();
+    c->add_option("--scale", a.scale, "Texture units per pixel (> 0)")->capture_default_str();
+    c->add_option("--seed", a.seed, "Seed (0..4294967295; default: the model's)")
+        ->check(CLI::Range(0LL, 4294967295LL));
+    c->add_option("--threads", a.threads, "Worker threads (0: all cores)")
+        ->check(CLI::Range(0, 1024))
+        ->capture_default_str();
+}
+
+int run_render(const RenderArgs& a) {
+    long long w = 0, h = 0;
+    if (!parse_size(a.size, w, h)) return report_error("--size \"" + a.size + "\" is not WxH");
+    if (w < 1 || h < 1) return report_error("--size " + a.size + " has a zero side");
+    if (w > kMaxSide || h > kMaxSide)
+        return report_error("--size " + a.size + " is too large (each side at most 1048576)");
+    View view;
+    if (!parse_pair(a.origin, view.origin_x, view.origin_y))
+        return report_error("--origin \"" + a.origin + "\" is not X,Y (two finite numbers)");
+    if (!(a.scale > 0) || !std::isfinite(a.scale))
+        return report_error("--scale must be a finite number > 0");
+    view.scale = a.scale;
+    double reach_x = std::fabs(view.origin_x) + double(w) * a.scale;
+    double reach_y = std::fabs(view.origin_y) + double(h) * a.scale;
+    if (reach_x > kMaxTextureCoordinate || reach_y > kMaxTextureCoordinate)
+        return report_error("--origin/--scale reach texture coordinates beyond 1e9");
+
+    Model model;
+    std::string error;
+    if (!read_model(a.model, model, error)) return report_error(error);
+    view.seed = a.seed >= 0 ? uint32_t(a.seed) : model.seed;
+    const int threads = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
+    const int nc = int(model.channels.size());
+
+    std::vector<std::string> names;
+    for (const NoiseChannel& ch : model.channels) names.push_back(ch.name);
+    OIIO::ParamValueList attrs;
+    attrs.attribute("oiio:ColorSpace", "linear");
+    attrs.attribute("software", "lrpnoise 0.1.0");
+    attrs.attribute("lrp:source", model.source);
+    attrs.attribute("lrp:cosines", int(model.cosines));
+    attrs.attribute("lrp:strata", int(model.channels[0].strata.size()));
+    attrs.attribute("lrp:welch_block", int(model.welch_block));
+    attrs.attribute("lrp:seed", int(view.seed));  // as int32 bits; lrp:seed_text is exact
+    attrs.attribute("lrp:seed_text", std::to_string(view.seed));
+    attrs.attribute("lrp:origin", OIIO::TypeDesc(OIIO::TypeDesc::DOUBLE, 2),
+                    std::vector<double>{view.origin_x, view.origin_y}.data());
+    attrs.attribute("lrp:scale", OIIO::TypeDesc::DOUBLE, &view.scale);
+    attrs.attribute("lrp:engine", "reference");
+    std::string deltas;
+    for (const Stratum& st : model.channels[0].strata)
+        deltas += (deltas.empty() ? "" : ",") + std::to_string(st.delta);
+    attrs.attribute("lrp:delta", deltas);
+
+    TiledExrWriter writer;
+    if (!writer.open(a.output, int(w), int(h), names, kTile, attrs, error))
+        return report_error(error);
+
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    Progress progress(uint64_t(w) * uint64_t(h));
+    tbb::task_arena arena(threads);
+    std::vector<float> band(size_t(w) * kTile * nc);
+    for (long long y0 = 0; y0 < h; y0 += kTile) {
+        const int rows = int(std::min<long long>(kTile, h - y0));
+        arena.execute([&] {
+            render_reference(model, view, 0, y0, int(w), rows, band.data(), kTile, &g_interrupted);
+        });
+        if (g_interrupted.load()) break;
+        if (!writer.write_band(int(y0), rows, band.data(), error)) return report_error(error);
+        progress.update(uint64_t(y0 + rows) * uint64_t(w));
+    }
+    progress.finish();
+    if (g_interrupted.load()) {
+        writer.abandon();
+        return report_error(a.output + ": interrupted; no file written") + 129;
+    }
+    if (!writer.finish(error)) return report_error(error);
+    return 0;
+}
+
+}  // namespace lrp::cli

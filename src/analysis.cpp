@@ -1,0 +1,167 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "analysis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "strata.h"
+#include "welch.h"
+#include "window.h"
+
+namespace lrp {
+
+namespace {
+
+bool fail(std::string& error, std::string msg) {
+    error = std::move(msg);
+    return false;
+}
+
+// Rec. 709 / sRGB primaries luminance of linear RGB.
+std::vector<float> luminance(const Image& im) {
+    std::vector<float> y(size_t(im.width) * im.height);
+    for (size_t i = 0; i < y.size(); ++i) {
+        const float* p = &im.pixels[i * im.channels];
+        y[i] = im.channels >= 3 ? 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2] : p[0];
+    }
+    return y;
+}
+
+// Welch PSD of the example, normalised to carry its whole variance (docs/method.md, "Energy").
+// Blocks of side N miss the energy of scales larger than N: with the image mean removed, that
+// energy sits in the DC bin; it is moved to the 8 bins around DC, in proportion to their PSD.
+std::vector<double> example_psd(const std::vector<float>& y, int w, int h, int n, double variance) {
+    WelchOptions opt;
+    opt.block = n;
+    opt.stride = std::max(1, n / 4);
+    opt.block_mean = false;
+    opt.cover_edges = true;
+    std::vector<double> psd = welch_psd(y.data(), w, h, opt);
+    double sum = std::accumulate(psd.begin(), psd.end(), 0.0);
+    if (sum > 0)
+        for (double& p : psd) p *= variance / sum;
+    const int ring[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, -1}, {1, -1}, {-1, 1}};
+    auto at = [&](int kx, int ky) -> double& {
+        return psd[size_t((ky + n) % n) * n + size_t((kx + n) % n)];
+    };
+    double ring_sum = 0;
+    for (auto& r : ring) ring_sum += at(r[0], r[1]);
+    const double dc = psd[0];
+    psd[0] = 0;
+    for (auto& r : ring) at(r[0], r[1]) += ring_sum > 0 ? dc * at(r[0], r[1]) / ring_sum : dc / 8;
+    return psd;
+}
+
+}  // namespace
+
+int analysis_block_size(int width, int height) {
+    int side = std::min(width, height) / 2;
+    int n = 8;
+    while (n * 2 <= side && n < 1024) n *= 2;
+    return n;
+}
+
+float stratum_delta(int n, uint32_t cosines, double effective_bins, float delta_scale) {
+    // Eq. M5: the window's equivalent bandwidth 1 / (c^4 Delta^2) equals the frequency area that
+    // one cosine stands for, |S|_eff / (J_S N^2), where c = integral of the 1D window in cells.
+    static const double c = window_integral();
+    double d = delta_scale * n * std::sqrt(double(cosines) / std::max(effective_bins, 1.0)) /
+               (c * c);
+    return float(std::clamp(d, 2.0, double(n)));
+}
+
+bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::string& error) {
+    if (image.width < kMinInputSide || image.height < kMinInputSide)
+        return fail(error, "image is " + std::to_string(image.width) + "x" +
+                               std::to_string(image.height) + ", smaller than the minimum " +
+                               std::to_string(kMinInputSide) + "x" +
+                               std::to_string(kMinInputSide));
+    if (image.channels < 1 || image.pixels.size() != size_t(image.width) * image.height *
+                                                         size_t(image.channels))
+        return fail(error, "image buffer does not match its size");
+    if (opt.cosines < 1 || opt.cosines > kMaxCosines)
+        return fail(error, "cosines (J) must be in 1.." + std::to_string(kMaxCosines));
+    if (opt.strata < 1 || opt.strata > kMaxStrata)
+        return fail(error, "strata (L) must be in 1.." + std::to_string(kMaxStrata));
+    if (opt.table_size < 1 || opt.table_size > 1024 || (opt.table_size & (opt.table_size - 1)))
+        return fail(error, "table size must be a power of two in 1..1024");
+    if (!(opt.delta_scale >= 0.01f && opt.delta_scale <= 100.0f))
+        return fail(error, "delta scale must be in 0.01..100");
+    for (size_t i = 0; i < image.pixels.size(); ++i)
+        if (!std::isfinite(image.pixels[i]))
+            return fail(error, "pixel (" + std::to_string((i / image.channels) % image.width) +
+                                   ", " +
+                                   std::to_string((i / image.channels) / image.width) +
+                                   ") is NaN or infinite");
+
+    const int w = image.width, h = image.height;
+    std::vector<float> y = luminance(image);
+    double mean = 0, var = 0;
+    for (float v : y) mean += v;
+    mean /= double(y.size());
+    for (float v : y) var += (v - mean) * (v - mean);
+    var /= double(y.size());
+    if (!(var > 1e-12 * std::max(1.0, mean * mean)))
+        return fail(error, "image is constant (zero energy): nothing to synthesise");
+
+    const int n = analysis_block_size(w, h);
+    std::vector<double> psd = example_psd(y, w, h, n, var);
+    std::vector<SpectralBin> bins = half_plane_bins(psd, n);
+    // Decreasing PSD; ties in scan order, so the analysis is deterministic.
+    std::stable_sort(bins.begin(), bins.end(),
+                     [](const SpectralBin& a, const SpectralBin& b) { return a.psd > b.psd; });
+
+    Model m;
+    m.input_width = uint32_t(w);
+    m.input_height = uint32_t(h);
+    m.welch_block = uint32_t(n);
+    m.table_size = opt.table_size;
+    m.cosines = opt.cosines;
+    m.strata_asked = opt.strata;
+    m.delta_scale = opt.delta_scale;
+    m.seed = opt.seed;
+    m.source = opt.source;
+
+    NoiseChannel ch;
+    ch.name = "Y";
+    ch.mean = float(mean);
+    ch.variance = float(var);
+    std::vector<std::vector<uint32_t>> strata = split_strata(bins, int(opt.strata));
+    std::vector<size_t> sizes;
+    for (const auto& s : strata) sizes.push_back(s.size());
+    std::vector<uint32_t> counts = allocate_cosines(sizes, opt.cosines);
+    for (size_t s = 0; s < strata.size(); ++s) {
+        if (counts[s] == 0) continue;
+        std::vector<std::vector<uint32_t>> clusters =
+            cluster_substrata(bins, strata[s], int(counts[s]));
+        Stratum st;
+        st.first = uint32_t(ch.amplitude.size());
+        st.count = uint32_t(clusters.size());
+        st.bins = uint32_t(strata[s].size());
+        // Effective support of the stratum's energy (participation ratio): the cosines are
+        // drawn in proportion to the PSD, so they crowd where the energy is, not over |S|.
+        double e1 = 0, e2 = 0;
+        for (uint32_t b : strata[s]) e1 += bins[b].energy, e2 += bins[b].energy * bins[b].energy;
+        st.effective_bins = e2 > 0 ? float(e1 * e1 / e2) : float(st.bins);
+        st.delta = stratum_delta(n, st.count, st.effective_bins, opt.delta_scale);
+        double energy = 0;
+        for (const auto& c : clusters) {
+            double e = 0;
+            for (uint32_t b : c) e += bins[b].energy;
+            energy += e;
+            // One cosine per sub-stratum per cell with random phase has variance A^2 / 2 = E_k;
+            // with sum_i w_i^2 = 1 this is eq. (6) pointwise (docs/method.md, eq. M3).
+            ch.amplitude.push_back(float(std::sqrt(2.0 * e)));
+            sample_frequencies(bins, c, opt.table_size, ch.frequency);
+        }
+        st.energy = float(energy);
+        ch.strata.push_back(st);
+    }
+    m.channels.push_back(std::move(ch));
+    if (!validate_model(m, error)) return fail(error, "analysis made an invalid model: " + error);
+    model = std::move(m);
+    return true;
+}
+
+}  // namespace lrp

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Noise by example: from an example image to a Model (docs/method.md, supplement section 3).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "image.h"
+#include "model.h"
+
+namespace lrp {
+
+struct AnalysisOptions {
+    uint32_t cosines = 50;     // J: cosines per local noise, all strata together
+    uint32_t strata = 4;       // L
+    uint32_t seed = 0;         // stored as the model's default render seed
+    uint32_t table_size = 32;  // M: pre-sampled frequencies per sub-stratum (power of two)
+    float delta_scale = 1.0f;  // multiplies the Delta rule (eq. M5); 1 is the documented rule
+    std::string source;        // example's file name, recorded in the model
+};
+
+// Limits of the options, shared by the CLI's checks and analyze() itself.
+constexpr uint32_t kMaxCosines = 1024;
+constexpr uint32_t kMaxStrata = 16;
+constexpr int kMinInputSide = 16;
+
+// Analyses `image` (scene-linear; 1 channel is used as is, 3 or more are reduced to Rec. 709
+// luminance, further channels beyond RGB ignored). Requires both sides >= 16, finite pixels and
+// non-zero variance. On success fills `model` (which then validates) and returns true; otherwise
+// returns false with `error` set to one sentence.
+bool analyze(const Image& image, const AnalysisOptions& options, Model& model, std::string& error);
+
+// Side of the Welch blocks used for an input of this size: the largest power of two <= half the
+// shorter side, in 8..1024.
+int analysis_block_size(int width, int height);
+
+// The Delta rule (eq. M5 in docs/method.md): cell side for a stratum whose energy covers
+// `effective_bins` half-plane bins, sampled by `cosines` cosines, with Welch blocks of side n;
+// clamped to [2, n].
+float stratum_delta(int n, uint32_t cosines, double effective_bins, float delta_scale);
+
+}  // namespace lrp

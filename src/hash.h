@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Integer hashing for the evaluation path: every random value of the noise is a hash of integer
+// cell coordinates, a stream tag and the seed. Only 32-bit wrapping multiply, xor, add and shifts
+// are used, so GLSL (uint) and OSL (signed int, arithmetic >>) reproduce it bit for bit; see
+// docs/method.md, "Randomness".
+#pragma once
+
+#include <cstdint>
+
+namespace lrp {
+
+// "lowbias32" integer finaliser (two multiply-xorshift rounds): a bijection of uint32 with good
+// avalanche, cheap on every target.
+inline uint32_t hash_u32(uint32_t x) {
+    x ^= x >> 16;
+    x *= 0x7feb352dU;
+    x ^= x >> 15;
+    x *= 0x846ca68bU;
+    x ^= x >> 16;
+    return x;
+}
+
+// Uniform float in [0, 1) from the top 24 bits: exact in float, identical on every target.
+inline float hash_unit(uint32_t h) { return float(h >> 8) * (1.0f / 16777216.0f); }
+
+// Key of one local noise: (seed, stream, cell). `stream` tells apart the strata and channels
+// that share a cell grid. Coordinates are wrapped to 32 bits (two's complement).
+inline uint32_t cell_key(uint32_t seed, uint32_t stream, int32_t cx, int32_t cy) {
+    uint32_t h = hash_u32(seed ^ 0x5bd1e995U);
+    h = hash_u32(h + stream);
+    h = hash_u32(h ^ uint32_t(cx));
+    h = hash_u32(h + uint32_t(cy) * 0x9e3779b9U);
+    return h;
+}
+
+// The random draws of cosine j of a local noise, in this order (the mirrors follow it).
+struct CosineDraw {
+    uint32_t table;  // chooses one of the sub-stratum's pre-sampled frequencies (top bits)
+    float phase;     // cycles, [0, 1)
+    float jitter_x;  // [0, 1): position inside the frequency bin
+    float jitter_y;
+};
+
+inline CosineDraw cosine_draw(uint32_t key, uint32_t j) {
+    CosineDraw d;
+    uint32_t h = hash_u32(key + (j + 1U) * 0x85ebca6bU);
+    d.table = h;
+    h = hash_u32(h);
+    d.phase = hash_unit(h);
+    h = hash_u32(h);
+    d.jitter_x = hash_unit(h);
+    h = hash_u32(h);
+    d.jitter_y = hash_unit(h);
+    return d;
+}
+
+}  // namespace lrp

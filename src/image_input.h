@@ -1,0 +1,22 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Reading an example image through OpenImageIO, into scene-linear floats.
+#pragma once
+
+#include <string>
+
+#include "image.h"
+
+namespace lrp {
+
+// Reads subimage 0, MIP level 0 of any file OIIO reads. Colour channels only (alpha and extra
+// channels dropped: 1 channel for grey, 3 for colour). Values are converted to scene-linear: from
+// the file's "oiio:ColorSpace" when it names one, else sRGB for integer pixel types and linear
+// for float ones. `colorspace` receives the source colourspace that was assumed.
+// Errors ("PATH: reason", one line): missing or unreadable file, not an image, conversion failure.
+bool read_example(const std::string& path, Image& image, std::string& colorspace,
+                  std::string& error);
+
+// First line of a possibly multi-line library message, trimmed.
+std::string one_line(const std::string& message);
+
+}  // namespace lrp

@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The spectral model: everything evaluation needs, nothing of the input image. Plain tables of
+// floats, so the GLSL and OSL mirrors upload them unchanged. File layout: docs/model-format.md.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lrp {
+
+// One stratum S of the random-phase noise (docs/method.md, "Strata"): a set of frequency bins of
+// roughly equal energy, evaluated on its own grid of cells of side `delta`.
+struct Stratum {
+    float delta = 0;       // cell side Delta_S, texture units (1 unit = 1 input pixel)
+    uint32_t first = 0;    // index of its first cosine (sub-stratum) in NoiseChannel tables
+    uint32_t count = 0;    // J_S: cosines per local noise, one per sub-stratum
+    uint32_t bins = 0;     // |S|: half-plane frequency bins of the Welch PSD it covers
+    float effective_bins = 0;  // |S|_eff = (sum e)^2 / sum e^2: bins its energy really covers
+    float energy = 0;      // variance it carries (sum of its bins' PSD)
+};
+
+// The random-phase noise of one scalar channel.
+struct NoiseChannel {
+    std::string name;                // "Y" for luminance
+    float mean = 0;                  // added to the noise: the input's mean, scene-linear
+    float variance = 0;              // the input's variance; sum of the strata energies
+    std::vector<Stratum> strata;     // disjoint, in decreasing PSD order
+    std::vector<float> amplitude;    // per cosine: A_k = sqrt(2 E_k), E_k its sub-stratum energy
+    // Per cosine, `table_size` pre-sampled frequencies (fx, fy) in cycles per texture unit,
+    // drawn in proportion to the PSD inside the sub-stratum: frequency[(k * table_size + m) * 2].
+    std::vector<float> frequency;
+};
+
+struct Model {
+    static constexpr uint32_t kFormatVersion = 1;
+
+    uint32_t input_width = 0;    // size of the analysed example, pixels
+    uint32_t input_height = 0;
+    uint32_t welch_block = 0;    // N: side of the Welch blocks; bins are 1/N apart
+    uint32_t table_size = 0;     // M: frequencies per sub-stratum, a power of two
+    uint32_t cosines = 0;        // J asked for (per channel)
+    uint32_t strata_asked = 0;   // L asked for
+    float delta_scale = 1;       // factor applied to the Delta rule at analysis (fig. 9-11)
+    uint32_t seed = 0;           // default render seed
+    std::string source;          // file name of the example (no directory), for `info`
+    std::vector<NoiseChannel> channels;
+
+    float bin_width() const { return welch_block ? 1.0f / float(welch_block) : 0.0f; }
+    uint32_t table_bits() const;  // log2(table_size)
+};
+
+// Checks every invariant that evaluation relies on (sizes, ranges, finiteness, contiguity).
+// Returns false and sets `error` to one sentence naming the first violation.
+bool validate_model(const Model& model, std::string& error);
+
+}  // namespace lrp

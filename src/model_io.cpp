@@ -1,0 +1,278 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "model_io.h"
+
+#include <zlib.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "atomic_file.h"
+
+namespace lrp {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr char kMagic[8] = {'L', 'R', 'P', 'N', 'O', 'I', 'S', 'E'};
+constexpr size_t kPrologue = 24;                   // magic, version, header, payload, crc
+constexpr size_t kMaxFileBytes = 256u << 20;       // far above any real model
+
+// Internal only: decode errors unwind to decode_model, which turns them into a return value.
+struct FormatError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+void put_u32(std::string& out, uint32_t v) {
+    for (int i = 0; i < 4; ++i) out.push_back(char((v >> (8 * i)) & 0xff));
+}
+
+uint32_t get_u32(const std::string& in, size_t at) {
+    uint32_t v = 0;
+    for (int i = 0; i < 4; ++i) v |= uint32_t(uint8_t(in[at + i])) << (8 * i);
+    return v;
+}
+
+uint32_t crc_of(const char* data, size_t size) {
+    return uint32_t(crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(data), uInt(size)));
+}
+
+void append_floats(std::string& payload, const std::vector<float>& v) {
+    for (float f : v) {
+        uint32_t u;
+        std::memcpy(&u, &f, 4);
+        put_u32(payload, u);
+    }
+}
+
+json table_ref(size_t& offset, size_t count) {
+    json j = {{"offset", offset}, {"count", count}};
+    offset += count;
+    return j;
+}
+
+// ---- strict JSON accessors: a missing key, a wrong type or an unknown key is an error ----
+
+const json& member(const json& obj, const char* key, const std::string& where) {
+    auto it = obj.find(key);
+    if (it == obj.end()) throw FormatError(where + "missing key \"" + key + "\"");
+    return *it;
+}
+
+uint32_t get_uint(const json& obj, const char* key, const std::string& where) {
+    const json& v = member(obj, key, where);
+    if (!v.is_number_unsigned() || v.get<uint64_t>() > 0xffffffffULL)
+        throw FormatError(where + "\"" + key + "\" is not an unsigned 32-bit integer");
+    return v.get<uint32_t>();
+}
+
+float get_float(const json& obj, const char* key, const std::string& where) {
+    const json& v = member(obj, key, where);
+    if (!v.is_number()) throw FormatError(where + "\"" + key + "\" is not a number");
+    double d = v.get<double>();
+    if (!std::isfinite(d) || std::fabs(d) > 3.0e38)
+        throw FormatError(where + "\"" + key + "\" is out of float range");
+    return float(d);
+}
+
+std::string get_string(const json& obj, const char* key, const std::string& where) {
+    const json& v = member(obj, key, where);
+    if (!v.is_string()) throw FormatError(where + "\"" + key + "\" is not a string");
+    return v.get<std::string>();
+}
+
+void only_keys(const json& obj, std::initializer_list<const char*> keys, const std::string& where) {
+    if (!obj.is_object()) throw FormatError(where + "expected a JSON object");
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+        bool known = false;
+        for (const char* k : keys) known = known || it.key() == k;
+        if (!known) throw FormatError(where + "unknown key \"" + it.key() + "\"");
+    }
+}
+
+std::vector<float> get_table(const json& obj, const char* key, const std::string& where,
+                             const std::string& payload) {
+    const json& ref = member(obj, key, where);
+    std::string w = where + key + ": ";
+    only_keys(ref, {"offset", "count"}, w);
+    uint64_t offset = get_uint(ref, "offset", w);
+    uint64_t count = get_uint(ref, "count", w);
+    if ((offset + count) * 4 > payload.size())
+        throw FormatError(w + "table runs past the end of the payload");
+    std::vector<float> out(count);
+    for (size_t i = 0; i < count; ++i) {
+        uint32_t u = get_u32(payload, size_t(offset + i) * 4);
+        std::memcpy(&out[i], &u, 4);
+    }
+    return out;
+}
+
+}  // namespace
+
+std::string encode_model(const Model& m) {
+    std::string payload;
+    size_t offset = 0;  // in floats
+    json channels = json::array();
+    for (const NoiseChannel& ch : m.channels) {
+        json strata = json::array();
+        for (const Stratum& s : ch.strata)
+            strata.push_back({{"delta", s.delta},
+                              {"first", s.first},
+                              {"count", s.count},
+                              {"bins", s.bins},
+                              {"effective_bins", s.effective_bins},
+                              {"energy", s.energy}});
+        json c = {{"name", ch.name}, {"mean", ch.mean}, {"variance", ch.variance},
+                  {"strata", strata}};
+        c["amplitude"] = table_ref(offset, ch.amplitude.size());
+        append_floats(payload, ch.amplitude);
+        c["frequency"] = table_ref(offset, ch.frequency.size());
+        append_floats(payload, ch.frequency);
+        channels.push_back(c);
+    }
+    json header = {
+        {"format", "lrpnoise-model"},
+        {"input", {{"width", m.input_width}, {"height", m.input_height}, {"source", m.source}}},
+        {"analysis",
+         {{"cosines", m.cosines},
+          {"strata", m.strata_asked},
+          {"welch_block", m.welch_block},
+          {"table_size", m.table_size},
+          {"delta_scale", m.delta_scale},
+          {"seed", m.seed}}},
+        {"channels", channels}};
+    std::string text = header.dump();
+
+    std::string out(kMagic, kMagic + 8);
+    put_u32(out, Model::kFormatVersion);
+    put_u32(out, uint32_t(text.size()));
+    put_u32(out, uint32_t(payload.size()));
+    std::string body = text + payload;
+    put_u32(out, crc_of(body.data(), body.size()));
+    out += body;
+    return out;
+}
+
+bool decode_model(const std::string& bytes, Model& model, std::string& error) {
+    if (bytes.empty()) return error = "empty file", false;
+    if (bytes.size() < kPrologue || std::memcmp(bytes.data(), kMagic, 8) != 0)
+        return error = "not an lrpnoise model (bad magic number)", false;
+    uint32_t version = get_u32(bytes, 8);
+    if (version != Model::kFormatVersion)
+        return error = "unsupported model format version " + std::to_string(version) +
+                       " (this build reads version " + std::to_string(Model::kFormatVersion) + ")",
+               false;
+    uint64_t header_size = get_u32(bytes, 12), payload_size = get_u32(bytes, 16);
+    uint64_t expected = kPrologue + header_size + payload_size;
+    if (bytes.size() < expected)
+        return error = "truncated file (" + std::to_string(bytes.size()) + " bytes, header says " +
+                       std::to_string(expected) + ")",
+               false;
+    if (bytes.size() > expected)
+        return error = "trailing bytes after the model (" + std::to_string(bytes.size()) +
+                       " bytes, header says " + std::to_string(expected) + ")",
+               false;
+    if (payload_size % 4)
+        return error = "payload size " + std::to_string(payload_size) + " is not a multiple of 4",
+               false;
+    if (crc_of(bytes.data() + kPrologue, header_size + payload_size) != get_u32(bytes, 20))
+        return error = "checksum mismatch: the file is corrupted", false;
+
+    const std::string text = bytes.substr(kPrologue, header_size);
+    const std::string payload = bytes.substr(kPrologue + header_size);
+    Model m;
+    try {
+        json h = json::parse(text);
+        only_keys(h, {"format", "input", "analysis", "channels"}, "header: ");
+        if (get_string(h, "format", "header: ") != "lrpnoise-model")
+            throw FormatError("header: \"format\" is not \"lrpnoise-model\"");
+        const json& in = member(h, "input", "header: ");
+        only_keys(in, {"width", "height", "source"}, "input: ");
+        m.input_width = get_uint(in, "width", "input: ");
+        m.input_height = get_uint(in, "height", "input: ");
+        m.source = get_string(in, "source", "input: ");
+        const json& an = member(h, "analysis", "header: ");
+        only_keys(an, {"cosines", "strata", "welch_block", "table_size", "delta_scale", "seed"},
+                  "analysis: ");
+        m.cosines = get_uint(an, "cosines", "analysis: ");
+        m.strata_asked = get_uint(an, "strata", "analysis: ");
+        m.welch_block = get_uint(an, "welch_block", "analysis: ");
+        m.table_size = get_uint(an, "table_size", "analysis: ");
+        m.delta_scale = get_float(an, "delta_scale", "analysis: ");
+        m.seed = get_uint(an, "seed", "analysis: ");
+        const json& chs = member(h, "channels", "header: ");
+        if (!chs.is_array() || chs.empty() || chs.size() > 4)
+            throw FormatError("header: \"channels\" is not an array of 1 to 4 channels");
+        for (size_t c = 0; c < chs.size(); ++c) {
+            const json& cj = chs[c];
+            std::string w = "channel " + std::to_string(c) + ": ";
+            only_keys(cj, {"name", "mean", "variance", "strata", "amplitude", "frequency"}, w);
+            NoiseChannel ch;
+            ch.name = get_string(cj, "name", w);
+            ch.mean = get_float(cj, "mean", w);
+            ch.variance = get_float(cj, "variance", w);
+            const json& sj = member(cj, "strata", w);
+            if (!sj.is_array() || sj.empty() || sj.size() > 64)
+                throw FormatError(w + "\"strata\" is not an array of 1 to 64 strata");
+            for (size_t s = 0; s < sj.size(); ++s) {
+                std::string ws = w + "stratum " + std::to_string(s) + ": ";
+                only_keys(sj[s], {"delta", "first", "count", "bins", "effective_bins", "energy"}, ws);
+                Stratum st;
+                st.delta = get_float(sj[s], "delta", ws);
+                st.first = get_uint(sj[s], "first", ws);
+                st.count = get_uint(sj[s], "count", ws);
+                st.bins = get_uint(sj[s], "bins", ws);
+                st.effective_bins = get_float(sj[s], "effective_bins", ws);
+                st.energy = get_float(sj[s], "energy", ws);
+                ch.strata.push_back(st);
+            }
+            ch.amplitude = get_table(cj, "amplitude", w, payload);
+            ch.frequency = get_table(cj, "frequency", w, payload);
+            m.channels.push_back(std::move(ch));
+        }
+    } catch (const nlohmann::json::exception& e) {
+        error = std::string("header is not valid JSON: ") + e.what();
+        return false;
+    } catch (const FormatError& e) {
+        error = e.what();
+        return false;
+    }
+    if (!validate_model(m, error)) return false;
+    model = std::move(m);
+    return true;
+}
+
+bool read_model(const std::string& path, Model& model, std::string& error) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec))
+        return error = path + ": model file does not exist", false;
+    if (!std::filesystem::is_regular_file(path, ec))
+        return error = path + ": not a regular file", false;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return error = path + ": cannot open model file: " + std::strerror(errno), false;
+    in.seekg(0, std::ios::end);
+    std::streamoff size = in.tellg();
+    if (size < 0) return error = path + ": cannot read model file (not a regular file?)", false;
+    if (size_t(size) > kMaxFileBytes)
+        return error = path + ": file of " + std::to_string(size) +
+                       " bytes is too large to be a model",
+               false;
+    in.seekg(0);
+    std::string bytes(size_t(size), '\0');
+    if (!in.read(bytes.data(), size)) return error = path + ": read error", false;
+    std::string why;
+    if (!decode_model(bytes, model, why)) return error = path + ": " + why, false;
+    return true;
+}
+
+bool write_model(const std::string& path, const Model& model, std::string& error) {
+    std::string why;
+    if (!validate_model(model, why)) return error = path + ": refusing to write: " + why, false;
+    return write_file_atomic(path, encode_model(model), error);
+}
+
+}  // namespace lrp

@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "render.h"
+
+#include <tbb/blocked_range2d.h>
+#include <tbb/parallel_for.h>
+
+#include "evaluate.h"
+
+namespace lrp {
+
+void render_reference(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h,
+                      float* out, int tile, const std::atomic<bool>* cancel) {
+    const size_t nc = model.channels.size();
+    tbb::parallel_for(
+        tbb::blocked_range2d<int>(0, h, size_t(tile), 0, w, size_t(tile)),
+        [&](const tbb::blocked_range2d<int>& r) {
+            if (cancel && cancel->load(std::memory_order_relaxed)) return;
+            for (int j = r.rows().begin(); j < r.rows().end(); ++j) {
+                const double y = pixel_to_texture(view.origin_y, view.scale, y0 + j);
+                for (int i = r.cols().begin(); i < r.cols().end(); ++i) {
+                    const double x = pixel_to_texture(view.origin_x, view.scale, x0 + i);
+                    evaluate(model, view.seed, x, y, out + (size_t(j) * w + i) * nc);
+                }
+            }
+        },
+        tbb::simple_partitioner());
+}
+
+}  // namespace lrp

@@ -1,0 +1,208 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "strata.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace lrp {
+
+std::vector<SpectralBin> half_plane_bins(const std::vector<double>& psd, int n) {
+    std::vector<SpectralBin> bins;
+    const int half = n / 2;
+    auto signed_index = [&](int k) { return k <= half ? k : k - n; };
+    for (int iy = 0; iy < n; ++iy) {
+        int ky = signed_index(iy);
+        if (ky < 0) continue;
+        for (int ix = 0; ix < n; ++ix) {
+            int kx = signed_index(ix);
+            // Keep one of each {k, -k}: ky > 0, or ky == 0 with kx > 0. On the Nyquist row
+            // (ky = N/2 = -N/2) bins kx and -kx coincide, so keep kx >= 0 there.
+            if (ky == 0 && kx <= 0) continue;
+            if (ky == half && kx < 0) continue;
+            bool self_conjugate = (kx == 0 || kx == half) && (ky == 0 || ky == half);
+            SpectralBin b;
+            b.fx = float(kx) / float(n);
+            b.fy = float(ky) / float(n);
+            b.psd = psd[size_t(iy) * n + ix];
+            b.energy = self_conjugate ? b.psd : 2.0 * b.psd;
+            bins.push_back(b);
+        }
+    }
+    return bins;
+}
+
+std::vector<std::vector<uint32_t>> split_strata(const std::vector<SpectralBin>& bins, int strata) {
+    double total = 0;
+    for (const SpectralBin& b : bins) total += b.energy;
+    std::vector<std::vector<uint32_t>> out;
+    if (bins.empty() || strata < 1) return out;
+    std::vector<uint32_t> current;
+    double cumulative = 0;
+    int next_cut = 1;
+    for (uint32_t i = 0; i < bins.size(); ++i) {
+        current.push_back(i);
+        cumulative += bins[i].energy;
+        // Close the stratum once it reaches its share; a bin worth several shares skips cuts.
+        if (next_cut < strata && cumulative >= total * next_cut / strata) {
+            out.push_back(std::move(current));
+            current.clear();
+            while (next_cut < strata && cumulative >= total * next_cut / strata) ++next_cut;
+        }
+    }
+    if (!current.empty()) out.push_back(std::move(current));
+    return out;
+}
+
+std::vector<uint32_t> allocate_cosines(const std::vector<size_t>& stratum_bins, uint32_t cosines) {
+    const size_t n = stratum_bins.size();
+    std::vector<uint32_t> count(n, 0);
+    uint32_t left = cosines;
+    // Repeated even shares: each round offers every open stratum an equal part of what is left.
+    while (left > 0) {
+        std::vector<size_t> open;
+        for (size_t s = 0; s < n; ++s)
+            if (count[s] < stratum_bins[s]) open.push_back(s);
+        if (open.empty()) break;
+        uint32_t share = left / uint32_t(open.size()), extra = left % uint32_t(open.size());
+        uint32_t given = 0;
+        for (size_t i = 0; i < open.size(); ++i) {
+            size_t s = open[i];
+            uint32_t want = share + (i < extra ? 1 : 0);
+            uint32_t room = uint32_t(stratum_bins[s] - count[s]);
+            uint32_t g = std::min(want, room);
+            count[s] += g;
+            given += g;
+        }
+        left -= given;
+        if (given == 0) break;
+    }
+    return count;
+}
+
+namespace {
+
+// Squared symmetric distance and the sign that realises it.
+inline double sym_dist2(double px, double py, double cx, double cy, int& sign) {
+    double a = (px - cx) * (px - cx) + (py - cy) * (py - cy);
+    double b = (px + cx) * (px + cx) + (py + cy) * (py + cy);
+    sign = a <= b ? 1 : -1;
+    return std::min(a, b);
+}
+
+}  // namespace
+
+std::vector<std::vector<uint32_t>> cluster_substrata(const std::vector<SpectralBin>& bins,
+                                                     const std::vector<uint32_t>& stratum, int k) {
+    const size_t m = stratum.size();
+    k = int(std::min<size_t>(size_t(std::max(k, 1)), m));
+    std::vector<std::vector<uint32_t>> clusters;
+    if (m == 0) return clusters;
+    auto px = [&](size_t i) { return double(bins[stratum[i]].fx); };
+    auto py = [&](size_t i) { return double(bins[stratum[i]].fy); };
+    // Weights: energy, floored so that zero-PSD bins still belong somewhere.
+    double wsum = 0;
+    for (uint32_t b : stratum) wsum += bins[b].energy;
+    const double floor_w = 1e-9 * wsum / double(m) + 1e-300;
+    auto wt = [&](size_t i) { return std::max(bins[stratum[i]].energy, floor_w); };
+
+    // Deterministic greedy seeding (k-means++ with argmax instead of a draw): first the
+    // strongest bin, then each time the bin with the largest weight * squared distance.
+    std::vector<double> cx, cy;
+    size_t first = 0;
+    for (size_t i = 1; i < m; ++i)
+        if (wt(i) > wt(first)) first = i;
+    cx.push_back(px(first));
+    cy.push_back(py(first));
+    std::vector<double> d2(m, std::numeric_limits<double>::infinity());
+    int sign;
+    while (int(cx.size()) < k) {
+        size_t best = 0;
+        double best_score = -1;
+        for (size_t i = 0; i < m; ++i) {
+            d2[i] = std::min(d2[i], sym_dist2(px(i), py(i), cx.back(), cy.back(), sign));
+            double score = wt(i) * d2[i];
+            if (score > best_score) best_score = score, best = i;
+        }
+        cx.push_back(px(best));
+        cy.push_back(py(best));
+    }
+
+    // Lloyd iterations; an emptied cluster is re-seeded at the worst-served bin.
+    std::vector<int> label(m, 0), lsign(m, 1);
+    for (int iter = 0; iter < 12; ++iter) {
+        bool changed = false;
+        for (size_t i = 0; i < m; ++i) {
+            double best = std::numeric_limits<double>::infinity();
+            int bl = 0, bs = 1;
+            for (int c = 0; c < k; ++c) {
+                double d = sym_dist2(px(i), py(i), cx[c], cy[c], sign);
+                if (d < best) best = d, bl = c, bs = sign;
+            }
+            changed = changed || label[i] != bl;
+            label[i] = bl;
+            lsign[i] = bs;
+        }
+        std::vector<double> sx(k, 0), sy(k, 0), sw(k, 0);
+        for (size_t i = 0; i < m; ++i) {
+            sx[label[i]] += wt(i) * lsign[i] * px(i);
+            sy[label[i]] += wt(i) * lsign[i] * py(i);
+            sw[label[i]] += wt(i);
+        }
+        for (int c = 0; c < k; ++c) {
+            if (sw[c] > 0) {
+                cx[c] = sx[c] / sw[c];
+                cy[c] = sy[c] / sw[c];
+                continue;
+            }
+            size_t worst = 0;
+            double wd = -1;
+            for (size_t i = 0; i < m; ++i) {
+                double d = wt(i) * sym_dist2(px(i), py(i), cx[label[i]], cy[label[i]], sign);
+                if (d > wd) wd = d, worst = i;
+            }
+            cx[c] = px(worst);
+            cy[c] = py(worst);
+            label[worst] = c;
+            changed = true;
+        }
+        if (!changed && iter > 0) break;
+    }
+    clusters.assign(size_t(k), {});
+    for (size_t i = 0; i < m; ++i) clusters[size_t(label[i])].push_back(stratum[i]);
+    clusters.erase(std::remove_if(clusters.begin(), clusters.end(),
+                                  [](const std::vector<uint32_t>& c) { return c.empty(); }),
+                   clusters.end());
+    return clusters;
+}
+
+void sample_frequencies(const std::vector<SpectralBin>& bins, const std::vector<uint32_t>& cluster,
+                        uint32_t table_size, std::vector<float>& out) {
+    // Members in scan order (bin index), so stratified CDF positions spread over the cluster.
+    std::vector<uint32_t> members = cluster;
+    std::sort(members.begin(), members.end());
+    double total = 0;
+    for (uint32_t b : members) total += bins[b].energy;
+    // Sign reference: the strongest member, so the table is one compact cloud.
+    uint32_t ref = members[0];
+    for (uint32_t b : members)
+        if (bins[b].energy > bins[ref].energy) ref = b;
+    const double rx = bins[ref].fx, ry = bins[ref].fy;
+    size_t i = 0;
+    double cumulative = members.size() ? bins[members[0]].energy : 0;
+    for (uint32_t s = 0; s < table_size; ++s) {
+        double target = total > 0 ? total * (s + 0.5) / table_size : 0;
+        if (total > 0)
+            while (i + 1 < members.size() && cumulative < target)
+                cumulative += bins[members[++i]].energy;
+        else
+            i = (size_t(s) * members.size()) / table_size;
+        const SpectralBin& b = bins[members[i]];
+        int sign;
+        sym_dist2(b.fx, b.fy, rx, ry, sign);
+        out.push_back(float(sign) * b.fx);
+        out.push_back(float(sign) * b.fy);
+    }
+}
+
+}  // namespace lrp

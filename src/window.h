@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The local-noise window w of eq. (1). lrpnoise uses a separable, power-complementary window
+// instead of the radial Kaiser-Bessel one (docs/method.md, "Window"): per axis
+//   w(t) = sin(pi/2 * cos^2(pi t / 2)) for |t| < 1, 0 beyond,
+// t the distance to the cell centre in cells. Two cells overlap per axis, and their weights are
+// sin(theta) and cos(theta) with theta = pi/2 cos^2(pi t / 2), so sum_i w_i^2 = 1 at every point:
+// the variance of the noise is the same everywhere (eq. 6 holds pointwise, not only on average).
+#pragma once
+
+#include <cmath>
+
+namespace lrp {
+
+constexpr float kPi = 3.14159265358979323846f;
+constexpr float kTwoPi = 6.28318530717958647692f;
+
+// One-axis window at signed distance t (in cells) from its cell centre.
+inline float window_1d(float t) {
+    float a = std::fabs(t);
+    if (a >= 1.0f) return 0.0f;
+    float c = std::cos(0.5f * kPi * a);
+    return std::sin(0.5f * kPi * c * c);
+}
+
+// Weights of the two cells overlapping a point on one axis: `near` for the cell whose centre is
+// at distance t in [0, 1) before the point, `far` for the next one (distance 1 - t).
+// near^2 + far^2 = 1 exactly in real arithmetic.
+inline void window_pair(float t, float& near_w, float& far_w) {
+    float c = std::cos(0.5f * kPi * t);
+    float theta = 0.5f * kPi * c * c;
+    near_w = std::sin(theta);
+    far_w = std::cos(theta);
+}
+
+// Integral of window_1d over [-1, 1] (in cells), computed once by the midpoint rule; it sets the
+// window's equivalent bandwidth and with it Delta (docs/method.md, eq. M5).
+double window_integral();
+
+}  // namespace lrp

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// lrp_fidelity_report: LSD, ideal LSD and variance ratio for example images and cosine budgets.
+//   lrp_fidelity_report [--size N] [--cosines 30,50,60] IMAGE...
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fidelity.h"
+#include "image_input.h"
+
+int main(int argc, char** argv) {
+    int size = 2048;
+    std::vector<unsigned> budgets = {30, 50, 60};
+    float delta_scale = 1.0f;
+    std::vector<std::string> images;
+    for (int i = 1; i < argc; ++i) {
+        std::string a = argv[i];
+        if (a == "--size" && i + 1 < argc) {
+            size = std::atoi(argv[++i]);
+        } else if (a == "--delta-scale" && i + 1 < argc) {
+            delta_scale = float(std::atof(argv[++i]));
+        } else if (a == "--cosines" && i + 1 < argc) {
+            budgets.clear();
+            std::stringstream ss(argv[++i]);
+            for (std::string t; std::getline(ss, t, ',');) budgets.push_back(unsigned(std::stoul(t)));
+        } else {
+            images.push_back(a);
+        }
+    }
+    std::printf("%-12s %4s %9s %9s %9s %8s %8s\n", "image", "J", "LSD(dB)", "ideal", "excess",
+                "var", "KB");
+    for (const std::string& path : images) {
+        lrp::Image im;
+        std::string cs, err;
+        if (!lrp::read_example(path, im, cs, err)) {
+            std::fprintf(stderr, "%s\n", err.c_str());
+            return 1;
+        }
+        for (unsigned j : budgets) {
+            lrp::AnalysisOptions opt;
+            opt.cosines = j;
+            opt.delta_scale = delta_scale;
+            lrp::test::Fidelity f = lrp::test::measure_fidelity(im, nullptr, opt, size);
+            std::string name = path.substr(path.find_last_of('/') + 1);
+            std::printf("%-12s %4u %9.3f %9.3f %9.3f %8.4f %8.1f\n", name.c_str(), j, f.lsd_db,
+                        f.ideal_lsd_db, f.lsd_db - f.ideal_lsd_db, f.variance_ratio, f.model_kb);
+            std::fflush(stdout);
+        }
+    }
+    return 0;
+}

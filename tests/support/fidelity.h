@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The fidelity measurement of the test suite: analyse, render, compare PSDs (LSD) and variance,
+// beside the ideal random-phase texture measured the same way.
+#pragma once
+
+#include "analysis.h"
+#include "image.h"
+
+namespace lrp::test {
+
+struct Fidelity {
+    double lsd_db = 0;          // ours against the reference PSD
+    double ideal_lsd_db = 0;    // spot noise of the input against the same reference
+    double variance_ratio = 0;  // variance of ours / variance of the input
+    double model_kb = 0;        // size of the encoded model
+    double render_seconds = 0;  // reference engine, all threads
+};
+
+// `input` is analysed (1 channel); the reference PSD is that of `truth` (a large realisation of
+// the same process) or, if null, of `input`. Renders render_size^2 at the origin with seed 1.
+Fidelity measure_fidelity(const Image& input, const Image* truth, const AnalysisOptions& options,
+                          int render_size);
+
+}  // namespace lrp::test

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Synthetic test textures with a known spectrum, and the ideal random-phase reference.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "image.h"
+
+namespace lrp::test {
+
+// Deterministic standard normal field (hash-based Box-Muller), size w*h.
+std::vector<float> white_noise(int w, int h, uint32_t seed);
+
+// A stationary Gaussian texture of side n whose PSD is `shape(fx, fy)` (cycles/px), scaled to
+// standard deviation `sigma` around `mean`: white noise filtered in the Fourier domain.
+Image filtered_noise(int n, uint32_t seed, double mean, double sigma,
+                     double (*shape)(double fx, double fy));
+
+// Known spectra used by the tests.
+double oriented_bandpass(double fx, double fy);  // Gaussian bumps at +-(0.08, 0.05)
+double pink_isotropic(double fx, double fy);     // 1 / (f^2 + f0^2), f0 = 1/64
+
+// Sum of three cosines of fixed frequencies and amplitudes, phases from `seed`.
+Image cosine_sum(int n, uint32_t seed);
+
+// Asymptotic discrete spot noise of `input` (Galerne et al. 2011) on an n x n grid: the random-
+// phase texture with the input's periodogram, the ideal that LRP noise approximates. n must be
+// >= the input's sides.
+Image spot_noise(const Image& input, int n, uint32_t seed);
+
+}  // namespace lrp::test

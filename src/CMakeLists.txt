@@ -29,7 +29,7 @@ if(LRP_BUILD_TESTS)
     strata_test.cpp
     welch_test.cpp
     window_test.cpp)
-  target_link_libraries(lrp_unit_tests PRIVATE lrp GTest::gtest_main)
+  target_link_libraries(lrp_unit_tests PRIVATE lrp lrp_test_support GTest::gtest_main)
   include(GoogleTest)
   gtest_discover_tests(lrp_unit_tests DISCOVERY_TIMEOUT 60)
 endif()

@@ -3,6 +3,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -159,8 +160,12 @@ std::string encode_model(const Model& m) {
 
 bool decode_model(const std::string& bytes, Model& model, std::string& error) {
     if (bytes.empty()) return error = "empty file", false;
-    if (bytes.size() < kPrologue || std::memcmp(bytes.data(), kMagic, 8) != 0)
+    if (std::memcmp(bytes.data(), kMagic, std::min<size_t>(8, bytes.size())) != 0)
         return error = "not an lrpnoise model (bad magic number)", false;
+    if (bytes.size() < kPrologue)
+        return error = "truncated file (" + std::to_string(bytes.size()) +
+                       " bytes, shorter than the 24-byte prologue)",
+               false;
     uint32_t version = get_u32(bytes, 8);
     if (version != Model::kFormatVersion)
         return error = "unsupported model format version " + std::to_string(version) +

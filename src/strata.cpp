@@ -55,28 +55,33 @@ std::vector<std::vector<uint32_t>> split_strata(const std::vector<SpectralBin>& 
 }
 
 std::vector<uint32_t> allocate_cosines(const std::vector<size_t>& stratum_bins, uint32_t cosines) {
+    // Water-filling: strata too small for an even share take all their bins; the rest share
+    // what is left evenly, the remainder going one each to the first of them.
     const size_t n = stratum_bins.size();
     std::vector<uint32_t> count(n, 0);
-    uint32_t left = cosines;
-    // Repeated even shares: each round offers every open stratum an equal part of what is left.
-    while (left > 0) {
-        std::vector<size_t> open;
+    std::vector<bool> capped(n, false);
+    uint64_t left = cosines;
+    size_t open = n;
+    for (bool again = true; again && open > 0;) {
+        again = false;
+        const uint64_t share = left / open;
         for (size_t s = 0; s < n; ++s)
-            if (count[s] < stratum_bins[s]) open.push_back(s);
-        if (open.empty()) break;
-        uint32_t share = left / uint32_t(open.size()), extra = left % uint32_t(open.size());
-        uint32_t given = 0;
-        for (size_t i = 0; i < open.size(); ++i) {
-            size_t s = open[i];
-            uint32_t want = share + (i < extra ? 1 : 0);
-            uint32_t room = uint32_t(stratum_bins[s] - count[s]);
-            uint32_t g = std::min(want, room);
-            count[s] += g;
-            given += g;
-        }
-        left -= given;
-        if (given == 0) break;
+            if (!capped[s] && stratum_bins[s] <= share) {
+                count[s] = uint32_t(stratum_bins[s]);
+                capped[s] = true;
+                left -= stratum_bins[s];
+                --open;
+                again = true;
+            }
     }
+    if (open == 0) return count;
+    const uint64_t share = left / open;
+    uint64_t extra = left % open;
+    for (size_t s = 0; s < n; ++s)
+        if (!capped[s]) {
+            count[s] = uint32_t(share + (extra > 0 ? 1 : 0));
+            if (extra > 0) --extra;
+        }
     return count;
 }
 

@@ -1,0 +1,267 @@
+# SPDX-License-Identifier: BSD-3-Clause
+"""Command tests of `lrpnoise`: real runs of the executable on real files.
+
+Run as: /usr/bin/python3 cli_test.py LRPNOISE DATA_DIR [unittest args]
+(Debian's python3 has numpy and the OpenImageIO bindings.)
+"""
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+import numpy as np
+import OpenImageIO as oiio
+
+LRPNOISE = None
+DATA = None
+
+
+def run(*args, timeout=300):
+    return subprocess.run([LRPNOISE, *map(str, args)], capture_output=True, text=True,
+                          timeout=timeout, stdin=subprocess.DEVNULL)
+
+
+def read_pixels(path):
+    buf = oiio.ImageBuf(path)
+    px = buf.get_pixels(oiio.FLOAT)
+    assert px is not None and px.size > 0, path
+    return px, buf.spec()
+
+
+def write_image(path, array, fmt="float"):
+    array = np.ascontiguousarray(array, dtype=np.float32)
+    if array.ndim == 2:
+        array = array[:, :, None]
+    h, w, c = array.shape
+    buf = oiio.ImageBuf(oiio.ImageSpec(w, h, c, fmt))
+    buf.set_pixels(oiio.ROI(0, w, 0, h, 0, 1, 0, c), array)
+    assert buf.write(path), buf.geterror()
+
+
+class Case(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.dir = self.tmp.name
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def path(self, name):
+        return os.path.join(self.dir, name)
+
+    def model(self, image="brick.png", *extra):
+        out = self.path("m.lrp")
+        r = run("analyze", os.path.join(DATA, image), "-o", out, *extra)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return out
+
+    def assertFails(self, result, *words, output=None):
+        """Non-zero exit, exactly one line on stderr containing every word, no output file."""
+        self.assertNotEqual(result.returncode, 0, result.stdout)
+        lines = result.stderr.strip().splitlines()
+        self.assertEqual(len(lines), 1, result.stderr)
+        self.assertTrue(lines[0].startswith("lrpnoise: error: "), lines[0])
+        for w in words:
+            self.assertIn(w, lines[0])
+        if output:
+            self.assertFalse(os.path.exists(output), output + " was left behind")
+        leftovers = [f for f in os.listdir(self.dir) if ".tmp" in f]
+        self.assertEqual(leftovers, [], "temporary files left behind")
+
+
+class AnalyzeErrors(Case):
+    def test_missing_input(self):
+        out = self.path("o.lrp")
+        self.assertFails(run("analyze", self.path("nope.png"), "-o", out), "nope.png",
+                         "does not exist", output=out)
+
+    def test_directory_and_non_image(self):
+        out = self.path("o.lrp")
+        self.assertFails(run("analyze", self.dir, "-o", out), "not a regular file", output=out)
+        text = self.path("notes.png")
+        with open(text, "w") as f:
+            f.write("this is not an image\n" * 20)
+        self.assertFails(run("analyze", text, "-o", out), "notes.png", output=out)
+
+    def test_too_small(self):
+        small = self.path("small.exr")
+        write_image(small, np.random.default_rng(1).random((12, 40)))
+        out = self.path("o.lrp")
+        self.assertFails(run("analyze", small, "-o", out), "12", "smaller", output=out)
+
+    def test_constant(self):
+        flat = self.path("flat.png")
+        write_image(flat, np.full((64, 64), 0.5), "uint8")
+        out = self.path("o.lrp")
+        self.assertFails(run("analyze", flat, "-o", out), "constant", output=out)
+
+    def test_nan_and_inf(self):
+        for bad in (np.nan, np.inf, -np.inf):
+            img = np.random.default_rng(2).random((64, 64))
+            img[5, 9] = bad
+            src = self.path("bad.exr")
+            write_image(src, img)
+            out = self.path("o.lrp")
+            self.assertFails(run("analyze", src, "-o", out), "(9, 5)", "NaN or infinite",
+                             output=out)
+
+    def test_option_ranges(self):
+        brick = os.path.join(DATA, "brick.png")
+        out = self.path("o.lrp")
+        for args, word in ((["--cosines", "0"], "--cosines"), (["--cosines", "-3"], "--cosines"),
+                           (["--cosines", "100000"], "--cosines"),
+                           (["--cosines", "abc"], "--cosines"), (["--strata", "0"], "--strata"),
+                           (["--strata", "99"], "--strata"), (["--seed", "x"], "--seed"),
+                           (["--delta-scale", "0"], "--delta-scale")):
+            self.assertFails(run("analyze", brick, "-o", out, *args), word, output=out)
+
+    def test_unwritable_output(self):
+        out = os.path.join(self.dir, "missing-dir", "o.lrp")
+        self.assertFails(run("analyze", os.path.join(DATA, "brick.png"), "-o", out),
+                         "missing-dir", output=out)
+
+
+class RenderErrors(Case):
+    def test_bad_sizes_and_views(self):
+        model = self.model()
+        out = self.path("o.exr")
+        cases = [(["--size", "0x10"], "zero side"), (["--size", "-5x10"], "not WxH"),
+                 (["--size", "abcx10"], "not WxH"), (["--size", "64"], "not WxH"),
+                 (["--size", "2000000x16"], "too large"),
+                 (["--size", "99999999999999999999x16"], "not WxH"),
+                 (["--size", "64x64", "--scale", "0"], "--scale"),
+                 (["--size", "64x64", "--scale", "-2"], "--scale"),
+                 (["--size", "64x64", "--scale", "nan"], "--scale"),
+                 (["--size", "64x64", "--origin", "1"], "--origin"),
+                 (["--size", "64x64", "--origin", "1,inf"], "--origin"),
+                 (["--size", "64x64", "--origin", "2e9,0"], "beyond"),
+                 (["--size", "64x64", "--threads", "-1"], "--threads"),
+                 (["--size", "64x64", "--seed", "-1"], "--seed"),
+                 (["--size", "64x64", "--seed", "5000000000"], "--seed")]
+        for args, word in cases:
+            with self.subTest(args=args):
+                self.assertFails(run("render", model, "-o", out, *args), word, output=out)
+
+    def test_bad_models(self):
+        with open(self.model(), "rb") as f:
+            good = f.read()
+        out = self.path("o.exr")
+        variants = {"empty.lrp": (b"", "empty file"),
+                    "trunc.lrp": (good[:len(good) // 2], "truncated"),
+                    "corrupt.lrp": (good[:200] + bytes([good[200] ^ 1]) + good[201:], "checksum"),
+                    "version.lrp": (good[:8] + b"\x07" + good[9:], "version 7"),
+                    "text.lrp": (b"P3 not a model at all, just text" * 4, "magic")}
+        for name, (data, word) in variants.items():
+            p = self.path(name)
+            with open(p, "wb") as f:
+                f.write(data)
+            with self.subTest(model=name):
+                self.assertFails(run("render", p, "-o", out, "--size", "32x32"), name, word,
+                                 output=out)
+                self.assertFails(run("info", p), name, word)
+        self.assertFails(run("render", self.path("none.lrp"), "-o", out, "--size", "8x8"),
+                         "none.lrp", output=out)
+
+    def test_unwritable_output(self):
+        model = self.model()
+        out = os.path.join(self.dir, "no-such-dir", "o.exr")
+        self.assertFails(run("render", model, "-o", out, "--size", "16x16"), "no-such-dir",
+                         output=out)
+
+    def test_interrupted_render_leaves_nothing(self):
+        model = self.model()
+        out = self.path("big.exr")
+        proc = subprocess.Popen([LRPNOISE, "render", model, "-o", out, "--size", "8192x8192"],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        time.sleep(1.5)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=120)
+        self.assertNotEqual(proc.returncode, 0)
+        self.assertIn("interrupted", err)
+        self.assertFalse(os.path.exists(out))
+        self.assertEqual([f for f in os.listdir(self.dir) if ".tmp" in f], [])
+
+
+class Render(Case):
+    def test_exr_is_tiled_float_with_metadata(self):
+        model = self.model("grass.png", "--cosines", "30", "--seed", "4")
+        out = self.path("o.exr")
+        r = run("render", model, "-o", out, "--size", "130x70", "--origin", "-20.5,7")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        px, spec = read_pixels(out)
+        self.assertEqual((spec.width, spec.height, spec.nchannels), (130, 70, 1))
+        self.assertEqual((spec.tile_width, spec.tile_height), (64, 64))
+        self.assertEqual(spec.format, oiio.FLOAT)
+        self.assertEqual(spec.get_string_attribute("lrp:seed_text"), "4")  # the model's seed
+        self.assertEqual(spec.get_int_attribute("lrp:cosines"), 30)
+        self.assertEqual(spec.get_string_attribute("lrp:source"), "grass.png")
+        self.assertEqual(list(spec.getattribute("lrp:origin")), [-20.5, 7.0])
+        self.assertTrue(np.all(np.isfinite(px)))
+
+    def test_region_equals_crop_and_threads_do_not_matter(self):
+        model = self.model()
+        full, region, one = self.path("full.exr"), self.path("region.exr"), self.path("one.exr")
+        self.assertEqual(run("render", model, "-o", full, "--size", "300x200", "--seed", "9",
+                             "--threads", "2").returncode, 0)
+        self.assertEqual(run("render", model, "-o", region, "--size", "77x51", "--seed", "9",
+                             "--origin", "123,45").returncode, 0)
+        self.assertEqual(run("render", model, "-o", one, "--size", "300x200", "--seed", "9",
+                             "--threads", "1").returncode, 0)
+        a, _ = read_pixels(full)
+        b, _ = read_pixels(region)
+        c, _ = read_pixels(one)
+        np.testing.assert_array_equal(b, a[45:45 + 51, 123:123 + 77])
+        np.testing.assert_array_equal(a, c)
+        # Seeds matter.
+        other = self.path("other.exr")
+        run("render", model, "-o", other, "--size", "300x200", "--seed", "10")
+        d, _ = read_pixels(other)
+        self.assertGreater(np.abs(a - d).mean(), 0.1 * a.std())
+
+    def test_scale_is_texture_units_per_pixel(self):
+        # Pixel (i, j) shows origin + (i + 0.5, j + 0.5) * scale: a scale-2 render equals every
+        # other pixel of a scale-1 render shifted by half a pixel.
+        model = self.model()
+        s1, s2 = self.path("s1.exr"), self.path("s2.exr")
+        run("render", model, "-o", s1, "--size", "128x128", "--origin", "0.5,0.5")
+        run("render", model, "-o", s2, "--size", "64x64", "--scale", "2")
+        a, _ = read_pixels(s1)
+        b, _ = read_pixels(s2)
+        np.testing.assert_array_equal(b, a[0::2, 0::2])
+
+    def test_model_round_trip_and_deterministic_analysis(self):
+        m1 = self.model()
+        with open(m1, "rb") as f:
+            bytes1 = f.read()
+        m2 = self.path("m2.lrp")
+        self.assertEqual(run("analyze", os.path.join(DATA, "brick.png"), "-o", m2).returncode, 0)
+        with open(m2, "rb") as f:
+            self.assertEqual(f.read(), bytes1)
+        self.assertLess(len(bytes1), 64 * 1024)
+        info = run("info", m1)
+        self.assertEqual(info.returncode, 0, info.stderr)
+        for word in ("512 x 512", "brick.png", "50 asked", "Delta", "energy", "stratum"):
+            self.assertIn(word, info.stdout)
+        self.assertEqual(len([l for l in info.stdout.splitlines()
+                              if l.strip()[:1].isdigit()]), 4)  # 4 strata rows
+
+    def test_srgb_input_is_linearised(self):
+        # An 8-bit sRGB ramp analysed gives the mean of the decoded (linear) values.
+        ramp = np.tile(np.linspace(0, 1, 64), (64, 1))
+        src = self.path("ramp.png")
+        write_image(src, ramp, "uint8")
+        out = self.path("ramp.lrp")
+        self.assertEqual(run("analyze", src, "-o", out).returncode, 0)
+        codes = np.round(ramp * 255) / 255
+        linear = np.where(codes <= 0.04045, codes / 12.92, ((codes + 0.055) / 1.055) ** 2.4)
+        info = run("info", out).stdout
+        mean = float(info.split("mean ")[1].split(",")[0])
+        self.assertAlmostEqual(mean, linear.mean(), places=3)
+
+
+if __name__ == "__main__":
+    LRPNOISE, DATA = sys.argv[1], sys.argv[2]
+    unittest.main(argv=[sys.argv[0]] + sys.argv[3:], verbosity=2)

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Spectral fidelity of the whole pipeline (analysis + reference evaluator) on textures of known
+// spectrum and on real ones: render 2048^2, re-estimate the PSD, compare (LSD, docs/method.md).
+// Targets (issue #2): LSD within 1 dB of the ideal random-phase texture, variance within 5%.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "fidelity.h"
+#include "image_input.h"
+#include "synthetic.h"
+
+namespace lrp {
+namespace {
+
+struct Case {
+    const char* name;
+    Image (*make_input)();  // the analysed example
+    Image (*make_truth)();  // a 2048^2 realisation of the same process, or null: the input
+};
+
+Image bandpass_input() { return test::filtered_noise(512, 11, 0.3, 0.08, test::oriented_bandpass); }
+Image bandpass_truth() { return test::filtered_noise(2048, 12, 0.3, 0.08, test::oriented_bandpass); }
+Image pink_input() { return test::filtered_noise(512, 21, 0.2, 0.05, test::pink_isotropic); }
+Image pink_truth() { return test::filtered_noise(2048, 22, 0.2, 0.05, test::pink_isotropic); }
+Image cosines_input() { return test::cosine_sum(512, 31); }
+Image cosines_truth() { return test::cosine_sum(2048, 32); }
+
+Image load(const char* file) {
+    Image im;
+    std::string cs, err;
+    EXPECT_TRUE(read_example(std::string(LRP_DATA_DIR) + "/" + file, im, cs, err)) << err;
+    return im;
+}
+Image brick() { return load("brick.png"); }
+Image grass() { return load("grass.png"); }
+Image gravel() { return load("gravel.png"); }
+
+class Fidelity : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Fidelity, SpectrumAndVarianceMatchAtJ50) {
+    const Case& c = GetParam();
+    Image input = c.make_input();
+    ASSERT_GT(input.width, 0);
+    Image truth;
+    if (c.make_truth) truth = c.make_truth();
+    AnalysisOptions opt;
+    opt.cosines = 50;
+    test::Fidelity f = test::measure_fidelity(input, c.make_truth ? &truth : nullptr, opt, 2048);
+    std::printf("[fidelity] %-10s J=50 LSD %.3f dB (ideal %.3f dB, excess %.3f) variance ratio "
+                "%.4f model %.1f KB render %.1f s\n",
+                c.name, f.lsd_db, f.ideal_lsd_db, f.lsd_db - f.ideal_lsd_db, f.variance_ratio,
+                f.model_kb, f.render_seconds);
+    RecordProperty("lsd_db", std::to_string(f.lsd_db));
+    RecordProperty("ideal_lsd_db", std::to_string(f.ideal_lsd_db));
+    RecordProperty("variance_ratio", std::to_string(f.variance_ratio));
+    EXPECT_LE(f.lsd_db, f.ideal_lsd_db + 1.0);
+    EXPECT_NEAR(f.variance_ratio, 1.0, 0.05);
+    EXPECT_LT(f.model_kb, 64.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Synthetic, Fidelity,
+                         ::testing::Values(Case{"bandpass", bandpass_input, bandpass_truth},
+                                           Case{"pink", pink_input, pink_truth},
+                                           Case{"cosines", cosines_input, cosines_truth}),
+                         [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Real, Fidelity,
+                         ::testing::Values(Case{"brick", brick, nullptr},
+                                           Case{"grass", grass, nullptr},
+                                           Case{"gravel", gravel, nullptr}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace lrp

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
+# Set-up, build and run on Debian 12 (bookworm).
+#   bash tools/quickstart.sh demo   install what is missing, build (Release), analyse the bundled
+#                                   example and render an EXR into out/
+#   bash tools/quickstart.sh test   install what is missing, build, run the whole test suite
+set -euo pipefail
+
+mode="${1:-demo}"
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${LRP_BUILD_DIR:-$root/build}"
+
+packages=(
+  cmake ninja-build g++ pkg-config git
+  libopenimageio-dev openimageio-tools libopenexr-dev
+  libopencolorio-dev opencolorio-tools
+  libtbb-dev libembree-dev
+  libcli11-dev nlohmann-json3-dev libfmt-dev libkissfft-dev zlib1g-dev
+  libgtest-dev libbenchmark-dev
+  python3 python3-numpy python3-openimageio
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "quickstart: installing ${missing[*]}"
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build" -j2
+
+case "$mode" in
+  demo)
+    mkdir -p "$root/out"
+    "$build/cli/lrpnoise" analyze "$root/data/brick.png" -o "$root/out/brick.lrp"
+    "$build/cli/lrpnoise" info "$root/out/brick.lrp"
+    "$build/cli/lrpnoise" render "$root/out/brick.lrp" -o "$root/out/brick.exr" --size 1024x1024
+    echo "quickstart: wrote $root/out/brick.lrp and $root/out/brick.exr"
+    ;;
+  test)
+    ctest --test-dir "$build" --output-on-failure -j2
+    ;;
+  *)
+    echo "usage: $0 demo|test" >&2
+    exit 2
+    ;;
+esac

@@ -37,6 +37,8 @@ Image brick() { return load("brick.png"); }
 Image grass() { return load("grass.png"); }
 Image gravel() { return load("gravel.png"); }
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 class Fidelity : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Fidelity, SpectrumAndVarianceMatchAtJ50) {

@@ -22,6 +22,10 @@ void add_analyze(CLI::App& app, AnalyzeArgs& a) {
         ->capture_default_str();
     c->add_option("--seed", a.seed, "Default render seed stored in the model")
         ->capture_default_str();
+    c->add_option("--structure", a.structure,
+                  "r: share of the energy whose phases are kept (0..1; paper: 0.30-0.35)")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
     c->add_option("--delta-scale", a.delta_scale,
                   "Multiply the window size rule by this factor (supplement fig. 9-11)")
         ->check(CLI::Range(0.01f, 100.0f))
@@ -37,6 +41,7 @@ int run_analyze(const AnalyzeArgs& a) {
     opt.strata = a.strata;
     opt.seed = a.seed;
     opt.delta_scale = a.delta_scale;
+    opt.structure = a.structure;
     opt.source = std::filesystem::path(a.input).filename().string();
     Model model;
     if (!analyze(image, opt, model, error)) return report_error(a.input + ": " + error);
@@ -44,11 +49,14 @@ int run_analyze(const AnalyzeArgs& a) {
 
     std::error_code ec;
     auto bytes = std::filesystem::file_size(a.output, ec);
-    const NoiseChannel& ch = model.channels[0];
-    std::printf("%s: %dx%d %s -> %s (%.1f KB): J = %u, %zu strata, Welch blocks %u, variance %.6g\n",
+    const Channel& ch = model.channels[0];
+    const Structure& st = ch.structure;
+    std::printf("%s: %dx%d %s -> %s (%.1f KB): J = %u, %zu strata, Welch blocks %u, variance "
+                "%.6g, structure r = %.0f%% |R| = %.3f%% (%ux%u blocks of J_R = %u)\n",
                 a.input.c_str(), image.width, image.height, colorspace.c_str(), a.output.c_str(),
                 double(bytes) / 1024.0, model.cosines, ch.strata.size(), model.welch_block,
-                double(ch.variance));
+                double(ch.variance), 100.0 * st.proportion, 100.0 * st.region_fraction,
+                st.blocks_x, st.blocks_y, st.cosines);
     return 0;
 }
 

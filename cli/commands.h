@@ -7,12 +7,15 @@
 
 #include <string>
 
+#include "evaluate.h"
+
 namespace lrp::cli {
 
 struct AnalyzeArgs {
     std::string input, output;
     unsigned cosines = 50, strata = 4, seed = 0;
     float delta_scale = 1.0f;
+    double structure = 0.3;
 };
 void add_analyze(CLI::App& app, AnalyzeArgs& args);
 int run_analyze(const AnalyzeArgs& args);
@@ -22,6 +25,8 @@ struct RenderArgs {
     double scale = 1.0;
     long long seed = -1;  // -1: the model's default seed
     int threads = 0;      // 0: all cores
+    std::string layer = "all";
+    double turbulence = 0;
 };
 void add_render(CLI::App& app, RenderArgs& args);
 int run_render(const RenderArgs& args);
@@ -38,5 +43,7 @@ int report_error(const std::string& message);
 // Strict parsers for option values; false if the text is not exactly of the form.
 bool parse_size(const std::string& text, long long& width, long long& height);
 bool parse_pair(const std::string& text, double& x, double& y);
+bool parse_layer(const std::string& text, Layer& layer);
+const char* layer_name(Layer layer);
 
 }  // namespace lrp::cli

@@ -46,4 +46,20 @@ bool parse_pair(const std::string& text, double& x, double& y) {
     return parse_double(text.substr(0, comma), x) && parse_double(text.substr(comma + 1), y);
 }
 
+bool parse_layer(const std::string& text, Layer& layer) {
+    for (Layer l : {Layer::Noise, Layer::Structure, Layer::StructureShift, Layer::All})
+        if (text == layer_name(l)) return layer = l, true;
+    return false;
+}
+
+const char* layer_name(Layer layer) {
+    switch (layer) {
+        case Layer::Noise: return "noise";
+        case Layer::Structure: return "structure";
+        case Layer::StructureShift: return "structure+shift";
+        case Layer::All: return "all";
+    }
+    return "all";
+}
+
 }  // namespace lrp::cli

@@ -30,10 +30,25 @@ int run_info(const InfoArgs& a) {
     std::printf("  table          %u frequencies per sub-stratum, delta scale %g\n", m.table_size,
                 double(m.delta_scale));
     std::printf("  default seed   %u\n", m.seed);
-    for (const NoiseChannel& ch : m.channels) {
+    for (const Channel& ch : m.channels) {
         std::printf("  channel %s: mean %.6g, variance %.6g (std %.6g), %zu strata, %zu cosines\n",
                     ch.name.c_str(), double(ch.mean), double(ch.variance),
                     std::sqrt(double(ch.variance)), ch.strata.size(), ch.amplitude.size());
+        const Structure& st = ch.structure;
+        if (st.present()) {
+            std::printf("    structure: r = %.1f%%, |R| = %.3f%% of the spectrum, energy %.6g "
+                        "(%.1f%%)\n",
+                        100.0 * st.proportion, 100.0 * st.region_fraction, double(st.energy),
+                        100.0 * double(st.energy) / double(ch.variance));
+            std::printf("    structure blocks: %u x %u of %.1f x %.1f px after %u halvings, J_R = "
+                        "%u, %zu amplitudes and phases, %.1f KB, relative RMS error %.4f\n",
+                        st.blocks_x, st.blocks_y, double(m.input_width) / st.blocks_x,
+                        double(m.input_height) / st.blocks_y, st.halvings, st.cosines,
+                        st.block_count() * st.cosines, double(st.terms.size()) * 4.0 / 1024.0,
+                        double(st.relative_error));
+        } else {
+            std::printf("    structure: none (r = 0)\n");
+        }
         std::printf("    %-8s %10s %6s %10s %10s %12s %8s\n", "stratum", "Delta(px)", "J_S",
                     "bins", "eff.bins", "energy", "share");
         for (size_t s = 0; s < ch.strata.size(); ++s) {
@@ -44,6 +59,9 @@ int run_info(const InfoArgs& a) {
                         100.0 * double(st.energy) / double(ch.variance));
         }
     }
+    if (!m.turbulence.strata.empty())
+        std::printf("  turbulence n_T: %zu strata, %zu cosines, unit variance\n",
+                    m.turbulence.strata.size(), m.turbulence.amplitude.size());
     return 0;
 }
 

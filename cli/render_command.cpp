@@ -42,6 +42,12 @@ void add_render(CLI::App& app, RenderArgs& a) {
     c->add_option("--scale", a.scale, "Texture units per pixel (> 0)")->capture_default_str();
     c->add_option("--seed", a.seed, "Seed (0..4294967295; default: the model's)")
         ->check(CLI::Range(0LL, 4294967295LL));
+    c->add_option("--layer", a.layer,
+                  "noise | structure | structure+shift | all (supplement fig. 1)")
+        ->capture_default_str();
+    c->add_option("--turbulence", a.turbulence,
+                  "Turbulence sigma in texture units (0: off): structure read at x + sigma n_T(x)")
+        ->capture_default_str();
     c->add_option("--threads", a.threads, "Worker threads (0: all cores)")
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();
@@ -64,15 +70,22 @@ int run_render(const RenderArgs& a) {
     if (reach_x > kMaxTextureCoordinate || reach_y > kMaxTextureCoordinate)
         return report_error("--origin/--scale reach texture coordinates beyond 1e9");
 
+    if (!parse_layer(a.layer, view.params.layer))
+        return report_error("--layer \"" + a.layer +
+                            "\" is not one of noise, structure, structure+shift, all");
+    if (!(a.turbulence >= 0) || !std::isfinite(a.turbulence) || a.turbulence > 1e6)
+        return report_error("--turbulence must be a finite number in 0..1e6");
+    view.params.turbulence = float(a.turbulence);
+
     Model model;
     std::string error;
     if (!read_model(a.model, model, error)) return report_error(error);
-    view.seed = a.seed >= 0 ? uint32_t(a.seed) : model.seed;
+    view.params.seed = a.seed >= 0 ? uint32_t(a.seed) : model.seed;
     const int threads = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
     const int nc = int(model.channels.size());
 
     std::vector<std::string> names;
-    for (const NoiseChannel& ch : model.channels) names.push_back(ch.name);
+    for (const Channel& ch : model.channels) names.push_back(ch.name);
     OIIO::ParamValueList attrs;
     attrs.attribute("oiio:ColorSpace", "linear");
     attrs.attribute("software", "lrpnoise 0.1.0");
@@ -80,12 +93,15 @@ int run_render(const RenderArgs& a) {
     attrs.attribute("lrp:cosines", int(model.cosines));
     attrs.attribute("lrp:strata", int(model.channels[0].strata.size()));
     attrs.attribute("lrp:welch_block", int(model.welch_block));
-    attrs.attribute("lrp:seed", int(view.seed));  // as int32 bits; lrp:seed_text is exact
-    attrs.attribute("lrp:seed_text", std::to_string(view.seed));
+    attrs.attribute("lrp:seed", int(view.params.seed));  // as int32 bits; lrp:seed_text is exact
+    attrs.attribute("lrp:seed_text", std::to_string(view.params.seed));
     attrs.attribute("lrp:origin", OIIO::TypeDesc(OIIO::TypeDesc::DOUBLE, 2),
                     std::vector<double>{view.origin_x, view.origin_y}.data());
     attrs.attribute("lrp:scale", OIIO::TypeDesc::DOUBLE, &view.scale);
     attrs.attribute("lrp:engine", "reference");
+    attrs.attribute("lrp:layer", layer_name(view.params.layer));
+    attrs.attribute("lrp:turbulence", view.params.turbulence);
+    attrs.attribute("lrp:structure", model.channels[0].structure.proportion);
     std::string deltas;
     for (const Stratum& st : model.channels[0].strata)
         deltas += (deltas.empty() ? "" : ",") + std::to_string(st.delta);

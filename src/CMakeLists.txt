@@ -10,6 +10,7 @@ add_library(lrp STATIC
   render.cpp
   spectral_distance.cpp
   strata.cpp
+  structure.cpp
   welch.cpp
   window.cpp)
 target_include_directories(lrp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "strata.h"
+#include "structure.h"
 #include "welch.h"
 #include "window.h"
 
@@ -53,6 +54,51 @@ std::vector<double> example_psd(const std::vector<float>& y, int w, int h, int n
     return psd;
 }
 
+// Half-plane bins of a PSD in decreasing PSD order (ties in scan order: deterministic).
+std::vector<SpectralBin> sorted_bins(const std::vector<double>& psd, int n) {
+    std::vector<SpectralBin> bins = half_plane_bins(psd, n);
+    std::stable_sort(bins.begin(), bins.end(),
+                     [](const SpectralBin& a, const SpectralBin& b) { return a.psd > b.psd; });
+    return bins;
+}
+
+// Random-phase pre-processing (paper section 4.4): strata, budget, sub-strata, amplitudes (M3),
+// frequency tables and Delta (M5, M6), appended to `ch`.
+void build_random_phase(const std::vector<SpectralBin>& bins, uint32_t strata_count,
+                        uint32_t cosines, int n, const AnalysisOptions& opt, Channel& ch) {
+    std::vector<std::vector<uint32_t>> strata = split_strata(bins, int(strata_count));
+    std::vector<size_t> sizes;
+    for (const auto& s : strata) sizes.push_back(s.size());
+    std::vector<uint32_t> counts = allocate_cosines(sizes, cosines);
+    for (size_t s = 0; s < strata.size(); ++s) {
+        if (counts[s] == 0) continue;
+        std::vector<std::vector<uint32_t>> clusters =
+            cluster_substrata(bins, strata[s], int(counts[s]));
+        Stratum st;
+        st.first = uint32_t(ch.amplitude.size());
+        st.count = uint32_t(clusters.size());
+        st.bins = uint32_t(strata[s].size());
+        // Effective support of the stratum's energy (participation ratio, M6): the cosines are
+        // drawn in proportion to the PSD, so they crowd where the energy is, not over |S|.
+        double e1 = 0, e2 = 0;
+        for (uint32_t b : strata[s]) e1 += bins[b].energy, e2 += bins[b].energy * bins[b].energy;
+        st.effective_bins = e2 > 0 ? float(e1 * e1 / e2) : float(st.bins);
+        st.delta = stratum_delta(n, st.count, st.effective_bins, opt.delta_scale);
+        double energy = 0;
+        for (const auto& c : clusters) {
+            double e = 0;
+            for (uint32_t b : c) e += bins[b].energy;
+            energy += e;
+            // One cosine per sub-stratum per cell with random phase has variance A^2 / 2 = E_k;
+            // with sum_i w_i^2 = 1 this is eq. (6) pointwise (eq. M3).
+            ch.amplitude.push_back(float(std::sqrt(2.0 * e)));
+            sample_frequencies(bins, c, opt.table_size, ch.frequency);
+        }
+        st.energy = float(energy);
+        ch.strata.push_back(st);
+    }
+}
+
 }  // namespace
 
 int analysis_block_size(int width, int height) {
@@ -88,6 +134,8 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
         return fail(error, "table size must be a power of two in 1..1024");
     if (!(opt.delta_scale >= 0.01f && opt.delta_scale <= 100.0f))
         return fail(error, "delta scale must be in 0.01..100");
+    if (!(opt.structure >= 0.0 && opt.structure <= 1.0))
+        return fail(error, "structure proportion r must be in [0, 1]");
     for (size_t i = 0; i < image.pixels.size(); ++i)
         if (!std::isfinite(image.pixels[i]))
             return fail(error, "pixel (" + std::to_string((i / image.channels) % image.width) +
@@ -106,12 +154,6 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
         return fail(error, "image is constant (zero energy): nothing to synthesise");
 
     const int n = analysis_block_size(w, h);
-    std::vector<double> psd = example_psd(y, w, h, n, var);
-    std::vector<SpectralBin> bins = half_plane_bins(psd, n);
-    // Decreasing PSD; ties in scan order, so the analysis is deterministic.
-    std::stable_sort(bins.begin(), bins.end(),
-                     [](const SpectralBin& a, const SpectralBin& b) { return a.psd > b.psd; });
-
     Model m;
     m.input_width = uint32_t(w);
     m.input_height = uint32_t(h);
@@ -123,42 +165,63 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
     m.seed = opt.seed;
     m.source = opt.source;
 
-    NoiseChannel ch;
+    Channel ch;
     ch.name = "Y";
     ch.mean = float(mean);
     ch.variance = float(var);
-    std::vector<std::vector<uint32_t>> strata = split_strata(bins, int(opt.strata));
-    std::vector<size_t> sizes;
-    for (const auto& s : strata) sizes.push_back(s.size());
-    std::vector<uint32_t> counts = allocate_cosines(sizes, opt.cosines);
-    for (size_t s = 0; s < strata.size(); ++s) {
-        if (counts[s] == 0) continue;
-        std::vector<std::vector<uint32_t>> clusters =
-            cluster_substrata(bins, strata[s], int(counts[s]));
-        Stratum st;
-        st.first = uint32_t(ch.amplitude.size());
-        st.count = uint32_t(clusters.size());
-        st.bins = uint32_t(strata[s].size());
-        // Effective support of the stratum's energy (participation ratio): the cosines are
-        // drawn in proportion to the PSD, so they crowd where the energy is, not over |S|.
-        double e1 = 0, e2 = 0;
-        for (uint32_t b : strata[s]) e1 += bins[b].energy, e2 += bins[b].energy * bins[b].energy;
-        st.effective_bins = e2 > 0 ? float(e1 * e1 / e2) : float(st.bins);
-        st.delta = stratum_delta(n, st.count, st.effective_bins, opt.delta_scale);
-        double energy = 0;
-        for (const auto& c : clusters) {
-            double e = 0;
-            for (uint32_t b : c) e += bins[b].energy;
-            energy += e;
-            // One cosine per sub-stratum per cell with random phase has variance A^2 / 2 = E_k;
-            // with sum_i w_i^2 = 1 this is eq. (6) pointwise (docs/method.md, eq. M3).
-            ch.amplitude.push_back(float(std::sqrt(2.0 * e)));
-            sample_frequencies(bins, c, opt.table_size, ch.frequency);
-        }
-        st.energy = float(energy);
-        ch.strata.push_back(st);
+    std::vector<float> y0(y.size());
+    for (size_t i = 0; i < y.size(); ++i) y0[i] = float(y[i] - mean);
+
+    // Budget (supplement section 3): J_R = r J for the structure, the rest for random phase.
+    const double r = opt.structure;
+    uint32_t j_structure = 0;
+    if (r >= 1.0) {
+        j_structure = opt.cosines;
+    } else if (r > 0.0) {
+        if (opt.cosines < 2) return fail(error, "0 < r < 1 needs at least 2 cosines");
+        j_structure = uint32_t(std::clamp<long>(std::lround(r * opt.cosines), 1L,
+                                                long(opt.cosines) - 1));
+    }
+    std::vector<float> residual = std::move(y0);
+    if (j_structure > 0) {
+        StructureSplit split = split_structure(residual, w, h, r);
+        ch.structure.proportion = float(r);
+        ch.structure.energy = float(split.energy);
+        ch.structure.region_fraction = float(split.region_fraction);
+        BlockOptions blocks;
+        blocks.reference_rms = std::sqrt(var);
+        const auto range = std::minmax_element(y.begin(), y.end());
+        blocks.peak = double(*range.second) - double(*range.first);
+        fit_structure_blocks(split.structure, w, h, j_structure, blocks, ch.structure);
+        residual = std::move(split.residual);
+    }
+    const uint32_t j_noise = opt.cosines - j_structure;
+    double residual_var = 0;
+    for (float v : residual) residual_var += double(v) * v;
+    residual_var /= double(residual.size());
+    if (j_noise > 0 && residual_var > 1e-9 * var) {
+        std::vector<SpectralBin> bins =
+            sorted_bins(example_psd(residual, w, h, n, residual_var), n);
+        build_random_phase(bins, opt.strata, j_noise, n, opt, ch);
     }
     m.channels.push_back(std::move(ch));
+
+    // Turbulence n_T (eq. M13): the strongest third of the whole spectrum, 3 strata x 4 cosines,
+    // scaled to unit variance so that sigma is in texture units.
+    {
+        std::vector<float> all(y.size());
+        for (size_t i = 0; i < y.size(); ++i) all[i] = float(y[i] - mean);
+        std::vector<SpectralBin> bins = sorted_bins(example_psd(all, w, h, n, var), n);
+        double third = 0, cumulative = 0;
+        for (const SpectralBin& b : bins) third += b.energy / 3.0;
+        size_t keep = 0;
+        while (keep < bins.size() && cumulative < third) cumulative += bins[keep++].energy;
+        bins.resize(std::max<size_t>(keep, 1));
+        for (SpectralBin& b : bins) b.energy /= cumulative, b.psd /= cumulative;
+        m.turbulence.name = "turbulence";
+        m.turbulence.variance = 1.0f;
+        build_random_phase(bins, 3, 12, n, opt, m.turbulence);
+    }
     if (!validate_model(m, error)) return fail(error, "analysis made an invalid model: " + error);
     model = std::move(m);
     return true;

@@ -17,6 +17,7 @@ struct AnalysisOptions {
     uint32_t seed = 0;         // stored as the model's default render seed
     uint32_t table_size = 32;  // M: pre-sampled frequencies per sub-stratum (power of two)
     float delta_scale = 1.0f;  // multiplies the Delta rule (eq. M5); 1 is the documented rule
+    double structure = 0.3;    // r in [0, 1]: share of the energy whose phases are kept
     std::string source;        // example's file name, recorded in the model
 };
 

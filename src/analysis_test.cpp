@@ -19,7 +19,7 @@ TEST(Analysis, ModelCarriesTheInputsMeanVarianceAndBudget) {
     AnalysisOptions opt;
     opt.cosines = 50;
     ASSERT_TRUE(analyze(im, opt, m, err)) << err;
-    const NoiseChannel& ch = m.channels[0];
+    const Channel& ch = m.channels[0];
     EXPECT_NEAR(ch.mean, 0.25, 1e-5);
     EXPECT_NEAR(ch.variance, 0.07 * 0.07, 1e-6);
     double energy = 0, amp = 0;

@@ -14,32 +14,40 @@ namespace {
 // the fractional part only, so float precision does not decay with |a|.
 inline float cos_cycles(float a) { return std::cos(kTwoPi * (a - std::floor(a))); }
 
+// Eq. M1: position of x between the centres of cells k and k + 1 of side `side`.
+struct GridPoint {
+    int32_t k;
+    float t;
+};
+inline GridPoint grid_point(double x, double side) {
+    const double u = x / side - 0.5;
+    const double f = std::floor(u);
+    return {int32_t(int64_t(f)), float(u - f)};
+}
+
+inline double wrap(double x, double period) { return x - period * std::floor(x / period); }
+
 }  // namespace
 
-float evaluate_channel(const Model& model, uint32_t channel, uint32_t seed, double x, double y) {
-    const NoiseChannel& ch = model.channels[channel];
+float random_phase_value(const Model& model, const Channel& ch, uint32_t channel, uint32_t seed,
+                         double x, double y) {
     const uint32_t shift = 32U - model.table_bits();
     const float bw = model.bin_width();
     float sum = 0.0f;
     for (uint32_t s = 0; s < ch.strata.size(); ++s) {
         const Stratum& st = ch.strata[s];
-        // Cells of side Delta, centres at (k + 1/2) Delta. The point lies between the centres of
-        // cells kx and kx + 1 (per axis), at fraction t of the way (docs/method.md, eq. M1).
-        const double ux = x / st.delta - 0.5, uy = y / st.delta - 0.5;
-        const double fx0 = std::floor(ux), fy0 = std::floor(uy);
-        const int32_t kx = int32_t(int64_t(fx0)), ky = int32_t(int64_t(fy0));
-        const float tx = float(ux - fx0), ty = float(uy - fy0);
+        const GridPoint gx = grid_point(x, st.delta), gy = grid_point(y, st.delta);
         float wx[2], wy[2];
-        window_pair(tx, wx[0], wx[1]);
-        window_pair(ty, wy[0], wy[1]);
+        window_pair(gx.t, wx[0], wx[1]);
+        window_pair(gy.t, wy[0], wy[1]);
         for (int b = 0; b < 2; ++b)
             for (int a = 0; a < 2; ++a) {
-                const uint32_t key =
-                    cell_key(seed, stratum_stream(channel, s), int32_t(uint32_t(kx) + uint32_t(a)),
-                             int32_t(uint32_t(ky) + uint32_t(b)));
+                const uint32_t key = cell_key(seed, stratum_stream(channel, s),
+                                              int32_t(uint32_t(gx.k) + uint32_t(a)),
+                                              int32_t(uint32_t(gy.k) + uint32_t(b)));
                 // Offset from the cell centre, texture units: phases are relative to the centre,
                 // so precision is the same at x = 1e6 as at x = 0.
-                const float dx = (tx - float(a)) * st.delta, dy = (ty - float(b)) * st.delta;
+                const float dx = (gx.t - float(a)) * st.delta, dy = (gy.t - float(b)) * st.delta;
                 float local = 0.0f;
                 for (uint32_t j = 0; j < st.count; ++j) {
                     const uint32_t k = st.first + j;
@@ -53,12 +61,91 @@ float evaluate_channel(const Model& model, uint32_t channel, uint32_t seed, doub
                 sum += wx[a] * wy[b] * local;
             }
     }
-    return ch.mean + sum;
+    return sum;
 }
 
-void evaluate(const Model& model, uint32_t seed, double x, double y, float* out) {
+float structure_value(const Structure& st, uint32_t width, uint32_t height, double x, double y) {
+    if (!st.present()) return 0.0f;
+    // Blocks tile one period; a point blends the 2 x 2 nearest block centres with the squared
+    // window, a partition of unity (eq. M11). Offsets are taken from each block's centre, so
+    // wrapping around the period needs no special case.
+    const double sx = double(width) / st.blocks_x, sy = double(height) / st.blocks_y;
+    const GridPoint gx = grid_point(wrap(x, width), sx), gy = grid_point(wrap(y, height), sy);
+    float wx[2], wy[2];
+    window_pair(gx.t, wx[0], wx[1]);
+    window_pair(gy.t, wy[0], wy[1]);
+    float sum = 0.0f;
+    for (int b = 0; b < 2; ++b)
+        for (int a = 0; a < 2; ++a) {
+            const int64_t bx = (int64_t(gx.k) + a + st.blocks_x) % st.blocks_x;
+            const int64_t by = (int64_t(gy.k) + b + st.blocks_y) % st.blocks_y;
+            const float* t = &st.terms[(size_t(by) * st.blocks_x + size_t(bx)) * st.cosines * 4];
+            const float dx = (gx.t - float(a)) * float(sx), dy = (gy.t - float(b)) * float(sy);
+            float local = 0.0f;
+            for (uint32_t j = 0; j < st.cosines; ++j, t += 4)
+                local += t[2] * cos_cycles(t[0] * dx + t[1] * dy + t[3]);
+            const float weight = wx[a] * wy[b];
+            sum += weight * weight * local;
+        }
+    return sum;
+}
+
+float shifted_structure_value(const Structure& st, uint32_t width, uint32_t height, uint32_t seed,
+                              double x, double y) {
+    if (!st.present()) return 0.0f;
+    // Eq. M12: x <- x + 1/2 t(floor(2 x)) in units of the period, on the grid of half-periods,
+    // with t uniform in [0, 2)^2: the offset is uniform over the whole period, so every
+    // frequency of n_R gets a uniform phase and copies decorrelate. Neighbouring half-cells
+    // cross-fade with weights whose squares sum to 1, which keeps the variance of the copies.
+    const double cx = 0.5 * width, cy = 0.5 * height;
+    const GridPoint gx = grid_point(x, cx), gy = grid_point(y, cy);
+    float wx[2], wy[2];
+    window_pair(gx.t, wx[0], wx[1]);
+    window_pair(gy.t, wy[0], wy[1]);
+    float sum = 0.0f;
+    for (int b = 0; b < 2; ++b)
+        for (int a = 0; a < 2; ++a) {
+            const uint32_t key = cell_key(seed, kShiftStream, int32_t(uint32_t(gx.k) + uint32_t(a)),
+                                          int32_t(uint32_t(gy.k) + uint32_t(b)));
+            const uint32_t h1 = hash_u32(key), h2 = hash_u32(h1);
+            const double tx = 2.0 * hash_unit(h1), ty = 2.0 * hash_unit(h2);
+            sum += wx[a] * wy[b] *
+                   structure_value(st, width, height, x + 0.5 * tx * width, y + 0.5 * ty * height);
+        }
+    return sum;
+}
+
+void turbulence_offset(const Model& model, uint32_t seed, float sigma, double x, double y,
+                       double& dx, double& dy) {
+    dx = dy = 0.0;
+    if (!(sigma > 0.0f) || model.turbulence.strata.empty()) return;
+    dx = double(sigma) * random_phase_value(model, model.turbulence, kTurbulenceChannelX, seed, x, y);
+    dy = double(sigma) * random_phase_value(model, model.turbulence, kTurbulenceChannelY, seed, x, y);
+}
+
+float evaluate_channel(const Model& model, uint32_t channel, const EvalParams& p, double x,
+                       double y) {
+    const Channel& ch = model.channels[channel];
+    float value = ch.mean;
+    if (p.layer == Layer::Noise || p.layer == Layer::All)
+        value += random_phase_value(model, ch, channel, p.seed, x, y);
+    if (p.layer != Layer::Noise && ch.structure.present()) {
+        // Supplement section 3: random shifting and turbulence move where n_R is read.
+        double tx, ty;
+        turbulence_offset(model, p.seed, p.turbulence, x, y, tx, ty);
+        if (p.layer == Layer::Structure)
+            value += structure_value(ch.structure, model.input_width, model.input_height, x + tx,
+                                     y + ty);
+        else
+            value += shifted_structure_value(ch.structure, model.input_width, model.input_height,
+                                             p.seed, x + tx, y + ty);
+    }
+    return value;
+}
+
+void evaluate(const Model& model, const EvalParams& params, double x, double y, float* out) {
     for (uint32_t c = 0; c < model.channels.size(); ++c)
-        out[c] = evaluate_channel(model, c, seed, x, y);
+        out[c] = evaluate_channel(model, c, params, x, y);
 }
 
 }  // namespace lrp

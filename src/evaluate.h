@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The reference evaluator: eq. (1) at one point, written plainly. It is the ground truth every
-// faster engine and every shader mirror (GLSL, OSL) is tested against; change it only together
-// with them and with docs/method.md.
+// The reference evaluator: eq. (1), the structure n_R, random shifting and turbulence at one
+// point, written plainly. It is the ground truth every faster engine and every shader mirror
+// (GLSL, OSL) is tested against; change it only together with them and with docs/method.md.
 #pragma once
 
 #include <cstdint>
@@ -10,14 +10,47 @@
 
 namespace lrp {
 
-// Stream tag of (channel, stratum) in the cell hash: distinct grids draw distinct randomness.
-inline uint32_t stratum_stream(uint32_t channel, uint32_t stratum) { return channel * 64U + stratum; }
+// Which part of the texture to evaluate (the columns of the supplement's fig. 1).
+enum class Layer {
+    Noise,           // mean + random-phase noise only
+    Structure,       // mean + n_R, periodic with the example's size
+    StructureShift,  // mean + n_R with random shifting (periodicity broken)
+    All,             // mean + n_R with random shifting + random-phase noise: the texture n
+};
 
-// n(x) for one channel at texture position (x, y) (1 unit = 1 input pixel), mean included.
-// A pure function of (model, seed, x, y). `model` must validate.
-float evaluate_channel(const Model& model, uint32_t channel, uint32_t seed, double x, double y);
+struct EvalParams {
+    uint32_t seed = 0;
+    Layer layer = Layer::All;
+    float turbulence = 0;  // sigma, texture units: n_R is evaluated at x + sigma n_T(x)
+};
+
+// Stream tags of the cell hash: distinct grids draw distinct randomness.
+inline uint32_t stratum_stream(uint32_t channel, uint32_t stratum) { return channel * 64U + stratum; }
+constexpr uint32_t kTurbulenceChannelX = 16, kTurbulenceChannelY = 17;  // as channel numbers
+constexpr uint32_t kShiftStream = 0x40000000U;
+
+// Random-phase part of `ch` at (x, y), eq. (1), without the mean; `channel` selects its streams.
+float random_phase_value(const Model& model, const Channel& ch, uint32_t channel, uint32_t seed,
+                         double x, double y);
+
+// The structure n_R at (x, y), without the mean: periodic with period (width, height).
+float structure_value(const Structure& st, uint32_t width, uint32_t height, double x, double y);
+
+// n_R with random shifting (eq. M12): the period's half-cells each see n_R shifted by a hashed
+// offset, cross-faded with the power-complementary window.
+float shifted_structure_value(const Structure& st, uint32_t width, uint32_t height, uint32_t seed,
+                              double x, double y);
+
+// The turbulence displacement sigma * (n_T1(x), n_T2(x)) (eq. M13); zero without turbulence.
+void turbulence_offset(const Model& model, uint32_t seed, float sigma, double x, double y,
+                       double& dx, double& dy);
+
+// One channel at texture position (x, y) (1 unit = 1 input pixel), mean included.
+// A pure function of (model, params, x, y). `model` must validate.
+float evaluate_channel(const Model& model, uint32_t channel, const EvalParams& params, double x,
+                       double y);
 
 // All channels at (x, y) into out[0 .. channels).
-void evaluate(const Model& model, uint32_t seed, double x, double y, float* out);
+void evaluate(const Model& model, const EvalParams& params, double x, double y, float* out);
 
 }  // namespace lrp

@@ -19,6 +19,7 @@ const Model& bandpass_model() {
         Model out;
         std::string err;
         AnalysisOptions opt;
+        opt.structure = 0;  // random phase only: the statistics below are those of eq. (1)
         EXPECT_TRUE(analyze(im, opt, out, err)) << err;
         return out;
     }();
@@ -29,9 +30,9 @@ TEST(Evaluate, PureFunctionOfModelSeedAndPosition) {
     const Model& m = bandpass_model();
     for (int i = 0; i < 100; ++i) {
         double x = i * 7.31, y = -i * 3.1;
-        float a = evaluate_channel(m, 0, 5, x, y);
-        EXPECT_EQ(a, evaluate_channel(m, 0, 5, x, y));
-        EXPECT_NE(a, evaluate_channel(m, 0, 6, x, y));
+        float a = evaluate_channel(m, 0, EvalParams{5}, x, y);
+        EXPECT_EQ(a, evaluate_channel(m, 0, EvalParams{5}, x, y));
+        EXPECT_NE(a, evaluate_channel(m, 0, EvalParams{6}, x, y));
     }
 }
 
@@ -46,7 +47,7 @@ TEST(Evaluate, VarianceIsStationaryAcrossTheCell) {
         double s = 0, s2 = 0;
         const int n = 6000;
         for (int seed = 0; seed < n; ++seed) {
-            double v = evaluate_channel(m, 0, uint32_t(seed), x, y) - m.channels[0].mean;
+            double v = evaluate_channel(m, 0, EvalParams{uint32_t(seed)}, x, y) - m.channels[0].mean;
             s += v, s2 += v * v;
         }
         double var = s2 / n - (s / n) * (s / n);
@@ -63,8 +64,8 @@ TEST(Evaluate, PrecisionHoldsFarFromTheOrigin) {
         double s = 0;
         for (int i = 0; i < 400; ++i) {
             double x = x0 + i * 1.37;
-            s += std::fabs(evaluate_channel(m, 0, 1, x + 0.01, 3.0) -
-                           evaluate_channel(m, 0, 1, x, 3.0));
+            s += std::fabs(evaluate_channel(m, 0, EvalParams{1}, x + 0.01, 3.0) -
+                           evaluate_channel(m, 0, EvalParams{1}, x, 3.0));
         }
         return s / 400;
     };
@@ -76,7 +77,7 @@ TEST(Evaluate, PrecisionHoldsFarFromTheOrigin) {
 TEST(Render, RegionEqualsCropAtAnyThreadCount) {
     const Model& m = bandpass_model();
     View v;
-    v.seed = 3;
+    v.params.seed = 3;
     const int w = 200, h = 150;
     std::vector<float> full(size_t(w) * h), region(size_t(70) * 40), one(full.size());
     render_reference(m, v, 0, 0, w, h, full.data(), 64);

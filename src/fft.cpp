@@ -9,8 +9,8 @@ namespace lrp {
 
 static_assert(sizeof(kiss_fft_cpx) == sizeof(Complex), "kissfft complex layout");
 
-Fft2d::Fft2d(int n, bool inverse) : n_(n) {
-    int dims[2] = {n, n};
+Fft2d::Fft2d(int width, int height, bool inverse) : w_(width), h_(height) {
+    int dims[2] = {height, width};  // kissfft: slowest-varying dimension first
     cfg_ = kiss_fftnd_alloc(dims, 2, inverse ? 1 : 0, nullptr, nullptr);
     if (!cfg_) throw std::bad_alloc();
 }

@@ -15,6 +15,87 @@ bool fail(std::string& error, std::string msg) {
     return false;
 }
 
+bool validate_random_phase(const Channel& ch, uint32_t table_size, const std::string& where,
+                           std::string& error) {
+    if (ch.strata.size() > 64)
+        return fail(error, where + "stratum count " + std::to_string(ch.strata.size()) +
+                               " is above 64");
+    uint32_t next = 0;
+    for (size_t s = 0; s < ch.strata.size(); ++s) {
+        const Stratum& st = ch.strata[s];
+        const std::string ws = where + "stratum " + std::to_string(s) + ": ";
+        if (!std::isfinite(st.delta) || st.delta < 0.5f || st.delta > 1.0e6f)
+            return fail(error, ws + "delta is outside 0.5..1e6");
+        if (st.count < 1 || st.count > 4096)
+            return fail(error, ws + "cosine count " + std::to_string(st.count) +
+                                   " is outside 1..4096");
+        if (st.first != next)
+            return fail(error, ws + "cosines are not contiguous (first " +
+                                   std::to_string(st.first) + ", expected " +
+                                   std::to_string(next) + ")");
+        if (!std::isfinite(st.effective_bins) || st.effective_bins < 0 ||
+            st.effective_bins > float(st.bins) * 1.001f + 1.0f)
+            return fail(error, ws + "effective_bins is outside 0..bins");
+        if (!std::isfinite(st.energy) || st.energy < 0)
+            return fail(error, ws + "energy is not a non-negative finite number");
+        next += st.count;
+    }
+    if (ch.amplitude.size() != next)
+        return fail(error, where + "amplitude table has " + std::to_string(ch.amplitude.size()) +
+                               " entries, strata need " + std::to_string(next));
+    if (ch.frequency.size() != size_t(next) * table_size * 2)
+        return fail(error, where + "frequency table has " + std::to_string(ch.frequency.size()) +
+                               " entries, expected " +
+                               std::to_string(size_t(next) * table_size * 2));
+    for (float a : ch.amplitude)
+        if (!std::isfinite(a) || a < 0)
+            return fail(error, where + "an amplitude is negative or not finite");
+    for (float f : ch.frequency)
+        if (!std::isfinite(f) || std::fabs(f) > 0.5f)
+            return fail(error, where + "a frequency is outside [-0.5, 0.5] cycles/unit");
+    return true;
+}
+
+bool validate_structure(const Structure& st, const std::string& where, std::string& error) {
+    const std::string w = where + "structure: ";
+    if (!(st.proportion >= 0 && st.proportion <= 1))
+        return fail(error, w + "proportion r is outside [0, 1]");
+    if (!st.present()) {
+        if (!st.terms.empty() || st.blocks_x || st.blocks_y)
+            return fail(error, w + "has blocks but no cosines");
+        return true;
+    }
+    if (st.cosines > 4096)
+        return fail(error, w + "cosines " + std::to_string(st.cosines) + " is above 4096");
+    if (st.blocks_x < 1 || st.blocks_y < 1 || st.blocks_x > 65536 || st.blocks_y > 65536)
+        return fail(error, w + "block grid is outside 1..65536 per side");
+    if (st.block_count() * st.cosines > (size_t(1) << 24))
+        return fail(error, w + "more than 2^24 terms");
+    if (st.terms.size() != st.block_count() * st.cosines * 4)
+        return fail(error, w + "term table has " + std::to_string(st.terms.size()) +
+                               " floats, expected " +
+                               std::to_string(st.block_count() * st.cosines * 4));
+    if (!(st.region_fraction >= 0 && st.region_fraction <= 1))
+        return fail(error, w + "region fraction is outside [0, 1]");
+    if (!std::isfinite(st.energy) || st.energy < 0)
+        return fail(error, w + "energy is not a non-negative finite number");
+    if (!std::isfinite(st.relative_error) || st.relative_error < 0)
+        return fail(error, w + "relative error is not a non-negative finite number");
+    if (st.halvings > 16) return fail(error, w + "more than 16 halvings");
+    for (size_t i = 0; i < st.terms.size(); i += 4) {
+        const float fx = st.terms[i], fy = st.terms[i + 1], a = st.terms[i + 2],
+                    ph = st.terms[i + 3];
+        if (!std::isfinite(fx) || !std::isfinite(fy) || std::fabs(fx) > 0.5f ||
+            std::fabs(fy) > 0.5f)
+            return fail(error, w + "a frequency is outside [-0.5, 0.5] cycles/unit");
+        if (!std::isfinite(a) || a < 0)
+            return fail(error, w + "an amplitude is negative or not finite");
+        if (!std::isfinite(ph) || ph < 0 || ph >= 1)
+            return fail(error, w + "a phase is outside [0, 1) cycles");
+    }
+    return true;
+}
+
 }  // namespace
 
 uint32_t Model::table_bits() const {
@@ -44,52 +125,25 @@ bool validate_model(const Model& m, std::string& error) {
     if (m.channels.empty() || m.channels.size() > 4)
         return fail(error, "channel count " + std::to_string(m.channels.size()) +
                                " is outside 1..4");
-    const float fmax = 0.5f;
     for (size_t c = 0; c < m.channels.size(); ++c) {
-        const NoiseChannel& ch = m.channels[c];
+        const Channel& ch = m.channels[c];
         const std::string where = "channel " + std::to_string(c) + ": ";
         if (ch.name.empty() || ch.name.size() > 32)
             return fail(error, where + "name is empty or longer than 32 bytes");
         if (!std::isfinite(ch.mean)) return fail(error, where + "mean is not finite");
         if (!std::isfinite(ch.variance) || ch.variance <= 0)
             return fail(error, where + "variance is not a positive finite number");
-        if (ch.strata.empty() || ch.strata.size() > 64)
-            return fail(error, where + "stratum count " + std::to_string(ch.strata.size()) +
-                                   " is outside 1..64");
-        uint32_t next = 0;
-        for (size_t s = 0; s < ch.strata.size(); ++s) {
-            const Stratum& st = ch.strata[s];
-            const std::string ws = where + "stratum " + std::to_string(s) + ": ";
-            if (!std::isfinite(st.delta) || st.delta < 0.5f || st.delta > 1.0e6f)
-                return fail(error, ws + "delta is outside 0.5..1e6");
-            if (st.count < 1 || st.count > 4096)
-                return fail(error, ws + "cosine count " + std::to_string(st.count) +
-                                       " is outside 1..4096");
-            if (st.first != next)
-                return fail(error, ws + "cosines are not contiguous (first " +
-                                       std::to_string(st.first) + ", expected " +
-                                       std::to_string(next) + ")");
-            if (!std::isfinite(st.effective_bins) || st.effective_bins < 0 ||
-                st.effective_bins > float(st.bins) * 1.001f + 1.0f)
-                return fail(error, ws + "effective_bins is outside 0..bins");
-            if (!std::isfinite(st.energy) || st.energy < 0)
-                return fail(error, ws + "energy is not a non-negative finite number");
-            next += st.count;
-        }
-        if (ch.amplitude.size() != next)
-            return fail(error, where + "amplitude table has " +
-                                   std::to_string(ch.amplitude.size()) + " entries, strata need " +
-                                   std::to_string(next));
-        if (ch.frequency.size() != size_t(next) * m.table_size * 2)
-            return fail(error, where + "frequency table has " +
-                                   std::to_string(ch.frequency.size()) + " entries, expected " +
-                                   std::to_string(size_t(next) * m.table_size * 2));
-        for (float a : ch.amplitude)
-            if (!std::isfinite(a) || a < 0)
-                return fail(error, where + "an amplitude is negative or not finite");
-        for (float f : ch.frequency)
-            if (!std::isfinite(f) || std::fabs(f) > fmax)
-                return fail(error, where + "a frequency is outside [-0.5, 0.5] cycles/unit");
+        if (!validate_structure(ch.structure, where, error)) return false;
+        // Strata may be empty only when the structure holds the whole energy (r = 1).
+        if (ch.strata.empty() && !ch.structure.present())
+            return fail(error, where + "has neither strata nor structure");
+        if (!validate_random_phase(ch, m.table_size, where, error)) return false;
+    }
+    if (!m.turbulence.strata.empty()) {
+        if (m.turbulence.structure.present())
+            return fail(error, "turbulence: must not have a structure");
+        if (!validate_random_phase(m.turbulence, m.table_size, "turbulence: ", error))
+            return false;
     }
     return true;
 }

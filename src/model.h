@@ -13,19 +13,39 @@ namespace lrp {
 // roughly equal energy, evaluated on its own grid of cells of side `delta`.
 struct Stratum {
     float delta = 0;       // cell side Delta_S, texture units (1 unit = 1 input pixel)
-    uint32_t first = 0;    // index of its first cosine (sub-stratum) in NoiseChannel tables
+    uint32_t first = 0;    // index of its first cosine (sub-stratum) in Channel tables
     uint32_t count = 0;    // J_S: cosines per local noise, one per sub-stratum
     uint32_t bins = 0;     // |S|: half-plane frequency bins of the Welch PSD it covers
     float effective_bins = 0;  // |S|_eff = (sum e)^2 / sum e^2: bins its energy really covers
     float energy = 0;      // variance it carries (sum of its bins' PSD)
 };
 
-// The random-phase noise of one scalar channel.
-struct NoiseChannel {
+// The structure n_R of one channel (docs/method.md, section 11): the part R of the example's
+// spectrum whose phases are kept, as a grid of blocks over one period of the example (its size),
+// each block a sum of `cosines` cosines valid around the block, blended with the window.
+struct Structure {
+    float proportion = 0;       // r asked: share of the energy in R
+    float energy = 0;           // variance of the structure image (energy of R)
+    float region_fraction = 0;  // |R| / (W H): share of the spectrum's bins in R
+    uint32_t blocks_x = 0, blocks_y = 0;  // grid over one period; block side W/bx x H/by
+    uint32_t cosines = 0;       // J_R per block; 0 means no structure
+    uint32_t halvings = 0;      // subdivision steps taken from one block
+    float relative_error = 0;   // RMS(blocks - structure image) / RMS(structure image)
+    // Per block (row-major), `cosines` terms of (fx, fy, amplitude, phase), the phase in cycles
+    // relative to the block centre. Unused terms have amplitude 0.
+    std::vector<float> terms;
+
+    bool present() const { return cosines > 0; }
+    size_t block_count() const { return size_t(blocks_x) * blocks_y; }
+};
+
+// One scalar channel: mean + structure + random-phase noise.
+struct Channel {
     std::string name;                // "Y" for luminance
     float mean = 0;                  // added to the noise: the input's mean, scene-linear
-    float variance = 0;              // the input's variance; sum of the strata energies
-    std::vector<Stratum> strata;     // disjoint, in decreasing PSD order
+    float variance = 0;              // the input's variance = structure + strata energies
+    Structure structure;
+    std::vector<Stratum> strata;     // random phase: disjoint, in decreasing PSD order
     std::vector<float> amplitude;    // per cosine: A_k = sqrt(2 E_k), E_k its sub-stratum energy
     // Per cosine, `table_size` pre-sampled frequencies (fx, fy) in cycles per texture unit,
     // drawn in proportion to the PSD inside the sub-stratum: frequency[(k * table_size + m) * 2].
@@ -44,7 +64,10 @@ struct Model {
     float delta_scale = 1;       // factor applied to the Delta rule at analysis (fig. 9-11)
     uint32_t seed = 0;           // default render seed
     std::string source;          // file name of the example (no directory), for `info`
-    std::vector<NoiseChannel> channels;
+    std::vector<Channel> channels;
+    // n_T of the turbulence (docs/method.md, section 13): unit-variance random-phase noise from
+    // the strongest third of the spectrum; its strata and tables only (no mean, no structure).
+    Channel turbulence;
 
     float bin_width() const { return welch_block ? 1.0f / float(welch_block) : 0.0f; }
     uint32_t table_bits() const;  // log2(table_size)

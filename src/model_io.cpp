@@ -112,29 +112,89 @@ std::vector<float> get_table(const json& obj, const char* key, const std::string
     return out;
 }
 
+json encode_random_phase(const Channel& ch, size_t& offset, std::string& payload) {
+    json strata = json::array();
+    for (const Stratum& s : ch.strata)
+        strata.push_back({{"delta", s.delta},
+                          {"first", s.first},
+                          {"count", s.count},
+                          {"bins", s.bins},
+                          {"effective_bins", s.effective_bins},
+                          {"energy", s.energy}});
+    json c = {{"strata", strata}};
+    c["amplitude"] = table_ref(offset, ch.amplitude.size());
+    append_floats(payload, ch.amplitude);
+    c["frequency"] = table_ref(offset, ch.frequency.size());
+    append_floats(payload, ch.frequency);
+    return c;
+}
+
+json encode_structure(const Structure& st, size_t& offset, std::string& payload) {
+    json j = {{"proportion", st.proportion},        {"energy", st.energy},
+              {"region_fraction", st.region_fraction}, {"blocks_x", st.blocks_x},
+              {"blocks_y", st.blocks_y},            {"cosines", st.cosines},
+              {"halvings", st.halvings},            {"relative_error", st.relative_error}};
+    j["terms"] = table_ref(offset, st.terms.size());
+    append_floats(payload, st.terms);
+    return j;
+}
+
+void decode_random_phase(const json& cj, const std::string& w, const std::string& payload,
+                         Channel& ch) {
+    const json& sj = member(cj, "strata", w);
+    if (!sj.is_array() || sj.size() > 64)
+        throw FormatError(w + "\"strata\" is not an array of at most 64 strata");
+    for (size_t s = 0; s < sj.size(); ++s) {
+        std::string ws = w + "stratum " + std::to_string(s) + ": ";
+        only_keys(sj[s], {"delta", "first", "count", "bins", "effective_bins", "energy"}, ws);
+        Stratum st;
+        st.delta = get_float(sj[s], "delta", ws);
+        st.first = get_uint(sj[s], "first", ws);
+        st.count = get_uint(sj[s], "count", ws);
+        st.bins = get_uint(sj[s], "bins", ws);
+        st.effective_bins = get_float(sj[s], "effective_bins", ws);
+        st.energy = get_float(sj[s], "energy", ws);
+        ch.strata.push_back(st);
+    }
+    ch.amplitude = get_table(cj, "amplitude", w, payload);
+    ch.frequency = get_table(cj, "frequency", w, payload);
+}
+
+Structure decode_structure(const json& j, const std::string& where, const std::string& payload) {
+    const std::string w = where + "structure: ";
+    only_keys(j, {"proportion", "energy", "region_fraction", "blocks_x", "blocks_y", "cosines",
+                  "halvings", "relative_error", "terms"},
+              w);
+    Structure st;
+    st.proportion = get_float(j, "proportion", w);
+    st.energy = get_float(j, "energy", w);
+    st.region_fraction = get_float(j, "region_fraction", w);
+    st.blocks_x = get_uint(j, "blocks_x", w);
+    st.blocks_y = get_uint(j, "blocks_y", w);
+    st.cosines = get_uint(j, "cosines", w);
+    st.halvings = get_uint(j, "halvings", w);
+    st.relative_error = get_float(j, "relative_error", w);
+    st.terms = get_table(j, "terms", w, payload);
+    return st;
+}
+
 }  // namespace
 
 std::string encode_model(const Model& m) {
     std::string payload;
     size_t offset = 0;  // in floats
     json channels = json::array();
-    for (const NoiseChannel& ch : m.channels) {
-        json strata = json::array();
-        for (const Stratum& s : ch.strata)
-            strata.push_back({{"delta", s.delta},
-                              {"first", s.first},
-                              {"count", s.count},
-                              {"bins", s.bins},
-                              {"effective_bins", s.effective_bins},
-                              {"energy", s.energy}});
-        json c = {{"name", ch.name}, {"mean", ch.mean}, {"variance", ch.variance},
-                  {"strata", strata}};
-        c["amplitude"] = table_ref(offset, ch.amplitude.size());
-        append_floats(payload, ch.amplitude);
-        c["frequency"] = table_ref(offset, ch.frequency.size());
-        append_floats(payload, ch.frequency);
+    for (const Channel& ch : m.channels) {
+        json c = encode_random_phase(ch, offset, payload);
+        c["name"] = ch.name;
+        c["mean"] = ch.mean;
+        c["variance"] = ch.variance;
+        c["structure"] = encode_structure(ch.structure, offset, payload);
         channels.push_back(c);
     }
+    json turbulence = m.turbulence.strata.empty()
+                          ? json(nullptr)
+                          : encode_random_phase(m.turbulence, offset, payload);
     json header = {
         {"format", "lrpnoise-model"},
         {"input", {{"width", m.input_width}, {"height", m.input_height}, {"source", m.source}}},
@@ -145,7 +205,8 @@ std::string encode_model(const Model& m) {
           {"table_size", m.table_size},
           {"delta_scale", m.delta_scale},
           {"seed", m.seed}}},
-        {"channels", channels}};
+        {"channels", channels},
+        {"turbulence", turbulence}};
     std::string text = header.dump();
 
     std::string out(kMagic, kMagic + 8);
@@ -192,7 +253,7 @@ bool decode_model(const std::string& bytes, Model& model, std::string& error) {
     Model m;
     try {
         json h = json::parse(text);
-        only_keys(h, {"format", "input", "analysis", "channels"}, "header: ");
+        only_keys(h, {"format", "input", "analysis", "channels", "turbulence"}, "header: ");
         if (get_string(h, "format", "header: ") != "lrpnoise-model")
             throw FormatError("header: \"format\" is not \"lrpnoise-model\"");
         const json& in = member(h, "input", "header: ");
@@ -215,29 +276,24 @@ bool decode_model(const std::string& bytes, Model& model, std::string& error) {
         for (size_t c = 0; c < chs.size(); ++c) {
             const json& cj = chs[c];
             std::string w = "channel " + std::to_string(c) + ": ";
-            only_keys(cj, {"name", "mean", "variance", "strata", "amplitude", "frequency"}, w);
-            NoiseChannel ch;
+            only_keys(cj, {"name", "mean", "variance", "structure", "strata", "amplitude",
+                           "frequency"},
+                      w);
+            Channel ch;
             ch.name = get_string(cj, "name", w);
             ch.mean = get_float(cj, "mean", w);
             ch.variance = get_float(cj, "variance", w);
-            const json& sj = member(cj, "strata", w);
-            if (!sj.is_array() || sj.empty() || sj.size() > 64)
-                throw FormatError(w + "\"strata\" is not an array of 1 to 64 strata");
-            for (size_t s = 0; s < sj.size(); ++s) {
-                std::string ws = w + "stratum " + std::to_string(s) + ": ";
-                only_keys(sj[s], {"delta", "first", "count", "bins", "effective_bins", "energy"}, ws);
-                Stratum st;
-                st.delta = get_float(sj[s], "delta", ws);
-                st.first = get_uint(sj[s], "first", ws);
-                st.count = get_uint(sj[s], "count", ws);
-                st.bins = get_uint(sj[s], "bins", ws);
-                st.effective_bins = get_float(sj[s], "effective_bins", ws);
-                st.energy = get_float(sj[s], "energy", ws);
-                ch.strata.push_back(st);
-            }
-            ch.amplitude = get_table(cj, "amplitude", w, payload);
-            ch.frequency = get_table(cj, "frequency", w, payload);
+            ch.structure = decode_structure(member(cj, "structure", w), w, payload);
+            decode_random_phase(cj, w, payload, ch);
             m.channels.push_back(std::move(ch));
+        }
+        const json& tj = member(h, "turbulence", "header: ");
+        if (!tj.is_null()) {
+            only_keys(tj, {"strata", "amplitude", "frequency"}, "turbulence: ");
+            m.turbulence.name = "turbulence";
+            decode_random_phase(tj, "turbulence: ", payload, m.turbulence);
+            if (m.turbulence.strata.empty())
+                throw FormatError("turbulence: has no strata (use null for none)");
         }
     } catch (const nlohmann::json::exception& e) {
         error = std::string("header is not valid JSON: ") + e.what();

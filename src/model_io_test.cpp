@@ -43,7 +43,8 @@ TEST(ModelIo, RoundTripIsExact) {
     EXPECT_EQ(a.channels[0].amplitude, b.channels[0].amplitude);
     for (int i = 0; i < 200; ++i) {
         double x = i * 13.7 - 900.0, y = i * 5.3 + 11.0;
-        EXPECT_EQ(evaluate_channel(a, 0, 3, x, y), evaluate_channel(b, 0, 3, x, y));
+        EXPECT_EQ(evaluate_channel(a, 0, EvalParams{3}, x, y),
+                  evaluate_channel(b, 0, EvalParams{3}, x, y));
     }
 }
 

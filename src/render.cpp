@@ -19,7 +19,7 @@ void render_reference(const Model& model, const View& view, int64_t x0, int64_t 
                 const double y = pixel_to_texture(view.origin_y, view.scale, y0 + j);
                 for (int i = r.cols().begin(); i < r.cols().end(); ++i) {
                     const double x = pixel_to_texture(view.origin_x, view.scale, x0 + i);
-                    evaluate(model, view.seed, x, y, out + (size_t(j) * w + i) * nc);
+                    evaluate(model, view.params, x, y, out + (size_t(j) * w + i) * nc);
                 }
             }
         },

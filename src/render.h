@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 
+#include "evaluate.h"
 #include "model.h"
 
 namespace lrp {
@@ -14,7 +15,7 @@ namespace lrp {
 struct View {
     double origin_x = 0, origin_y = 0;
     double scale = 1;   // texture units per pixel
-    uint32_t seed = 0;
+    EvalParams params;  // seed, layer, turbulence
 };
 
 // Texture coordinate of pixel index i (one axis).

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: BSD-3-Clause
 include(GoogleTest)
-add_library(lrp_test_support STATIC support/synthetic.cpp support/fidelity.cpp)
+add_library(lrp_test_support STATIC support/synthetic.cpp support/fidelity.cpp support/metrics.cpp)
 target_include_directories(lrp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(lrp_test_support PUBLIC lrp)
 
@@ -19,3 +19,8 @@ foreach(suite AnalyzeErrors RenderErrors Render)
                    ${PROJECT_SOURCE_DIR}/data ${suite})
   set_tests_properties(cli.${suite} PROPERTIES TIMEOUT 600)
 endforeach()
+
+add_executable(lrp_structure_tests structure_test.cpp)
+target_link_libraries(lrp_structure_tests PRIVATE lrp_test_support lrp_imageio GTest::gtest_main)
+target_compile_definitions(lrp_structure_tests PRIVATE LRP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+gtest_discover_tests(lrp_structure_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

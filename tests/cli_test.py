@@ -115,7 +115,10 @@ class AnalyzeErrors(Case):
                            (["--cosines", "100000"], "--cosines"),
                            (["--cosines", "abc"], "--cosines"), (["--strata", "0"], "--strata"),
                            (["--strata", "99"], "--strata"), (["--seed", "x"], "--seed"),
-                           (["--delta-scale", "0"], "--delta-scale")):
+                           (["--delta-scale", "0"], "--delta-scale"),
+                           (["--structure", "-0.1"], "--structure"),
+                           (["--structure", "1.5"], "--structure"),
+                           (["--structure", "abc"], "--structure")):
             self.assertFails(run("analyze", brick, "-o", out, *args), word, output=out)
 
     def test_unwritable_output(self):
@@ -140,7 +143,12 @@ class RenderErrors(Case):
                  (["--size", "64x64", "--origin", "2e9,0"], "beyond"),
                  (["--size", "64x64", "--threads", "-1"], "--threads"),
                  (["--size", "64x64", "--seed", "-1"], "--seed"),
-                 (["--size", "64x64", "--seed", "5000000000"], "--seed")]
+                 (["--size", "64x64", "--seed", "5000000000"], "--seed"),
+                 (["--size", "64x64", "--layer", "bricks"], "--layer"),
+                 (["--size", "64x64", "--layer", ""], "--layer"),
+                 (["--size", "64x64", "--turbulence", "-1"], "--turbulence"),
+                 (["--size", "64x64", "--turbulence", "nan"], "--turbulence"),
+                 (["--size", "64x64", "--turbulence", "x"], "--turbulence")]
         for args, word in cases:
             with self.subTest(args=args):
                 self.assertFails(run("render", model, "-o", out, *args), word, output=out)
@@ -220,6 +228,36 @@ class Render(Case):
         run("render", model, "-o", other, "--size", "300x200", "--seed", "10")
         d, _ = read_pixels(other)
         self.assertGreater(np.abs(a - d).mean(), 0.1 * a.std())
+
+    def test_layers_and_turbulence(self):
+        model = self.model("gravel.png", "--structure", "0.4")
+        px = {}
+        for layer in ("noise", "structure", "structure+shift", "all"):
+            out = self.path(layer + ".exr")
+            r = run("render", model, "-o", out, "--size", "96x80", "--layer", layer)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            px[layer], spec = read_pixels(out)
+            self.assertEqual(spec.get_string_attribute("lrp:layer"), layer)
+        # The layers are different images, and "all" is noise + shifted structure (mean once).
+        self.assertGreater(np.abs(px["structure"] - px["structure+shift"]).mean(), 1e-3)
+        mean = float(run("info", model).stdout.split("mean ")[1].split(",")[0])
+        np.testing.assert_allclose(px["all"], px["noise"] + px["structure+shift"] - mean,
+                                   atol=2e-6)
+        # --turbulence 0 is bit-identical to no turbulence; > 0 changes the structure.
+        t0, t5 = self.path("t0.exr"), self.path("t5.exr")
+        run("render", model, "-o", t0, "--size", "96x80", "--turbulence", "0")
+        run("render", model, "-o", t5, "--size", "96x80", "--turbulence", "5")
+        a, _ = read_pixels(t0)
+        b, _ = read_pixels(t5)
+        np.testing.assert_array_equal(a, px["all"])
+        self.assertGreater(np.abs(a - b).mean(), 1e-3)
+
+    def test_info_reports_structure(self):
+        model = self.model("brick.png", "--structure", "0.3")
+        out = run("info", model).stdout
+        for word in ("structure: r = 30.0%", "|R| =", "structure blocks:", "halvings",
+                     "KB", "turbulence n_T"):
+            self.assertIn(word, out)
 
     def test_scale_is_texture_units_per_pixel(self):
         # Pixel (i, j) shows origin + (i + 0.5, j + 0.5) * scale: a scale-2 render equals every

@@ -41,25 +41,41 @@ void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 class Fidelity : public ::testing::TestWithParam<Case> {};
 
-TEST_P(Fidelity, SpectrumAndVarianceMatchAtJ50) {
-    const Case& c = GetParam();
+test::Fidelity measure(const Case& c, double r) {
     Image input = c.make_input();
-    ASSERT_GT(input.width, 0);
+    EXPECT_GT(input.width, 0);
     Image truth;
     if (c.make_truth) truth = c.make_truth();
     AnalysisOptions opt;
     opt.cosines = 50;
+    opt.structure = r;
     test::Fidelity f = test::measure_fidelity(input, c.make_truth ? &truth : nullptr, opt, 2048);
-    std::printf("[fidelity] %-10s J=50 LSD %.3f dB (ideal %.3f dB, excess %.3f) variance ratio "
-                "%.4f model %.1f KB render %.1f s\n",
-                c.name, f.lsd_db, f.ideal_lsd_db, f.lsd_db - f.ideal_lsd_db, f.variance_ratio,
+    std::printf("[fidelity] %-10s J=50 r=%.1f LSD %.3f dB (ideal %.3f dB, excess %.3f) variance "
+                "ratio %.4f model %.1f KB render %.1f s\n",
+                c.name, r, f.lsd_db, f.ideal_lsd_db, f.lsd_db - f.ideal_lsd_db, f.variance_ratio,
                 f.model_kb, f.render_seconds);
+    return f;
+}
+
+// Issue #2: the random-phase noise alone (r = 0).
+TEST_P(Fidelity, RandomPhaseSpectrumAndVarianceMatchAtJ50) {
+    test::Fidelity f = measure(GetParam(), 0.0);
     RecordProperty("lsd_db", std::to_string(f.lsd_db));
     RecordProperty("ideal_lsd_db", std::to_string(f.ideal_lsd_db));
     RecordProperty("variance_ratio", std::to_string(f.variance_ratio));
     EXPECT_LE(f.lsd_db, f.ideal_lsd_db + 1.0);
     EXPECT_NEAR(f.variance_ratio, 1.0, 0.05);
     EXPECT_LT(f.model_kb, 64.0);
+}
+
+// Issue #3: the full texture n with structure (r = 0.3, shifted) keeps the variance and loses at
+// most 0.5 dB of spectral fidelity against r = 0.
+TEST_P(Fidelity, StructureKeepsVarianceAndSpectrum) {
+    test::Fidelity f0 = measure(GetParam(), 0.0);
+    test::Fidelity f3 = measure(GetParam(), 0.3);
+    RecordProperty("lsd_r03_db", std::to_string(f3.lsd_db));
+    EXPECT_LE(f3.lsd_db, f0.lsd_db + 0.5);
+    EXPECT_NEAR(f3.variance_ratio, 1.0, 0.05);
 }
 
 INSTANTIATE_TEST_SUITE_P(Synthetic, Fidelity,

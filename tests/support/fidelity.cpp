@@ -11,6 +11,22 @@
 
 namespace lrp::test {
 
+std::vector<float> render_channel0(const Model& model, const EvalParams& params, int w, int h) {
+    const size_t nc = model.channels.size();
+    std::vector<float> all(size_t(w) * h * nc), out(size_t(w) * h);
+    View view;
+    view.params = params;
+    render_reference(model, view, 0, 0, w, h, all.data());
+    for (size_t i = 0; i < out.size(); ++i) out[i] = all[i * nc];
+    return out;
+}
+
+std::vector<float> channel0(const Image& image) {
+    std::vector<float> out(size_t(image.width) * image.height);
+    for (size_t i = 0; i < out.size(); ++i) out[i] = image.pixels[i * image.channels];
+    return out;
+}
+
 Fidelity measure_fidelity(const Image& input, const Image* truth, const AnalysisOptions& options,
                           int render_size) {
     Model model;
@@ -19,11 +35,8 @@ Fidelity measure_fidelity(const Image& input, const Image* truth, const Analysis
     Fidelity f;
     f.model_kb = double(encode_model(model).size()) / 1024.0;
 
-    std::vector<float> out(size_t(render_size) * render_size);
-    View view;
-    view.seed = 1;
     auto t0 = std::chrono::steady_clock::now();
-    render_reference(model, view, 0, 0, render_size, render_size, out.data());
+    std::vector<float> out = render_channel0(model, EvalParams{1}, render_size, render_size);
     f.render_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

@@ -3,7 +3,10 @@
 // beside the ideal random-phase texture measured the same way.
 #pragma once
 
+#include <vector>
+
 #include "analysis.h"
+#include "evaluate.h"
 #include "image.h"
 
 namespace lrp::test {
@@ -15,6 +18,12 @@ struct Fidelity {
     double model_kb = 0;        // size of the encoded model
     double render_seconds = 0;  // reference engine, all threads
 };
+
+// Channel 0 of the reference render of pixels [0, w) x [0, h) at scale 1 from the origin.
+std::vector<float> render_channel0(const Model& model, const EvalParams& params, int w, int h);
+
+// Channel 0 of an image as a plain vector.
+std::vector<float> channel0(const Image& image);
 
 // `input` is analysed (1 channel); the reference PSD is that of `truth` (a large realisation of
 // the same process) or, if null, of `input`. Renders render_size^2 at the origin with seed 1.

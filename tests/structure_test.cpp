@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Structure preservation (issue #3): the structure layer reproduces the example as r grows, is
+// periodic until shifted, and turbulence keeps the texture's orientation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "analysis.h"
+#include "fidelity.h"
+#include "image_input.h"
+#include "metrics.h"
+#include "model_io.h"
+#include "spectral_distance.h"
+#include "synthetic.h"
+
+namespace lrp {
+namespace {
+
+Image load(const char* file) {
+    Image im;
+    std::string cs, err;
+    EXPECT_TRUE(read_example(std::string(LRP_DATA_DIR) + "/" + file, im, cs, err)) << err;
+    return im;
+}
+
+Image crop(const Image& im, int x0, int y0, int w, int h) {
+    Image out(w, h, 1);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) out.at(x, y) = im.at(x0 + x, y0 + y, 0);
+    return out;
+}
+
+Model analyse(const Image& im, double r, unsigned cosines = 50) {
+    AnalysisOptions opt;
+    opt.cosines = cosines;
+    opt.structure = r;
+    Model m;
+    std::string err;
+    EXPECT_TRUE(analyze(im, opt, m, err)) << err;
+    return m;
+}
+
+struct Texture {
+    const char* name;
+    Image (*make)();
+};
+Image brick() { return load("brick.png"); }
+Image grass() { return load("grass.png"); }
+Image gravel() { return load("gravel.png"); }
+Image bandpass() { return test::filtered_noise(256, 41, 0.3, 0.08, test::oriented_bandpass); }
+Image cosines() { return test::cosine_sum(256, 42); }
+void PrintTo(const Texture& t, std::ostream* os) { *os << t.name; }
+
+class StructurePsnr : public ::testing::TestWithParam<Texture> {};
+
+// PSNR of n_R (layer "structure", one period at the best-matching position) against the input
+// rises with r and reaches 35 dB at r = 1 (supplement fig. 8).
+TEST_P(StructurePsnr, RisesWithRAndReproducesTheInputAtR1) {
+    const Image input = GetParam().make();
+    const std::vector<float> y = test::channel0(input);
+    double previous = -1e9, first = 0;
+    for (double r : {0.1, 0.3, 0.5, 1.0}) {
+        const Model m = analyse(input, r);
+        const Structure& st = m.channels[0].structure;
+        std::vector<float> out =
+            test::render_channel0(m, EvalParams{0, Layer::Structure}, input.width, input.height);
+        int dx = 0, dy = 0;
+        const double psnr = test::best_psnr_db(y, out, input.width, input.height, 2, &dx, &dy);
+        std::printf("[structure] %-8s r=%.1f |R|=%.3f%% blocks %ux%u J_R=%u error %.3f PSNR %.2f dB "
+                    "at (%d,%d) model %.1f KB\n",
+                    GetParam().name, r, 100.0 * st.region_fraction, st.blocks_x, st.blocks_y,
+                    st.cosines, double(st.relative_error), psnr, dx, dy,
+                    double(encode_model(m).size()) / 1024.0);
+        EXPECT_GE(psnr, previous) << "r = " << r;  // equal when R does not grow
+        if (r == 0.1) first = psnr;
+        previous = psnr;
+        if (r == 1.0) {
+            EXPECT_GE(psnr, 35.0);
+            EXPECT_GT(psnr, first + 10.0);
+            EXPECT_EQ(dx, 0);  // n_R is aligned with the example: pixel (i, j) at (i + .5, j + .5)
+            EXPECT_EQ(dy, 0);
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Textures, StructurePsnr,
+                         ::testing::Values(Texture{"brick", brick}, Texture{"grass", grass},
+                                           Texture{"gravel", gravel},
+                                           Texture{"bandpass", bandpass},
+                                           Texture{"cosines", cosines}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+class Periodicity : public ::testing::TestWithParam<Texture> {};
+
+// A 128^2 example rendered at 512^2: n_R repeats with the example's period; random shifting
+// breaks it (maximum normalised autocorrelation at lags >= 48 px). The examples are broadband
+// ones: a structure made of a few sinusoids (a narrow band-pass, bricks) correlates with itself
+// at lags >= 48 px inside one shifted copy, and that periodicity is the texture's own.
+TEST_P(Periodicity, ShiftingBreaksTheRepetition) {
+    const Image small = crop(GetParam().make(), 0, 0, 128, 128);
+    const Model m = analyse(small, 0.3);
+    const std::vector<float> plain =
+        test::render_channel0(m, EvalParams{3, Layer::Structure}, 512, 512);
+    const std::vector<float> shifted =
+        test::render_channel0(m, EvalParams{3, Layer::StructureShift}, 512, 512);
+    const double a_plain = test::max_autocorrelation(plain, 512, 512, 48);
+    const double a_shift = test::max_autocorrelation(shifted, 512, 512, 48);
+    std::printf("[periodicity] %-8s max autocorrelation at lags >= 48: structure %.3f, "
+                "structure+shift %.3f\n",
+                GetParam().name, a_plain, a_shift);
+    EXPECT_GE(a_plain, 0.9);
+    EXPECT_LE(a_shift, 0.35);
+    // Shifting keeps the structure's variance (decorrelated copies, weights with sum w^2 = 1).
+    EXPECT_NEAR(image_variance(shifted.data(), shifted.size()) /
+                    image_variance(plain.data(), plain.size()),
+                1.0, 0.15);
+}
+
+INSTANTIATE_TEST_SUITE_P(Textures, Periodicity,
+                         ::testing::Values(Texture{"gravel", gravel}, Texture{"grass", grass}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Turbulence, ZeroIsIdenticalAndPositiveKeepsOrientation) {
+    const Image input = bandpass();  // oriented: PSD bumps at +-(0.08, 0.05)
+    const Model m = analyse(input, 0.5);
+    const int n = 512;
+    EvalParams none{5, Layer::StructureShift};
+    EvalParams zero = none;
+    zero.turbulence = 0.0f;
+    EvalParams some = none;
+    some.turbulence = 6.0f;  // about the feature size of a 0.094 cycle/px pattern
+    const std::vector<float> a = test::render_channel0(m, none, n, n);
+    const std::vector<float> b = test::render_channel0(m, zero, n, n);
+    const std::vector<float> c = test::render_channel0(m, some, n, n);
+    EXPECT_EQ(a, b);
+    double diff = 0;
+    for (size_t i = 0; i < a.size(); ++i) diff += std::fabs(a[i] - c[i]);
+    EXPECT_GT(diff / a.size(), 0.1 * std::sqrt(image_variance(a.data(), a.size())));
+    const WelchOptions wo{64, 32, true, false};
+    const double ta = test::psd_orientation_deg(welch_psd(a.data(), n, n, wo), 64);
+    const double tc = test::psd_orientation_deg(welch_psd(c.data(), n, n, wo), 64);
+    double moved = std::fabs(ta - tc);
+    moved = std::min(moved, 180.0 - moved);
+    std::printf("[turbulence] orientation %.2f deg without, %.2f deg with sigma = 6 (moved %.2f)\n",
+                ta, tc, moved);
+    EXPECT_LT(moved, 10.0);
+}
+
+}  // namespace
+}  // namespace lrp

@@ -18,6 +18,7 @@ TEST(Analysis, ModelCarriesTheInputsMeanVarianceAndBudget) {
     std::string err;
     AnalysisOptions opt;
     opt.cosines = 50;
+    opt.structure = 0;
     ASSERT_TRUE(analyze(im, opt, m, err)) << err;
     const Channel& ch = m.channels[0];
     EXPECT_NEAR(ch.mean, 0.25, 1e-5);
@@ -36,6 +37,29 @@ TEST(Analysis, ModelCarriesTheInputsMeanVarianceAndBudget) {
     for (size_t s = 1; s < ch.strata.size(); ++s) {
         EXPECT_GE(ch.strata[s].bins, ch.strata[s - 1].bins);
         EXPECT_LE(ch.strata[s].delta, ch.strata[s - 1].delta);
+    }
+}
+
+TEST(Analysis, StructureTakesRJCosinesAndItsShareOfTheEnergy) {
+    Image im = test::filtered_noise(128, 4, 0.25, 0.07, test::oriented_bandpass);
+    for (double r : {0.1, 0.3, 0.5, 1.0}) {
+        Model m;
+        std::string err;
+        AnalysisOptions opt;
+        opt.cosines = 50;
+        opt.structure = r;
+        ASSERT_TRUE(analyze(im, opt, m, err)) << err;
+        const Channel& ch = m.channels[0];
+        const Structure& st = ch.structure;
+        EXPECT_EQ(st.cosines, uint32_t(std::lround(r * 50)));
+        EXPECT_EQ(ch.amplitude.size(), 50u - st.cosines);
+        EXPECT_GE(st.energy / ch.variance, r - 1e-3);  // R holds at least r of the energy
+        double noise = 0;
+        for (const Stratum& s : ch.strata) noise += s.energy;
+        EXPECT_NEAR((noise + st.energy) / ch.variance, 1.0, 1e-3);  // orthogonal split (M9)
+        EXPECT_GT(st.region_fraction, 0.0f);
+        EXPECT_EQ(st.terms.size(), st.block_count() * st.cosines * 4);
+        if (r == 1.0) EXPECT_TRUE(ch.strata.empty());
     }
 }
 
@@ -86,6 +110,12 @@ TEST(Analysis, BadImagesAreRefusedWithAReason) {
     huge.cosines = 100000;
     EXPECT_FALSE(analyze(ok, huge, m, err));
     EXPECT_NE(err.find("cosines"), std::string::npos);
+    for (double r : {-0.01, 1.01}) {
+        AnalysisOptions bad_r;
+        bad_r.structure = r;
+        EXPECT_FALSE(analyze(ok, bad_r, m, err));
+        EXPECT_NE(err.find("[0, 1]"), std::string::npos);
+    }
 }
 
 TEST(Analysis, ColourInputIsReducedToLuminance) {

@@ -25,6 +25,20 @@ inline GridPoint grid_point(double x, double side) {
     return {int32_t(int64_t(f)), float(u - f)};
 }
 
+// The 2 x 2 cells of a grid of cells (sx x sy) around (x, y) and their window weights (M1, M2):
+// cell (k + a, l + b) has weight wx[a] * wy[b] and the point at offset ((tx - a) sx, (ty - b) sy)
+// from its centre.
+struct Neighbourhood {
+    GridPoint gx, gy;
+    float wx[2], wy[2];
+};
+inline Neighbourhood neighbourhood(double x, double y, double sx, double sy) {
+    Neighbourhood n{grid_point(x, sx), grid_point(y, sy), {0, 0}, {0, 0}};
+    window_pair(n.gx.t, n.wx[0], n.wx[1]);
+    window_pair(n.gy.t, n.wy[0], n.wy[1]);
+    return n;
+}
+
 inline double wrap(double x, double period) { return x - period * std::floor(x / period); }
 
 }  // namespace
@@ -36,10 +50,9 @@ float random_phase_value(const Model& model, const Channel& ch, uint32_t channel
     float sum = 0.0f;
     for (uint32_t s = 0; s < ch.strata.size(); ++s) {
         const Stratum& st = ch.strata[s];
-        const GridPoint gx = grid_point(x, st.delta), gy = grid_point(y, st.delta);
-        float wx[2], wy[2];
-        window_pair(gx.t, wx[0], wx[1]);
-        window_pair(gy.t, wy[0], wy[1]);
+        const Neighbourhood nb = neighbourhood(x, y, st.delta, st.delta);
+        const GridPoint &gx = nb.gx, &gy = nb.gy;
+        const float *wx = nb.wx, *wy = nb.wy;
         for (int b = 0; b < 2; ++b)
             for (int a = 0; a < 2; ++a) {
                 const uint32_t key = cell_key(seed, stratum_stream(channel, s),
@@ -70,10 +83,9 @@ float structure_value(const Structure& st, uint32_t width, uint32_t height, doub
     // window, a partition of unity (eq. M11). Offsets are taken from each block's centre, so
     // wrapping around the period needs no special case.
     const double sx = double(width) / st.blocks_x, sy = double(height) / st.blocks_y;
-    const GridPoint gx = grid_point(wrap(x, width), sx), gy = grid_point(wrap(y, height), sy);
-    float wx[2], wy[2];
-    window_pair(gx.t, wx[0], wx[1]);
-    window_pair(gy.t, wy[0], wy[1]);
+    const Neighbourhood nb = neighbourhood(wrap(x, width), wrap(y, height), sx, sy);
+    const GridPoint &gx = nb.gx, &gy = nb.gy;
+    const float *wx = nb.wx, *wy = nb.wy;
     float sum = 0.0f;
     for (int b = 0; b < 2; ++b)
         for (int a = 0; a < 2; ++a) {
@@ -97,11 +109,10 @@ float shifted_structure_value(const Structure& st, uint32_t width, uint32_t heig
     // with t uniform in [0, 2)^2: the offset is uniform over the whole period, so every
     // frequency of n_R gets a uniform phase and copies decorrelate. Neighbouring half-cells
     // cross-fade with weights whose squares sum to 1, which keeps the variance of the copies.
-    const double cx = 0.5 * width, cy = 0.5 * height;
-    const GridPoint gx = grid_point(x, cx), gy = grid_point(y, cy);
-    float wx[2], wy[2];
-    window_pair(gx.t, wx[0], wx[1]);
-    window_pair(gy.t, wy[0], wy[1]);
+    const Neighbourhood nb = neighbourhood(x, y, 0.5 * width, 0.5 * height);
+    const GridPoint &gx = nb.gx, &gy = nb.gy;
+    const float* wx = nb.wx;
+    const float* wy = nb.wy;
     float sum = 0.0f;
     for (int b = 0; b < 2; ++b)
         for (int a = 0; a < 2; ++a) {

@@ -102,6 +102,24 @@ TEST(ModelIo, OutOfRangeValuesAreRejectedWithTheirName) {
               std::string::npos);
     EXPECT_NE(with([](Model& m) { m.input_width = 3; }).find("input size"), std::string::npos);
     EXPECT_NE(with([](Model& m) { m.channels.clear(); }).find("channels"), std::string::npos);
+    ASSERT_TRUE(good.channels[0].structure.present());
+    EXPECT_NE(with([](Model& m) { m.channels[0].structure.terms[3] = 1.0f; }).find("phase"),
+              std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.channels[0].structure.terms.pop_back(); }).find("term table"),
+              std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.channels[0].structure.blocks_x = 0; }).find("block grid"),
+              std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.channels[0].structure.proportion = 2; }).find("proportion"),
+              std::string::npos);
+    EXPECT_NE(with([](Model& m) {
+                  m.channels[0].strata.clear();
+                  m.channels[0].amplitude.clear();
+                  m.channels[0].frequency.clear();
+                  m.channels[0].structure = Structure{};
+              }).find("neither strata nor structure"),
+              std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.turbulence.amplitude[0] = -1; }).find("turbulence"),
+              std::string::npos);
 }
 
 TEST(ModelIo, FileErrorsNameThePath) {

@@ -24,3 +24,6 @@ add_executable(lrp_structure_tests structure_test.cpp)
 target_link_libraries(lrp_structure_tests PRIVATE lrp_test_support lrp_imageio GTest::gtest_main)
 target_compile_definitions(lrp_structure_tests PRIVATE LRP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 gtest_discover_tests(lrp_structure_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_executable(lrp_structure_report structure_report.cpp)
+target_link_libraries(lrp_structure_report PRIVATE lrp_test_support lrp_imageio)

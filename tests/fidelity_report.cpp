@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // lrp_fidelity_report: LSD, ideal LSD and variance ratio for example images and cosine budgets.
-//   lrp_fidelity_report [--size N] [--cosines 30,50,60] IMAGE...
+//   lrp_fidelity_report [--size N] [--cosines 30,50,60] [--structure R] [--delta-scale S] IMAGE...
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
     int size = 2048;
     std::vector<unsigned> budgets = {30, 50, 60};
     float delta_scale = 1.0f;
+    double structure = 0.0;
     std::vector<std::string> images;
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
@@ -21,6 +22,8 @@ int main(int argc, char** argv) {
             size = std::atoi(argv[++i]);
         } else if (a == "--delta-scale" && i + 1 < argc) {
             delta_scale = float(std::atof(argv[++i]));
+        } else if (a == "--structure" && i + 1 < argc) {
+            structure = std::atof(argv[++i]);
         } else if (a == "--cosines" && i + 1 < argc) {
             budgets.clear();
             std::stringstream ss(argv[++i]);
@@ -42,6 +45,7 @@ int main(int argc, char** argv) {
             lrp::AnalysisOptions opt;
             opt.cosines = j;
             opt.delta_scale = delta_scale;
+            opt.structure = structure;
             lrp::test::Fidelity f = lrp::test::measure_fidelity(im, nullptr, opt, size);
             std::string name = path.substr(path.find_last_of('/') + 1);
             std::printf("%-12s %4u %9.3f %9.3f %9.3f %8.4f %8.1f\n", name.c_str(), j, f.lsd_db,

@@ -18,6 +18,11 @@ struct Case {
     const char* name;
     Image (*make_input)();  // the analysed example
     Image (*make_truth)();  // a 2048^2 realisation of the same process, or null: the input
+    // Three fixed sinusoids: at r = 0.3 the structure is one whole sinusoid (66% of the energy),
+    // and the variance of its shifted copies over a 2048^2 render (8 x 8 half-period cells) has a
+    // standard error of about 6%, so the 5% variance check says nothing there (the LSD check
+    // still applies).
+    bool deterministic_structure = false;
 };
 
 Image bandpass_input() { return test::filtered_noise(512, 11, 0.3, 0.08, test::oriented_bandpass); }
@@ -57,31 +62,30 @@ test::Fidelity measure(const Case& c, double r) {
     return f;
 }
 
-// Issue #2: the random-phase noise alone (r = 0).
-TEST_P(Fidelity, RandomPhaseSpectrumAndVarianceMatchAtJ50) {
-    test::Fidelity f = measure(GetParam(), 0.0);
-    RecordProperty("lsd_db", std::to_string(f.lsd_db));
-    RecordProperty("ideal_lsd_db", std::to_string(f.ideal_lsd_db));
-    RecordProperty("variance_ratio", std::to_string(f.variance_ratio));
-    EXPECT_LE(f.lsd_db, f.ideal_lsd_db + 1.0);
-    EXPECT_NEAR(f.variance_ratio, 1.0, 0.05);
-    EXPECT_LT(f.model_kb, 64.0);
-}
+// Issue #2: the random-phase noise alone (r = 0) is within 1 dB of the ideal random-phase texture
+// and keeps the variance. Issue #3: the full texture n with structure (r = 0.3, shifted) keeps
+// the variance and loses at most 0.5 dB against r = 0.
+TEST_P(Fidelity, SpectrumAndVarianceAtJ50) {
+    const Case& c = GetParam();
+    test::Fidelity f0 = measure(c, 0.0);
+    RecordProperty("lsd_db", std::to_string(f0.lsd_db));
+    RecordProperty("ideal_lsd_db", std::to_string(f0.ideal_lsd_db));
+    RecordProperty("variance_ratio", std::to_string(f0.variance_ratio));
+    EXPECT_LE(f0.lsd_db, f0.ideal_lsd_db + 1.0);
+    EXPECT_NEAR(f0.variance_ratio, 1.0, 0.05);
+    EXPECT_LT(f0.model_kb, 64.0);
 
-// Issue #3: the full texture n with structure (r = 0.3, shifted) keeps the variance and loses at
-// most 0.5 dB of spectral fidelity against r = 0.
-TEST_P(Fidelity, StructureKeepsVarianceAndSpectrum) {
-    test::Fidelity f0 = measure(GetParam(), 0.0);
-    test::Fidelity f3 = measure(GetParam(), 0.3);
+    test::Fidelity f3 = measure(c, 0.3);
     RecordProperty("lsd_r03_db", std::to_string(f3.lsd_db));
+    RecordProperty("variance_ratio_r03", std::to_string(f3.variance_ratio));
     EXPECT_LE(f3.lsd_db, f0.lsd_db + 0.5);
-    EXPECT_NEAR(f3.variance_ratio, 1.0, 0.05);
+    if (!c.deterministic_structure) EXPECT_NEAR(f3.variance_ratio, 1.0, 0.05);
 }
 
 INSTANTIATE_TEST_SUITE_P(Synthetic, Fidelity,
                          ::testing::Values(Case{"bandpass", bandpass_input, bandpass_truth},
                                            Case{"pink", pink_input, pink_truth},
-                                           Case{"cosines", cosines_input, cosines_truth}),
+                                           Case{"cosines", cosines_input, cosines_truth, true}),
                          [](const auto& info) { return std::string(info.param.name); });
 INSTANTIATE_TEST_SUITE_P(Real, Fidelity,
                          ::testing::Values(Case{"brick", brick, nullptr},

@@ -4,6 +4,7 @@
 #include <tbb/task_arena.h>
 
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <csignal>
 #include <cmath>
@@ -54,6 +55,9 @@ void add_render(CLI::App& app, RenderArgs& a) {
 }
 
 int run_render(const RenderArgs& a) {
+    std::string ext = a.output.size() >= 4 ? a.output.substr(a.output.size() - 4) : "";
+    for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    if (ext != ".exr") return report_error(a.output + ": the output must be an .exr file");
     long long w = 0, h = 0;
     if (!parse_size(a.size, w, h)) return report_error("--size \"" + a.size + "\" is not WxH");
     if (w < 1 || h < 1) return report_error("--size " + a.size + " has a zero side");

@@ -173,6 +173,12 @@ class RenderErrors(Case):
         self.assertFails(run("render", self.path("none.lrp"), "-o", out, "--size", "8x8"),
                          "none.lrp", output=out)
 
+    def test_output_must_be_exr(self):
+        model = self.model()
+        out = self.path("o.png")
+        self.assertFails(run("render", model, "-o", out, "--size", "16x16"), "o.png", ".exr",
+                         output=out)
+
     def test_unwritable_output(self):
         model = self.model()
         out = os.path.join(self.dir, "no-such-dir", "o.exr")

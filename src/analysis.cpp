@@ -207,8 +207,9 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
     m.channels.push_back(std::move(ch));
 
     // Turbulence n_T (eq. M13): the strongest third of the whole spectrum, 3 strata x 4 cosines,
-    // scaled to unit variance so that sigma is in texture units.
-    {
+    // scaled to unit variance so that sigma is in texture units. It only moves n_R, so a model
+    // without structure does not carry it.
+    if (m.channels[0].structure.present()) {
         std::vector<float> all(y.size());
         for (size_t i = 0; i < y.size(); ++i) all[i] = float(y[i] - mean);
         std::vector<SpectralBin> bins = sorted_bins(example_psd(all, w, h, n, var), n);

@@ -67,6 +67,7 @@ struct Model {
     std::vector<Channel> channels;
     // n_T of the turbulence (docs/method.md, section 13): unit-variance random-phase noise from
     // the strongest third of the spectrum; its strata and tables only (no mean, no structure).
+    // Empty in a model without structure (turbulence only moves n_R).
     Channel turbulence;
 
     float bin_width() const { return welch_block ? 1.0f / float(welch_block) : 0.0f; }

@@ -169,7 +169,7 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
     ch.name = "Y";
     ch.mean = float(mean);
     ch.variance = float(var);
-    std::vector<float> y0(y.size());
+    std::vector<float> y0(y.size());  // the mean-free example
     for (size_t i = 0; i < y.size(); ++i) y0[i] = float(y[i] - mean);
 
     // Budget (supplement section 3): J_R = r J for the structure, the rest for random phase.
@@ -182,9 +182,11 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
         j_structure = uint32_t(std::clamp<long>(std::lround(r * opt.cosines), 1L,
                                                 long(opt.cosines) - 1));
     }
-    std::vector<float> residual = std::move(y0);
+    // What the random phase models: the example less its structure.
+    const std::vector<float>* residual = &y0;
+    StructureSplit split;
     if (j_structure > 0) {
-        StructureSplit split = split_structure(residual, w, h, r);
+        split = split_structure(y0, w, h, r);
         ch.structure.proportion = float(r);
         ch.structure.energy = float(split.energy);
         ch.structure.region_fraction = float(split.region_fraction);
@@ -193,15 +195,15 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
         const auto range = std::minmax_element(y.begin(), y.end());
         blocks.peak = double(*range.second) - double(*range.first);
         fit_structure_blocks(split.structure, w, h, j_structure, blocks, ch.structure);
-        residual = std::move(split.residual);
+        residual = &split.residual;
     }
     const uint32_t j_noise = opt.cosines - j_structure;
     double residual_var = 0;
-    for (float v : residual) residual_var += double(v) * v;
-    residual_var /= double(residual.size());
+    for (float v : *residual) residual_var += double(v) * v;
+    residual_var /= double(residual->size());
     if (j_noise > 0 && residual_var > 1e-9 * var) {
         std::vector<SpectralBin> bins =
-            sorted_bins(example_psd(residual, w, h, n, residual_var), n);
+            sorted_bins(example_psd(*residual, w, h, n, residual_var), n);
         build_random_phase(bins, opt.strata, j_noise, n, opt, ch);
     }
     m.channels.push_back(std::move(ch));
@@ -210,9 +212,7 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
     // scaled to unit variance so that sigma is in texture units. It only moves n_R, so a model
     // without structure does not carry it.
     if (m.channels[0].structure.present()) {
-        std::vector<float> all(y.size());
-        for (size_t i = 0; i < y.size(); ++i) all[i] = float(y[i] - mean);
-        std::vector<SpectralBin> bins = sorted_bins(example_psd(all, w, h, n, var), n);
+        std::vector<SpectralBin> bins = sorted_bins(example_psd(y0, w, h, n, var), n);
         double third = 0, cumulative = 0;
         for (const SpectralBin& b : bins) third += b.energy / 3.0;
         size_t keep = 0;

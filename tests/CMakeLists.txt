@@ -1,15 +1,16 @@
 # SPDX-License-Identifier: BSD-3-Clause
 include(GoogleTest)
-add_library(lrp_test_support STATIC support/synthetic.cpp support/fidelity.cpp support/metrics.cpp)
+add_library(lrp_test_support STATIC support/synthetic.cpp support/fidelity.cpp support/metrics.cpp
+            support/examples.cpp)
 target_include_directories(lrp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(lrp_test_support PUBLIC lrp)
+target_link_libraries(lrp_test_support PUBLIC lrp lrp_imageio)
+target_compile_definitions(lrp_test_support PRIVATE LRP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 add_executable(lrp_fidelity_report fidelity_report.cpp)
-target_link_libraries(lrp_fidelity_report PRIVATE lrp_test_support lrp_imageio)
+target_link_libraries(lrp_fidelity_report PRIVATE lrp_test_support)
 
 add_executable(lrp_fidelity_tests fidelity_test.cpp)
-target_link_libraries(lrp_fidelity_tests PRIVATE lrp_test_support lrp_imageio GTest::gtest_main)
-target_compile_definitions(lrp_fidelity_tests PRIVATE LRP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_link_libraries(lrp_fidelity_tests PRIVATE lrp_test_support GTest::gtest_main)
 gtest_discover_tests(lrp_fidelity_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Command tests: the real executable on real files (Debian's python3 has numpy and OIIO).
@@ -21,9 +22,8 @@ foreach(suite AnalyzeErrors RenderErrors Render)
 endforeach()
 
 add_executable(lrp_structure_tests structure_test.cpp)
-target_link_libraries(lrp_structure_tests PRIVATE lrp_test_support lrp_imageio GTest::gtest_main)
-target_compile_definitions(lrp_structure_tests PRIVATE LRP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_link_libraries(lrp_structure_tests PRIVATE lrp_test_support GTest::gtest_main)
 gtest_discover_tests(lrp_structure_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_executable(lrp_structure_report structure_report.cpp)
-target_link_libraries(lrp_structure_report PRIVATE lrp_test_support lrp_imageio)
+target_link_libraries(lrp_structure_report PRIVATE lrp_test_support)

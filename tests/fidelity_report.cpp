@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "fidelity.h"
-#include "image_input.h"
+#include "examples.h"
 
 int main(int argc, char** argv) {
     int size = 2048;
@@ -36,9 +36,9 @@ int main(int argc, char** argv) {
                 "var", "KB");
     for (const std::string& path : images) {
         lrp::Image im;
-        std::string cs, err;
-        if (!lrp::read_example(path, im, cs, err)) {
-            std::fprintf(stderr, "%s\n", err.c_str());
+        if (!lrp::test::load_example(path, im)) return 1;
+        if (size < im.width || size < im.height) {
+            std::fprintf(stderr, "%s: --size %d is smaller than the image\n", path.c_str(), size);
             return 1;
         }
         for (unsigned j : budgets) {

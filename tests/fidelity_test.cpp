@@ -8,7 +8,7 @@
 #include <string>
 
 #include "fidelity.h"
-#include "image_input.h"
+#include "examples.h"
 #include "synthetic.h"
 
 namespace lrp {
@@ -32,15 +32,9 @@ Image pink_truth() { return test::filtered_noise(2048, 22, 0.2, 0.05, test::pink
 Image cosines_input() { return test::cosine_sum(512, 31); }
 Image cosines_truth() { return test::cosine_sum(2048, 32); }
 
-Image load(const char* file) {
-    Image im;
-    std::string cs, err;
-    EXPECT_TRUE(read_example(std::string(LRP_DATA_DIR) + "/" + file, im, cs, err)) << err;
-    return im;
-}
-Image brick() { return load("brick.png"); }
-Image grass() { return load("grass.png"); }
-Image gravel() { return load("gravel.png"); }
+Image brick() { return test::bundled_example("brick.png"); }
+Image grass() { return test::bundled_example("grass.png"); }
+Image gravel() { return test::bundled_example("gravel.png"); }
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
@@ -79,7 +73,9 @@ TEST_P(Fidelity, SpectrumAndVarianceAtJ50) {
     RecordProperty("lsd_r03_db", std::to_string(f3.lsd_db));
     RecordProperty("variance_ratio_r03", std::to_string(f3.variance_ratio));
     EXPECT_LE(f3.lsd_db, f0.lsd_db + 0.5);
-    if (!c.deterministic_structure) EXPECT_NEAR(f3.variance_ratio, 1.0, 0.05);
+    if (!c.deterministic_structure) {
+        EXPECT_NEAR(f3.variance_ratio, 1.0, 0.05);
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Synthetic, Fidelity,

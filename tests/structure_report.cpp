@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "fidelity.h"
-#include "image_input.h"
+#include "examples.h"
 #include "metrics.h"
 #include "model_io.h"
 
@@ -27,11 +27,7 @@ int main(int argc, char** argv) {
                 "blocks", "J_R", "PSNR(dB)", "model KB", "time s");
     for (const std::string& path : images) {
         lrp::Image im;
-        std::string cs, err;
-        if (!lrp::read_example(path, im, cs, err)) {
-            std::fprintf(stderr, "%s\n", err.c_str());
-            return 1;
-        }
+        if (!lrp::test::load_example(path, im)) return 1;
         if (crop > 0 && crop <= im.width && crop <= im.height) {
             lrp::Image c(crop, crop, im.channels);
             for (int y = 0; y < crop; ++y)
@@ -45,6 +41,7 @@ int main(int argc, char** argv) {
             opt.cosines = cosines;
             opt.structure = r;
             lrp::Model m;
+            std::string err;
             auto t0 = std::chrono::steady_clock::now();
             if (!lrp::analyze(im, opt, m, err)) {
                 std::fprintf(stderr, "%s\n", err.c_str());

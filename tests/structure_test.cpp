@@ -9,7 +9,7 @@
 
 #include "analysis.h"
 #include "fidelity.h"
-#include "image_input.h"
+#include "examples.h"
 #include "metrics.h"
 #include "model_io.h"
 #include "spectral_distance.h"
@@ -18,12 +18,6 @@
 namespace lrp {
 namespace {
 
-Image load(const char* file) {
-    Image im;
-    std::string cs, err;
-    EXPECT_TRUE(read_example(std::string(LRP_DATA_DIR) + "/" + file, im, cs, err)) << err;
-    return im;
-}
 
 Image crop(const Image& im, int x0, int y0, int w, int h) {
     Image out(w, h, 1);
@@ -46,9 +40,9 @@ struct Texture {
     const char* name;
     Image (*make)();
 };
-Image brick() { return load("brick.png"); }
-Image grass() { return load("grass.png"); }
-Image gravel() { return load("gravel.png"); }
+Image brick() { return test::bundled_example("brick.png"); }
+Image grass() { return test::bundled_example("grass.png"); }
+Image gravel() { return test::bundled_example("gravel.png"); }
 Image bandpass() { return test::filtered_noise(256, 41, 0.3, 0.08, test::oriented_bandpass); }
 Image cosines() { return test::cosine_sum(256, 42); }
 void PrintTo(const Texture& t, std::ostream* os) { *os << t.name; }
@@ -59,6 +53,7 @@ class StructurePsnr : public ::testing::TestWithParam<Texture> {};
 // rises with r and reaches 35 dB at r = 1 (supplement fig. 8).
 TEST_P(StructurePsnr, RisesWithRAndReproducesTheInputAtR1) {
     const Image input = GetParam().make();
+    ASSERT_GT(input.width, 0);
     const std::vector<float> y = test::channel0(input);
     double previous = -1e9, first = 0;
     for (double r : {0.1, 0.3, 0.5, 1.0}) {
@@ -99,7 +94,9 @@ class Periodicity : public ::testing::TestWithParam<Texture> {};
 // ones: a structure made of a few sinusoids (a narrow band-pass, bricks) correlates with itself
 // at lags >= 48 px inside one shifted copy, and that periodicity is the texture's own.
 TEST_P(Periodicity, ShiftingBreaksTheRepetition) {
-    const Image small = crop(GetParam().make(), 0, 0, 128, 128);
+    const Image full = GetParam().make();
+    ASSERT_GT(full.width, 0);
+    const Image small = crop(full, 0, 0, 128, 128);
     const Model m = analyse(small, 0.3);
     const std::vector<float> plain =
         test::render_channel0(m, EvalParams{3, Layer::Structure}, 512, 512);

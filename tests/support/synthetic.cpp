@@ -2,6 +2,7 @@
 #include "synthetic.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "fft.h"
 #include "hash.h"
@@ -82,6 +83,7 @@ Image cosine_sum(int n, uint32_t seed) {
 
 Image spot_noise(const Image& input, int n, uint32_t seed) {
     const int w = input.width, h = input.height;
+    if (n < w || n < h) throw std::invalid_argument("spot_noise: grid smaller than the input");
     double mean = 0;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) mean += input.at(x, y, 0);

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "colour_spaces.h"
 #include "image_input.h"
 #include "lrp.h"
 
@@ -26,6 +27,14 @@ void add_analyze(CLI::App& app, AnalyzeArgs& a) {
                   "r: share of the energy whose phases are kept (0..1; paper: 0.30-0.35)")
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
+    c->add_option("--colors", a.colors,
+                  "K: dominant colours of a colour example (supplement section 2)")
+        ->check(CLI::Range(1u, kMaxColors))
+        ->capture_default_str();
+    c->add_flag("--grey", a.grey, "Analyse a colour example's luminance only (one channel)");
+    c->add_option("--in-colorspace", a.in_colorspace,
+                  "OCIO colourspace of the input (default: the file's metadata, else sRGB for "
+                  "8/16-bit, linear for float)");
     c->add_option("--delta-scale", a.delta_scale,
                   "Multiply the window size rule by this factor (supplement fig. 9-11)")
         ->check(CLI::Range(0.01f, 100.0f))
@@ -33,18 +42,30 @@ void add_analyze(CLI::App& app, AnalyzeArgs& a) {
 }
 
 int run_analyze(const AnalyzeArgs& a) {
-    Image image;
+    ColourSpaces spaces;
     std::string colorspace, error;
-    if (!read_example(a.input, image, colorspace, error)) return report_error(error);
+    if (!spaces.load(error)) return report_error(error);
+    if (!a.in_colorspace.empty() && !spaces.has(a.in_colorspace))
+        return report_error("--in-colorspace \"" + a.in_colorspace + "\" is not in the OCIO config " +
+                            spaces.config_path());
+    Image image;
+    ReadOptions ro;
+    ro.spaces = &spaces;
+    ro.in_colorspace = a.in_colorspace;
+    if (!read_example(a.input, image, colorspace, error, ro)) return report_error(error);
     AnalysisOptions opt;
     opt.cosines = a.cosines;
     opt.strata = a.strata;
     opt.seed = a.seed;
     opt.delta_scale = a.delta_scale;
     opt.structure = a.structure;
+    opt.colors = a.colors;
+    opt.grey = a.grey;
     opt.source = std::filesystem::path(a.input).filename().string();
     Model model;
-    if (!analyze(image, opt, model, error)) return report_error(a.input + ": " + error);
+    std::string note;
+    if (!analyze(image, opt, model, error, &note)) return report_error(a.input + ": " + error);
+    if (!note.empty()) std::fprintf(stderr, "lrpnoise: note: %s: %s\n", a.input.c_str(), note.c_str());
     if (!write_model(a.output, model, error)) return report_error(error);
 
     std::error_code ec;
@@ -52,11 +73,14 @@ int run_analyze(const AnalyzeArgs& a) {
     const Channel& ch = model.channels[0];
     const Structure& st = ch.structure;
     std::printf("%s: %dx%d %s -> %s (%.1f KB): J = %u, %zu strata, Welch blocks %u, variance "
-                "%.6g, structure r = %.0f%% |R| = %.3f%% (%ux%u blocks of J_R = %u)\n",
+                "%.6g, structure r = %.0f%% |R| = %.3f%% (%ux%u blocks of J_R = %u)%s\n",
                 a.input.c_str(), image.width, image.height, colorspace.c_str(), a.output.c_str(),
                 double(bytes) / 1024.0, model.cosines, ch.strata.size(), model.welch_block,
                 double(ch.variance), 100.0 * st.proportion, 100.0 * st.region_fraction,
-                st.blocks_x, st.blocks_y, st.cosines);
+                st.blocks_x, st.blocks_y, st.cosines,
+                model.palette.present()
+                    ? (", " + std::to_string(model.palette.size()) + " colours").c_str()
+                    : ", grey");
     return 0;
 }
 

@@ -16,6 +16,9 @@ struct AnalyzeArgs {
     unsigned cosines = 50, strata = 4, seed = 0;
     float delta_scale = 1.0f;
     double structure = 0.3;
+    unsigned colors = 5;
+    bool grey = false;
+    std::string in_colorspace;
 };
 void add_analyze(CLI::App& app, AnalyzeArgs& args);
 int run_analyze(const AnalyzeArgs& args);
@@ -27,6 +30,7 @@ struct RenderArgs {
     int threads = 0;      // 0: all cores
     std::string layer = "all";
     double turbulence = 0;
+    std::string out_colorspace, preview;
 };
 void add_render(CLI::App& app, RenderArgs& args);
 int run_render(const RenderArgs& args);

@@ -30,6 +30,22 @@ int run_info(const InfoArgs& a) {
     std::printf("  table          %u frequencies per sub-stratum, delta scale %g\n", m.table_size,
                 double(m.delta_scale));
     std::printf("  default seed   %u\n", m.seed);
+    if (m.palette.present()) {
+        const Palette& p = m.palette;
+        std::printf("  palette        %zu colours (scene-linear RGB, by luminance)\n", p.size());
+        std::printf("    %-3s %-26s %-26s %7s %15s %9s\n", "k", "D_k", "V_k", "share", "v range",
+                    "I(k)");
+        for (size_t k = 0; k < p.size(); ++k)
+            std::printf("    %-3zu %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %6.1f%% %7.2f %7.2f %9.3f\n", k,
+                        double(p.colour[3 * k]), double(p.colour[3 * k + 1]),
+                        double(p.colour[3 * k + 2]), double(p.variation[3 * k]),
+                        double(p.variation[3 * k + 1]), double(p.variation[3 * k + 2]),
+                        100.0 * double(p.share[k]), double(p.v_min[k]), double(p.v_max[k]),
+                        double(p.index_value[k]));
+        std::string t;
+        for (float x : p.threshold) t += (t.empty() ? "" : ", ") + std::to_string(x);
+        std::printf("    index thresholds: %s\n", t.empty() ? "-" : t.c_str());
+    }
     for (const Channel& ch : m.channels) {
         std::printf("  channel %s: mean %.6g, variance %.6g (std %.6g), %zu strata, %zu cosines\n",
                     ch.name.c_str(), double(ch.mean), double(ch.variance),

@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "commands.h"
+#include "colour_spaces.h"
 #include "exr_output.h"
+#include "preview_output.h"
 #include "lrp.h"
 #include "progress.h"
 
@@ -49,6 +51,10 @@ void add_render(CLI::App& app, RenderArgs& a) {
     c->add_option("--turbulence", a.turbulence,
                   "Turbulence sigma in texture units (0: off): structure read at x + sigma n_T(x)")
         ->capture_default_str();
+    c->add_option("--out-colorspace", a.out_colorspace,
+                  "OCIO colourspace of the EXR (default: the config's scene_linear)");
+    c->add_option("--preview", a.preview,
+                  "Also write a display-referred 8-bit preview of the same pixels (e.g. .png)");
     c->add_option("--threads", a.threads, "Worker threads (0: all cores)")
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();
@@ -81,17 +87,29 @@ int run_render(const RenderArgs& a) {
         return report_error("--turbulence must be a finite number in 0..1e6");
     view.params.turbulence = float(a.turbulence);
 
-    Model model;
+    ColourSpaces spaces;
     std::string error;
+    if (!spaces.load(error)) return report_error(error);
+    const std::string out_cs = a.out_colorspace.empty() ? spaces.scene_linear() : a.out_colorspace;
+    if (!spaces.has(out_cs))
+        return report_error("--out-colorspace \"" + out_cs + "\" is not in the OCIO config " +
+                            spaces.config_path());
+    if (!a.preview.empty() && a.preview == a.output)
+        return report_error("--preview must not be the output file");
+
+    Model model;
     if (!read_model(a.model, model, error)) return report_error(error);
     view.params.seed = a.seed >= 0 ? uint32_t(a.seed) : model.seed;
     const int threads = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
-    const int nc = int(model.channels.size());
-
-    std::vector<std::string> names;
-    for (const Channel& ch : model.channels) names.push_back(ch.name);
+    const int nc = int(model.output_channels());
+    const std::vector<std::string> names = model.output_names();
     OIIO::ParamValueList attrs;
-    attrs.attribute("oiio:ColorSpace", "linear");
+    // OIIO's EXR writer keeps no "oiio:ColorSpace" (it reads every EXR back as linear), so the
+    // colourspace also goes in plain string attributes that survive the file.
+    attrs.attribute("oiio:ColorSpace", out_cs);
+    attrs.attribute("colorspace", out_cs);
+    attrs.attribute("lrp:colorspace", out_cs);
+    attrs.attribute("lrp:ocio_config", spaces.config_path());
     attrs.attribute("software", "lrpnoise 0.1.0");
     attrs.attribute("lrp:source", model.source);
     attrs.attribute("lrp:cosines", int(model.cosines));
@@ -114,27 +132,41 @@ int run_render(const RenderArgs& a) {
     TiledExrWriter writer;
     if (!writer.open(a.output, int(w), int(h), names, kTile, attrs, error))
         return report_error(error);
+    PreviewWriter preview;
+    if (!a.preview.empty() && !preview.open(a.preview, int(w), int(h), nc, error))
+        return report_error(error);
 
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     Progress progress(uint64_t(w) * uint64_t(h));
     tbb::task_arena arena(threads);
-    std::vector<float> band(size_t(w) * kTile * nc);
+    std::vector<float> band(size_t(w) * kTile * nc), display;
     for (long long y0 = 0; y0 < h; y0 += kTile) {
         const int rows = int(std::min<long long>(kTile, h - y0));
         arena.execute([&] {
             render_reference(model, view, 0, y0, int(w), rows, band.data(), kTile, &g_interrupted);
         });
         if (g_interrupted.load()) break;
+        const size_t count = size_t(w) * size_t(rows);
+        if (!a.preview.empty()) {
+            display = band;
+            if (!spaces.to_display(display.data(), count, nc, error) ||
+                !preview.write_band(int(y0), rows, display.data(), error))
+                return report_error(error);
+        }
+        if (!spaces.convert(band.data(), count, nc, spaces.scene_linear(), out_cs, error))
+            return report_error(error);
         if (!writer.write_band(int(y0), rows, band.data(), error)) return report_error(error);
         progress.update(uint64_t(y0 + rows) * uint64_t(w));
     }
     progress.finish();
     if (g_interrupted.load()) {
         writer.abandon();
+        preview.abandon();
         return report_error(a.output + ": interrupted; no file written") + 129;
     }
     if (!writer.finish(error)) return report_error(error);
+    if (!a.preview.empty() && !preview.finish(error)) return report_error(error);
     return 0;
 }
 

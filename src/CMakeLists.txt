@@ -7,6 +7,7 @@ add_library(lrp STATIC
   fft.cpp
   model.cpp
   model_io.cpp
+  palette.cpp
   render.cpp
   spectral_distance.cpp
   strata.cpp
@@ -18,8 +19,11 @@ target_link_libraries(lrp PUBLIC TBB::tbb PRIVATE PkgConfig::KISSFFT nlohmann_js
                       ZLIB::ZLIB)
 
 # lrp_imageio: reading examples and writing EXRs through OpenImageIO.
-add_library(lrp_imageio STATIC image_input.cpp exr_output.cpp)
+add_library(lrp_imageio STATIC image_input.cpp exr_output.cpp colour_spaces.cpp preview_output.cpp)
 target_link_libraries(lrp_imageio PUBLIC lrp PkgConfig::OIIO)
+target_compile_definitions(lrp_imageio PRIVATE
+  LRP_SOURCE_OCIO_CONFIG="${PROJECT_SOURCE_DIR}/data/ocio/config.ocio")
+install(FILES ${PROJECT_SOURCE_DIR}/data/ocio/config.ocio DESTINATION share/lrpnoise/ocio)
 
 if(LRP_BUILD_TESTS)
   add_executable(lrp_unit_tests

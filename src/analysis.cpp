@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "palette.h"
 #include "strata.h"
 #include "structure.h"
 #include "welch.h"
@@ -99,6 +100,72 @@ void build_random_phase(const std::vector<SpectralBin>& bins, uint32_t strata_co
     }
 }
 
+// One scalar channel (docs/method.md, sections 3-12): mean, structure with r J cosines per
+// block, random phase with the rest. A constant channel (possible for a palette's index or
+// coordinate) keeps only its mean.
+bool analyze_channel(const std::vector<float>& values, int w, int h, const std::string& name,
+                     uint32_t cosines, const AnalysisOptions& opt, int n, Channel& ch,
+                     std::string& error) {
+    ch.name = name;
+    double mean = 0, var = 0;
+    for (float v : values) mean += v;
+    mean /= double(values.size());
+    for (float v : values) var += (v - mean) * (v - mean);
+    var /= double(values.size());
+    ch.mean = float(mean);
+    ch.variance = float(var);
+    if (!(var > 1e-12 * std::max(1.0, mean * mean))) {
+        ch.variance = 0;
+        return true;
+    }
+    std::vector<float> y0(values.size());  // the mean-free channel
+    for (size_t i = 0; i < values.size(); ++i) y0[i] = float(values[i] - mean);
+
+    // Budget (supplement section 3): J_R = r J for the structure, the rest for random phase.
+    const double r = opt.structure;
+    uint32_t j_structure = 0;
+    if (r >= 1.0) {
+        j_structure = cosines;
+    } else if (r > 0.0) {
+        if (cosines < 2) return error = "0 < r < 1 needs at least 2 cosines per channel", false;
+        j_structure = uint32_t(std::clamp<long>(std::lround(r * cosines), 1L, long(cosines) - 1));
+    }
+    // What the random phase models: the channel less its structure.
+    const std::vector<float>* residual = &y0;
+    StructureSplit split;
+    if (j_structure > 0) {
+        split = split_structure(y0, w, h, r);
+        ch.structure.proportion = float(r);
+        ch.structure.energy = float(split.energy);
+        ch.structure.region_fraction = float(split.region_fraction);
+        BlockOptions blocks;
+        blocks.reference_rms = std::sqrt(var);
+        const auto range = std::minmax_element(values.begin(), values.end());
+        blocks.peak = double(*range.second) - double(*range.first);
+        fit_structure_blocks(split.structure, w, h, j_structure, blocks, ch.structure);
+        residual = &split.residual;
+    }
+    const uint32_t j_noise = cosines - j_structure;
+    double residual_var = 0;
+    for (float v : *residual) residual_var += double(v) * v;
+    residual_var /= double(residual->size());
+    if (j_noise > 0 && residual_var > 1e-9 * var) {
+        std::vector<SpectralBin> bins =
+            sorted_bins(example_psd(*residual, w, h, n, residual_var), n);
+        build_random_phase(bins, opt.strata, j_noise, n, opt, ch);
+    }
+    return true;
+}
+
+// True when every pixel has R = G = B: a grey image stored as colour stays grey.
+bool is_grey(const Image& im) {
+    for (size_t i = 0; i < size_t(im.width) * im.height; ++i) {
+        const float* p = &im.pixels[i * im.channels];
+        if (p[0] != p[1] || p[0] != p[2]) return false;
+    }
+    return true;
+}
+
 }  // namespace
 
 int analysis_block_size(int width, int height) {
@@ -117,7 +184,9 @@ float stratum_delta(int n, uint32_t cosines, double effective_bins, float delta_
     return float(std::clamp(d, 2.0, double(n)));
 }
 
-bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::string& error) {
+bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::string& error,
+             std::string* note_out) {
+    std::string note;
     if (image.width < kMinInputSide || image.height < kMinInputSide)
         return fail(error, "image is " + std::to_string(image.width) + "x" +
                                std::to_string(image.height) + ", smaller than the minimum " +
@@ -136,6 +205,8 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
         return fail(error, "delta scale must be in 0.01..100");
     if (!(opt.structure >= 0.0 && opt.structure <= 1.0))
         return fail(error, "structure proportion r must be in [0, 1]");
+    if (opt.colors < 1 || opt.colors > kMaxColors)
+        return fail(error, "colours (K) must be in 1.." + std::to_string(kMaxColors));
     for (size_t i = 0; i < image.pixels.size(); ++i)
         if (!std::isfinite(image.pixels[i]))
             return fail(error, "pixel (" + std::to_string((i / image.channels) % image.width) +
@@ -150,7 +221,18 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
     mean /= double(y.size());
     for (float v : y) var += (v - mean) * (v - mean);
     var /= double(y.size());
-    if (!(var > 1e-12 * std::max(1.0, mean * mean)))
+    double spread = var;  // a colour image may vary in colour at constant luminance
+    for (int c = 0; c < std::min(image.channels, 3); ++c) {
+        double cm = 0, cv = 0;
+        for (size_t i = 0; i < y.size(); ++i) cm += image.pixels[i * image.channels + c];
+        cm /= double(y.size());
+        for (size_t i = 0; i < y.size(); ++i) {
+            const double d = image.pixels[i * image.channels + c] - cm;
+            cv += d * d;
+        }
+        spread = std::max(spread, cv / double(y.size()));
+    }
+    if (!(spread > 1e-12 * std::max(1.0, mean * mean)))
         return fail(error, "image is constant (zero energy): nothing to synthesise");
 
     const int n = analysis_block_size(w, h);
@@ -165,53 +247,39 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
     m.seed = opt.seed;
     m.source = opt.source;
 
-    Channel ch;
-    ch.name = "Y";
-    ch.mean = float(mean);
-    ch.variance = float(var);
-    std::vector<float> y0(y.size());  // the mean-free example
-    for (size_t i = 0; i < y.size(); ++i) y0[i] = float(y[i] - mean);
-
-    // Budget (supplement section 3): J_R = r J for the structure, the rest for random phase.
-    const double r = opt.structure;
-    uint32_t j_structure = 0;
-    if (r >= 1.0) {
-        j_structure = opt.cosines;
-    } else if (r > 0.0) {
-        if (opt.cosines < 2) return fail(error, "0 < r < 1 needs at least 2 cosines");
-        j_structure = uint32_t(std::clamp<long>(std::lround(r * opt.cosines), 1L,
-                                                long(opt.cosines) - 1));
+    // The channels to synthesise: luminance, or the palette's index and coordinate (section 14).
+    struct Signal {
+        std::string name;
+        std::vector<float> values;
+        uint32_t cosines;
+    };
+    std::vector<Signal> signals;
+    const bool colour = image.channels >= 3 && !opt.grey && !is_grey(image);
+    if (colour) {
+        PaletteSplit split = split_palette(image, opt.colors);
+        m.palette = std::move(split.palette);
+        note = split.note;
+        // Supplement section 2: J cosines for the index, J/2 for the coordinate.
+        signals.push_back({"I", std::move(split.index), opt.cosines});
+        signals.push_back({"v", std::move(split.variation), std::max(1U, opt.cosines / 2)});
+    } else {
+        signals.push_back({"Y", std::move(y), opt.cosines});
     }
-    // What the random phase models: the example less its structure.
-    const std::vector<float>* residual = &y0;
-    StructureSplit split;
-    if (j_structure > 0) {
-        split = split_structure(y0, w, h, r);
-        ch.structure.proportion = float(r);
-        ch.structure.energy = float(split.energy);
-        ch.structure.region_fraction = float(split.region_fraction);
-        BlockOptions blocks;
-        blocks.reference_rms = std::sqrt(var);
-        const auto range = std::minmax_element(y.begin(), y.end());
-        blocks.peak = double(*range.second) - double(*range.first);
-        fit_structure_blocks(split.structure, w, h, j_structure, blocks, ch.structure);
-        residual = &split.residual;
+    for (Signal& sig : signals) {
+        Channel ch;
+        if (!analyze_channel(sig.values, w, h, sig.name, sig.cosines, opt, n, ch, error))
+            return false;
+        m.channels.push_back(std::move(ch));
     }
-    const uint32_t j_noise = opt.cosines - j_structure;
-    double residual_var = 0;
-    for (float v : *residual) residual_var += double(v) * v;
-    residual_var /= double(residual->size());
-    if (j_noise > 0 && residual_var > 1e-9 * var) {
-        std::vector<SpectralBin> bins =
-            sorted_bins(example_psd(*residual, w, h, n, residual_var), n);
-        build_random_phase(bins, opt.strata, j_noise, n, opt, ch);
-    }
-    m.channels.push_back(std::move(ch));
 
     // Turbulence n_T (eq. M13): the strongest third of the whole spectrum, 3 strata x 4 cosines,
     // scaled to unit variance so that sigma is in texture units. It only moves n_R, so a model
     // without structure does not carry it.
-    if (m.channels[0].structure.present()) {
+    bool any_structure = false;
+    for (const Channel& ch : m.channels) any_structure = any_structure || ch.structure.present();
+    if (any_structure && var > 0) {
+        std::vector<float> y0 = luminance(image);
+        for (float& v : y0) v = float(v - mean);
         std::vector<SpectralBin> bins = sorted_bins(example_psd(y0, w, h, n, var), n);
         double third = 0, cumulative = 0;
         for (const SpectralBin& b : bins) third += b.energy / 3.0;
@@ -225,6 +293,7 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
     }
     if (!validate_model(m, error)) return fail(error, "analysis made an invalid model: " + error);
     model = std::move(m);
+    if (note_out) *note_out = note;
     return true;
 }
 

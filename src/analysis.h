@@ -18,6 +18,8 @@ struct AnalysisOptions {
     uint32_t table_size = 32;  // M: pre-sampled frequencies per sub-stratum (power of two)
     float delta_scale = 1.0f;  // multiplies the Delta rule (eq. M5); 1 is the documented rule
     double structure = 0.3;    // r in [0, 1]: share of the energy whose phases are kept
+    uint32_t colors = 5;       // K: dominant colours of a colour example (supplement section 2)
+    bool grey = false;         // analyse a colour example's luminance only
     std::string source;        // example's file name, recorded in the model
 };
 
@@ -25,12 +27,16 @@ struct AnalysisOptions {
 constexpr uint32_t kMaxCosines = 1024;
 constexpr uint32_t kMaxStrata = 16;
 constexpr int kMinInputSide = 16;
+constexpr uint32_t kMaxColors = 16;
 
-// Analyses `image` (scene-linear; 1 channel is used as is, 3 or more are reduced to Rec. 709
-// luminance, further channels beyond RGB ignored). Requires both sides >= 16, finite pixels and
-// non-zero variance. On success fills `model` (which then validates) and returns true; otherwise
-// returns false with `error` set to one sentence.
-bool analyze(const Image& image, const AnalysisOptions& options, Model& model, std::string& error);
+// Analyses `image` (scene-linear). One channel, or RGB with R = G = B everywhere, or `grey`:
+// a luminance (Rec. 709) model with one channel. Otherwise (3 or more channels; beyond RGB
+// ignored) a colour model: a palette of at most K colours and two channels, I and v
+// (docs/method.md, section 14). Requires both sides >= 16, finite pixels and non-zero variance.
+// On success fills `model` (which then validates) and returns true, and `note` (if given)
+// receives a remark such as a reduced K; otherwise returns false with `error` set to one sentence.
+bool analyze(const Image& image, const AnalysisOptions& options, Model& model, std::string& error,
+             std::string* note = nullptr);
 
 // Side of the Welch blocks used for an input of this size: the largest power of two <= half the
 // shorter side, in 8..1024.

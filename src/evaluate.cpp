@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "hash.h"
+#include "palette.h"
 #include "window.h"
 
 namespace lrp {
@@ -155,6 +156,14 @@ float evaluate_channel(const Model& model, uint32_t channel, const EvalParams& p
 }
 
 void evaluate(const Model& model, const EvalParams& params, double x, double y, float* out) {
+    if (model.palette.present()) {
+        // Supplement section 2 (eq. M16): the index channel picks the colour, the coordinate
+        // moves along its principal variation, inside the range the cluster showed.
+        const float i = evaluate_channel(model, 0, params, x, y);
+        const float v = evaluate_channel(model, 1, params, x, y);
+        palette_colour(model.palette, i, v, out);
+        return;
+    }
     for (uint32_t c = 0; c < model.channels.size(); ++c)
         out[c] = evaluate_channel(model, c, params, x, y);
 }

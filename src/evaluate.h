@@ -50,7 +50,8 @@ void turbulence_offset(const Model& model, uint32_t seed, float sigma, double x,
 float evaluate_channel(const Model& model, uint32_t channel, const EvalParams& params, double x,
                        double y);
 
-// All channels at (x, y) into out[0 .. channels).
+// The rendered value at (x, y) into out[0 .. model.output_channels()): the channels of a grey
+// model, or the palette colour (R, G, B) of a colour model.
 void evaluate(const Model& model, const EvalParams& params, double x, double y, float* out);
 
 }  // namespace lrp

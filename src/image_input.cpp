@@ -6,6 +6,8 @@
 
 #include <filesystem>
 
+#include "colour_spaces.h"
+
 namespace lrp {
 
 std::string one_line(const std::string& message) {
@@ -16,16 +18,16 @@ std::string one_line(const std::string& message) {
 
 namespace {
 
-bool is_linear_name(std::string s) {
-    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return s == "linear" || s == "scene_linear" || s == "lin_srgb" || s == "lin_rec709" ||
-           s == "srgb_linear" || s == "linear rec.709 (srgb)";
-}
-
 }  // namespace
 
 bool read_example(const std::string& path, Image& image, std::string& colorspace,
-                  std::string& error) {
+                  std::string& error, const ReadOptions& options) {
+    ColourSpaces own;
+    const ColourSpaces* spaces = options.spaces;
+    if (!spaces) {
+        if (!own.load(error)) return false;
+        spaces = &own;
+    }
     namespace fs = std::filesystem;
     std::error_code ec;
     if (!fs::exists(path, ec)) return error = path + ": file does not exist", false;
@@ -43,7 +45,9 @@ bool read_example(const std::string& path, Image& image, std::string& colorspace
     colour = colour >= 3 ? 3 : 1;
     if (spec.nchannels < 1) return error = path + ": image has no channels", false;
 
-    colorspace = spec.get_string_attribute("oiio:ColorSpace");
+    colorspace = options.in_colorspace;
+    const bool from_file = colorspace.empty();
+    if (from_file) colorspace = spec.get_string_attribute("oiio:ColorSpace");
     if (colorspace.empty()) {
         const OIIO::TypeDesc fmt = spec.format;
         bool is_float = fmt.basetype == OIIO::TypeDesc::FLOAT ||
@@ -55,22 +59,21 @@ bool read_example(const std::string& path, Image& image, std::string& colorspace
         OIIO::ImageBufAlgo::channels(src, colour, {}, {}, {}, /*shuffle_channel_names=*/false);
     if (colour_buf.has_error())
         return error = path + ": " + one_line(colour_buf.geterror()), false;
-    OIIO::ImageBuf linear;
-    if (is_linear_name(colorspace)) {
-        linear = std::move(colour_buf);
-    } else {
-        linear = OIIO::ImageBufAlgo::colorconvert(colour_buf, colorspace, "linear");
-        if (linear.has_error() || !linear.initialized())
-            return error = path + ": cannot convert from colourspace \"" + colorspace +
-                           "\" to linear: " + one_line(linear.geterror()),
-                   false;
-    }
-    const OIIO::ImageSpec& ls = linear.spec();
+    if (!spaces->has(colorspace))
+        return error = path + ": colourspace \"" + colorspace + "\"" +
+                       (from_file ? " (from the file's metadata)" : "") + " is not in the OCIO config " +
+                       spaces->config_path() + (from_file ? "; name one with --in-colorspace" : ""),
+               false;
+    const OIIO::ImageSpec& ls = colour_buf.spec();
     Image out(ls.width, ls.height, colour);
-    if (!linear.get_pixels(OIIO::ROI(ls.x, ls.x + ls.width, ls.y, ls.y + ls.height, 0, 1, 0,
-                                     colour),
-                           OIIO::TypeDesc::FLOAT, out.pixels.data()))
-        return error = path + ": " + one_line(linear.geterror()), false;
+    if (!colour_buf.get_pixels(OIIO::ROI(ls.x, ls.x + ls.width, ls.y, ls.y + ls.height, 0, 1, 0,
+                                         colour),
+                               OIIO::TypeDesc::FLOAT, out.pixels.data()))
+        return error = path + ": " + one_line(colour_buf.geterror()), false;
+    std::string why;
+    if (!spaces->convert(out.pixels.data(), size_t(out.width) * out.height, colour, colorspace,
+                         spaces->scene_linear(), why))
+        return error = path + ": " + why, false;
     image = std::move(out);
     return true;
 }

@@ -56,6 +56,41 @@ bool validate_random_phase(const Channel& ch, uint32_t table_size, const std::st
     return true;
 }
 
+bool validate_palette(const Palette& p, size_t channels, std::string& error) {
+    if (!p.present()) {
+        if (!p.colour.empty() || !p.variation.empty() || !p.v_max.empty() ||
+            !p.index_value.empty() || !p.threshold.empty() || !p.share.empty())
+            return fail(error, "palette: has tables but no colours");
+        return true;
+    }
+    const size_t k = p.size();
+    if (k > 16) return fail(error, "palette: " + std::to_string(k) + " colours, at most 16");
+    if (channels != 2) return fail(error, "palette: a colour model needs exactly 2 channels (I, v)");
+    if (p.colour.size() != 3 * k || p.variation.size() != 3 * k || p.v_max.size() != k ||
+        p.index_value.size() != k || p.share.size() != k || p.threshold.size() != k - 1)
+        return fail(error, "palette: table sizes do not match its " + std::to_string(k) +
+                               " colours");
+    auto finite = [](const std::vector<float>& v) {
+        for (float x : v)
+            if (!std::isfinite(x)) return false;
+        return true;
+    };
+    if (!finite(p.colour) || !finite(p.variation) || !finite(p.v_min) || !finite(p.v_max) ||
+        !finite(p.index_value) || !finite(p.threshold) || !finite(p.share))
+        return fail(error, "palette: a value is not finite");
+    for (size_t i = 0; i < k; ++i) {
+        if (p.v_min[i] > p.v_max[i]) return fail(error, "palette: v_min > v_max");
+        if (p.share[i] < 0 || p.share[i] > 1) return fail(error, "palette: a share is outside [0, 1]");
+        if (i > 0 && !(p.index_value[i] > p.index_value[i - 1]))
+            return fail(error, "palette: index values are not increasing");
+        if (i > 0 && !(p.threshold[i - 1] > p.index_value[i - 1] &&
+                       p.threshold[i - 1] < p.index_value[i]))
+            return fail(error, "palette: threshold " + std::to_string(i - 1) +
+                                   " is not between its index values");
+    }
+    return true;
+}
+
 bool validate_structure(const Structure& st, const std::string& where, std::string& error) {
     const std::string w = where + "structure: ";
     if (!(st.proportion >= 0 && st.proportion <= 1))
@@ -98,6 +133,13 @@ bool validate_structure(const Structure& st, const std::string& where, std::stri
 
 }  // namespace
 
+std::vector<std::string> Model::output_names() const {
+    if (palette.present()) return {"R", "G", "B"};
+    std::vector<std::string> names;
+    for (const Channel& ch : channels) names.push_back(ch.name);
+    return names;
+}
+
 uint32_t Model::table_bits() const {
     uint32_t b = 0;
     while ((1U << b) < table_size) ++b;
@@ -131,14 +173,20 @@ bool validate_model(const Model& m, std::string& error) {
         if (ch.name.empty() || ch.name.size() > 32)
             return fail(error, where + "name is empty or longer than 32 bytes");
         if (!std::isfinite(ch.mean)) return fail(error, where + "mean is not finite");
-        if (!std::isfinite(ch.variance) || ch.variance <= 0)
+        // A palette's index or coordinate may be constant (one colour, flat colours): it then
+        // has variance 0 and neither strata nor structure. Any other channel varies.
+        const bool constant = m.palette.present() && ch.variance == 0;
+        if (!std::isfinite(ch.variance) || ch.variance < 0 || (ch.variance == 0 && !constant))
             return fail(error, where + "variance is not a positive finite number");
         if (!validate_structure(ch.structure, where, error)) return false;
+        if (constant && (!ch.strata.empty() || ch.structure.present()))
+            return fail(error, where + "is constant but has strata or structure");
         // Strata may be empty only when the structure holds the whole energy (r = 1).
-        if (ch.strata.empty() && !ch.structure.present())
+        if (!constant && ch.strata.empty() && !ch.structure.present())
             return fail(error, where + "has neither strata nor structure");
         if (!validate_random_phase(ch, m.table_size, where, error)) return false;
     }
+    if (!validate_palette(m.palette, m.channels.size(), error)) return false;
     if (!m.turbulence.strata.empty()) {
         if (m.turbulence.structure.present())
             return fail(error, "turbulence: must not have a structure");

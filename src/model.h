@@ -52,6 +52,21 @@ struct Channel {
     std::vector<float> frequency;
 };
 
+// The principal-variation colour space (supplement section 2; Vanhoey et al. 2013): K dominant
+// colours D_k, each with a principal variation V_k, sorted by increasing luminance. A colour
+// model renders D_k + v V_k, k chosen by thresholding the index channel (docs/method.md, 14).
+struct Palette {
+    std::vector<float> colour;     // K x 3: D_k, scene-linear RGB
+    std::vector<float> variation;  // K x 3: V_k, so that v has unit variance inside cluster k
+    std::vector<float> v_min, v_max;  // K: the range of v the cluster showed (0.5 / 99.5 %)
+    std::vector<float> index_value;   // K: I(k), the value the index channel takes for colour k
+    std::vector<float> threshold;     // K - 1: colour k where threshold[k-1] < I <= threshold[k]
+    std::vector<float> share;         // K: the share of the example's pixels in cluster k
+
+    size_t size() const { return v_min.size(); }
+    bool present() const { return !v_min.empty(); }
+};
+
 struct Model {
     static constexpr uint32_t kFormatVersion = 1;
 
@@ -64,13 +79,19 @@ struct Model {
     float delta_scale = 1;       // factor applied to the Delta rule at analysis (fig. 9-11)
     uint32_t seed = 0;           // default render seed
     std::string source;          // file name of the example (no directory), for `info`
+    // Grey: one channel "Y". Colour: channel 0 "I" (the palette index, J cosines) and channel 1
+    // "v" (the coordinate along the variation, J/2 cosines), and a palette.
     std::vector<Channel> channels;
+    Palette palette;
     // n_T of the turbulence (docs/method.md, section 13): unit-variance random-phase noise from
     // the strongest third of the spectrum; its strata and tables only (no mean, no structure).
     // Empty in a model without structure (turbulence only moves n_R).
     Channel turbulence;
 
     float bin_width() const { return welch_block ? 1.0f / float(welch_block) : 0.0f; }
+    // Channels of a rendered image: 3 (R, G, B) for a colour model, else one per channel.
+    uint32_t output_channels() const { return palette.present() ? 3U : uint32_t(channels.size()); }
+    std::vector<std::string> output_names() const;
     uint32_t table_bits() const;  // log2(table_size)
 };
 

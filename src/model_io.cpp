@@ -86,6 +86,21 @@ std::string get_string(const json& obj, const char* key, const std::string& wher
     return v.get<std::string>();
 }
 
+std::vector<float> get_float_array(const json& obj, const char* key, const std::string& where) {
+    const json& v = member(obj, key, where);
+    if (!v.is_array() || v.size() > 4096)
+        throw FormatError(where + "\"" + key + "\" is not an array of at most 4096 numbers");
+    std::vector<float> out;
+    for (const json& x : v) {
+        if (!x.is_number()) throw FormatError(where + "\"" + key + "\" holds a non-number");
+        const double d = x.get<double>();
+        if (!std::isfinite(d) || std::fabs(d) > 3.0e38)
+            throw FormatError(where + "\"" + key + "\" holds a value out of float range");
+        out.push_back(float(d));
+    }
+    return out;
+}
+
 void only_keys(const json& obj, std::initializer_list<const char*> keys, const std::string& where) {
     if (!obj.is_object()) throw FormatError(where + "expected a JSON object");
     for (auto it = obj.begin(); it != obj.end(); ++it) {
@@ -192,6 +207,12 @@ std::string encode_model(const Model& m) {
         c["structure"] = encode_structure(ch.structure, offset, payload);
         channels.push_back(c);
     }
+    json palette = nullptr;
+    if (m.palette.present())
+        palette = {{"colour", m.palette.colour},       {"variation", m.palette.variation},
+                   {"v_min", m.palette.v_min},         {"v_max", m.palette.v_max},
+                   {"index_value", m.palette.index_value}, {"threshold", m.palette.threshold},
+                   {"share", m.palette.share}};
     json turbulence = m.turbulence.strata.empty()
                           ? json(nullptr)
                           : encode_random_phase(m.turbulence, offset, payload);
@@ -206,6 +227,7 @@ std::string encode_model(const Model& m) {
           {"delta_scale", m.delta_scale},
           {"seed", m.seed}}},
         {"channels", channels},
+        {"palette", palette},
         {"turbulence", turbulence}};
     std::string text = header.dump();
 
@@ -253,7 +275,8 @@ bool decode_model(const std::string& bytes, Model& model, std::string& error) {
     Model m;
     try {
         json h = json::parse(text);
-        only_keys(h, {"format", "input", "analysis", "channels", "turbulence"}, "header: ");
+        only_keys(h, {"format", "input", "analysis", "channels", "palette", "turbulence"},
+                  "header: ");
         if (get_string(h, "format", "header: ") != "lrpnoise-model")
             throw FormatError("header: \"format\" is not \"lrpnoise-model\"");
         const json& in = member(h, "input", "header: ");
@@ -286,6 +309,20 @@ bool decode_model(const std::string& bytes, Model& model, std::string& error) {
             ch.structure = decode_structure(member(cj, "structure", w), w, payload);
             decode_random_phase(cj, w, payload, ch);
             m.channels.push_back(std::move(ch));
+        }
+        const json& pj = member(h, "palette", "header: ");
+        if (!pj.is_null()) {
+            only_keys(pj, {"colour", "variation", "v_min", "v_max", "index_value", "threshold",
+                           "share"},
+                      "palette: ");
+            m.palette.colour = get_float_array(pj, "colour", "palette: ");
+            m.palette.variation = get_float_array(pj, "variation", "palette: ");
+            m.palette.v_min = get_float_array(pj, "v_min", "palette: ");
+            m.palette.v_max = get_float_array(pj, "v_max", "palette: ");
+            m.palette.index_value = get_float_array(pj, "index_value", "palette: ");
+            m.palette.threshold = get_float_array(pj, "threshold", "palette: ");
+            m.palette.share = get_float_array(pj, "share", "palette: ");
+            if (m.palette.v_min.empty()) throw FormatError("palette: has no colours (use null)");
         }
         const json& tj = member(h, "turbulence", "header: ");
         if (!tj.is_null()) {

@@ -122,6 +122,35 @@ TEST(ModelIo, OutOfRangeValuesAreRejectedWithTheirName) {
               std::string::npos);
 }
 
+TEST(ModelIo, ColourModelRoundTripsAndItsPaletteIsValidated) {
+    Model a;
+    std::string err;
+    ASSERT_TRUE(analyze(test::palette_texture(64, 3), AnalysisOptions{}, a, err)) << err;
+    ASSERT_TRUE(a.palette.present());
+    const std::string bytes = encode_model(a);
+    Model b;
+    ASSERT_TRUE(decode_model(bytes, b, err)) << err;
+    EXPECT_EQ(encode_model(b), bytes);
+    float ca[3], cb[3];
+    for (int i = 0; i < 50; ++i) {
+        evaluate(a, EvalParams{4}, i * 3.3, i * 1.7, ca);
+        evaluate(b, EvalParams{4}, i * 3.3, i * 1.7, cb);
+        for (int c = 0; c < 3; ++c) EXPECT_EQ(ca[c], cb[c]);
+    }
+    auto with = [&](auto mutate) {
+        Model m = a;
+        mutate(m);
+        return decode_error(encode_model(m));
+    };
+    EXPECT_NE(with([](Model& m) { m.palette.threshold[0] = m.palette.index_value[0] - 1; })
+                  .find("threshold 0"),
+              std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.palette.colour.pop_back(); }).find("palette"), std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.palette.v_min[1] = m.palette.v_max[1] + 1; }).find("v_min"),
+              std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.channels.pop_back(); }).find("2 channels"), std::string::npos);
+}
+
 TEST(ModelIo, FileErrorsNameThePath) {
     Model m;
     std::string err;

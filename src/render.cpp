@@ -10,7 +10,7 @@ namespace lrp {
 
 void render_reference(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h,
                       float* out, int tile, const std::atomic<bool>* cancel) {
-    const size_t nc = model.channels.size();
+    const size_t nc = model.output_channels();
     tbb::parallel_for(
         tbb::blocked_range2d<int>(0, h, size_t(tile), 0, w, size_t(tile)),
         [&](const tbb::blocked_range2d<int>& r) {

@@ -14,7 +14,7 @@ target_link_libraries(lrp_fidelity_tests PRIVATE lrp_test_support GTest::gtest_m
 gtest_discover_tests(lrp_fidelity_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Command tests: the real executable on real files (Debian's python3 has numpy and OIIO).
-foreach(suite AnalyzeErrors RenderErrors Render)
+foreach(suite AnalyzeErrors RenderErrors Render Colour)
   add_test(NAME cli.${suite}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:lrpnoise>
                    ${PROJECT_SOURCE_DIR}/data ${suite})
@@ -27,3 +27,7 @@ gtest_discover_tests(lrp_structure_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT
 
 add_executable(lrp_structure_report structure_report.cpp)
 target_link_libraries(lrp_structure_report PRIVATE lrp_test_support)
+
+add_executable(lrp_colour_tests colour_test.cpp)
+target_link_libraries(lrp_colour_tests PRIVATE lrp_test_support GTest::gtest_main)
+gtest_discover_tests(lrp_colour_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

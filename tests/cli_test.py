@@ -72,6 +72,22 @@ class Case(unittest.TestCase):
         self.assertEqual(leftovers, [], "temporary files left behind")
 
 
+def palette_png(path, n=128):
+    """A few-colour texture (band-pass noise thresholded into 4 colours, shaded), 8-bit sRGB."""
+    w = np.random.default_rng(5).standard_normal((n, n))
+    fy, fx = np.fft.fftfreq(n)[:, None], np.fft.fftfreq(n)[None, :]
+    a = np.real(np.fft.ifft2(np.fft.fft2(w) * np.exp(-(np.hypot(fx, fy) - 0.05) ** 2 / 2e-4)))
+    pal = np.array([[0.1, 0.15, 0.4], [0.2, 0.55, 0.85], [0.85, 0.75, 0.5], [0.75, 0.2, 0.15]])
+    idx = np.digitize(a, np.quantile(a, [0.3, 0.55, 0.8]))
+    shade = 1 + 0.1 * np.sin(np.arange(n) / 9.0)[None, :, None]
+    write_image(path, np.clip(pal[idx] * shade, 0, 1), "uint8")
+
+
+def srgb_encode(x):
+    x = np.clip(x, 0, None)
+    return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055)
+
+
 class AnalyzeErrors(Case):
     def test_missing_input(self):
         out = self.path("o.lrp")
@@ -118,7 +134,10 @@ class AnalyzeErrors(Case):
                            (["--delta-scale", "0"], "--delta-scale"),
                            (["--structure", "-0.1"], "--structure"),
                            (["--structure", "1.5"], "--structure"),
-                           (["--structure", "abc"], "--structure")):
+                           (["--structure", "abc"], "--structure"),
+                           (["--colors", "0"], "--colors"), (["--colors", "17"], "--colors"),
+                           (["--colors", "x"], "--colors"),
+                           (["--in-colorspace", "NoSuchSpace"], "NoSuchSpace")):
             self.assertFails(run("analyze", brick, "-o", out, *args), word, output=out)
 
     def test_unwritable_output(self):
@@ -148,7 +167,8 @@ class RenderErrors(Case):
                  (["--size", "64x64", "--layer", ""], "--layer"),
                  (["--size", "64x64", "--turbulence", "-1"], "--turbulence"),
                  (["--size", "64x64", "--turbulence", "nan"], "--turbulence"),
-                 (["--size", "64x64", "--turbulence", "x"], "--turbulence")]
+                 (["--size", "64x64", "--turbulence", "x"], "--turbulence"),
+                 (["--size", "64x64", "--out-colorspace", "NoSuchSpace"], "NoSuchSpace")]
         for args, word in cases:
             with self.subTest(args=args):
                 self.assertFails(run("render", model, "-o", out, *args), word, output=out)
@@ -197,6 +217,93 @@ class RenderErrors(Case):
         self.assertIn("interrupted", err)
         self.assertFalse(os.path.exists(out))
         self.assertEqual([f for f in os.listdir(self.dir) if ".tmp" in f], [])
+
+
+class Colour(Case):
+    def test_colour_model_renders_rgb_from_its_palette(self):
+        src = self.path("pal.png")
+        palette_png(src)
+        model = self.path("pal.lrp")
+        r = run("analyze", src, "-o", model, "--colors", "4")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("4 colours", r.stdout)
+        info = run("info", model).stdout
+        self.assertIn("palette        4 colours", info)
+        self.assertIn("index thresholds", info)
+        out, prev = self.path("pal.exr"), self.path("pal_preview.png")
+        r = run("render", model, "-o", out, "--size", "96x64", "--preview", prev)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        px, spec = read_pixels(out)
+        self.assertEqual(list(spec.channelnames), ["R", "G", "B"])
+        self.assertEqual(spec.get_string_attribute("colorspace"), "linear")
+        self.assertEqual(spec.get_string_attribute("lrp:colorspace"), "linear")
+        # The preview is the display-referred (sRGB) 8-bit version of the same pixels.
+        pv, pspec = read_pixels(prev)
+        self.assertEqual((pspec.width, pspec.height, pspec.nchannels), (96, 64, 3))
+        np.testing.assert_allclose(pv, np.clip(srgb_encode(px), 0, 1), atol=0.5 / 255 + 1e-6)
+        # --grey forces one luminance channel.
+        grey = self.path("grey.lrp")
+        self.assertEqual(run("analyze", src, "-o", grey, "--grey").returncode, 0)
+        g = self.path("grey.exr")
+        run("render", grey, "-o", g, "--size", "32x32")
+        self.assertEqual(read_pixels(g)[1].nchannels, 1)
+
+    def test_reduced_k_is_said(self):
+        img = np.zeros((32, 32, 3))
+        img[:, :16] = [0.8, 0.2, 0.1]
+        img[:, 16:] = [0.1, 0.3, 0.7]
+        src = self.path("two.png")
+        write_image(src, img, "uint8")
+        r = run("analyze", src, "-o", self.path("two.lrp"), "--colors", "5")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("reduced from 5 to 2", r.stderr)
+
+    def test_out_colorspace_and_in_colorspace(self):
+        model = self.model("gravel.png", "--structure", "0")
+        lin, srgb = self.path("lin.exr"), self.path("srgb.exr")
+        run("render", model, "-o", lin, "--size", "40x40")
+        r = run("render", model, "-o", srgb, "--size", "40x40", "--out-colorspace", "sRGB")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        a, _ = read_pixels(lin)
+        b, spec = read_pixels(srgb)
+        self.assertEqual(spec.get_string_attribute("colorspace"), "sRGB")
+        # OCIO's sRGB is the moncurve (gamma 2.4, offset 0.055), whose linear segment has slope
+        # 12.9232 where IEC 61966-2-1 rounds it to 12.92: equal to 2e-5 for values >= 0, and to
+        # 0.03% below 0 (random-phase noise can undershoot 0 in linear).
+        pos = a >= 0
+        np.testing.assert_allclose(b[pos], srgb_encode(a[pos]), atol=2e-5)
+        np.testing.assert_allclose(b[~pos], 12.9232102 * a[~pos], rtol=1e-5, atol=1e-6)
+        # Declaring the 8-bit input linear skips the sRGB decode: a higher mean.
+        m2 = self.path("as_linear.lrp")
+        run("analyze", os.path.join(DATA, "gravel.png"), "-o", m2, "--structure", "0",
+            "--in-colorspace", "linear")
+        mean = lambda m: float(run("info", m).stdout.split("mean ")[1].split(",")[0])
+        self.assertGreater(mean(m2), mean(model) * 1.5)
+
+    def test_ocio_environment(self):
+        model = self.model("grass.png", "--structure", "0")
+        shipped = os.path.join(os.path.dirname(DATA), "data", "ocio", "config.ocio")
+        a, b = self.path("a.exr"), self.path("b.exr")
+        env = dict(os.environ)
+        env.pop("OCIO", None)
+        subprocess.run([LRPNOISE, "render", model, "-o", a, "--size", "48x48", "--out-colorspace",
+                        "sRGB"], env=env, check=True, capture_output=True)
+        env["OCIO"] = shipped
+        subprocess.run([LRPNOISE, "render", model, "-o", b, "--size", "48x48", "--out-colorspace",
+                        "sRGB"], env=env, check=True, capture_output=True)
+        np.testing.assert_array_equal(read_pixels(a)[0], read_pixels(b)[0])
+        broken = self.path("broken.ocio")
+        with open(broken, "w") as f:
+            f.write("ocio_profile_version: 2\ncolorspaces: [ nope\n")
+        out = self.path("c.exr")
+        for bad in (broken, self.path("missing.ocio")):
+            env["OCIO"] = bad
+            for args in (["render", model, "-o", out, "--size", "8x8"],
+                         ["analyze", os.path.join(DATA, "grass.png"), "-o", self.path("x.lrp")]):
+                r = subprocess.run([LRPNOISE, *args], env=env, capture_output=True, text=True)
+                self.assertFails(r, "$OCIO", os.path.basename(bad))
+                self.assertFalse(os.path.exists(out))
+                self.assertFalse(os.path.exists(self.path("x.lrp")))
 
 
 class Render(Case):

@@ -12,7 +12,7 @@
 namespace lrp::test {
 
 std::vector<float> render_channel0(const Model& model, const EvalParams& params, int w, int h) {
-    const size_t nc = model.channels.size();
+    const size_t nc = model.output_channels();
     std::vector<float> all(size_t(w) * h * nc), out(size_t(w) * h);
     View view;
     view.params = params;

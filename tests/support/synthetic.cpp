@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "synthetic.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -79,6 +80,39 @@ Image cosine_sum(int n, uint32_t seed) {
             im.at(x, y) = float(v);
         }
     return im;
+}
+
+namespace {
+
+double ring(double fx, double fy) {
+    const double r = std::sqrt(fx * fx + fy * fy) - 0.03;
+    return std::exp(-r * r / (2 * 0.01 * 0.01));
+}
+double low(double fx, double fy) {
+    const double r2 = fx * fx + fy * fy;
+    return r2 == 0 ? 0 : std::exp(-r2 / (2 * 0.01 * 0.01));
+}
+
+}  // namespace
+
+Image palette_texture(int n, uint32_t seed) {
+    const Image a = filtered_noise(n, seed, 0.0, 1.0, ring);
+    const Image s = filtered_noise(n, seed + 1000, 0.0, 1.0, low);
+    const float colours[4][3] = {
+        {0.02f, 0.03f, 0.12f}, {0.05f, 0.25f, 0.60f}, {0.60f, 0.50f, 0.30f}, {0.50f, 0.06f, 0.04f}};
+    std::vector<float> sorted = a.pixels;
+    std::sort(sorted.begin(), sorted.end());
+    const float q[3] = {sorted[sorted.size() * 3 / 10], sorted[sorted.size() * 55 / 100],
+                        sorted[sorted.size() * 8 / 10]};
+    Image out(n, n, 3);
+    for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+            const float v = a.at(x, y);
+            const int k = (v > q[0]) + (v > q[1]) + (v > q[2]);
+            const float shade = 1.0f + 0.15f * s.at(x, y);
+            for (int c = 0; c < 3; ++c) out.at(x, y, c) = colours[k][c] * shade;
+        }
+    return out;
 }
 
 Image spot_noise(const Image& input, int n, uint32_t seed) {

@@ -24,6 +24,10 @@ double pink_isotropic(double fx, double fy);     // 1 / (f^2 + f0^2), f0 = 1/64
 // Sum of three cosines of fixed frequencies and amplitudes, phases from `seed`.
 Image cosine_sum(int n, uint32_t seed);
 
+// A colour texture of a few dominant colours: band-pass noise thresholded at its quantiles into
+// regions of 4 fixed colours, shaded by a low-frequency field (scene-linear RGB, n x n x 3).
+Image palette_texture(int n, uint32_t seed);
+
 // Asymptotic discrete spot noise of `input` (Galerne et al. 2011) on an n x n grid: the random-
 // phase texture with the input's periodogram, the ideal that LRP noise approximates. n must be
 // >= the input's sides.

@@ -14,8 +14,10 @@ endif()
 option(LRP_BUILD_TESTS "Build the test suite (GoogleTest + command tests)" ON)
 option(LRP_BUILD_BENCHMARKS "Build the Google Benchmark kernels" OFF)
 
-# No -ffast-math anywhere: the evaluator must be reproducible bit for bit and mirrored in GLSL/OSL.
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# No -ffast-math anywhere, and no implicit FMA contraction: the evaluator must be reproducible
+# bit for bit (a vector loop and its scalar remainder must round alike) and mirrored in GLSL/OSL.
+# Kernels that want FMA say so with std::fma.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off)
 
 find_package(PkgConfig REQUIRED)
 find_package(TBB REQUIRED)
@@ -42,6 +44,9 @@ if(LRP_BUILD_TESTS)
 endif()
 
 if(LRP_BUILD_BENCHMARKS)
+  if(NOT LRP_BUILD_TESTS)
+    message(FATAL_ERROR "LRP_BUILD_BENCHMARKS needs LRP_BUILD_TESTS (it uses the test support)")
+  endif()
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()

@@ -31,7 +31,16 @@ struct RenderArgs {
     std::string layer = "all";
     double turbulence = 0;
     std::string out_colorspace, preview;
+    std::string engine = "fast";
 };
+
+struct BenchArgs {
+    std::string model, size = "1200x1200", engine = "fast", layer = "all";
+    int threads = 0;
+    double seconds = 2.0;
+};
+void add_bench(CLI::App& app, BenchArgs& args);
+int run_bench(const BenchArgs& args);
 void add_render(CLI::App& app, RenderArgs& args);
 int run_render(const RenderArgs& args);
 

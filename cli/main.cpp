@@ -11,9 +11,11 @@ int main(int argc, char** argv) {
     lrp::cli::AnalyzeArgs analyze;
     lrp::cli::RenderArgs render;
     lrp::cli::InfoArgs info;
+    lrp::cli::BenchArgs bench;
     lrp::cli::add_analyze(app, analyze);
     lrp::cli::add_render(app, render);
     lrp::cli::add_info(app, info);
+    lrp::cli::add_bench(app, bench);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -30,5 +32,6 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("analyze")) return lrp::cli::run_analyze(analyze);
     if (app.got_subcommand("render")) return lrp::cli::run_render(render);
     if (app.got_subcommand("info")) return lrp::cli::run_info(info);
+    if (app.got_subcommand("bench")) return lrp::cli::run_bench(bench);
     return 2;
 }

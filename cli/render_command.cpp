@@ -14,6 +14,7 @@
 #include "commands.h"
 #include "colour_spaces.h"
 #include "exr_output.h"
+#include "fast_engine.h"
 #include "preview_output.h"
 #include "lrp.h"
 #include "progress.h"
@@ -55,6 +56,9 @@ void add_render(CLI::App& app, RenderArgs& a) {
                   "OCIO colourspace of the EXR (default: the config's scene_linear)");
     c->add_option("--preview", a.preview,
                   "Also write a display-referred 8-bit preview of the same pixels (e.g. .png)");
+    c->add_option("--engine", a.engine, "fast (SIMD + TBB, default) or reference (scalar)")
+        ->check(CLI::IsMember({"fast", "reference"}))
+        ->capture_default_str();
     c->add_option("--threads", a.threads, "Worker threads (0: all cores)")
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();
@@ -120,7 +124,7 @@ int run_render(const RenderArgs& a) {
     attrs.attribute("lrp:origin", OIIO::TypeDesc(OIIO::TypeDesc::DOUBLE, 2),
                     std::vector<double>{view.origin_x, view.origin_y}.data());
     attrs.attribute("lrp:scale", OIIO::TypeDesc::DOUBLE, &view.scale);
-    attrs.attribute("lrp:engine", "reference");
+    attrs.attribute("lrp:engine", a.engine);
     attrs.attribute("lrp:layer", layer_name(view.params.layer));
     attrs.attribute("lrp:turbulence", view.params.turbulence);
     attrs.attribute("lrp:structure", model.channels[0].structure.proportion);
@@ -144,7 +148,11 @@ int run_render(const RenderArgs& a) {
     for (long long y0 = 0; y0 < h; y0 += kTile) {
         const int rows = int(std::min<long long>(kTile, h - y0));
         arena.execute([&] {
-            render_reference(model, view, 0, y0, int(w), rows, band.data(), kTile, &g_interrupted);
+            if (a.engine == "reference")
+                render_reference(model, view, 0, y0, int(w), rows, band.data(), kTile,
+                                 &g_interrupted);
+            else
+                render_fast(model, view, 0, y0, int(w), rows, band.data(), kTile, &g_interrupted);
         });
         if (g_interrupted.load()) break;
         const size_t count = size_t(w) * size_t(rows);

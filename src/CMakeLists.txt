@@ -4,6 +4,7 @@ add_library(lrp STATIC
   analysis.cpp
   atomic_file.cpp
   evaluate.cpp
+  fast_engine.cpp
   fft.cpp
   model.cpp
   model_io.cpp
@@ -11,6 +12,7 @@ add_library(lrp STATIC
   render.cpp
   spectral_distance.cpp
   strata.cpp
+  tile_kernels.cpp
   structure.cpp
   welch.cpp
   window.cpp)
@@ -29,6 +31,7 @@ if(LRP_BUILD_TESTS)
   add_executable(lrp_unit_tests
     analysis_test.cpp
     evaluate_test.cpp
+    fast_engine_test.cpp
     hash_test.cpp
     model_io_test.cpp
     strata_test.cpp

@@ -4,6 +4,7 @@
 Run as: /usr/bin/python3 cli_test.py LRPNOISE DATA_DIR [unittest args]
 (Debian's python3 has numpy and the OpenImageIO bindings.)
 """
+import json
 import os
 import signal
 import subprocess
@@ -371,6 +372,29 @@ class Render(Case):
         for word in ("structure: r = 30.0%", "|R| =", "structure blocks:", "halvings",
                      "KB", "turbulence n_T"):
             self.assertIn(word, out)
+
+    def test_engines_agree_and_bench_reports_json(self):
+        model = self.model("brick.png", "--structure", "0.3")
+        fast, ref = self.path("fast.exr"), self.path("ref.exr")
+        self.assertEqual(run("render", model, "-o", fast, "--size", "70x50").returncode, 0)
+        self.assertEqual(run("render", model, "-o", ref, "--size", "70x50", "--engine",
+                             "reference").returncode, 0)
+        a, spec = read_pixels(fast)
+        b, _ = read_pixels(ref)
+        self.assertEqual(spec.get_string_attribute("lrp:engine"), "fast")
+        sigma = float(run("info", model).stdout.split("std ")[1].split(")")[0])
+        self.assertLessEqual(np.abs(a - b).max(), 1e-4 * sigma)
+        r = run("bench", model, "--size", "64x64", "--seconds", "0.2", "--threads", "1")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        j = json.loads(r.stdout.strip().splitlines()[-1])
+        for key in ("mpix_per_s", "cosine_terms_per_s", "engine", "threads", "isa", "peak_gflops"):
+            self.assertIn(key, j)
+        self.assertEqual(j["threads"], 1)
+        self.assertGreater(j["mpix_per_s"], 0)
+        self.assertGreater(j["peak_gflops"], 0)
+        self.assertFails(run("render", model, "-o", fast + "2.exr", "--size", "8x8", "--engine",
+                             "turbo"), "--engine")
+        self.assertFails(run("bench", model, "--size", "0x8"), "--size")
 
     def test_scale_is_texture_units_per_pixel(self):
         # Pixel (i, j) shows origin + (i + 0.5, j + 0.5) * scale: a scale-2 render equals every

@@ -15,6 +15,7 @@
 #include "fidelity.h"
 #include "model_io.h"
 #include "palette.h"
+#include "fast_engine.h"
 #include "render.h"
 #include "spectral_distance.h"
 #include "synthetic.h"
@@ -94,7 +95,7 @@ std::vector<float> render_rgb(const Model& m, int n) {
     std::vector<float> out(size_t(n) * n * 3);
     View v;
     v.params.seed = 2;
-    render_reference(m, v, 0, 0, n, n, out.data());
+    render_fast(m, v, 0, 0, n, n, out.data());
     return out;
 }
 
@@ -158,11 +159,14 @@ TEST(PaletteModel, IndexAndCoordinateKeepTheirSpectra) {
         const std::vector<float>& signal = c == 0 ? split.index : split.variation;
         Image input(512, 512, 1);
         input.pixels = signal;
+        // The channel alone: the model with that channel and no palette.
+        Model single = m;
+        single.palette = Palette{};
+        single.channels = {m.channels[c]};
         std::vector<float> out(size_t(n) * n);
-        tbb::parallel_for(0, n, [&](int y) {
-            for (int x = 0; x < n; ++x)
-                out[size_t(y) * n + x] = evaluate_channel(m, c, EvalParams{1}, x + 0.5, y + 0.5);
-        });
+        View v;
+        v.params.seed = 1;
+        render_fast(single, v, 0, 0, n, n, out.data());
         const WelchOptions wo = metric_welch_options(512, 512);
         const auto p_in = welch_psd(signal.data(), 512, 512, wo);
         const double lsd = log_spectral_distance_db(p_in, welch_psd(out.data(), n, n, wo));

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "model_io.h"
+#include "fast_engine.h"
 #include "render.h"
 #include "spectral_distance.h"
 #include "synthetic.h"
@@ -16,7 +17,7 @@ std::vector<float> render_channel0(const Model& model, const EvalParams& params,
     std::vector<float> all(size_t(w) * h * nc), out(size_t(w) * h);
     View view;
     view.params = params;
-    render_reference(model, view, 0, 0, w, h, all.data());
+    render_fast(model, view, 0, 0, w, h, all.data());
     for (size_t i = 0; i < out.size(); ++i) out[i] = all[i * nc];
     return out;
 }

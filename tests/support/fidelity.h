@@ -16,10 +16,11 @@ struct Fidelity {
     double ideal_lsd_db = 0;    // spot noise of the input against the same reference
     double variance_ratio = 0;  // variance of ours / variance of the input
     double model_kb = 0;        // size of the encoded model
-    double render_seconds = 0;  // reference engine, all threads
+    double render_seconds = 0;  // fast engine, all threads
 };
 
-// Channel 0 of the reference render of pixels [0, w) x [0, h) at scale 1 from the origin.
+// Channel 0 of the render of pixels [0, w) x [0, h) at scale 1 from the origin, by the fast
+// engine (the default one; src/fast_engine_test.cpp pins it to the reference evaluator).
 std::vector<float> render_channel0(const Model& model, const EvalParams& params, int w, int h);
 
 // Channel 0 of an image as a plain vector.

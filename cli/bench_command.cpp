@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// lrpnoise bench MODEL.lrp: render throughput of an engine into memory, against the machine's
+// measured FMA roof; the last line of output is one JSON object.
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "commands.h"
+#include "fast_engine.h"
+#include "lrp.h"
+#include "tile_kernels.h"
+
+namespace lrp::cli {
+
+namespace {
+
+// Peak single-precision FMA rate of the machine, GFLOP/s (2 flops per FMA), all threads: many
+// independent FMA chains in the widest ISA the kernels use (256 floats: 16 AVX-512 registers,
+// enough chains to hide the FMA latency on two ports).
+__attribute__((target_clones("avx512f", "arch=haswell", "default"))) float fma_chains(long iters) {
+    float a[256], b = 1.0000001f, c = 1e-9f;
+    for (int i = 0; i < 256; ++i) a[i] = float(i) * 1e-3f;
+    for (long it = 0; it < iters; ++it)
+        for (int i = 0; i < 256; ++i) a[i] = std::fma(a[i], b, c);
+    float s = 0;
+    for (float v : a) s += v;
+    return s;
+}
+
+double peak_gflops(int threads) {
+    const long iters = 1000000;
+    volatile float sink = 0;
+    auto t0 = std::chrono::steady_clock::now();
+    tbb::task_arena(threads).execute([&] {
+        tbb::parallel_for(0, threads, [&](int) { sink = sink + fma_chains(iters); },
+                          tbb::simple_partitioner());
+    });
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return 2.0 * 256.0 * double(iters) * threads / s / 1e9;
+}
+
+}  // namespace
+
+void add_bench(CLI::App& app, BenchArgs& a) {
+    CLI::App* c = app.add_subcommand("bench", "Measure render speed (prints a JSON line last)");
+    c->add_option("model", a.model, "Model file (.lrp)")->required();
+    c->add_option("--size", a.size, "Frame size WxH")->capture_default_str();
+    c->add_option("--engine", a.engine, "fast or reference")
+        ->check(CLI::IsMember({"fast", "reference"}))
+        ->capture_default_str();
+    c->add_option("--layer", a.layer, "noise | structure | structure+shift | all")
+        ->capture_default_str();
+    c->add_option("--threads", a.threads, "Worker threads (0: all cores)")
+        ->check(CLI::Range(0, 1024))
+        ->capture_default_str();
+    c->add_option("--seconds", a.seconds, "Minimum time to measure over")
+        ->check(CLI::Range(0.1, 600.0))
+        ->capture_default_str();
+}
+
+int run_bench(const BenchArgs& a) {
+    long long w = 0, h = 0;
+    if (!parse_size(a.size, w, h) || w < 1 || h < 1 || w > 16384 || h > 16384)
+        return report_error("--size \"" + a.size + "\" is not WxH with sides in 1..16384");
+    View view;
+    if (!parse_layer(a.layer, view.params.layer))
+        return report_error("--layer \"" + a.layer + "\" is not one of noise, structure, structure+shift, all");
+    Model model;
+    std::string error;
+    if (!read_model(a.model, model, error)) return report_error(error);
+    view.params.seed = model.seed;
+    const int threads = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
+    std::vector<float> frame(size_t(w) * size_t(h) * model.output_channels());
+    tbb::task_arena arena(threads);
+    auto render = [&] {
+        arena.execute([&] {
+            if (a.engine == "reference")
+                render_reference(model, view, 0, 0, int(w), int(h), frame.data());
+            else
+                render_fast(model, view, 0, 0, int(w), int(h), frame.data());
+        });
+    };
+    render();  // warm-up (page faults, thread start)
+    int frames = 0;
+    auto t0 = std::chrono::steady_clock::now();
+    double seconds = 0;
+    do {
+        render();
+        ++frames;
+        seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    } while (seconds < a.seconds);
+    const double mpix = double(w) * double(h) * frames / seconds / 1e6;
+    const double terms = terms_per_pixel(model, view);
+    nlohmann::json j = {{"engine", a.engine},
+                        {"isa", a.engine == "fast" ? kernel_isa() : "scalar"},
+                        {"threads", threads},
+                        {"size", a.size},
+                        {"layer", a.layer},
+                        {"frames", frames},
+                        {"seconds", seconds},
+                        {"mpix_per_s", mpix},
+                        {"fps", frames / seconds},
+                        {"terms_per_pixel", terms},
+                        {"cosine_terms_per_s", mpix * 1e6 * terms},
+                        {"peak_gflops", peak_gflops(threads)}};
+    j["roof_fraction"] = j["cosine_terms_per_s"].get<double>() * 2.0 / (j["peak_gflops"].get<double>() * 1e9);
+    std::printf("%s\n", j.dump().c_str());
+    return 0;
+}
+
+}  // namespace lrp::cli

@@ -1,0 +1,293 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "fast_engine.h"
+
+#include <tbb/blocked_range2d.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "evaluate.h"
+#include "hash.h"
+#include "palette.h"
+#include "tile_kernels.h"
+#include "window.h"
+
+namespace lrp {
+
+namespace {
+
+// One axis of a tile against a grid of cells of side `side` (eq. M1): per pixel, the cell k
+// before it, the fraction t, and the two window weights.
+struct AxisGrid {
+    std::vector<int32_t> k;
+    std::vector<float> t, w_near, w_far;
+};
+
+void axis_grid(const std::vector<double>& pos, double side, AxisGrid& g) {
+    const size_t n = pos.size();
+    g.k.resize(n), g.t.resize(n), g.w_near.resize(n), g.w_far.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+        const double u = pos[i] / side - 0.5, f = std::floor(u);
+        g.k[i] = int32_t(int64_t(f));
+        g.t[i] = float(u - f);
+        window_pair(g.t[i], g.w_near[i], g.w_far[i]);
+    }
+}
+
+// The pixels of one axis that a cell touches: a run [begin, end) with per-pixel weight and offset
+// from the cell centre. Positions are monotone along a tile, so the run is contiguous.
+struct Run {
+    int begin = 0, end = 0;
+    std::vector<float> weight, offset;
+};
+
+// Pixels whose cell k or k + 1 is `cell` (k non-decreasing along the axis).
+void cell_run(const AxisGrid& g, int32_t cell, float side, Run& run) {
+    const int n = int(g.k.size());
+    int b = 0;
+    while (b < n && g.k[b] < cell - 1) ++b;
+    int e = b;
+    while (e < n && g.k[e] <= cell) ++e;
+    run.begin = b, run.end = e;
+    run.weight.resize(size_t(e - b)), run.offset.resize(size_t(e - b));
+    for (int i = b; i < e; ++i) {
+        const bool near = g.k[i] == cell;  // the cell is k (near) or k + 1 (far)
+        run.weight[i - b] = near ? g.w_near[i] : g.w_far[i];
+        run.offset[i - b] = (g.t[i] - (near ? 0.0f : 1.0f)) * side;
+    }
+}
+
+// Scratch space for one tile, reused across tiles of a thread.
+struct Scratch {
+    AxisGrid gx, gy;
+    Run rx, ry;
+    std::vector<float> phase, co, si, ar, ai, br, bi;
+    std::vector<std::vector<float>> acc;  // one per channel
+    std::vector<double> xs, ys, sx, sy;
+};
+
+// Terms of one local noise or block, accumulated into acc (eq. M1-M4 or M11): term j has
+// amplitude amp[j], frequency (fx[j], fy[j]) and phase ph[j] (cycles), on the columns/rows runs.
+void accumulate_cell(Scratch& s, float* acc, int stride, const Run& rx, const Run& ry, int terms,
+                     const float* amp, const float* fx, const float* fy, const float* ph) {
+    const int nc = rx.end - rx.begin, nr = ry.end - ry.begin;
+    if (nc <= 0 || nr <= 0 || terms <= 0) return;
+    // Columns padded to the kernel's width with zero terms (they add 0 to the slack columns).
+    const int pc = (nc + kAccumulateLanes - 1) / kAccumulateLanes * kAccumulateLanes;
+    const size_t na = size_t(terms) * pc, nb = size_t(terms) * nr;
+    s.ar.assign(na, 0.0f), s.ai.assign(na, 0.0f), s.br.resize(nb), s.bi.resize(nb);
+    // All column phasors of the cell in one call, then all row phasors.
+    s.phase.resize(std::max(na, nb)), s.co.resize(std::max(na, nb)), s.si.resize(std::max(na, nb));
+    for (int j = 0; j < terms; ++j)
+        for (int c = 0; c < nc; ++c) s.phase[size_t(j) * nc + c] = fx[j] * rx.offset[c] + ph[j];
+    phasors(s.phase.data(), s.co.data(), s.si.data(), terms * nc);
+    for (int j = 0; j < terms; ++j)
+        for (int c = 0; c < nc; ++c) {
+            const float a = amp[j] * rx.weight[c];
+            s.ar[size_t(j) * pc + c] = a * s.co[size_t(j) * nc + c];
+            s.ai[size_t(j) * pc + c] = a * s.si[size_t(j) * nc + c];
+        }
+    for (int j = 0; j < terms; ++j)
+        for (int r = 0; r < nr; ++r) s.phase[size_t(j) * nr + r] = fy[j] * ry.offset[r];
+    phasors(s.phase.data(), s.co.data(), s.si.data(), terms * nr);
+    for (int j = 0; j < terms; ++j)
+        for (int r = 0; r < nr; ++r) {
+            const size_t i = size_t(j) * nr + r;
+            s.br[i] = ry.weight[r] * s.co[i];
+            s.bi[i] = ry.weight[r] * s.si[i];
+        }
+    accumulate_terms(acc + size_t(ry.begin) * stride + rx.begin, stride, nr, pc, terms, s.ar.data(),
+                     s.ai.data(), s.br.data(), s.bi.data());
+}
+
+// Random-phase part of a channel over the tile (eq. 1), cell by cell in row-major order.
+void random_phase_tile(const Model& model, const Channel& ch, uint32_t channel, uint32_t seed,
+                       Scratch& s, float* acc, int tw, int th) {
+    const uint32_t shift = 32U - model.table_bits();
+    const float bw = model.bin_width();
+    std::vector<float> amp, fx, fy, ph;
+    for (uint32_t si = 0; si < ch.strata.size(); ++si) {
+        const Stratum& st = ch.strata[si];
+        axis_grid(s.xs, st.delta, s.gx);
+        axis_grid(s.ys, st.delta, s.gy);
+        const int32_t kx0 = s.gx.k.front(), kx1 = s.gx.k.back() + 1;
+        const int32_t ky0 = s.gy.k.front(), ky1 = s.gy.k.back() + 1;
+        amp.resize(st.count), fx.resize(st.count), fy.resize(st.count), ph.resize(st.count);
+        for (int32_t cy = ky0; cy <= ky1; ++cy) {
+            cell_run(s.gy, cy, st.delta, s.ry);
+            for (int32_t cx = kx0; cx <= kx1; ++cx) {
+                cell_run(s.gx, cx, st.delta, s.rx);
+                const uint32_t key = cell_key(seed, stratum_stream(channel, si), cx, cy);
+                for (uint32_t j = 0; j < st.count; ++j) {
+                    const uint32_t k = st.first + j;
+                    const CosineDraw d = cosine_draw(key, j);
+                    const float* f = &ch.frequency[(size_t(k) * model.table_size +
+                                                    (shift < 32U ? d.table >> shift : 0U)) * 2];
+                    fx[j] = f[0] + (d.jitter_x - 0.5f) * bw;
+                    fy[j] = f[1] + (d.jitter_y - 0.5f) * bw;
+                    ph[j] = d.phase;
+                    amp[j] = ch.amplitude[k];
+                }
+                accumulate_cell(s, acc, tw, s.rx, s.ry, int(st.count), amp.data(), fx.data(),
+                                fy.data(), ph.data());
+            }
+        }
+    }
+    (void)th;
+}
+
+// n_R over the tile at positions (xs + ox, ys + oy), times the separable extra weight
+// (wx[c] wy[r]) on the sub-rectangle [c0, c1) x [r0, r1) (eq. M11, and M12 for shifted copies).
+void structure_tile(const Structure& st, uint32_t width, uint32_t height, Scratch& s, float* acc,
+                    int tw, int c0, int c1, int r0, int r1, double ox, double oy,
+                    const float* wx, const float* wy) {
+    const double bs_x = double(width) / st.blocks_x, bs_y = double(height) / st.blocks_y;
+    // Wrapped positions of the sub-rectangle; the wrap may cut it once per axis.
+    auto wrap = [](double v, double p) { return v - p * std::floor(v / p); };
+    s.sx.resize(size_t(c1 - c0)), s.sy.resize(size_t(r1 - r0));
+    for (int c = c0; c < c1; ++c) s.sx[c - c0] = wrap(s.xs[c] + ox, width);
+    for (int r = r0; r < r1; ++r) s.sy[r - r0] = wrap(s.ys[r] + oy, height);
+    // Split each axis into monotone pieces at the wrap.
+    auto pieces = [](const std::vector<double>& v) {
+        std::vector<std::pair<int, int>> out;
+        int b = 0;
+        for (int i = 1; i <= int(v.size()); ++i)
+            if (i == int(v.size()) || v[i] < v[i - 1]) out.push_back({b, i}), b = i;
+        return out;
+    };
+    AxisGrid gx, gy;
+    Run rx, ry;
+    for (auto [ya, yb] : pieces(s.sy)) {
+        std::vector<double> py(s.sy.begin() + ya, s.sy.begin() + yb);
+        axis_grid(py, bs_y, gy);
+        for (auto [xa, xb] : pieces(s.sx)) {
+            std::vector<double> px(s.sx.begin() + xa, s.sx.begin() + xb);
+            axis_grid(px, bs_x, gx);
+            for (int32_t by = gy.k.front(); by <= gy.k.back() + 1; ++by) {
+                cell_run(gy, by, float(bs_y), ry);
+                // Fold the extra weight into the run's weights: squared window times extra.
+                for (int r = 0; r < ry.end - ry.begin; ++r)
+                    ry.weight[r] = ry.weight[r] * ry.weight[r] * (wy ? wy[r0 + ya + ry.begin + r] : 1.0f);
+                ry.begin += r0 + ya, ry.end += r0 + ya;
+                const int64_t bby = ((int64_t(by) % st.blocks_y) + st.blocks_y) % st.blocks_y;
+                for (int32_t bx = gx.k.front(); bx <= gx.k.back() + 1; ++bx) {
+                    cell_run(gx, bx, float(bs_x), rx);
+                    for (int c = 0; c < rx.end - rx.begin; ++c)
+                        rx.weight[c] = rx.weight[c] * rx.weight[c] * (wx ? wx[c0 + xa + rx.begin + c] : 1.0f);
+                    rx.begin += c0 + xa, rx.end += c0 + xa;
+                    const int64_t bbx = ((int64_t(bx) % st.blocks_x) + st.blocks_x) % st.blocks_x;
+                    const float* t = &st.terms[(size_t(bby) * st.blocks_x + size_t(bbx)) * st.cosines * 4];
+                    std::vector<float> amp(st.cosines), fx(st.cosines), fy(st.cosines), ph(st.cosines);
+                    for (uint32_t j = 0; j < st.cosines; ++j)
+                        fx[j] = t[4 * j], fy[j] = t[4 * j + 1], amp[j] = t[4 * j + 2], ph[j] = t[4 * j + 3];
+                    accumulate_cell(s, acc, tw, rx, ry, int(st.cosines), amp.data(), fx.data(),
+                                    fy.data(), ph.data());
+                }
+            }
+        }
+    }
+}
+
+// Shifted n_R over the tile (eq. M12): the half-period cells, each a shifted copy on the runs it
+// touches, with the power-complementary weights of the shift grid.
+void shifted_structure_tile(const Structure& st, uint32_t width, uint32_t height, uint32_t seed,
+                            Scratch& s, float* acc, int tw) {
+    AxisGrid gx, gy;
+    axis_grid(s.xs, 0.5 * width, gx);
+    axis_grid(s.ys, 0.5 * height, gy);
+    Run rx, ry;
+    std::vector<float> wx(s.xs.size()), wy(s.ys.size());
+    for (int32_t cy = gy.k.front(); cy <= gy.k.back() + 1; ++cy) {
+        cell_run(gy, cy, 0.5f * height, ry);
+        for (int32_t cx = gx.k.front(); cx <= gx.k.back() + 1; ++cx) {
+            cell_run(gx, cx, 0.5f * width, rx);
+            if (rx.end <= rx.begin || ry.end <= ry.begin) continue;
+            const uint32_t key = cell_key(seed, kShiftStream, cx, cy);
+            const uint32_t h1 = hash_u32(key), h2 = hash_u32(h1);
+            const double ox = 0.5 * 2.0 * hash_unit(h1) * width, oy = 0.5 * 2.0 * hash_unit(h2) * height;
+            for (int c = rx.begin; c < rx.end; ++c) wx[c] = rx.weight[c - rx.begin];
+            for (int r = ry.begin; r < ry.end; ++r) wy[r] = ry.weight[r - ry.begin];
+            structure_tile(st, width, height, s, acc, tw, rx.begin, rx.end, ry.begin, ry.end, ox, oy,
+                           wx.data(), wy.data());
+        }
+    }
+}
+
+}  // namespace
+
+void render_fast(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h,
+                 float* out, int tile, const std::atomic<bool>* cancel) {
+    const uint32_t nc = model.output_channels();
+    const EvalParams& p = view.params;
+    tbb::parallel_for(
+        tbb::blocked_range2d<int>(0, h, size_t(tile), 0, w, size_t(tile)),
+        [&](const tbb::blocked_range2d<int>& range) {
+            if (cancel && cancel->load(std::memory_order_relaxed)) return;
+            thread_local Scratch s;
+            const int tx0 = range.cols().begin(), tw = range.cols().end() - tx0;
+            const int ty0 = range.rows().begin(), th = range.rows().end() - ty0;
+            s.xs.resize(size_t(tw)), s.ys.resize(size_t(th));
+            for (int c = 0; c < tw; ++c) s.xs[c] = pixel_to_texture(view.origin_x, view.scale, x0 + tx0 + c);
+            for (int r = 0; r < th; ++r) s.ys[r] = pixel_to_texture(view.origin_y, view.scale, y0 + ty0 + r);
+            const uint32_t channels = uint32_t(model.channels.size());
+            if (s.acc.size() < channels) s.acc.resize(channels);
+            // Accumulator rows with slack for the kernel's padded columns.
+            const int stride = tw + kAccumulateLanes;
+            for (uint32_t c = 0; c < channels; ++c) {
+                const Channel& ch = model.channels[c];
+                std::vector<float>& acc = s.acc[c];
+                acc.assign(size_t(stride) * th + kAccumulateLanes, 0.0f);
+                if (p.layer == Layer::Noise || p.layer == Layer::All)
+                    random_phase_tile(model, ch, c, p.seed, s, acc.data(), stride, th);
+                if (p.layer != Layer::Noise && ch.structure.present()) {
+                    if (p.turbulence > 0.0f && !model.turbulence.strata.empty()) {
+                        // Turbulence: the read position is not separable; per pixel.
+                        for (int r = 0; r < th; ++r)
+                            for (int k = 0; k < tw; ++k) {
+                                double dx, dy;
+                                turbulence_offset(model, p.seed, p.turbulence, s.xs[k], s.ys[r], dx, dy);
+                                acc[size_t(r) * stride + k] +=
+                                    p.layer == Layer::Structure
+                                        ? structure_value(ch.structure, model.input_width, model.input_height,
+                                                          s.xs[k] + dx, s.ys[r] + dy)
+                                        : shifted_structure_value(ch.structure, model.input_width,
+                                                                  model.input_height, p.seed,
+                                                                  s.xs[k] + dx, s.ys[r] + dy);
+                            }
+                    } else if (p.layer == Layer::Structure) {
+                        structure_tile(ch.structure, model.input_width, model.input_height, s, acc.data(),
+                                       stride, 0, tw, 0, th, 0.0, 0.0, nullptr, nullptr);
+                    } else {
+                        shifted_structure_tile(ch.structure, model.input_width, model.input_height, p.seed,
+                                               s, acc.data(), stride);
+                    }
+                }
+            }
+            for (int r = 0; r < th; ++r)
+                for (int k = 0; k < tw; ++k) {
+                    float* o = out + (size_t(ty0 + r) * w + size_t(tx0 + k)) * nc;
+                    const size_t i = size_t(r) * stride + k;
+                    if (model.palette.present())
+                        palette_colour(model.palette, model.channels[0].mean + s.acc[0][i],
+                                       model.channels[1].mean + s.acc[1][i], o);
+                    else
+                        for (uint32_t c = 0; c < channels; ++c) o[c] = model.channels[c].mean + s.acc[c][i];
+                }
+        },
+        tbb::simple_partitioner());
+}
+
+double terms_per_pixel(const Model& model, const View& view) {
+    const Layer layer = view.params.layer;
+    double terms = 0;
+    for (const Channel& ch : model.channels) {
+        if (layer == Layer::Noise || layer == Layer::All) terms += 4.0 * ch.amplitude.size();
+        if (layer != Layer::Noise && ch.structure.present())
+            terms += (layer == Layer::Structure ? 4.0 : 16.0) * ch.structure.cosines;
+    }
+    return terms;
+}
+
+}  // namespace lrp

@@ -1,0 +1,122 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "fast_engine.h"
+
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "analysis.h"
+#include "synthetic.h"
+#include "tile_kernels.h"
+
+namespace lrp {
+namespace {
+
+TEST(TileKernels, PhasorsMatchLibm) {
+    std::vector<float> p(20001), c(p.size()), s(p.size());
+    for (size_t i = 0; i < p.size(); ++i) p[i] = -50.0f + 0.005f * float(i) + 1e-4f * float(i % 7);
+    phasors(p.data(), c.data(), s.data(), int(p.size()));
+    double worst = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+        const double r = double(p[i]) - std::nearbyint(double(p[i]));
+        worst = std::max(worst, std::fabs(c[i] - std::cos(2 * M_PI * r)));
+        worst = std::max(worst, std::fabs(s[i] - std::sin(2 * M_PI * r)));
+    }
+    std::printf("[kernels] isa %s, phasor max error %.3g\n", kernel_isa(), worst);
+    EXPECT_LT(worst, 1e-6);
+}
+
+struct Case {
+    const char* name;
+    bool colour;
+    double r;
+};
+
+double sigma_of(const Model& m) {
+    double v = 0;
+    for (const Channel& ch : m.channels) v = std::max(v, double(ch.variance));
+    return std::sqrt(v);
+}
+
+class FastEngine : public ::testing::TestWithParam<Case> {};
+
+// Issue #5: the fast engine gives the reference's values within 1e-4 of the noise's standard
+// deviation, for every layer, grey and colour, with and without turbulence.
+TEST_P(FastEngine, MatchesTheReferenceOnEveryLayer) {
+    const Case& c = GetParam();
+    const Image im = c.colour ? test::palette_texture(128, 5)
+                              : test::filtered_noise(128, 6, 0.3, 0.08, test::oriented_bandpass);
+    AnalysisOptions opt;
+    opt.structure = c.r;
+    Model m;
+    std::string err;
+    ASSERT_TRUE(analyze(im, opt, m, err)) << err;
+    const uint32_t nc = m.output_channels();
+    const double tol = 1e-4 * sigma_of(m);
+    for (Layer layer : {Layer::Noise, Layer::Structure, Layer::StructureShift, Layer::All})
+        for (float turbulence : {0.0f, 4.0f}) {
+            View v;
+            v.origin_x = -77.25;
+            v.origin_y = 1.0e5;
+            v.scale = 0.75;
+            v.params = EvalParams{9, layer, turbulence};
+            const int w = 150, h = 90;
+            std::vector<float> ref(size_t(w) * h * nc), fast(ref.size());
+            render_reference(m, v, 0, 0, w, h, ref.data());
+            render_fast(m, v, 0, 0, w, h, fast.data());
+            double worst = 0;
+            size_t mismatched_colours = 0;
+            for (size_t i = 0; i < ref.size(); ++i) worst = std::max(worst, double(std::fabs(ref[i] - fast[i])));
+            if (c.colour) {
+                // A pixel whose index lies within float noise of a threshold may pick the
+                // neighbouring colour in one engine: count those instead of their difference.
+                worst = 0;
+                for (size_t i = 0; i < ref.size(); i += 3) {
+                    double d = 0;
+                    for (int k = 0; k < 3; ++k) d = std::max(d, double(std::fabs(ref[i + k] - fast[i + k])));
+                    if (d > 1e-2) ++mismatched_colours;
+                    else worst = std::max(worst, d);
+                }
+            }
+            std::printf("[fast] %-12s layer %d turbulence %.0f: max |fast - ref| = %.3g (tolerance "
+                        "%.3g)%s\n",
+                        c.name, int(layer), double(turbulence), worst, tol,
+                        c.colour ? (" colour flips " + std::to_string(mismatched_colours)).c_str() : "");
+            EXPECT_LE(worst, tol) << c.name << " layer " << int(layer);
+            EXPECT_LE(mismatched_colours, ref.size() / 3 / 1000);
+        }
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, FastEngine,
+                         ::testing::Values(Case{"grey_r0", false, 0.0}, Case{"grey_r03", false, 0.3},
+                                           Case{"colour_r03", true, 0.3}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(FastEngineDeterminism, RegionEqualsCropAtAnyThreadCountAndTile) {
+    const Image im = test::filtered_noise(128, 8, 0.3, 0.08, test::pink_isotropic);
+    Model m;
+    std::string err;
+    ASSERT_TRUE(analyze(im, AnalysisOptions{}, m, err)) << err;
+    View v;
+    v.params.seed = 4;
+    const int w = 200, h = 130;
+    std::vector<float> full(size_t(w) * h), region(size_t(61) * 47), one(full.size()), other(full.size());
+    render_fast(m, v, 0, 0, w, h, full.data(), 64);
+    View shifted = v;
+    shifted.origin_x = 33;
+    shifted.origin_y = 70;
+    render_fast(m, shifted, 0, 0, 61, 47, region.data(), 16);
+    for (int j = 0; j < 47; ++j)
+        for (int i = 0; i < 61; ++i)
+            ASSERT_EQ(region[size_t(j) * 61 + i], full[size_t(j + 70) * w + i + 33]) << i << "," << j;
+    tbb::task_arena single(1);
+    single.execute([&] { render_fast(m, v, 0, 0, w, h, one.data(), 32); });
+    EXPECT_EQ(one, full);
+    render_fast(m, v, 0, 0, w, h, other.data(), 40);
+    EXPECT_EQ(other, full);
+}
+
+}  // namespace
+}  // namespace lrp

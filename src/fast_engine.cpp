@@ -65,6 +65,8 @@ struct Scratch {
     Run rx, ry;
     std::vector<float> phase, co, si, ar, ai, br, bi;
     std::vector<std::vector<float>> acc;  // one per channel
+    std::vector<Run> column_runs;
+    std::vector<float> amp, fx, fy, ph;   // one block's terms
     std::vector<double> xs, ys, sx, sy;
 };
 
@@ -115,10 +117,13 @@ void random_phase_tile(const Model& model, const Channel& ch, uint32_t channel, 
         const int32_t kx0 = s.gx.k.front(), kx1 = s.gx.k.back() + 1;
         const int32_t ky0 = s.gy.k.front(), ky1 = s.gy.k.back() + 1;
         amp.resize(st.count), fx.resize(st.count), fy.resize(st.count), ph.resize(st.count);
+        // Column runs once per stratum, not once per cell row.
+        s.column_runs.resize(size_t(kx1 - kx0 + 1));
+        for (int32_t cx = kx0; cx <= kx1; ++cx) cell_run(s.gx, cx, st.delta, s.column_runs[cx - kx0]);
         for (int32_t cy = ky0; cy <= ky1; ++cy) {
             cell_run(s.gy, cy, st.delta, s.ry);
             for (int32_t cx = kx0; cx <= kx1; ++cx) {
-                cell_run(s.gx, cx, st.delta, s.rx);
+                const Run& rx = s.column_runs[cx - kx0];
                 const uint32_t key = cell_key(seed, stratum_stream(channel, si), cx, cy);
                 for (uint32_t j = 0; j < st.count; ++j) {
                     const uint32_t k = st.first + j;
@@ -130,7 +135,7 @@ void random_phase_tile(const Model& model, const Channel& ch, uint32_t channel, 
                     ph[j] = d.phase;
                     amp[j] = ch.amplitude[k];
                 }
-                accumulate_cell(s, acc, tw, s.rx, s.ry, int(st.count), amp.data(), fx.data(),
+                accumulate_cell(s, acc, tw, rx, s.ry, int(st.count), amp.data(), fx.data(),
                                 fy.data(), ph.data());
             }
         }
@@ -179,11 +184,13 @@ void structure_tile(const Structure& st, uint32_t width, uint32_t height, Scratc
                     rx.begin += c0 + xa, rx.end += c0 + xa;
                     const int64_t bbx = ((int64_t(bx) % st.blocks_x) + st.blocks_x) % st.blocks_x;
                     const float* t = &st.terms[(size_t(bby) * st.blocks_x + size_t(bbx)) * st.cosines * 4];
-                    std::vector<float> amp(st.cosines), fx(st.cosines), fy(st.cosines), ph(st.cosines);
+                    s.amp.resize(st.cosines), s.fx.resize(st.cosines), s.fy.resize(st.cosines),
+                        s.ph.resize(st.cosines);
                     for (uint32_t j = 0; j < st.cosines; ++j)
-                        fx[j] = t[4 * j], fy[j] = t[4 * j + 1], amp[j] = t[4 * j + 2], ph[j] = t[4 * j + 3];
-                    accumulate_cell(s, acc, tw, rx, ry, int(st.cosines), amp.data(), fx.data(),
-                                    fy.data(), ph.data());
+                        s.fx[j] = t[4 * j], s.fy[j] = t[4 * j + 1], s.amp[j] = t[4 * j + 2],
+                        s.ph[j] = t[4 * j + 3];
+                    accumulate_cell(s, acc, tw, rx, ry, int(st.cosines), s.amp.data(), s.fx.data(),
+                                    s.fy.data(), s.ph.data());
                 }
             }
         }

@@ -13,9 +13,8 @@
 
 #include "commands.h"
 #include "colour_spaces.h"
-#include "exr_output.h"
 #include "fast_engine.h"
-#include "preview_output.h"
+#include "image_output.h"
 #include "lrp.h"
 #include "progress.h"
 
@@ -133,11 +132,11 @@ int run_render(const RenderArgs& a) {
         deltas += (deltas.empty() ? "" : ",") + std::to_string(st.delta);
     attrs.attribute("lrp:delta", deltas);
 
-    TiledExrWriter writer;
-    if (!writer.open(a.output, int(w), int(h), names, kTile, attrs, error))
+    BandedImageWriter writer;
+    if (!writer.open_tiled_exr(a.output, int(w), int(h), names, kTile, attrs, error))
         return report_error(error);
-    PreviewWriter preview;
-    if (!a.preview.empty() && !preview.open(a.preview, int(w), int(h), nc, error))
+    BandedImageWriter preview;
+    if (!a.preview.empty() && !preview.open_preview(a.preview, int(w), int(h), nc, error))
         return report_error(error);
 
     std::signal(SIGINT, on_signal);

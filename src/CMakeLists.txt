@@ -21,7 +21,7 @@ target_link_libraries(lrp PUBLIC TBB::tbb PRIVATE PkgConfig::KISSFFT nlohmann_js
                       ZLIB::ZLIB)
 
 # lrp_imageio: reading examples and writing EXRs through OpenImageIO.
-add_library(lrp_imageio STATIC image_input.cpp exr_output.cpp colour_spaces.cpp preview_output.cpp)
+add_library(lrp_imageio STATIC image_input.cpp image_output.cpp colour_spaces.cpp)
 target_link_libraries(lrp_imageio PUBLIC lrp PkgConfig::OIIO)
 target_compile_definitions(lrp_imageio PRIVATE
   LRP_SOURCE_OCIO_CONFIG="${PROJECT_SOURCE_DIR}/data/ocio/config.ocio")

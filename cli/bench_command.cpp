@@ -82,7 +82,7 @@ int run_bench(const BenchArgs& a) {
             if (a.engine == "reference")
                 render_reference(model, view, 0, 0, int(w), int(h), frame.data());
             else
-                render_fast(model, view, 0, 0, int(w), int(h), frame.data());
+                render_fast(model, view, 0, 0, int(w), int(h), frame.data(), kFastTile);
         });
     };
     render();  // warm-up (page faults, thread start)

@@ -23,7 +23,9 @@ namespace lrp::cli {
 namespace {
 
 constexpr long long kMaxSide = 1LL << 20;  // 1048576: the largest side lrpnoise renders
-constexpr int kTile = 64;
+constexpr int kTile = 64;                 // EXR tiles
+constexpr int kBand = kFastTile;  // rows rendered (and streamed) at a time: whole EXR tile rows
+static_assert(kBand % kTile == 0, "bands hold whole rows of EXR tiles");
 
 std::atomic<bool> g_interrupted{false};
 
@@ -143,15 +145,16 @@ int run_render(const RenderArgs& a) {
     std::signal(SIGTERM, on_signal);
     Progress progress(uint64_t(w) * uint64_t(h));
     tbb::task_arena arena(threads);
-    std::vector<float> band(size_t(w) * kTile * nc), display;
-    for (long long y0 = 0; y0 < h; y0 += kTile) {
-        const int rows = int(std::min<long long>(kTile, h - y0));
+    std::vector<float> band(size_t(w) * kBand * nc), display;
+    for (long long y0 = 0; y0 < h; y0 += kBand) {
+        const int rows = int(std::min<long long>(kBand, h - y0));
         arena.execute([&] {
             if (a.engine == "reference")
                 render_reference(model, view, 0, y0, int(w), rows, band.data(), kTile,
                                  &g_interrupted);
             else
-                render_fast(model, view, 0, y0, int(w), rows, band.data(), kTile, &g_interrupted);
+                render_fast(model, view, 0, y0, int(w), rows, band.data(), kFastTile,
+                            &g_interrupted);
         });
         if (g_interrupted.load()) break;
         const size_t count = size_t(w) * size_t(rows);

@@ -62,7 +62,7 @@ void cell_run(const AxisGrid& g, int32_t cell, float side, Run& run) {
 // Scratch space for one tile, reused across tiles of a thread.
 struct Scratch {
     AxisGrid gx, gy;
-    Run rx, ry;
+    Run ry;
     std::vector<float> phase, co, si, ar, ai, br, bi;
     std::vector<std::vector<float>> acc;  // one per channel
     std::vector<Run> column_runs;
@@ -106,7 +106,7 @@ void accumulate_cell(Scratch& s, float* acc, int stride, const Run& rx, const Ru
 
 // Random-phase part of a channel over the tile (eq. 1), cell by cell in row-major order.
 void random_phase_tile(const Model& model, const Channel& ch, uint32_t channel, uint32_t seed,
-                       Scratch& s, float* acc, int tw, int th) {
+                       Scratch& s, float* acc, int stride) {
     const uint32_t shift = 32U - model.table_bits();
     const float bw = model.bin_width();
     std::vector<float> amp, fx, fy, ph;
@@ -135,12 +135,11 @@ void random_phase_tile(const Model& model, const Channel& ch, uint32_t channel, 
                     ph[j] = d.phase;
                     amp[j] = ch.amplitude[k];
                 }
-                accumulate_cell(s, acc, tw, rx, s.ry, int(st.count), amp.data(), fx.data(),
+                accumulate_cell(s, acc, stride, rx, s.ry, int(st.count), amp.data(), fx.data(),
                                 fy.data(), ph.data());
             }
         }
     }
-    (void)th;
 }
 
 // n_R over the tile at positions (xs + ox, ys + oy), times the separable extra weight
@@ -247,7 +246,7 @@ void render_fast(const Model& model, const View& view, int64_t x0, int64_t y0, i
                 std::vector<float>& acc = s.acc[c];
                 acc.assign(size_t(stride) * th + kAccumulateLanes, 0.0f);
                 if (p.layer == Layer::Noise || p.layer == Layer::All)
-                    random_phase_tile(model, ch, c, p.seed, s, acc.data(), stride, th);
+                    random_phase_tile(model, ch, c, p.seed, s, acc.data(), stride);
                 if (p.layer != Layer::Noise && ch.structure.present()) {
                     if (p.turbulence > 0.0f && !model.turbulence.strata.empty()) {
                         // Turbulence: the read position is not separable; per pixel.

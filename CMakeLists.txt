@@ -13,11 +13,13 @@ endif()
 # Optional parts. The core library, the CLI and their tests build without any of them.
 option(LRP_BUILD_TESTS "Build the test suite (GoogleTest + command tests)" ON)
 option(LRP_BUILD_BENCHMARKS "Build the Google Benchmark kernels" OFF)
+option(LRP_BUILD_OIIO_PLUGIN "Build the OpenImageIO plugin lrp.imageio.so (plugins/)" ON)
 
 # No -ffast-math anywhere, and no implicit FMA contraction: the evaluator must be reproducible
 # bit for bit (a vector loop and its scalar remainder must round alike) and mirrored in GLSL/OSL.
 # Kernels that want FMA say so with std::fma.
-add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off)
+add_compile_definitions(LRP_VERSION="${PROJECT_VERSION}")
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers -ffp-contract=off)
 
 find_package(PkgConfig REQUIRED)
 find_package(TBB REQUIRED)
@@ -38,6 +40,9 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(cli)
+if(LRP_BUILD_OIIO_PLUGIN)
+  add_subdirectory(plugins)
+endif()
 
 if(LRP_BUILD_TESTS)
   add_subdirectory(tests)

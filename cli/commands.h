@@ -8,6 +8,7 @@
 #include <string>
 
 #include "evaluate.h"
+#include "view_text.h"
 
 namespace lrp::cli {
 
@@ -53,10 +54,5 @@ int run_info(const InfoArgs& args);
 // "lrpnoise: error: MESSAGE" on stderr; returns the exit status for errors (1).
 int report_error(const std::string& message);
 
-// Strict parsers for option values; false if the text is not exactly of the form.
-bool parse_size(const std::string& text, long long& width, long long& height);
-bool parse_pair(const std::string& text, double& x, double& y);
-bool parse_layer(const std::string& text, Layer& layer);
-const char* layer_name(Layer layer);
 
 }  // namespace lrp::cli

@@ -6,7 +6,7 @@
 
 int main(int argc, char** argv) {
     CLI::App app{"lrpnoise: Local Random-Phase noise by example (Gilet et al. 2014)", "lrpnoise"};
-    app.set_version_flag("--version", "lrpnoise 0.1.0");
+    app.set_version_flag("--version", "lrpnoise " LRP_VERSION);
     app.require_subcommand(1);
     lrp::cli::AnalyzeArgs analyze;
     lrp::cli::RenderArgs render;

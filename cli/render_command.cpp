@@ -79,7 +79,7 @@ int run_render(const RenderArgs& a) {
         return report_error("--origin \"" + a.origin + "\" is not X,Y (two finite numbers)");
     if (!(a.scale > 0) || !std::isfinite(a.scale))
         return report_error("--scale must be a finite number > 0");
-    view.scale = a.scale;
+    view.scale_x = view.scale_y = a.scale;
     double reach_x = std::fabs(view.origin_x) + double(w) * a.scale;
     double reach_y = std::fabs(view.origin_y) + double(h) * a.scale;
     if (reach_x > kMaxTextureCoordinate || reach_y > kMaxTextureCoordinate)
@@ -115,7 +115,7 @@ int run_render(const RenderArgs& a) {
     attrs.attribute("colorspace", out_cs);
     attrs.attribute("lrp:colorspace", out_cs);
     attrs.attribute("lrp:ocio_config", spaces.config_path());
-    attrs.attribute("software", "lrpnoise 0.1.0");
+    attrs.attribute("software", "lrpnoise " LRP_VERSION);
     attrs.attribute("lrp:source", model.source);
     attrs.attribute("lrp:cosines", int(model.cosines));
     attrs.attribute("lrp:strata", int(model.channels[0].strata.size()));
@@ -124,7 +124,7 @@ int run_render(const RenderArgs& a) {
     attrs.attribute("lrp:seed_text", std::to_string(view.params.seed));
     attrs.attribute("lrp:origin", OIIO::TypeDesc(OIIO::TypeDesc::DOUBLE, 2),
                     std::vector<double>{view.origin_x, view.origin_y}.data());
-    attrs.attribute("lrp:scale", OIIO::TypeDesc::DOUBLE, &view.scale);
+    attrs.attribute("lrp:scale", OIIO::TypeDesc::DOUBLE, &view.scale_x);
     attrs.attribute("lrp:engine", a.engine);
     attrs.attribute("lrp:layer", layer_name(view.params.layer));
     attrs.attribute("lrp:turbulence", view.params.turbulence);

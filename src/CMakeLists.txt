@@ -9,10 +9,12 @@ add_library(lrp STATIC
   model.cpp
   model_io.cpp
   palette.cpp
+  prefilter.cpp
   render.cpp
   spectral_distance.cpp
   strata.cpp
   tile_kernels.cpp
+  view_text.cpp
   structure.cpp
   welch.cpp
   window.cpp)

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "hash.h"
+#include "prefilter.h"
 #include "palette.h"
 #include "window.h"
 
@@ -44,41 +45,50 @@ inline double wrap(double x, double period) { return x - period * std::floor(x /
 
 }  // namespace
 
-float random_phase_value(const Model& model, const Channel& ch, uint32_t channel, uint32_t seed,
-                         double x, double y) {
+float stratum_value(const Model& model, const Channel& ch, uint32_t channel, uint32_t s,
+                    uint32_t seed, double x, double y, Footprint fp) {
     const uint32_t shift = 32U - model.table_bits();
     const float bw = model.bin_width();
+    const Stratum& st = ch.strata[s];
+    const Neighbourhood nb = neighbourhood(x, y, st.delta, st.delta);
+    const GridPoint &gx = nb.gx, &gy = nb.gy;
+    const float *wx = nb.wx, *wy = nb.wy;
     float sum = 0.0f;
-    for (uint32_t s = 0; s < ch.strata.size(); ++s) {
-        const Stratum& st = ch.strata[s];
-        const Neighbourhood nb = neighbourhood(x, y, st.delta, st.delta);
-        const GridPoint &gx = nb.gx, &gy = nb.gy;
-        const float *wx = nb.wx, *wy = nb.wy;
-        for (int b = 0; b < 2; ++b)
-            for (int a = 0; a < 2; ++a) {
-                const uint32_t key = cell_key(seed, stratum_stream(channel, s),
-                                              int32_t(uint32_t(gx.k) + uint32_t(a)),
-                                              int32_t(uint32_t(gy.k) + uint32_t(b)));
-                // Offset from the cell centre, texture units: phases are relative to the centre,
-                // so precision is the same at x = 1e6 as at x = 0.
-                const float dx = (gx.t - float(a)) * st.delta, dy = (gy.t - float(b)) * st.delta;
-                float local = 0.0f;
-                for (uint32_t j = 0; j < st.count; ++j) {
-                    const uint32_t k = st.first + j;
-                    const CosineDraw d = cosine_draw(key, j);
-                    const float* f = &ch.frequency[(size_t(k) * model.table_size +
-                                                    (shift < 32U ? d.table >> shift : 0U)) * 2];
-                    const float fx = f[0] + (d.jitter_x - 0.5f) * bw;
-                    const float fy = f[1] + (d.jitter_y - 0.5f) * bw;
-                    local += ch.amplitude[k] * cos_cycles(fx * dx + fy * dy + d.phase);
-                }
-                sum += wx[a] * wy[b] * local;
+    for (int b = 0; b < 2; ++b)
+        for (int a = 0; a < 2; ++a) {
+            const uint32_t key = cell_key(seed, stratum_stream(channel, s),
+                                          int32_t(uint32_t(gx.k) + uint32_t(a)),
+                                          int32_t(uint32_t(gy.k) + uint32_t(b)));
+            // Offset from the cell centre, texture units: phases are relative to the centre,
+            // so precision is the same at x = 1e6 as at x = 0.
+            const float dx = (gx.t - float(a)) * st.delta, dy = (gy.t - float(b)) * st.delta;
+            float local = 0.0f;
+            for (uint32_t j = 0; j < st.count; ++j) {
+                const uint32_t k = st.first + j;
+                const CosineDraw d = cosine_draw(key, j);
+                const float* f = &ch.frequency[(size_t(k) * model.table_size +
+                                                (shift < 32U ? d.table >> shift : 0U)) * 2];
+                const float fx = f[0] + (d.jitter_x - 0.5f) * bw;
+                const float fy = f[1] + (d.jitter_y - 0.5f) * bw;
+                const float h = box_attenuation(fp, fx, fy);
+                if (h == 0.0f) continue;  // negligible under the footprint (M17)
+                local += ch.amplitude[k] * h * cos_cycles(fx * dx + fy * dy + d.phase);
             }
-    }
+            sum += wx[a] * wy[b] * local;
+        }
     return sum;
 }
 
-float structure_value(const Structure& st, uint32_t width, uint32_t height, double x, double y) {
+float random_phase_value(const Model& model, const Channel& ch, uint32_t channel, uint32_t seed,
+                         double x, double y, Footprint fp) {
+    float sum = 0.0f;
+    for (uint32_t s = 0; s < ch.strata.size(); ++s)
+        sum += stratum_value(model, ch, channel, s, seed, x, y, fp);
+    return sum;
+}
+
+float structure_value(const Structure& st, uint32_t width, uint32_t height, double x, double y,
+                      Footprint fp) {
     if (!st.present()) return 0.0f;
     // Blocks tile one period; a point blends the 2 x 2 nearest block centres with the squared
     // window, a partition of unity (eq. M11). Offsets are taken from each block's centre, so
@@ -95,8 +105,10 @@ float structure_value(const Structure& st, uint32_t width, uint32_t height, doub
             const float* t = &st.terms[(size_t(by) * st.blocks_x + size_t(bx)) * st.cosines * 4];
             const float dx = (gx.t - float(a)) * float(sx), dy = (gy.t - float(b)) * float(sy);
             float local = 0.0f;
-            for (uint32_t j = 0; j < st.cosines; ++j, t += 4)
-                local += t[2] * cos_cycles(t[0] * dx + t[1] * dy + t[3]);
+            for (uint32_t j = 0; j < st.cosines; ++j, t += 4) {
+                const float h = box_attenuation(fp, t[0], t[1]);
+                if (h != 0.0f) local += t[2] * h * cos_cycles(t[0] * dx + t[1] * dy + t[3]);
+            }
             const float weight = wx[a] * wy[b];
             sum += weight * weight * local;
         }
@@ -104,25 +116,27 @@ float structure_value(const Structure& st, uint32_t width, uint32_t height, doub
 }
 
 float shifted_structure_value(const Structure& st, uint32_t width, uint32_t height, uint32_t seed,
-                              double x, double y) {
+                              double x, double y, Footprint fp) {
     if (!st.present()) return 0.0f;
     // Eq. M12: x <- x + 1/2 t(floor(2 x)) in units of the period, on the grid of half-periods,
     // with t uniform in [0, 2)^2: the offset is uniform over the whole period, so every
     // frequency of n_R gets a uniform phase and copies decorrelate. Neighbouring half-cells
     // cross-fade with weights whose squares sum to 1, which keeps the variance of the copies.
-    const Neighbourhood nb = neighbourhood(x, y, 0.5 * width, 0.5 * height);
-    const GridPoint &gx = nb.gx, &gy = nb.gy;
-    const float* wx = nb.wx;
-    const float* wy = nb.wy;
+    // The fade is narrow (shift_window_pair): most points see one copy.
+    const GridPoint gx = grid_point(x, 0.5 * width), gy = grid_point(y, 0.5 * height);
+    float wx[2], wy[2];
+    shift_window_pair(gx.t, wx[0], wx[1]);
+    shift_window_pair(gy.t, wy[0], wy[1]);
     float sum = 0.0f;
     for (int b = 0; b < 2; ++b)
         for (int a = 0; a < 2; ++a) {
+            if (wx[a] == 0.0f || wy[b] == 0.0f) continue;
             const uint32_t key = cell_key(seed, kShiftStream, int32_t(uint32_t(gx.k) + uint32_t(a)),
                                           int32_t(uint32_t(gy.k) + uint32_t(b)));
             const uint32_t h1 = hash_u32(key), h2 = hash_u32(h1);
             const double tx = 2.0 * hash_unit(h1), ty = 2.0 * hash_unit(h2);
             sum += wx[a] * wy[b] *
-                   structure_value(st, width, height, x + 0.5 * tx * width, y + 0.5 * ty * height);
+                   structure_value(st, width, height, x + 0.5 * tx * width, y + 0.5 * ty * height, fp);
         }
     return sum;
 }
@@ -140,17 +154,17 @@ float evaluate_channel(const Model& model, uint32_t channel, const EvalParams& p
     const Channel& ch = model.channels[channel];
     float value = ch.mean;
     if (p.layer == Layer::Noise || p.layer == Layer::All)
-        value += random_phase_value(model, ch, channel, p.seed, x, y);
+        value += random_phase_value(model, ch, channel, p.seed, x, y, p.footprint);
     if (p.layer != Layer::Noise && ch.structure.present()) {
         // Supplement section 3: random shifting and turbulence move where n_R is read.
         double tx, ty;
         turbulence_offset(model, p.seed, p.turbulence, x, y, tx, ty);
         if (p.layer == Layer::Structure)
             value += structure_value(ch.structure, model.input_width, model.input_height, x + tx,
-                                     y + ty);
+                                     y + ty, p.footprint);
         else
             value += shifted_structure_value(ch.structure, model.input_width, model.input_height,
-                                             p.seed, x + tx, y + ty);
+                                             p.seed, x + tx, y + ty, p.footprint);
     }
     return value;
 }
@@ -161,7 +175,9 @@ void evaluate(const Model& model, const EvalParams& params, double x, double y, 
         // moves along its principal variation, inside the range the cluster showed.
         const float i = evaluate_channel(model, 0, params, x, y);
         const float v = evaluate_channel(model, 1, params, x, y);
-        palette_colour(model.palette, i, v, out);
+        // Prefiltered: the expected colour under the variance the footprint removed (M18).
+        expected_palette_colour(model.palette, i, v, params.residual_variance[0],
+                                params.residual_variance[1], out);
         return;
     }
     for (uint32_t c = 0; c < model.channels.size(); ++c)

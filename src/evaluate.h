@@ -18,10 +18,21 @@ enum class Layer {
     All,             // mean + n_R with random shifting + random-phase noise: the texture n
 };
 
+// The box a coarse pixel averages, per axis in texture units (0: point samples). Each cosine is
+// attenuated by the box's spectrum instead of being evaluated finer (eq. M17, prefilter.h).
+struct Footprint {
+    float x = 0, y = 0;
+    bool active() const { return x > 0.0f || y > 0.0f; }
+};
+
 struct EvalParams {
     uint32_t seed = 0;
     Layer layer = Layer::All;
     float turbulence = 0;  // sigma, texture units: n_R is evaluated at x + sigma n_T(x)
+    Footprint footprint;   // box prefilter of a coarse view (MIP level); none by default
+    // Per channel, the variance the footprint removes; a colour model integrates its palette over
+    // it (eq. M18). Set with prefiltered_params() (prefilter.h), never by hand.
+    float residual_variance[2] = {0, 0};
 };
 
 // Stream tags of the cell hash: distinct grids draw distinct randomness.
@@ -30,16 +41,22 @@ constexpr uint32_t kTurbulenceChannelX = 16, kTurbulenceChannelY = 17;  // as ch
 constexpr uint32_t kShiftStream = 0x40000000U;
 
 // Random-phase part of `ch` at (x, y), eq. (1), without the mean; `channel` selects its streams.
+// Stratum `stratum` of eq. (1) alone: the 2 x 2 cells around (x, y) and their cosines.
+float stratum_value(const Model& model, const Channel& ch, uint32_t channel, uint32_t stratum,
+                    uint32_t seed, double x, double y, Footprint footprint = {});
+
+// With a footprint, each cosine is attenuated by its box response (eq. M17).
 float random_phase_value(const Model& model, const Channel& ch, uint32_t channel, uint32_t seed,
-                         double x, double y);
+                         double x, double y, Footprint footprint = {});
 
 // The structure n_R at (x, y), without the mean: periodic with period (width, height).
-float structure_value(const Structure& st, uint32_t width, uint32_t height, double x, double y);
+float structure_value(const Structure& st, uint32_t width, uint32_t height, double x, double y,
+                      Footprint footprint = {});
 
 // n_R with random shifting (eq. M12): the period's half-cells each see n_R shifted by a hashed
 // offset, cross-faded with the power-complementary window.
 float shifted_structure_value(const Structure& st, uint32_t width, uint32_t height, uint32_t seed,
-                              double x, double y);
+                              double x, double y, Footprint footprint = {});
 
 // The turbulence displacement sigma * (n_T1(x), n_T2(x)) (eq. M13); zero without turbulence.
 void turbulence_offset(const Model& model, uint32_t seed, float sigma, double x, double y,

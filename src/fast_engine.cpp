@@ -11,6 +11,7 @@
 #include "evaluate.h"
 #include "hash.h"
 #include "palette.h"
+#include "prefilter.h"
 #include "tile_kernels.h"
 #include "window.h"
 
@@ -25,14 +26,18 @@ struct AxisGrid {
     std::vector<float> t, w_near, w_far;
 };
 
-void axis_grid(const std::vector<double>& pos, double side, AxisGrid& g) {
+// `shift` selects the narrow cross-fade of the shift grid (eq. M12) instead of the window.
+void axis_grid(const std::vector<double>& pos, double side, AxisGrid& g, bool shift = false) {
     const size_t n = pos.size();
     g.k.resize(n), g.t.resize(n), g.w_near.resize(n), g.w_far.resize(n);
     for (size_t i = 0; i < n; ++i) {
         const double u = pos[i] / side - 0.5, f = std::floor(u);
         g.k[i] = int32_t(int64_t(f));
         g.t[i] = float(u - f);
-        window_pair(g.t[i], g.w_near[i], g.w_far[i]);
+        if (shift)
+            shift_window_pair(g.t[i], g.w_near[i], g.w_far[i]);
+        else
+            window_pair(g.t[i], g.w_near[i], g.w_far[i]);
     }
 }
 
@@ -57,6 +62,19 @@ void cell_run(const AxisGrid& g, int32_t cell, float side, Run& run) {
         run.weight[i - b] = near ? g.w_near[i] : g.w_far[i];
         run.offset[i - b] = (g.t[i] - (near ? 0.0f : 1.0f)) * side;
     }
+}
+
+// Drops the pixels of zero weight at the ends of a run (the shift grid's plateaus); weights
+// rise then fall along a run, so zeros only sit at its ends.
+void trim_run(Run& run) {
+    int b = 0, e = run.end - run.begin;
+    while (b < e && run.weight[b] == 0.0f) ++b;
+    while (e > b && run.weight[e - 1] == 0.0f) --e;
+    run.weight.erase(run.weight.begin() + e, run.weight.end());
+    run.weight.erase(run.weight.begin(), run.weight.begin() + b);
+    run.offset.erase(run.offset.begin() + e, run.offset.end());
+    run.offset.erase(run.offset.begin(), run.offset.begin() + b);
+    run.end = run.begin + e, run.begin += b;
 }
 
 // Scratch space for one tile, reused across tiles of a thread.
@@ -105,13 +123,26 @@ void accumulate_cell(Scratch& s, float* acc, int stride, const Run& rx, const Ru
 }
 
 // Random-phase part of a channel over the tile (eq. 1), cell by cell in row-major order.
+// Cells or blocks smaller than this many pixels are evaluated per pixel.
+constexpr double kPerPixelCells = 0.5;
+
 void random_phase_tile(const Model& model, const Channel& ch, uint32_t channel, uint32_t seed,
-                       Scratch& s, float* acc, int stride) {
+                       Footprint fp, double pixel, Scratch& s, float* acc, int stride) {
     const uint32_t shift = 32U - model.table_bits();
     const float bw = model.bin_width();
     std::vector<float> amp, fx, fy, ph;
+    const int tw = int(s.xs.size()), th = int(s.ys.size());
     for (uint32_t si = 0; si < ch.strata.size(); ++si) {
         const Stratum& st = ch.strata[si];
+        if (st.delta < kPerPixelCells * pixel) {
+            // Cells smaller than half a pixel (coarse MIP levels): per cell, the work would grow
+            // with the cells a pixel covers; per pixel it is 2 x 2 cells, as in the reference.
+            for (int r = 0; r < th; ++r)
+                for (int c = 0; c < tw; ++c)
+                    acc[size_t(r) * stride + c] +=
+                        stratum_value(model, ch, channel, si, seed, s.xs[c], s.ys[r], fp);
+            continue;
+        }
         axis_grid(s.xs, st.delta, s.gx);
         axis_grid(s.ys, st.delta, s.gy);
         const int32_t kx0 = s.gx.k.front(), kx1 = s.gx.k.back() + 1;
@@ -125,18 +156,21 @@ void random_phase_tile(const Model& model, const Channel& ch, uint32_t channel, 
             for (int32_t cx = kx0; cx <= kx1; ++cx) {
                 const Run& rx = s.column_runs[cx - kx0];
                 const uint32_t key = cell_key(seed, stratum_stream(channel, si), cx, cy);
+                int n = 0;  // the cell's terms, those negligible under the footprint left out
                 for (uint32_t j = 0; j < st.count; ++j) {
                     const uint32_t k = st.first + j;
                     const CosineDraw d = cosine_draw(key, j);
                     const float* f = &ch.frequency[(size_t(k) * model.table_size +
                                                     (shift < 32U ? d.table >> shift : 0U)) * 2];
-                    fx[j] = f[0] + (d.jitter_x - 0.5f) * bw;
-                    fy[j] = f[1] + (d.jitter_y - 0.5f) * bw;
-                    ph[j] = d.phase;
-                    amp[j] = ch.amplitude[k];
+                    fx[n] = f[0] + (d.jitter_x - 0.5f) * bw;
+                    fy[n] = f[1] + (d.jitter_y - 0.5f) * bw;
+                    ph[n] = d.phase;
+                    const float h = box_attenuation(fp, fx[n], fy[n]);
+                    amp[n] = ch.amplitude[k] * h;
+                    n += h != 0.0f;
                 }
-                accumulate_cell(s, acc, stride, rx, s.ry, int(st.count), amp.data(), fx.data(),
-                                fy.data(), ph.data());
+                accumulate_cell(s, acc, stride, rx, s.ry, n, amp.data(), fx.data(), fy.data(),
+                                ph.data());
             }
         }
     }
@@ -144,8 +178,8 @@ void random_phase_tile(const Model& model, const Channel& ch, uint32_t channel, 
 
 // n_R over the tile at positions (xs + ox, ys + oy), times the separable extra weight
 // (wx[c] wy[r]) on the sub-rectangle [c0, c1) x [r0, r1) (eq. M11, and M12 for shifted copies).
-void structure_tile(const Structure& st, uint32_t width, uint32_t height, Scratch& s, float* acc,
-                    int tw, int c0, int c1, int r0, int r1, double ox, double oy,
+void structure_tile(const Structure& st, uint32_t width, uint32_t height, Footprint fp, Scratch& s,
+                    float* acc, int tw, int c0, int c1, int r0, int r1, double ox, double oy,
                     const float* wx, const float* wy) {
     const double bs_x = double(width) / st.blocks_x, bs_y = double(height) / st.blocks_y;
     // Wrapped positions of the sub-rectangle; the wrap may cut it once per axis.
@@ -185,11 +219,15 @@ void structure_tile(const Structure& st, uint32_t width, uint32_t height, Scratc
                     const float* t = &st.terms[(size_t(bby) * st.blocks_x + size_t(bbx)) * st.cosines * 4];
                     s.amp.resize(st.cosines), s.fx.resize(st.cosines), s.fy.resize(st.cosines),
                         s.ph.resize(st.cosines);
-                    for (uint32_t j = 0; j < st.cosines; ++j)
-                        s.fx[j] = t[4 * j], s.fy[j] = t[4 * j + 1], s.amp[j] = t[4 * j + 2],
-                        s.ph[j] = t[4 * j + 3];
-                    accumulate_cell(s, acc, tw, rx, ry, int(st.cosines), s.amp.data(), s.fx.data(),
-                                    s.fy.data(), s.ph.data());
+                    int n = 0;
+                    for (uint32_t j = 0; j < st.cosines; ++j) {
+                        const float h = box_attenuation(fp, t[4 * j], t[4 * j + 1]);
+                        s.fx[n] = t[4 * j], s.fy[n] = t[4 * j + 1], s.amp[n] = t[4 * j + 2] * h,
+                        s.ph[n] = t[4 * j + 3];
+                        n += h != 0.0f;
+                    }
+                    accumulate_cell(s, acc, tw, rx, ry, n, s.amp.data(), s.fx.data(), s.fy.data(),
+                                    s.ph.data());
                 }
             }
         }
@@ -199,90 +237,116 @@ void structure_tile(const Structure& st, uint32_t width, uint32_t height, Scratc
 // Shifted n_R over the tile (eq. M12): the half-period cells, each a shifted copy on the runs it
 // touches, with the power-complementary weights of the shift grid.
 void shifted_structure_tile(const Structure& st, uint32_t width, uint32_t height, uint32_t seed,
-                            Scratch& s, float* acc, int tw) {
+                            Footprint fp, Scratch& s, float* acc, int tw) {
     AxisGrid gx, gy;
-    axis_grid(s.xs, 0.5 * width, gx);
-    axis_grid(s.ys, 0.5 * height, gy);
+    axis_grid(s.xs, 0.5 * width, gx, true);
+    axis_grid(s.ys, 0.5 * height, gy, true);
     Run rx, ry;
     std::vector<float> wx(s.xs.size()), wy(s.ys.size());
     for (int32_t cy = gy.k.front(); cy <= gy.k.back() + 1; ++cy) {
         cell_run(gy, cy, 0.5f * height, ry);
+        trim_run(ry);
         for (int32_t cx = gx.k.front(); cx <= gx.k.back() + 1; ++cx) {
             cell_run(gx, cx, 0.5f * width, rx);
+            trim_run(rx);
             if (rx.end <= rx.begin || ry.end <= ry.begin) continue;
             const uint32_t key = cell_key(seed, kShiftStream, cx, cy);
             const uint32_t h1 = hash_u32(key), h2 = hash_u32(h1);
             const double ox = 0.5 * 2.0 * hash_unit(h1) * width, oy = 0.5 * 2.0 * hash_unit(h2) * height;
             for (int c = rx.begin; c < rx.end; ++c) wx[c] = rx.weight[c - rx.begin];
             for (int r = ry.begin; r < ry.end; ++r) wy[r] = ry.weight[r - ry.begin];
-            structure_tile(st, width, height, s, acc, tw, rx.begin, rx.end, ry.begin, ry.end, ox, oy,
-                           wx.data(), wy.data());
+            structure_tile(st, width, height, fp, s, acc, tw, rx.begin, rx.end, ry.begin, ry.end, ox,
+                           oy, wx.data(), wy.data());
         }
     }
 }
 
 }  // namespace
 
-void render_fast(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h,
-                 float* out, int tile, const std::atomic<bool>* cancel) {
+namespace {
+
+// One block in the calling thread: the work of a tile of render_fast.
+void fast_block(const Model& model, const View& view, int64_t px0, int64_t py0, int tw, int th,
+                float* out, size_t out_stride, Scratch& s) {
     const uint32_t nc = model.output_channels();
     const EvalParams& p = view.params;
+    s.xs.resize(size_t(tw)), s.ys.resize(size_t(th));
+    for (int c = 0; c < tw; ++c) s.xs[c] = pixel_to_texture(view.origin_x, view.scale_x, px0 + c);
+    for (int r = 0; r < th; ++r) s.ys[r] = pixel_to_texture(view.origin_y, view.scale_y, py0 + r);
+    const uint32_t channels = uint32_t(model.channels.size());
+    const double pixel = std::max(view.scale_x, view.scale_y);
+    if (s.acc.size() < channels) s.acc.resize(channels);
+    // Accumulator rows with slack for the kernel's padded columns.
+    const int stride = tw + kAccumulateLanes;
+    for (uint32_t c = 0; c < channels; ++c) {
+        const Channel& ch = model.channels[c];
+        std::vector<float>& acc = s.acc[c];
+        acc.assign(size_t(stride) * th + kAccumulateLanes, 0.0f);
+        if (p.layer == Layer::Noise || p.layer == Layer::All)
+            random_phase_tile(model, ch, c, p.seed, p.footprint, pixel, s, acc.data(), stride);
+        if (p.layer != Layer::Noise && ch.structure.present()) {
+            const double block = std::min(double(model.input_width) / ch.structure.blocks_x,
+                                          double(model.input_height) / ch.structure.blocks_y);
+            if ((p.turbulence > 0.0f && !model.turbulence.strata.empty()) ||
+                block < kPerPixelCells * pixel) {
+                // Turbulence: the read position is not separable; blocks smaller than half a
+                // pixel: per block the work would grow with the blocks a pixel covers. Per pixel.
+                for (int r = 0; r < th; ++r)
+                    for (int k = 0; k < tw; ++k) {
+                        double dx, dy;
+                        turbulence_offset(model, p.seed, p.turbulence, s.xs[k], s.ys[r], dx, dy);
+                        acc[size_t(r) * stride + k] +=
+                            p.layer == Layer::Structure
+                                ? structure_value(ch.structure, model.input_width, model.input_height,
+                                                  s.xs[k] + dx, s.ys[r] + dy, p.footprint)
+                                : shifted_structure_value(ch.structure, model.input_width,
+                                                          model.input_height, p.seed, s.xs[k] + dx,
+                                                          s.ys[r] + dy, p.footprint);
+                    }
+            } else if (p.layer == Layer::Structure) {
+                structure_tile(ch.structure, model.input_width, model.input_height, p.footprint, s,
+                               acc.data(), stride, 0, tw, 0, th, 0.0, 0.0, nullptr, nullptr);
+            } else {
+                shifted_structure_tile(ch.structure, model.input_width, model.input_height, p.seed,
+                                       p.footprint, s, acc.data(), stride);
+            }
+        }
+    }
+    for (int r = 0; r < th; ++r)
+        for (int k = 0; k < tw; ++k) {
+            float* o = out + size_t(r) * out_stride + size_t(k) * nc;
+            const size_t i = size_t(r) * stride + k;
+            if (model.palette.present())
+                expected_palette_colour(model.palette, model.channels[0].mean + s.acc[0][i],
+                                        model.channels[1].mean + s.acc[1][i], p.residual_variance[0],
+                                        p.residual_variance[1], o);
+            else
+                for (uint32_t c = 0; c < channels; ++c) o[c] = model.channels[c].mean + s.acc[c][i];
+        }
+}
+
+}  // namespace
+
+void render_fast(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h,
+                 float* out, int tile, const std::atomic<bool>* cancel) {
+    const size_t row = size_t(w) * model.output_channels();
     tbb::parallel_for(
         tbb::blocked_range2d<int>(0, h, size_t(tile), 0, w, size_t(tile)),
         [&](const tbb::blocked_range2d<int>& range) {
             if (cancel && cancel->load(std::memory_order_relaxed)) return;
             thread_local Scratch s;
-            const int tx0 = range.cols().begin(), tw = range.cols().end() - tx0;
-            const int ty0 = range.rows().begin(), th = range.rows().end() - ty0;
-            s.xs.resize(size_t(tw)), s.ys.resize(size_t(th));
-            for (int c = 0; c < tw; ++c) s.xs[c] = pixel_to_texture(view.origin_x, view.scale, x0 + tx0 + c);
-            for (int r = 0; r < th; ++r) s.ys[r] = pixel_to_texture(view.origin_y, view.scale, y0 + ty0 + r);
-            const uint32_t channels = uint32_t(model.channels.size());
-            if (s.acc.size() < channels) s.acc.resize(channels);
-            // Accumulator rows with slack for the kernel's padded columns.
-            const int stride = tw + kAccumulateLanes;
-            for (uint32_t c = 0; c < channels; ++c) {
-                const Channel& ch = model.channels[c];
-                std::vector<float>& acc = s.acc[c];
-                acc.assign(size_t(stride) * th + kAccumulateLanes, 0.0f);
-                if (p.layer == Layer::Noise || p.layer == Layer::All)
-                    random_phase_tile(model, ch, c, p.seed, s, acc.data(), stride);
-                if (p.layer != Layer::Noise && ch.structure.present()) {
-                    if (p.turbulence > 0.0f && !model.turbulence.strata.empty()) {
-                        // Turbulence: the read position is not separable; per pixel.
-                        for (int r = 0; r < th; ++r)
-                            for (int k = 0; k < tw; ++k) {
-                                double dx, dy;
-                                turbulence_offset(model, p.seed, p.turbulence, s.xs[k], s.ys[r], dx, dy);
-                                acc[size_t(r) * stride + k] +=
-                                    p.layer == Layer::Structure
-                                        ? structure_value(ch.structure, model.input_width, model.input_height,
-                                                          s.xs[k] + dx, s.ys[r] + dy)
-                                        : shifted_structure_value(ch.structure, model.input_width,
-                                                                  model.input_height, p.seed,
-                                                                  s.xs[k] + dx, s.ys[r] + dy);
-                            }
-                    } else if (p.layer == Layer::Structure) {
-                        structure_tile(ch.structure, model.input_width, model.input_height, s, acc.data(),
-                                       stride, 0, tw, 0, th, 0.0, 0.0, nullptr, nullptr);
-                    } else {
-                        shifted_structure_tile(ch.structure, model.input_width, model.input_height, p.seed,
-                                               s, acc.data(), stride);
-                    }
-                }
-            }
-            for (int r = 0; r < th; ++r)
-                for (int k = 0; k < tw; ++k) {
-                    float* o = out + (size_t(ty0 + r) * w + size_t(tx0 + k)) * nc;
-                    const size_t i = size_t(r) * stride + k;
-                    if (model.palette.present())
-                        palette_colour(model.palette, model.channels[0].mean + s.acc[0][i],
-                                       model.channels[1].mean + s.acc[1][i], o);
-                    else
-                        for (uint32_t c = 0; c < channels; ++c) o[c] = model.channels[c].mean + s.acc[c][i];
-                }
+            const int tx0 = range.cols().begin(), ty0 = range.rows().begin();
+            fast_block(model, view, x0 + tx0, y0 + ty0, range.cols().end() - tx0,
+                       range.rows().end() - ty0,
+                       out + size_t(ty0) * row + size_t(tx0) * model.output_channels(), row, s);
         },
         tbb::simple_partitioner());
+}
+
+void render_fast_block(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h,
+                       float* out, size_t out_stride) {
+    thread_local Scratch s;
+    fast_block(model, view, x0, y0, w, h, out, out_stride, s);
 }
 
 double terms_per_pixel(const Model& model, const View& view) {
@@ -291,7 +355,10 @@ double terms_per_pixel(const Model& model, const View& view) {
     for (const Channel& ch : model.channels) {
         if (layer == Layer::Noise || layer == Layer::All) terms += 4.0 * ch.amplitude.size();
         if (layer != Layer::Noise && ch.structure.present())
-            terms += (layer == Layer::Structure ? 4.0 : 16.0) * ch.structure.cosines;
+            // Shifted: 2 x 2 blocks in (1 + kShiftTransition)^2 copies on average.
+            terms += (layer == Layer::Structure ? 4.0
+                                                : 4.0 * (1.0 + kShiftTransition) * (1.0 + kShiftTransition)) *
+                     ch.structure.cosines;
     }
     return terms;
 }

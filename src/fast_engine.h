@@ -26,6 +26,12 @@ constexpr int kFastTile = 256;
 void render_fast(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h,
                  float* out, int tile = kFastTile, const std::atomic<bool>* cancel = nullptr);
 
+// One block of pixels [x0, x0 + w) x [y0, y0 + h) of `view` in the calling thread, no TBB:
+// for hosts that bring their own threads (the OIIO plugin's tiles). Row stride `out_stride`
+// floats. The same values as render_fast for every pixel, whatever the block.
+void render_fast_block(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h,
+                       float* out, size_t out_stride);
+
 // Cosine terms per pixel the fast engine evaluates for `view` (for the benchmark's terms/s).
 double terms_per_pixel(const Model& model, const View& view);
 

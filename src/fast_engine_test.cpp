@@ -60,7 +60,7 @@ TEST_P(FastEngine, MatchesTheReferenceOnEveryLayer) {
             View v;
             v.origin_x = -77.25;
             v.origin_y = 1.0e5;
-            v.scale = 0.75;
+            v.scale_x = v.scale_y = 0.75;
             v.params = EvalParams{9, layer, turbulence};
             const int w = 150, h = 90;
             std::vector<float> ref(size_t(w) * h * nc), fast(ref.size());

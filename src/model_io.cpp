@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -239,6 +240,13 @@ std::string encode_model(const Model& m) {
     put_u32(out, crc_of(body.data(), body.size()));
     out += body;
     return out;
+}
+
+std::string model_identity(const Model& model) {
+    const std::string bytes = encode_model(model);
+    char hex[9];
+    std::snprintf(hex, sizeof hex, "%08x", unsigned(crc_of(bytes.data() + kPrologue, bytes.size() - kPrologue)));
+    return hex;
 }
 
 bool decode_model(const std::string& bytes, Model& model, std::string& error) {

@@ -17,6 +17,10 @@ std::string encode_model(const Model& model);
 bool decode_model(const std::string& bytes, Model& model, std::string& error);
 
 // File wrappers: errors are "PATH: what is wrong". write_model writes then renames.
+// The model's identity: CRC-32 of its encoding, 8 hex digits (the checksum a file of this format
+// version stores). Two models with the same identity render the same texture.
+std::string model_identity(const Model& model);
+
 bool read_model(const std::string& path, Model& model, std::string& error);
 bool write_model(const std::string& path, const Model& model, std::string& error);
 

@@ -237,4 +237,44 @@ void palette_colour(const Palette& p, float i, float v, float rgb[3]) {
     for (int j = 0; j < 3; ++j) rgb[j] = p.colour[3 * k + j] + c * p.variation[3 * k + j];
 }
 
+namespace {
+
+double normal_cdf(double z) { return 0.5 * std::erfc(-z * 0.70710678118654752440); }
+double normal_pdf(double z) { return 0.39894228040143267794 * std::exp(-0.5 * z * z); }
+
+// E[clamp(X, a, b)] for X ~ N(mu, sd^2), sd > 0: a P(X < a) + b P(X > b) + the truncated mean.
+double expected_clamp(double mu, double sd, double a, double b) {
+    const double za = (a - mu) / sd, zb = (b - mu) / sd;
+    const double pa = normal_cdf(za), pb = normal_cdf(zb);
+    return a * pa + b * (1.0 - pb) + mu * (pb - pa) + sd * (normal_pdf(za) - normal_pdf(zb));
+}
+
+}  // namespace
+
+void expected_palette_colour(const Palette& p, float i, float v, float var_i, float var_v,
+                             float rgb[3]) {
+    if (!(var_i > 0.0f) && !(var_v > 0.0f)) {
+        palette_colour(p, i, v, rgb);
+        return;
+    }
+    const double sd_i = std::sqrt(std::max(var_i, 0.0f)), sd_v = std::sqrt(std::max(var_v, 0.0f));
+    double acc[3] = {0, 0, 0};
+    double below = 0;  // P(I <= threshold k - 1)
+    const size_t colours = p.threshold.size() + 1;
+    for (size_t k = 0; k < colours; ++k) {
+        // Colour k shows for I in (t_{k-1}, t_k] (palette_colour counts thresholds below I).
+        double upto = 1.0;
+        if (k < p.threshold.size())
+            upto = sd_i > 0 ? normal_cdf((p.threshold[k] - i) / sd_i) : (i <= p.threshold[k] ? 1.0 : 0.0);
+        const double share = std::max(upto - below, 0.0);
+        below = std::max(below, upto);
+        if (share <= 0) continue;
+        const double c = sd_v > 0 ? expected_clamp(v, sd_v, p.v_min[k], p.v_max[k])
+                                  : std::min(std::max(double(v), double(p.v_min[k])), double(p.v_max[k]));
+        for (int j = 0; j < 3; ++j) acc[j] += share * (p.colour[3 * k + j] + c * p.variation[3 * k + j]);
+    }
+    for (int j = 0; j < 3; ++j) rgb[j] = float(acc[j]);
+}
+
 }  // namespace lrp
+

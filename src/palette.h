@@ -37,4 +37,11 @@ PaletteSplit split_palette(const Image& image, uint32_t colours);
 // thresholds below i.
 void palette_colour(const Palette& palette, float i, float v, float rgb[3]);
 
+// The expected palette colour when the index and the coordinate are Gaussian, I ~ N(i, var_i)
+// and v ~ N(v, var_v), independent (eq. M18): what a prefiltered texel shows, the mean colour of
+// the detail its footprint averages away instead of one palette colour. Equals palette_colour()
+// when both variances are 0.
+void expected_palette_colour(const Palette& palette, float i, float v, float var_i, float var_v,
+                             float rgb[3]);
+
 }  // namespace lrp

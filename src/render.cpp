@@ -16,9 +16,9 @@ void render_reference(const Model& model, const View& view, int64_t x0, int64_t 
         [&](const tbb::blocked_range2d<int>& r) {
             if (cancel && cancel->load(std::memory_order_relaxed)) return;
             for (int j = r.rows().begin(); j < r.rows().end(); ++j) {
-                const double y = pixel_to_texture(view.origin_y, view.scale, y0 + j);
+                const double y = pixel_to_texture(view.origin_y, view.scale_y, y0 + j);
                 for (int i = r.cols().begin(); i < r.cols().end(); ++i) {
-                    const double x = pixel_to_texture(view.origin_x, view.scale, x0 + i);
+                    const double x = pixel_to_texture(view.origin_x, view.scale_x, x0 + i);
                     evaluate(model, view.params, x, y, out + (size_t(j) * w + i) * nc);
                 }
             }

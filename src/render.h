@@ -11,10 +11,10 @@
 
 namespace lrp {
 
-// Pixel (i, j) of a view shows the texture at origin + (i + 0.5, j + 0.5) * scale.
+// Pixel (i, j) of a view shows the texture at origin + ((i + 0.5) scale_x, (j + 0.5) scale_y).
 struct View {
     double origin_x = 0, origin_y = 0;
-    double scale = 1;   // texture units per pixel
+    double scale_x = 1, scale_y = 1;  // texture units per pixel, per axis
     EvalParams params;  // seed, layer, turbulence
 };
 

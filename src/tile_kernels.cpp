@@ -16,8 +16,14 @@ void phasors(const float* p, float* co, float* si, int n) {
         const float t = 6.28318530717958647692f * (r - 0.25f * q);
         const float t2 = t * t;
         // Taylor to t^9 / t^8 on |t| <= pi/4: error below 4e-9 before rounding.
-        const float s = t * (1.0f + t2 * (-1.0f / 6 + t2 * (1.0f / 120 + t2 * (-1.0f / 5040 + t2 * (1.0f / 362880)))));
-        const float c = 1.0f + t2 * (-0.5f + t2 * (1.0f / 24 + t2 * (-1.0f / 720 + t2 * (1.0f / 40320))));
+        // Horner steps as explicit FMAs: half the instructions, and every clone rounds alike.
+        const float s = t * std::fma(t2, std::fma(t2, std::fma(t2, std::fma(t2, 1.0f / 362880, -1.0f / 5040),
+                                                               1.0f / 120),
+                                                  -1.0f / 6),
+                                     1.0f);
+        const float c = std::fma(t2, std::fma(t2, std::fma(t2, std::fma(t2, 1.0f / 40320, -1.0f / 720), 1.0f / 24),
+                                              -0.5f),
+                                 1.0f);
         // Rotate by q quarter turns (q in -2..2).
         const int k = int(q) & 3;
         const float cq = k == 0 ? c : k == 1 ? -s : k == 2 ? -c : s;

@@ -32,6 +32,23 @@ inline void window_pair(float t, float& near_w, float& far_w) {
     far_w = std::cos(theta);
 }
 
+// The cross-fade of random shifting (eq. M12, docs/method.md): the window pair squeezed into a
+// transition of kShiftTransition cells centred on the border between two shift cells (t = 1/2),
+// weight 1 / 0 elsewhere. The supplement switches copies hard at the border; a narrow
+// power-complementary fade hides that seam while most of each cell shows one copy, crisp (a
+// fade over the whole cell would ghost 2 x 2 copies nearly everywhere, at 4x the cost).
+constexpr float kShiftTransition = 0.25f;
+inline void shift_window_pair(float t, float& near_w, float& far_w) {
+    const float s = (t - 0.5f) * (1.0f / kShiftTransition) + 0.5f;
+    if (s <= 0.0f) {
+        near_w = 1.0f, far_w = 0.0f;
+    } else if (s >= 1.0f) {
+        near_w = 0.0f, far_w = 1.0f;
+    } else {
+        window_pair(s, near_w, far_w);
+    }
+}
+
 // Integral of window_1d over [-1, 1] (in cells), computed once by the midpoint rule; it sets the
 // window's equivalent bandwidth and with it Delta (docs/method.md, eq. M5).
 double window_integral();

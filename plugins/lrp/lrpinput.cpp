@@ -1,0 +1,375 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// lrp.imageio: an lrpnoise model read by OpenImageIO as a tiled, MIP-mapped procedural image
+// (docs/plugin.md). `model.lrp?RES=WxH&TILE=N&SEED=N&SCALE=S&ORIGIN=X,Y&LAYER=L&TURBULENCE=T`
+// selects the view; every tile is computed on demand by the fast engine, nothing is stored.
+//
+// A good guest: every OIIO program loads every plugin on its search path, so loading computes
+// and allocates nothing; nothing is printed; no exception crosses into the host (each entry point
+// catches and reports through errorfmt); the state a tile read uses is immutable after open(),
+// so tiles are computed concurrently without locks.
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+#include <OpenImageIO/strutil.h>
+
+#include <algorithm>
+#include <cstring>
+#include <exception>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "fast_engine.h"
+#include "model_io.h"
+#include "prefilter.h"
+#include "render.h"
+#include "view_text.h"
+
+OIIO_PLUGIN_NAMESPACE_BEGIN
+
+namespace {
+
+// Limits of the REST arguments (docs/plugin.md).
+constexpr long long kMaxResolution = 1048576;  // 2^20 per axis
+constexpr long long kMaxTile = 4096;
+
+// The view a file name selects, before the model is read.
+struct Arguments {
+    long long width = 4096, height = 4096;
+    long long tile = 64;
+    long long seed = -1;  // -1: the model's default seed
+    double scale = 1, origin_x = 0, origin_y = 0;
+    lrp::Layer layer = lrp::Layer::All;
+    double turbulence = 0;
+};
+
+// REST arguments into `args`; false with `error` naming the key and what is wrong with it.
+bool parse_arguments(const std::map<std::string, std::string>& rest, Arguments& args,
+                     std::string& error) {
+    for (const auto& [key_text, value] : rest) {
+        const std::string key = Strutil::upper(key_text);
+        auto bad = [&](const char* expected) {
+            error = Strutil::fmt::format("{}={} is not {}", key_text, value, expected);
+            return false;
+        };
+        if (key == "RES") {
+            if (!lrp::parse_size(value, args.width, args.height) || args.width < 1 ||
+                args.height < 1 || args.width > kMaxResolution || args.height > kMaxResolution)
+                return bad("WxH with 1 <= W, H <= 1048576");
+        } else if (key == "TILE") {
+            if (!lrp::parse_int(value, args.tile) || args.tile < 1 || args.tile > kMaxTile)
+                return bad("a tile size in 1..4096");
+        } else if (key == "SEED") {
+            if (!lrp::parse_int(value, args.seed) || args.seed > 4294967295LL)
+                return bad("a seed in 0..4294967295");
+        } else if (key == "SCALE") {
+            if (!lrp::parse_double(value, args.scale) || !(args.scale > 0))
+                return bad("a number > 0 (texture units per pixel)");
+        } else if (key == "ORIGIN") {
+            if (!lrp::parse_pair(value, args.origin_x, args.origin_y)) return bad("X,Y");
+        } else if (key == "LAYER") {
+            if (!lrp::parse_layer(value, args.layer))
+                return bad("one of noise, structure, structure+shift, all");
+        } else if (key == "TURBULENCE") {
+            if (!lrp::parse_double(value, args.turbulence) || args.turbulence < 0)
+                return bad("a number >= 0");
+        } else {
+            error = "unknown argument \"" + key_text +
+                    "\" (known: RES, TILE, SEED, SCALE, ORIGIN, LAYER, TURBULENCE)";
+            return false;
+        }
+    }
+    const double reach = std::max(std::fabs(args.origin_x) + double(args.width) * args.scale,
+                                  std::fabs(args.origin_y) + double(args.height) * args.scale);
+    if (!(reach <= lrp::kMaxTextureCoordinate)) {
+        error = "ORIGIN and SCALE reach texture coordinates beyond 1e9";
+        return false;
+    }
+    return true;
+}
+
+// True if the file starts like a model (the 8-byte magic of docs/model-format.md).
+bool has_model_magic(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    char magic[8] = {};
+    return in.read(magic, 8) && std::memcmp(magic, "LRPNOISE", 8) == 0;
+}
+
+}  // namespace
+
+class LrpInput final : public ImageInput {
+public:
+    LrpInput() = default;
+    ~LrpInput() override = default;
+    const char* format_name() const override { return "lrp"; }
+    // Procedural once a view is open. Not before: oiiotool 2.4 asks a fresh reader, and aborts
+    // when a procedural input then fails to open (a non-procedural one gets a clean error).
+    int supports(string_view feature) const override {
+        return feature == "procedural" && !m_levels.empty();
+    }
+    bool valid_file(const std::string& filename) const override;
+    bool open(const std::string& name, ImageSpec& newspec) override;
+    bool open(const std::string& name, ImageSpec& newspec, const ImageSpec& config) override {
+        return open(name, newspec);
+    }
+    bool close() override;
+    int current_subimage() const override { return 0; }
+    int current_miplevel() const override { return m_level; }
+    bool seek_subimage(int subimage, int miplevel) override;
+    ImageSpec spec(int subimage, int miplevel) override;
+    ImageSpec spec_dimensions(int subimage, int miplevel) override;
+    bool read_native_scanline(int subimage, int miplevel, int y, int z, void* data) override;
+    bool read_native_scanlines(int subimage, int miplevel, int ybegin, int yend, int z,
+                               void* data) override;
+    bool read_native_tile(int subimage, int miplevel, int x, int y, int z, void* data) override;
+    bool read_native_tiles(int subimage, int miplevel, int xbegin, int xend, int ybegin, int yend,
+                           int zbegin, int zend, void* data) override;
+
+private:
+    // One MIP level: its spec and the view that maps its pixels to texture space.
+    struct Level {
+        ImageSpec spec;
+        lrp::View view;
+    };
+    lrp::Model m_model;
+    std::vector<Level> m_levels;
+    int m_level = 0;
+
+    bool open_impl(const std::string& name, ImageSpec& newspec);
+    bool valid_level(int subimage, int miplevel);
+    // Pixels [x0, x1) x [y0, y1) of a level, row stride `stride` floats; inside the level.
+    void compute(int miplevel, int x0, int x1, int y0, int y1, float* out, size_t stride) const;
+};
+
+bool LrpInput::valid_file(const std::string& filename) const {
+    try {
+        std::string path;
+        std::map<std::string, std::string> rest;
+        if (!Strutil::get_rest_arguments(filename, path, rest)) return false;
+        return has_model_magic(path);
+    } catch (...) {
+        return false;
+    }
+}
+
+bool LrpInput::open(const std::string& name, ImageSpec& newspec) {
+    try {
+        if (open_impl(name, newspec)) return true;
+    } catch (const std::exception& e) {
+        errorfmt("lrp: {}: {}", name, e.what());
+    } catch (...) {
+        errorfmt("lrp: {}: unexpected failure", name);
+    }
+    close();
+    return false;
+}
+
+bool LrpInput::open_impl(const std::string& name, ImageSpec& newspec) {
+    close();
+    std::string path, error;
+    std::map<std::string, std::string> rest;
+    if (!Strutil::get_rest_arguments(name, path, rest)) {
+        errorfmt("lrp: {}: malformed arguments after '?' (expected KEY=VALUE&KEY=VALUE)", name);
+        return false;
+    }
+    Arguments args;
+    if (!parse_arguments(rest, args, error)) {
+        errorfmt("lrp: {}: {}", name, error);
+        return false;
+    }
+    if (!lrp::read_model(path, m_model, error)) {
+        errorfmt("lrp: {}", error);
+        return false;
+    }
+
+    lrp::View base;
+    base.origin_x = args.origin_x, base.origin_y = args.origin_y;
+    base.scale_x = base.scale_y = args.scale;
+    base.params.seed = args.seed >= 0 ? uint32_t(args.seed) : m_model.seed;
+    base.params.layer = args.layer;
+    base.params.turbulence = float(args.turbulence);
+
+    const std::vector<std::string> names = m_model.output_names();
+    const std::string identity = lrp::model_identity(m_model);
+    // MIP levels down to 1 x 1, each axis halved (rounded down, at least 1) as OIIO's texture
+    // system expects. Level L spans the same texture rectangle as level 0, so its pixels are
+    // W0 / W_L times wider; each is the box average of that rectangle (eq. M17).
+    int64_t w = args.width, h = args.height;
+    for (int level = 0;; ++level) {
+        Level lv;
+        ImageSpec& s = lv.spec;
+        s = ImageSpec(int(w), int(h), int(names.size()), TypeDesc::FLOAT);
+        s.tile_width = s.tile_height = int(args.tile);
+        s.tile_depth = 1;
+        s.channelnames = names;
+        s.alpha_channel = -1;
+        s.attribute("textureformat", "Plain Texture");
+        // The model's values are scene-linear (analysis converts the example; docs/colour.md).
+        s.attribute("oiio:ColorSpace", "linear");
+        s.attribute("software", "lrpnoise " LRP_VERSION);
+        s.attribute("lrp:source", m_model.source);
+        s.attribute("lrp:model", Filesystem::filename(path));
+        s.attribute("lrp:model_id", identity);
+        s.attribute("lrp:seed_text", std::to_string(base.params.seed));
+        s.attribute("lrp:layer", lrp::layer_name(base.params.layer));
+        s.attribute("lrp:turbulence", base.params.turbulence);
+        s.attribute("lrp:origin", TypeDesc(TypeDesc::DOUBLE, 2),
+                    std::vector<double>{base.origin_x, base.origin_y}.data());
+        s.attribute("lrp:scale", TypeDesc::DOUBLE, &base.scale_x);
+        s.attribute("lrp:miplevel", level);
+        lv.view = base;
+        lv.view.scale_x = base.scale_x * double(args.width) / double(w);
+        lv.view.scale_y = base.scale_y * double(args.height) / double(h);
+        m_levels.push_back(std::move(lv));
+        if (w == 1 && h == 1) break;
+        w = std::max<int64_t>(1, w / 2), h = std::max<int64_t>(1, h / 2);
+    }
+    // Level 0 is point-sampled, as `lrpnoise render`; the others average their pixel's box.
+    std::vector<lrp::Footprint> footprints(1);
+    for (size_t l = 1; l < m_levels.size(); ++l)
+        footprints.push_back({float(m_levels[l].view.scale_x), float(m_levels[l].view.scale_y)});
+    const std::vector<lrp::EvalParams> params = lrp::prefiltered_params(m_model, base.params, footprints);
+    for (size_t l = 0; l < m_levels.size(); ++l) m_levels[l].view.params = params[l];
+    m_level = 0;
+    m_spec = m_levels[0].spec;
+    newspec = m_spec;
+    return true;
+}
+
+bool LrpInput::close() {
+    m_levels.clear();
+    m_model = lrp::Model();
+    m_level = 0;
+    m_spec = ImageSpec();
+    return true;
+}
+
+bool LrpInput::valid_level(int subimage, int miplevel) {
+    if (subimage == 0 && miplevel >= 0 && miplevel < int(m_levels.size())) return true;
+    errorfmt("lrp: no subimage {} MIP level {} (this image has subimage 0, levels 0..{})", subimage,
+             miplevel, int(m_levels.size()) - 1);
+    return false;
+}
+
+bool LrpInput::seek_subimage(int subimage, int miplevel) {
+    lock_guard guard(*this);
+    if (subimage != 0 || miplevel < 0 || miplevel >= int(m_levels.size())) return false;
+    m_level = miplevel;
+    m_spec = m_levels[size_t(miplevel)].spec;
+    return true;
+}
+
+ImageSpec LrpInput::spec(int subimage, int miplevel) {
+    if (subimage != 0 || miplevel < 0 || miplevel >= int(m_levels.size())) return ImageSpec();
+    return m_levels[size_t(miplevel)].spec;
+}
+
+ImageSpec LrpInput::spec_dimensions(int subimage, int miplevel) {
+    ImageSpec s;
+    if (subimage != 0 || miplevel < 0 || miplevel >= int(m_levels.size())) return s;
+    s.copy_dimensions(m_levels[size_t(miplevel)].spec);
+    return s;
+}
+
+void LrpInput::compute(int miplevel, int x0, int x1, int y0, int y1, float* out, size_t stride) const {
+    const Level& lv = m_levels[size_t(miplevel)];
+    lrp::render_fast_block(m_model, lv.view, x0, y0, x1 - x0, y1 - y0, out, stride);
+}
+
+bool LrpInput::read_native_scanline(int subimage, int miplevel, int y, int z, void* data) {
+    return read_native_scanlines(subimage, miplevel, y, y + 1, z, data);
+}
+
+bool LrpInput::read_native_scanlines(int subimage, int miplevel, int ybegin, int yend, int z,
+                                     void* data) {
+    try {
+        if (!valid_level(subimage, miplevel)) return false;
+        const ImageSpec& s = m_levels[size_t(miplevel)].spec;
+        if (ybegin < 0 || yend > s.height || ybegin >= yend || z != 0) {
+            errorfmt("lrp: scanlines {}..{} outside level {} (height {})", ybegin, yend, miplevel,
+                     s.height);
+            return false;
+        }
+        compute(miplevel, 0, s.width, ybegin, yend, static_cast<float*>(data),
+                size_t(s.width) * s.nchannels);
+        return true;
+    } catch (const std::exception& e) {
+        errorfmt("lrp: {}", e.what());
+    } catch (...) {
+        errorfmt("lrp: unexpected failure reading scanlines");
+    }
+    return false;
+}
+
+bool LrpInput::read_native_tile(int subimage, int miplevel, int x, int y, int z, void* data) {
+    try {
+        if (!valid_level(subimage, miplevel)) return false;
+        const ImageSpec& s = m_levels[size_t(miplevel)].spec;
+        const int tw = s.tile_width, th = s.tile_height;
+        if (x < 0 || y < 0 || x >= s.width || y >= s.height || x % tw || y % th || z != 0) {
+            errorfmt("lrp: no tile at ({}, {}) in level {} ({}x{}, tiles {}x{})", x, y, miplevel,
+                     s.width, s.height, tw, th);
+            return false;
+        }
+        // A whole tile of data; pixels past the image's edge are 0.
+        float* out = static_cast<float*>(data);
+        const int x1 = std::min(x + tw, s.width), y1 = std::min(y + th, s.height);
+        if (x1 - x < tw || y1 - y < th)
+            std::fill(out, out + size_t(tw) * th * s.nchannels, 0.0f);
+        compute(miplevel, x, x1, y, y1, out, size_t(tw) * s.nchannels);
+        return true;
+    } catch (const std::exception& e) {
+        errorfmt("lrp: {}", e.what());
+    } catch (...) {
+        errorfmt("lrp: unexpected failure reading a tile");
+    }
+    return false;
+}
+
+bool LrpInput::read_native_tiles(int subimage, int miplevel, int xbegin, int xend, int ybegin,
+                                 int yend, int zbegin, int zend, void* data) {
+    try {
+        if (!valid_level(subimage, miplevel)) return false;
+        const ImageSpec& s = m_levels[size_t(miplevel)].spec;
+        // OIIO's contract: a tile-aligned block, packed; its ends either stop at the image's edge
+        // or run to the edge's tile boundary (those pixels are 0).
+        const int tw = s.tile_width, th = s.tile_height;
+        const int xlimit = (s.width + tw - 1) / tw * tw, ylimit = (s.height + th - 1) / th * th;
+        if (xbegin < 0 || ybegin < 0 || xend > xlimit || yend > ylimit || xbegin >= xend ||
+            ybegin >= yend || xbegin % tw || ybegin % th || (xend % tw && xend != s.width) ||
+            (yend % th && yend != s.height) || zbegin != 0 || zend != 1) {
+            errorfmt("lrp: tiles [{}, {}) x [{}, {}) are not a tile-aligned block of level {}", xbegin,
+                     xend, ybegin, yend, miplevel);
+            return false;
+        }
+        float* out = static_cast<float*>(data);
+        const size_t stride = size_t(xend - xbegin) * s.nchannels;
+        const int x1 = std::min(xend, s.width), y1 = std::min(yend, s.height);
+        if (x1 < xend || y1 < yend) std::fill(out, out + stride * size_t(yend - ybegin), 0.0f);
+        compute(miplevel, xbegin, x1, ybegin, y1, out, stride);
+        return true;
+    } catch (const std::exception& e) {
+        errorfmt("lrp: {}", e.what());
+    } catch (...) {
+        errorfmt("lrp: unexpected failure reading tiles");
+    }
+    return false;
+}
+
+OIIO_PLUGIN_NAMESPACE_END
+
+// The plugin's entry points: names prefixed by the format name, as OIIO's loader expects
+// (version 25 is OIIO 2.4's; a mismatch makes OIIO skip the plugin silently).
+OIIO_PLUGIN_EXPORTS_BEGIN
+OIIO_EXPORT int lrp_imageio_version = OIIO_PLUGIN_VERSION;
+OIIO_EXPORT const char* lrp_imageio_library_version() { return "lrpnoise " LRP_VERSION; }
+OIIO_EXPORT OIIO::ImageInput* lrp_input_imageio_create() {
+    try {
+        return new OIIO::LrpInput;
+    } catch (...) {
+        return nullptr;
+    }
+}
+OIIO_EXPORT const char* lrp_input_extensions[] = {"lrp", nullptr};
+OIIO_PLUGIN_EXPORTS_END

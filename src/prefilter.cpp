@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "prefilter.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace lrp {
+
+namespace {
+
+// Variance of n_R over one period, at 1024 points of the R2 low-discrepancy sequence (no lattice
+// to resonate with the block grid).
+double structure_variance(const Model& model, const Structure& s, Footprint fp) {
+    constexpr int kPoints = 1024;
+    const double a1 = 0.75487766624669276, a2 = 0.56984029099805327;
+    double sum = 0, sum2 = 0;
+    for (int n = 0; n < kPoints; ++n) {
+        const double u = 0.5 + a1 * n, v = 0.5 + a2 * n;
+        const double x = (u - std::floor(u)) * model.input_width, y = (v - std::floor(v)) * model.input_height;
+        const double value = structure_value(s, model.input_width, model.input_height, x, y, fp);
+        sum += value, sum2 += value * value;
+    }
+    const double mean = sum / kPoints;
+    return std::max(0.0, sum2 / kPoints - mean * mean);
+}
+
+// Eq. M18 for one channel; `unfiltered` is the point-sampled variance of its n_R.
+double residual_variance(const Model& model, const Channel& ch, const EvalParams& p, double unfiltered) {
+    const Footprint fp = p.footprint;
+    double var = 0;
+    if (p.layer == Layer::Noise || p.layer == Layer::All) {
+        // A random-phase cosine draws its frequency from its sub-stratum's table (the jitter is
+        // a fraction of a bin and is left out); with power-complementary windows its variance
+        // is A^2 / 2 wherever it is evaluated.
+        for (const Stratum& st : ch.strata)
+            for (uint32_t k = st.first; k < st.first + st.count; ++k) {
+                double h2 = 0;
+                for (uint32_t e = 0; e < model.table_size; ++e) {
+                    const float* f = &ch.frequency[(size_t(k) * model.table_size + e) * 2];
+                    const double h = box_attenuation(fp, f[0], f[1]);
+                    h2 += h * h;
+                }
+                const double a = ch.amplitude[k];
+                var += 0.5 * a * a * (1.0 - h2 / model.table_size);
+            }
+    }
+    const Structure& s = ch.structure;
+    if (p.layer != Layer::Noise && s.present()) {
+        // A block's cosines are fitted jointly and are far from orthogonal over it, so their
+        // A^2 / 2 overstates the variance many times. n_R is periodic: measure its variance,
+        // point-sampled and box-filtered, over one period instead (shifting moves it, keeping
+        // the variance). Where the box leaves none of its cosines, all of it is removed.
+        bool any = false;
+        for (size_t t = 0; t < s.terms.size() && !any; t += 4)
+            any = s.terms[t + 2] != 0.0f && box_attenuation(fp, s.terms[t], s.terms[t + 1]) != 0.0f;
+        var += any ? std::max(0.0, unfiltered - structure_variance(model, s, fp)) : unfiltered;
+    }
+    return var;
+}
+
+}  // namespace
+
+std::vector<EvalParams> prefiltered_params(const Model& model, const EvalParams& params,
+                                           const std::vector<Footprint>& footprints) {
+    // Only a palette needs the residual variance (a grey texel is linear in the channel: its
+    // filtered value already is the expectation); skipping it keeps opening a grey view cheap.
+    double unfiltered[2] = {0, 0};
+    const bool palette = model.palette.present();
+    for (uint32_t c = 0; palette && c < 2 && c < model.channels.size(); ++c)
+        if (model.channels[c].structure.present())
+            unfiltered[c] = structure_variance(model, model.channels[c].structure, Footprint{});
+    std::vector<EvalParams> out;
+    for (const Footprint& fp : footprints) {
+        EvalParams p = params;
+        p.footprint = fp;
+        for (uint32_t c = 0; c < 2; ++c)
+            p.residual_variance[c] =
+                fp.active() && palette && c < model.channels.size()
+                    ? float(residual_variance(model, model.channels[c], p, unfiltered[c]))
+                    : 0.0f;
+        out.push_back(p);
+    }
+    return out;
+}
+
+EvalParams prefiltered_params(const Model& model, const EvalParams& params, double wx, double wy) {
+    return prefiltered_params(model, params, {Footprint{float(wx), float(wy)}}).front();
+}
+
+}  // namespace lrp

@@ -36,6 +36,7 @@ if(LRP_BUILD_TESTS)
     fast_engine_test.cpp
     hash_test.cpp
     model_io_test.cpp
+    prefilter_test.cpp
     strata_test.cpp
     welch_test.cpp
     window_test.cpp)

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "analysis.h"
+#include "prefilter.h"
 #include "synthetic.h"
 #include "tile_kernels.h"
 
@@ -55,13 +56,18 @@ TEST_P(FastEngine, MatchesTheReferenceOnEveryLayer) {
     ASSERT_TRUE(analyze(im, opt, m, err)) << err;
     const uint32_t nc = m.output_channels();
     const double tol = 1e-4 * sigma_of(m);
+    // Point samples at 0.75 texture units per pixel, and prefiltered coarse views (MIP levels,
+    // eq. M17): at 3 units some cells are evaluated per pixel, at 40 all of them.
+    for (double scale : {0.75, 3.0, 40.0})
     for (Layer layer : {Layer::Noise, Layer::Structure, Layer::StructureShift, Layer::All})
         for (float turbulence : {0.0f, 4.0f}) {
+            if (scale > 1 && turbulence > 0) continue;
             View v;
             v.origin_x = -77.25;
             v.origin_y = 1.0e5;
-            v.scale_x = v.scale_y = 0.75;
+            v.scale_x = v.scale_y = scale;
             v.params = EvalParams{9, layer, turbulence};
+            if (scale > 1) v.params = prefiltered_params(m, v.params, scale, scale);
             const int w = 150, h = 90;
             std::vector<float> ref(size_t(w) * h * nc), fast(ref.size());
             render_reference(m, v, 0, 0, w, h, ref.data());
@@ -80,9 +86,9 @@ TEST_P(FastEngine, MatchesTheReferenceOnEveryLayer) {
                     else worst = std::max(worst, d);
                 }
             }
-            std::printf("[fast] %-12s layer %d turbulence %.0f: max |fast - ref| = %.3g (tolerance "
-                        "%.3g)%s\n",
-                        c.name, int(layer), double(turbulence), worst, tol,
+            std::printf("[fast] %-12s scale %5.2f layer %d turbulence %.0f: max |fast - ref| = %.3g "
+                        "(tolerance %.3g)%s\n",
+                        c.name, scale, int(layer), double(turbulence), worst, tol,
                         c.colour ? (" colour flips " + std::to_string(mismatched_colours)).c_str() : "");
             EXPECT_LE(worst, tol) << c.name << " layer " << int(layer);
             EXPECT_LE(mismatched_colours, ref.size() / 3 / 1000);

@@ -32,7 +32,7 @@ void BM_AccumulateTerms(benchmark::State& state) {
         ai(ar.size(), 0.25f), br(size_t(terms) * rows, 0.5f), bi(br.size(), 0.125f);
     for (auto _ : state) {
         lrp::accumulate_terms(acc.data(), cols, rows, cols, terms, ar.data(), ai.data(), br.data(),
-                              bi.data());
+                              bi.data(), rows);
         benchmark::DoNotOptimize(acc.data());
     }
     state.SetItemsProcessed(state.iterations() * int64_t(rows) * cols * terms);

@@ -81,7 +81,7 @@ void trim_run(Run& run) {
 struct Scratch {
     AxisGrid gx, gy;
     Run ry;
-    std::vector<float> phase, co, si, ar, ai, br, bi;
+    std::vector<float> wx, ox, wy, oy, ar, ai, br, bi;  // one cell's padded runs and factors
     std::vector<std::vector<float>> acc;  // one per channel
     std::vector<Run> column_runs;
     std::vector<float> amp, fx, fy, ph;   // one block's terms
@@ -94,35 +94,45 @@ void accumulate_cell(Scratch& s, float* acc, int stride, const Run& rx, const Ru
                      const float* amp, const float* fx, const float* fy, const float* ph) {
     const int nc = rx.end - rx.begin, nr = ry.end - ry.begin;
     if (nc <= 0 || nr <= 0 || terms <= 0) return;
-    // Columns padded to the kernel's width with zero terms (they add 0 to the slack columns).
-    const int pc = (nc + kAccumulateLanes - 1) / kAccumulateLanes * kAccumulateLanes;
-    const size_t na = size_t(terms) * pc, nb = size_t(terms) * nr;
-    s.ar.assign(na, 0.0f), s.ai.assign(na, 0.0f), s.br.resize(nb), s.bi.resize(nb);
-    // All column phasors of the cell in one call, then all row phasors.
-    s.phase.resize(std::max(na, nb)), s.co.resize(std::max(na, nb)), s.si.resize(std::max(na, nb));
-    for (int j = 0; j < terms; ++j)
-        for (int c = 0; c < nc; ++c) s.phase[size_t(j) * nc + c] = fx[j] * rx.offset[c] + ph[j];
-    phasors(s.phase.data(), s.co.data(), s.si.data(), terms * nc);
-    for (int j = 0; j < terms; ++j)
-        for (int c = 0; c < nc; ++c) {
-            const float a = amp[j] * rx.weight[c];
-            s.ar[size_t(j) * pc + c] = a * s.co[size_t(j) * nc + c];
-            s.ai[size_t(j) * pc + c] = a * s.si[size_t(j) * nc + c];
-        }
-    for (int j = 0; j < terms; ++j)
-        for (int r = 0; r < nr; ++r) s.phase[size_t(j) * nr + r] = fy[j] * ry.offset[r];
-    phasors(s.phase.data(), s.co.data(), s.si.data(), terms * nr);
-    for (int j = 0; j < terms; ++j)
-        for (int r = 0; r < nr; ++r) {
-            const size_t i = size_t(j) * nr + r;
-            s.br[i] = ry.weight[r] * s.co[i];
-            s.bi[i] = ry.weight[r] * s.si[i];
-        }
+    // Both runs padded to whole vectors with zero weights (their factors are 0, and the slack
+    // columns of the accumulator receive + 0).
+    auto pad = [](int n) { return (n + kAccumulateLanes - 1) / kAccumulateLanes * kAccumulateLanes; };
+    const int pc = pad(nc), pr = pad(nr);
+    s.wx.assign(size_t(pc), 0.0f), s.ox.assign(size_t(pc), 0.0f);
+    s.wy.assign(size_t(pr), 0.0f), s.oy.assign(size_t(pr), 0.0f);
+    std::copy(rx.weight.begin(), rx.weight.begin() + nc, s.wx.begin());
+    std::copy(rx.offset.begin(), rx.offset.begin() + nc, s.ox.begin());
+    std::copy(ry.weight.begin(), ry.weight.begin() + nr, s.wy.begin());
+    std::copy(ry.offset.begin(), ry.offset.begin() + nr, s.oy.begin());
+    s.ar.resize(size_t(terms) * pc), s.ai.resize(s.ar.size());
+    s.br.resize(size_t(terms) * pr), s.bi.resize(s.br.size());
+    cell_factors(terms, pc, amp, fx, ph, s.wx.data(), s.ox.data(), s.ar.data(), s.ai.data());
+    cell_factors(terms, pr, nullptr, fy, nullptr, s.wy.data(), s.oy.data(), s.br.data(), s.bi.data());
     accumulate_terms(acc + size_t(ry.begin) * stride + rx.begin, stride, nr, pc, terms, s.ar.data(),
-                     s.ai.data(), s.br.data(), s.bi.data());
+                     s.ai.data(), s.br.data(), s.bi.data(), pr);
 }
 
-// Random-phase part of a channel over the tile (eq. 1), cell by cell in row-major order.
+// A small cell evaluated directly (cell_direct), added to acc with the window weights.
+void accumulate_cell_direct(Scratch& s, float* acc, int stride, const Run& rx, const Run& ry,
+                            int terms, const float* amp, const float* fx, const float* fy,
+                            const float* ph) {
+    const int nc = rx.end - rx.begin, nr = ry.end - ry.begin;
+    if (nc <= 0 || nr <= 0 || terms <= 0) return;
+    const int n = nc * nr, pn = (n + kAccumulateLanes - 1) / kAccumulateLanes * kAccumulateLanes;
+    s.ox.assign(size_t(pn), 0.0f), s.oy.assign(size_t(pn), 0.0f), s.ar.resize(size_t(pn));
+    for (int r = 0; r < nr; ++r)
+        for (int c = 0; c < nc; ++c) s.ox[size_t(r) * nc + c] = rx.offset[c], s.oy[size_t(r) * nc + c] = ry.offset[r];
+    cell_direct(terms, pn, amp, fx, fy, ph, s.ox.data(), s.oy.data(), s.ar.data());
+    for (int r = 0; r < nr; ++r) {
+        float* row = acc + size_t(ry.begin + r) * stride + rx.begin;
+        for (int c = 0; c < nc; ++c) row[c] += rx.weight[c] * ry.weight[r] * s.ar[size_t(r) * nc + c];
+    }
+}
+
+// Cells at most this many pixels wide go through cell_direct. Decided per stratum and view,
+// never per cut cell, so a pixel's value does not depend on the tiling.
+constexpr double kDirectCellPixels = 4.0;
+
 // Cells or blocks smaller than this many pixels are evaluated per pixel.
 constexpr double kPerPixelCells = 0.5;
 
@@ -143,6 +153,7 @@ void random_phase_tile(const Model& model, const Channel& ch, uint32_t channel, 
                         stratum_value(model, ch, channel, si, seed, s.xs[c], s.ys[r], fp);
             continue;
         }
+        const bool direct = st.delta <= kDirectCellPixels * pixel;
         axis_grid(s.xs, st.delta, s.gx);
         axis_grid(s.ys, st.delta, s.gy);
         const int32_t kx0 = s.gx.k.front(), kx1 = s.gx.k.back() + 1;
@@ -156,21 +167,33 @@ void random_phase_tile(const Model& model, const Channel& ch, uint32_t channel, 
             for (int32_t cx = kx0; cx <= kx1; ++cx) {
                 const Run& rx = s.column_runs[cx - kx0];
                 const uint32_t key = cell_key(seed, stratum_stream(channel, si), cx, cy);
-                int n = 0;  // the cell's terms, those negligible under the footprint left out
+                // The cell's draws...
                 for (uint32_t j = 0; j < st.count; ++j) {
                     const uint32_t k = st.first + j;
                     const CosineDraw d = cosine_draw(key, j);
                     const float* f = &ch.frequency[(size_t(k) * model.table_size +
                                                     (shift < 32U ? d.table >> shift : 0U)) * 2];
-                    fx[n] = f[0] + (d.jitter_x - 0.5f) * bw;
-                    fy[n] = f[1] + (d.jitter_y - 0.5f) * bw;
-                    ph[n] = d.phase;
-                    const float h = box_attenuation(fp, fx[n], fy[n]);
-                    amp[n] = ch.amplitude[k] * h;
-                    n += h != 0.0f;
+                    fx[j] = f[0] + (d.jitter_x - 0.5f) * bw;
+                    fy[j] = f[1] + (d.jitter_y - 0.5f) * bw;
+                    ph[j] = d.phase;
+                    amp[j] = ch.amplitude[k];
                 }
-                accumulate_cell(s, acc, stride, rx, s.ry, n, amp.data(), fx.data(), fy.data(),
-                                ph.data());
+                // ... then, under a footprint, attenuated, the negligible ones left out.
+                int n = int(st.count);
+                if (fp.active()) {
+                    n = 0;
+                    for (uint32_t j = 0; j < st.count; ++j) {
+                        const float h = box_attenuation(fp, fx[j], fy[j]);
+                        fx[n] = fx[j], fy[n] = fy[j], ph[n] = ph[j], amp[n] = amp[j] * h;
+                        n += h != 0.0f;
+                    }
+                }
+                if (direct)
+                    accumulate_cell_direct(s, acc, stride, rx, s.ry, n, amp.data(), fx.data(), fy.data(),
+                                           ph.data());
+                else
+                    accumulate_cell(s, acc, stride, rx, s.ry, n, amp.data(), fx.data(), fy.data(),
+                                    ph.data());
             }
         }
     }

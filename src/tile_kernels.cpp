@@ -7,35 +7,86 @@
 
 namespace lrp {
 
+namespace {
+
+// cos(2 pi p), sin(2 pi p): reduction in cycles, then octant polynomials. Inlined into each
+// clone, so every caller's loop vectorises at its clone's width.
+inline void phasor(float p, float& co, float& si) {
+    // Cycles: r in [-1/2, 1/2]; octant q = round(4 r); s in [-1/8, 1/8]; theta = 2 pi s.
+    const float r = p - std::nearbyint(p);
+    const float q = std::nearbyint(4.0f * r);
+    const float t = 6.28318530717958647692f * (r - 0.25f * q);
+    const float t2 = t * t;
+    // Taylor to t^9 / t^8 on |t| <= pi/4: error below 4e-9 before rounding. Horner steps as
+    // explicit FMAs: half the instructions, and every clone rounds alike.
+    const float s = t * std::fma(t2, std::fma(t2, std::fma(t2, std::fma(t2, 1.0f / 362880, -1.0f / 5040),
+                                                           1.0f / 120),
+                                              -1.0f / 6),
+                                 1.0f);
+    const float c = std::fma(t2, std::fma(t2, std::fma(t2, std::fma(t2, 1.0f / 40320, -1.0f / 720), 1.0f / 24),
+                                          -0.5f),
+                             1.0f);
+    // Rotate by q quarter turns (q in -2..2).
+    const int k = int(q) & 3;
+    co = k == 0 ? c : k == 1 ? -s : k == 2 ? -c : s;
+    si = k == 0 ? s : k == 1 ? c : k == 2 ? -s : -c;
+}
+
+}  // namespace
+
 LRP_CLONES
 void phasors(const float* p, float* co, float* si, int n) {
-    for (int i = 0; i < n; ++i) {
-        // Cycles: r in [-1/2, 1/2]; octant q = round(4 r); s in [-1/8, 1/8]; theta = 2 pi s.
-        const float r = p[i] - std::nearbyint(p[i]);
-        const float q = std::nearbyint(4.0f * r);
-        const float t = 6.28318530717958647692f * (r - 0.25f * q);
-        const float t2 = t * t;
-        // Taylor to t^9 / t^8 on |t| <= pi/4: error below 4e-9 before rounding.
-        // Horner steps as explicit FMAs: half the instructions, and every clone rounds alike.
-        const float s = t * std::fma(t2, std::fma(t2, std::fma(t2, std::fma(t2, 1.0f / 362880, -1.0f / 5040),
-                                                               1.0f / 120),
-                                                  -1.0f / 6),
-                                     1.0f);
-        const float c = std::fma(t2, std::fma(t2, std::fma(t2, std::fma(t2, 1.0f / 40320, -1.0f / 720), 1.0f / 24),
-                                              -0.5f),
-                                 1.0f);
-        // Rotate by q quarter turns (q in -2..2).
-        const int k = int(q) & 3;
-        const float cq = k == 0 ? c : k == 1 ? -s : k == 2 ? -c : s;
-        const float sq = k == 0 ? s : k == 1 ? c : k == 2 ? -s : -c;
-        co[i] = cq;
-        si[i] = sq;
+    for (int i = 0; i < n; ++i) phasor(p[i], co[i], si[i]);
+}
+
+LRP_CLONES
+void cell_factors(int terms, int stride, const float* amp, const float* freq, const float* phase,
+                  const float* weight, const float* offset, float* re, float* im) {
+    for (int j = 0; j < terms; ++j) {
+        const float f = freq[j], a = amp ? amp[j] : 1.0f, ph = phase ? phase[j] : 0.0f;
+        float* xr = re + size_t(j) * stride;
+        float* xi = im + size_t(j) * stride;
+        // Whole vectors (stride is a multiple of the lane count): no scalar remainder.
+        if (phase)
+            for (int c = 0; c < stride; ++c) {
+                float co, si;
+                phasor(f * offset[c] + ph, co, si);
+                const float w = a * weight[c];
+                xr[c] = w * co, xi[c] = w * si;
+            }
+        else
+            for (int c = 0; c < stride; ++c) {
+                float co, si;
+                phasor(f * offset[c], co, si);
+                const float w = a * weight[c];
+                xr[c] = w * co, xi[c] = w * si;
+            }
+    }
+}
+
+LRP_CLONES
+void cell_direct(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph,
+                 const float* ox, const float* oy, float* out) {
+    // One vector of pixels at a time, its sums kept in registers across the terms.
+    constexpr int kLanes = kAccumulateLanes;
+    for (int p0 = 0; p0 < n; p0 += kLanes) {
+        float v[kLanes] = {};
+        for (int j = 0; j < terms; ++j) {
+            const float a = amp[j], f = fx[j], g = fy[j], q = ph[j];
+            // The reference's expression, term by term: a cos(2 pi (fx dx + fy dy + phi)).
+            for (int k = 0; k < kLanes; ++k) {
+                float co, si;
+                phasor(f * ox[p0 + k] + g * oy[p0 + k] + q, co, si);
+                v[k] = v[k] + a * co;
+            }
+        }
+        for (int k = 0; k < kLanes; ++k) out[p0 + k] = v[k];
     }
 }
 
 LRP_CLONES
 void accumulate_terms(float* acc, int stride, int rows, int cols, int terms, const float* ar,
-                      const float* ai, const float* br, const float* bi) {
+                      const float* ai, const float* br, const float* bi, int bstride) {
     // Register blocking: 4 rows x kLanes columns stay in registers across all terms; each term's
     // column phasors are loaded once for the 4 rows, and the 4 rows are independent FMA chains
     // (latency hidden). cols is a multiple of kLanes: callers pad the a* rows with zeros and the
@@ -55,8 +106,8 @@ void accumulate_terms(float* acc, int stride, int rows, int cols, int terms, con
                 float vr[kRows], vi[kRows];
                 for (int q = 0; q < kRows; ++q) {
                     const int r = q < nr ? r0 + q : r0;
-                    vr[q] = br[size_t(j) * rows + r];
-                    vi[q] = bi[size_t(j) * rows + r];
+                    vr[q] = br[size_t(j) * bstride + r];
+                    vi[q] = bi[size_t(j) * bstride + r];
                 }
                 for (int q = 0; q < kRows; ++q)
                     for (int k = 0; k < kLanes; ++k)

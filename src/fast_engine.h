@@ -20,8 +20,8 @@ namespace lrp {
 // ordered per pixel the same way whatever the tiling), so regions equal crops and thread counts
 // do not matter. Matches the reference within 1e-4 of the noise's standard deviation.
 // Tiles of 256 px are the default: a cell or block cut by a tile border is prepared once per tile
-// it touches. Measured on a colour J = 50, r = 0.3 model, one thread: 5.0, 7.1 and 8.1 Mpix/s
-// with tiles of 64, 128 and 256 px (docs/engine.md). The values do not depend on the tile size.
+// it touches, so larger tiles waste less (docs/engine.md). The values do not depend on the tile
+// size.
 constexpr int kFastTile = 256;
 void render_fast(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h,
                  float* out, int tile = kFastTile, const std::atomic<bool>* cancel = nullptr);

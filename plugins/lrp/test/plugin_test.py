@@ -14,6 +14,10 @@ import unittest
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
+                                "tools"))
+import colour_example  # noqa: E402
+
 LRPNOISE = PLUGIN_DIR = DATA = None
 oiio = None  # imported once OIIO_LIBRARY_PATH is set
 
@@ -40,14 +44,9 @@ class Models:
         cls.grey = os.path.join(cls.dir, "grey.lrp")
         r = run(LRPNOISE, "analyze", os.path.join(DATA, "brick.png"), "-o", cls.grey)
         assert r.returncode == 0, r.stderr
-        # A colour example from the three bundled photographs, one per channel.
-        planes = [oiio.ImageBuf(os.path.join(DATA, n)).get_pixels(oiio.FLOAT)[:, :, 0]
-                  for n in ("brick.png", "grass.png", "gravel.png")]
-        rgb = np.stack([planes[0], 0.8 * planes[1], 0.6 * planes[2]], axis=2)
-        buf = oiio.ImageBuf(oiio.ImageSpec(512, 512, 3, oiio.UINT8))
-        buf.set_pixels(oiio.ROI(0, 512, 0, 512, 0, 1, 0, 3), rgb.astype(np.float32))
+        # The colour example of the benchmarks: the bundled photographs as R, G, B.
         png = os.path.join(cls.dir, "colour.png")
-        assert buf.write(png)
+        colour_example.write(DATA, png)
         cls.colour = os.path.join(cls.dir, "colour.lrp")
         r = run(LRPNOISE, "analyze", png, "-o", cls.colour, "--cosines", "50", "--structure", "0.3")
         assert r.returncode == 0, r.stderr
@@ -213,11 +212,15 @@ class Cut(Case):
         r = run("oiiotool", Models.colour + "?RES=4096x4096", "--cut", "256x256+1000+500",
                 "--runstats", "-o", out)
         self.assertEqual(r.returncode, 0, r.stderr)
-        tiles = int(re.search(r"Tiles: (\d+) created", r.stdout).group(1))
-        # x 1000..1255 and y 500..755 touch 5 x 5 tiles of 64.
-        print("[cut] 256^2 --cut of a 4096^2 image: %d tiles read" % tiles, file=sys.stderr)
-        self.assertLessEqual(tiles, 26)
-        self.assertGreaterEqual(tiles, 25)
+        # The file's tiles read per MIP level (ImageCache's "tiles created" also counts tiles
+        # that racing threads made and dropped, never read).
+        levels = [int(c) for c in re.search(r"MIP-COUNT\[([\d,]+)\]", r.stdout).group(1).split(",")]
+        print("[cut] 256^2 --cut of a 4096^2 image: %d tiles read, per level %s" % (sum(levels), levels),
+              file=sys.stderr)
+        # x 1000..1255 and y 500..755 touch 5 x 5 tiles of 64, all of level 0; of 4096 tiles.
+        self.assertEqual(levels[0], 25)
+        self.assertEqual(sum(levels), 25)
+        self.assertRegex(r.stdout, r"redundant reads: 0 tiles")
         ref = self.render(Models.colour, self.path("ref.exr"), "--size", "256x256", "--origin",
                           "1000,500")
         px = oiio.ImageBuf(ref).get_pixels(oiio.FLOAT)

@@ -83,7 +83,8 @@ float random_phase_value(const Model& model, const Channel& ch, uint32_t channel
                          double x, double y, Footprint fp) {
     float sum = 0.0f;
     for (uint32_t s = 0; s < ch.strata.size(); ++s)
-        sum += stratum_value(model, ch, channel, s, seed, x, y, fp);
+        if (!stratum_negligible(model, ch, ch.strata[s], fp))  // exactly 0 (M17): skip the draws
+            sum += stratum_value(model, ch, channel, s, seed, x, y, fp);
     return sum;
 }
 

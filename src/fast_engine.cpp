@@ -82,6 +82,8 @@ struct Scratch {
     AxisGrid gx, gy;
     Run ry;
     std::vector<float> wx, ox, wy, oy, ar, ai, br, bi;  // one cell's padded runs and factors
+    std::vector<int32_t> kx;                            // a padded axis grid, for stratum_row
+    std::vector<float> tx, wn, wf, row;
     std::vector<std::vector<float>> acc;  // one per channel
     std::vector<Run> column_runs;
     std::vector<float> amp, fx, fy, ph;   // one block's terms
@@ -133,8 +135,9 @@ void accumulate_cell_direct(Scratch& s, float* acc, int stride, const Run& rx, c
 // never per cut cell, so a pixel's value does not depend on the tiling.
 constexpr double kDirectCellPixels = 4.0;
 
-// Cells or blocks smaller than this many pixels are evaluated per pixel.
-constexpr double kPerPixelCells = 0.5;
+// Cells at most this many pixels wide are evaluated per pixel (stratum_row), and structure blocks
+// smaller than kPerPixelBlocks pixels, per pixel with the reference functions.
+constexpr double kPerPixelCells = 2.0, kPerPixelBlocks = 0.5;
 
 void random_phase_tile(const Model& model, const Channel& ch, uint32_t channel, uint32_t seed,
                        Footprint fp, double pixel, Scratch& s, float* acc, int stride) {
@@ -144,18 +147,39 @@ void random_phase_tile(const Model& model, const Channel& ch, uint32_t channel, 
     const int tw = int(s.xs.size()), th = int(s.ys.size());
     for (uint32_t si = 0; si < ch.strata.size(); ++si) {
         const Stratum& st = ch.strata[si];
-        if (st.delta < kPerPixelCells * pixel) {
-            // Cells smaller than half a pixel (coarse MIP levels): per cell, the work would grow
-            // with the cells a pixel covers; per pixel it is 2 x 2 cells, as in the reference.
-            for (int r = 0; r < th; ++r)
-                for (int c = 0; c < tw; ++c)
-                    acc[size_t(r) * stride + c] +=
-                        stratum_value(model, ch, channel, si, seed, s.xs[c], s.ys[r], fp);
+        // Under a footprint wide against its wavelengths the stratum contributes exactly 0.
+        if (stratum_negligible(model, ch, st, fp)) continue;
+        axis_grid(s.xs, st.delta, s.gx);
+        axis_grid(s.ys, st.delta, s.gy);
+        if (st.delta <= kPerPixelCells * pixel) {
+            // Cells about a pixel wide or smaller (small strata, coarse MIP levels): per cell, the
+            // work would grow with the cells a pixel covers; per pixel it is 2 x 2 cells, as in
+            // the reference, vectorised over the pixels of a row.
+            const int pw = (tw + kAccumulateLanes - 1) / kAccumulateLanes * kAccumulateLanes;
+            s.kx.assign(size_t(pw), s.gx.k.back());
+            s.tx.assign(size_t(pw), 0.0f), s.wn.assign(size_t(pw), 0.0f), s.wf.assign(size_t(pw), 0.0f);
+            std::copy(s.gx.k.begin(), s.gx.k.end(), s.kx.begin());
+            std::copy(s.gx.t.begin(), s.gx.t.end(), s.tx.begin());
+            std::copy(s.gx.w_near.begin(), s.gx.w_near.end(), s.wn.begin());
+            std::copy(s.gx.w_far.begin(), s.gx.w_far.end(), s.wf.begin());
+            StratumRow row;
+            row.key_base = cell_key_base(seed, stratum_stream(channel, si));
+            row.first = st.first, row.count = st.count;
+            row.amplitude = ch.amplitude.data(), row.frequency = ch.frequency.data();
+            row.table_size = model.table_size, row.shift = shift;
+            row.bin_width = bw, row.delta = st.delta;
+            row.footprint_x = fp.x, row.footprint_y = fp.y;
+            s.row.assign(size_t(pw), 0.0f);
+            for (int r = 0; r < th; ++r) {
+                std::fill(s.row.begin(), s.row.end(), 0.0f);
+                stratum_row(row, pw, s.kx.data(), s.tx.data(), s.wn.data(), s.wf.data(), s.gy.k[r],
+                            s.gy.t[r], s.gy.w_near[r], s.gy.w_far[r], s.row.data());
+                float* a = acc + size_t(r) * stride;
+                for (int c = 0; c < tw; ++c) a[c] += s.row[c];
+            }
             continue;
         }
         const bool direct = st.delta <= kDirectCellPixels * pixel;
-        axis_grid(s.xs, st.delta, s.gx);
-        axis_grid(s.ys, st.delta, s.gy);
         const int32_t kx0 = s.gx.k.front(), kx1 = s.gx.k.back() + 1;
         const int32_t ky0 = s.gy.k.front(), ky1 = s.gy.k.back() + 1;
         amp.resize(st.count), fx.resize(st.count), fy.resize(st.count), ph.resize(st.count);
@@ -307,11 +331,12 @@ void fast_block(const Model& model, const View& view, int64_t px0, int64_t py0, 
         acc.assign(size_t(stride) * th + kAccumulateLanes, 0.0f);
         if (p.layer == Layer::Noise || p.layer == Layer::All)
             random_phase_tile(model, ch, c, p.seed, p.footprint, pixel, s, acc.data(), stride);
-        if (p.layer != Layer::Noise && ch.structure.present()) {
+        if (p.layer != Layer::Noise && ch.structure.present() &&
+            !structure_negligible(ch.structure, p.footprint)) {
             const double block = std::min(double(model.input_width) / ch.structure.blocks_x,
                                           double(model.input_height) / ch.structure.blocks_y);
             if ((p.turbulence > 0.0f && !model.turbulence.strata.empty()) ||
-                block < kPerPixelCells * pixel) {
+                block < kPerPixelBlocks * pixel) {
                 // Turbulence: the read position is not separable; blocks smaller than half a
                 // pixel: per block the work would grow with the blocks a pixel covers. Per pixel.
                 for (int r = 0; r < th; ++r)

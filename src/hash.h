@@ -33,6 +33,12 @@ inline uint32_t cell_key(uint32_t seed, uint32_t stream, int32_t cx, int32_t cy)
     return h;
 }
 
+// cell_key's first two rounds, which do not depend on the cell (for vectorised callers):
+// cell_key(seed, stream, cx, cy) == hash_u32(hash_u32(cell_key_base(seed, stream) ^ cx) + cy * 0x9e3779b9).
+inline uint32_t cell_key_base(uint32_t seed, uint32_t stream) {
+    return hash_u32(hash_u32(seed ^ 0x5bd1e995U) + stream);
+}
+
 // The random draws of cosine j of a local noise, in this order (the mirrors follow it).
 struct CosineDraw {
     uint32_t table;  // chooses one of the sub-stratum's pre-sampled frequencies (top bits)

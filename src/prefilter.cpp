@@ -50,15 +50,34 @@ double residual_variance(const Model& model, const Channel& ch, const EvalParams
         // A^2 / 2 overstates the variance many times. n_R is periodic: measure its variance,
         // point-sampled and box-filtered, over one period instead (shifting moves it, keeping
         // the variance). Where the box leaves none of its cosines, all of it is removed.
-        bool any = false;
-        for (size_t t = 0; t < s.terms.size() && !any; t += 4)
-            any = s.terms[t + 2] != 0.0f && box_attenuation(fp, s.terms[t], s.terms[t + 1]) != 0.0f;
-        var += any ? std::max(0.0, unfiltered - structure_variance(model, s, fp)) : unfiltered;
+        var += structure_negligible(s, fp) ? unfiltered
+                                           : std::max(0.0, unfiltered - structure_variance(model, s, fp));
     }
     return var;
 }
 
 }  // namespace
+
+bool stratum_negligible(const Model& model, const Channel& ch, const Stratum& st, Footprint fp) {
+    if (!fp.active()) return false;
+    // The smallest |f| per axis over the jitter interval, a little smaller still for rounding.
+    const double half_bin = 0.5 * model.bin_width() * 1.001;
+    for (uint32_t k = st.first; k < st.first + st.count; ++k)
+        for (uint32_t e = 0; e < model.table_size; ++e) {
+            const float* f = &ch.frequency[(size_t(k) * model.table_size + e) * 2];
+            const double u = fp.x * std::max(0.0, std::fabs(double(f[0])) - half_bin);
+            const double v = fp.y * std::max(0.0, std::fabs(double(f[1])) - half_bin);
+            if (kFilterExponent * (u * u + v * v) <= kNegligibleExponent * 1.001) return false;
+        }
+    return true;
+}
+
+bool structure_negligible(const Structure& s, Footprint fp) {
+    if (!fp.active()) return false;
+    for (size_t t = 0; t < s.terms.size(); t += 4)
+        if (s.terms[t + 2] != 0.0f && box_attenuation(fp, s.terms[t], s.terms[t + 1]) != 0.0f) return false;
+    return true;
+}
 
 std::vector<EvalParams> prefiltered_params(const Model& model, const EvalParams& params,
                                            const std::vector<Footprint>& footprints) {

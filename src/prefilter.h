@@ -14,24 +14,35 @@
 
 namespace lrp {
 
-// Spectrum of a unit-area box of width w (texture units) at frequency f (cycles per unit):
-// sin(pi f w) / (pi f w); exactly 1 for w = 0.
-inline float box_response(float f, float w) {
-    const float a = kPi * f * w;
-    return std::fabs(a) < 1.0e-4f ? 1.0f - a * a * (1.0f / 6.0f) : std::sin(a) / a;
-}
+// The pixel filter of a footprint of w_x x w_y texture units: a Gaussian with the variance of
+// that box (w^2 / 12 per axis). It matches the box's spectrum in its main lobe, so a level looks
+// like a box-downsampled finer one, but it has no side lobes: the frequencies a level cannot hold
+// are removed instead of aliased back at up to 20% (the box's), and a cosine above about 2 / w
+// is negligible, which is what makes a coarse pixel cheap. Response (eq. M17):
+//   H(f) = exp(-2 pi^2 (w_x^2 f_x^2 + w_y^2 f_y^2) / 12).
+constexpr float kFilterExponent = 2.0f * kPi * kPi / 12.0f;
 
-// Attenuations below this are 0: such a cosine keeps under 1e-6 of its variance, and the
-// engines skip it, which bounds what a coarse pixel costs (eq. M17).
+// Responses below 1e-3 are 0: such a cosine keeps under 1e-6 of its variance, and both engines
+// skip it. In terms of the exponent: H < 1e-3 where kFilterExponent a > ln(1000).
 constexpr float kNegligibleAttenuation = 1.0e-3f;
+constexpr float kNegligibleExponent = 6.90775528f;  // ln(1000)
 
-// Attenuation of a cosine of frequency (fx, fy) under `fp` (eq. M17); exactly 1 without one,
-// exactly 0 where negligible.
+// Attenuation of a cosine of frequency (fx, fy) under `fp` (eq. M17); exactly 1 without a
+// footprint, exactly 0 where negligible.
 inline float box_attenuation(Footprint fp, float fx, float fy) {
     if (!fp.active()) return 1.0f;
-    const float h = box_response(fx, fp.x) * box_response(fy, fp.y);
-    return std::fabs(h) < kNegligibleAttenuation ? 0.0f : h;
+    const float u = fp.x * fx, v = fp.y * fy;
+    const float e = kFilterExponent * (u * u + v * v);
+    return e > kNegligibleExponent ? 0.0f : std::exp(-e);
 }
+
+// True if every cosine of stratum `st` of `ch` is negligible under `fp`, whatever its draw (the
+// table entry, and the jitter of up to half a bin each way): the engines skip such a stratum
+// without drawing its cosines. Never true without a footprint.
+bool stratum_negligible(const Model& model, const Channel& ch, const Stratum& st, Footprint fp);
+
+// True if every cosine of the structure is negligible under `fp` (never without a footprint).
+bool structure_negligible(const Structure& st, Footprint fp);
 
 // `params` for pixels that each cover (wx, wy) texture units: the footprint set, and per channel
 // the variance of the layers in `params.layer` that the box removes (eq. M18): sum over cosines

@@ -23,14 +23,21 @@ Model analysed(const Image& im, double r) {
     return m;
 }
 
-TEST(Prefilter, BoxResponseIsTheBoxSpectrum) {
-    EXPECT_EQ(box_response(0.3f, 0.0f), 1.0f);
+TEST(Prefilter, ResponseIsTheGaussianOfTheBoxVariance) {
     EXPECT_EQ(box_attenuation(Footprint{}, 0.3f, -0.2f), 1.0f);
-    EXPECT_NEAR(box_response(0.25f, 2.0f), 2.0 / M_PI, 1e-6);  // sin(pi/2) / (pi/2)
-    EXPECT_NEAR(box_response(0.5f, 2.0f), 0.0, 1e-6);           // first zero at f = 1 / w
-    EXPECT_NEAR(box_response(0.75f, 2.0f), -2.0 / (3 * M_PI), 1e-6);
-    // Negligible attenuations are exactly 0, so that both engines skip the same cosines.
-    EXPECT_EQ(box_attenuation(Footprint{64, 64}, 0.31f, 0.27f), 0.0f);
+    EXPECT_EQ(box_attenuation(Footprint{2, 2}, 0.0f, 0.0f), 1.0f);
+    // exp(-2 pi^2 sigma^2 f^2) with sigma^2 = w^2 / 12, per axis.
+    for (float f : {0.05f, 0.125f, 0.25f})
+        EXPECT_NEAR(box_attenuation(Footprint{2, 4}, f, f),
+                    std::exp(-2 * M_PI * M_PI * (4.0 / 12 + 16.0 / 12) * f * f), 1e-6);
+    // Its main lobe follows the box's sinc: within 0.03 up to half the box's first zero.
+    for (float f = 0; f <= 0.25f; f += 0.01f) {
+        const double sinc = f == 0 ? 1.0 : std::sin(M_PI * f * 2) / (M_PI * f * 2);
+        EXPECT_NEAR(box_attenuation(Footprint{2, 0}, f, 0.0f), sinc, 0.03) << f;
+    }
+    // Negligible responses are exactly 0, so that both engines skip the same cosines.
+    EXPECT_EQ(box_attenuation(Footprint{8, 8}, 0.31f, 0.27f), 0.0f);
+    EXPECT_GT(box_attenuation(Footprint{8, 8}, 0.1f, 0.1f), 0.0f);
 }
 
 // The footprint-free params are the point-sampled texture, bit for bit.
@@ -47,24 +54,27 @@ TEST(Prefilter, NoFootprintChangesNothing) {
     }
 }
 
-// Eq. M17: a prefiltered value is the box average of the point-sampled texture (measured by
-// supersampling the box), up to the windows' variation inside the box.
-TEST(Prefilter, PrefilteredValueIsTheBoxAverage) {
+// Eq. M17: a prefiltered value is the filtered texture: the point-sampled texture averaged with
+// the Gaussian weights (supersampled over +-3 sigma), up to the windows' variation.
+TEST(Prefilter, PrefilteredValueIsTheFilteredTexture) {
     const Model m = analysed(test::filtered_noise(128, 4, 0.3, 0.08, test::oriented_bandpass), 0.3);
     for (double w : {1.0, 3.0}) {
         const EvalParams point{5, Layer::All};
         const EvalParams box = prefiltered_params(m, point, w, w);
+        const double sigma = w / std::sqrt(12.0);
         double err2 = 0, var = 0, mean = 0;
-        const int points = 300, sub = 12;
+        const int points = 300, sub = 25;
         std::vector<double> avg(points);
         for (int i = 0; i < points; ++i) {
             const double x = 17.3 * i + 0.5, y = 9.1 * i + 100.25;
-            double s = 0;
+            double s = 0, ws = 0;
             for (int a = 0; a < sub; ++a)
-                for (int b = 0; b < sub; ++b)
-                    s += evaluate_channel(m, 0, point, x + w * ((a + 0.5) / sub - 0.5),
-                                          y + w * ((b + 0.5) / sub - 0.5));
-            avg[i] = s / (sub * sub);
+                for (int b = 0; b < sub; ++b) {
+                    const double dx = 6 * sigma * ((a + 0.5) / sub - 0.5), dy = 6 * sigma * ((b + 0.5) / sub - 0.5);
+                    const double g = std::exp(-(dx * dx + dy * dy) / (2 * sigma * sigma));
+                    s += g * evaluate_channel(m, 0, point, x + dx, y + dy), ws += g;
+                }
+            avg[i] = s / ws;
             const double d = evaluate_channel(m, 0, box, x, y) - avg[i];
             err2 += d * d;
             mean += avg[i];
@@ -72,7 +82,8 @@ TEST(Prefilter, PrefilteredValueIsTheBoxAverage) {
         mean /= points;
         for (double a : avg) var += (a - mean) * (a - mean);
         const double rel = std::sqrt(err2 / var);
-        std::printf("[prefilter] box %.0f px: RMS(prefiltered - supersampled box) / std = %.3f\n", w, rel);
+        std::printf("[prefilter] footprint %.0f px: RMS(prefiltered - supersampled filter) / std = %.3f\n", w,
+                    rel);
         EXPECT_LT(rel, 0.05) << w;
     }
 }

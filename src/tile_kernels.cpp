@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "tile_kernels.h"
 
+#include "hash.h"
+
 #include <cmath>
 
 #define LRP_CLONES __attribute__((target_clones("avx512f", "arch=haswell", "default")))
@@ -11,7 +13,7 @@ namespace {
 
 // cos(2 pi p), sin(2 pi p): reduction in cycles, then octant polynomials. Inlined into each
 // clone, so every caller's loop vectorises at its clone's width.
-inline void phasor(float p, float& co, float& si) {
+__attribute__((always_inline)) inline void phasor(float p, float& co, float& si) {
     // Cycles: r in [-1/2, 1/2]; octant q = round(4 r); s in [-1/8, 1/8]; theta = 2 pi s.
     const float r = p - std::nearbyint(p);
     const float q = std::nearbyint(4.0f * r);
@@ -32,7 +34,101 @@ inline void phasor(float p, float& co, float& si) {
     si = k == 0 ? s : k == 1 ? c : k == 2 ? -s : -c;
 }
 
+// exp(-e) for e in [0, 7] (eq. M17's response; larger e are cut to 0 before): (e^(-e/16))^16,
+// the inner exponential by its Taylor series to degree 7 on [0, 0.44]. Relative error below
+// 1e-6, and vectorisable (no table, no bit tricks).
+__attribute__((always_inline)) inline float exp_neg(float e) {
+    const float x = -e * (1.0f / 16.0f);
+    float y = std::fma(x, std::fma(x, std::fma(x, std::fma(x, std::fma(x, std::fma(x, std::fma(x, 1.0f / 5040,
+                                                                                                1.0f / 720),
+                                                                                   1.0f / 120),
+                                                                      1.0f / 24),
+                                                         1.0f / 6),
+                                            0.5f),
+                               1.0f),
+                       1.0f);
+    y *= y, y *= y, y *= y, y *= y;
+    return y;
+}
+
+// Always inlined: each ISA clone of stratum_row must get its own copy, compiled for its target.
+template <bool kFiltered>
+__attribute__((always_inline)) inline void stratum_row_impl(const StratumRow& s, int n, const int32_t* kx, const float* tx,
+                             const float* w_near, const float* w_far, int32_t ky, float ty, float wy_near,
+                             float wy_far, float* out) {
+    constexpr int kLanes = kAccumulateLanes;
+    // The same thresholds as prefilter.h's box_attenuation (kept in step by the engine tests).
+    constexpr float kExponent = 2.0f * 3.14159265358979323846f * 3.14159265358979323846f / 12.0f;
+    constexpr float kNegligible = 6.90775528f;
+    for (int c0 = 0; c0 < n; c0 += kLanes) {
+        float sum[kLanes] = {};
+        for (int b = 0; b < 2; ++b) {
+            const uint32_t row_key = uint32_t(ky + b) * 0x9e3779b9U;
+            const float wy = b ? wy_far : wy_near, dy = (ty - float(b)) * s.delta;
+            for (int a = 0; a < 2; ++a) {
+                uint32_t key[kLanes];
+                float dx[kLanes], local[kLanes];
+                for (int k = 0; k < kLanes; ++k) {
+                    key[k] = hash_u32(hash_u32(s.key_base ^ uint32_t(kx[c0 + k] + a)) + row_key);
+                    dx[k] = (tx[c0 + k] - float(a)) * s.delta;
+                    local[k] = 0.0f;
+                }
+                for (uint32_t j = 0; j < s.count; ++j) {
+                    const uint32_t cosine = s.first + j;
+                    const float amp = s.amplitude[cosine];
+                    const float* table = s.frequency + size_t(cosine) * s.table_size * 2;
+                    // cosine_draw(key, j), lane-wise: the hashes (vectorised)...
+                    uint32_t entry[kLanes];
+                    float phase[kLanes], jx[kLanes], jy[kLanes], fx[kLanes], fy[kLanes];
+                    for (int k = 0; k < kLanes; ++k) {
+                        uint32_t h = hash_u32(key[k] + (j + 1U) * 0x85ebca6bU);
+                        entry[k] = h;
+                        h = hash_u32(h);
+                        phase[k] = hash_unit(h);
+                        h = hash_u32(h);
+                        jx[k] = hash_unit(h);
+                        h = hash_u32(h);
+                        jy[k] = hash_unit(h);
+                    }
+                    // ... the table entries (scalar loads: the generic tuning of the clones
+                    // does not gather) ...
+                    for (int k = 0; k < kLanes; ++k) {
+                        const uint32_t e = s.shift < 32U ? entry[k] >> s.shift : 0U;
+                        fx[k] = table[2 * e], fy[k] = table[2 * e + 1];
+                    }
+                    // ... and the cosines (vectorised).
+                    for (int k = 0; k < kLanes; ++k) {
+                        const float f = fx[k] + (jx[k] - 0.5f) * s.bin_width;
+                        const float g = fy[k] + (jy[k] - 0.5f) * s.bin_width;
+                        float att = 1.0f;
+                        if (kFiltered) {
+                            const float u = s.footprint_x * f, v = s.footprint_y * g;
+                            const float e = kExponent * (u * u + v * v);
+                            att = e > kNegligible ? 0.0f : exp_neg(e);
+                        }
+                        float co, si;
+                        phasor(f * dx[k] + g * dy + phase[k], co, si);
+                        local[k] = local[k] + amp * att * co;
+                    }
+                }
+                const float* w = a ? w_far : w_near;
+                for (int k = 0; k < kLanes; ++k) sum[k] = sum[k] + w[c0 + k] * wy * local[k];
+            }
+        }
+        for (int k = 0; k < kLanes; ++k) out[c0 + k] += sum[k];
+    }
+}
+
 }  // namespace
+
+LRP_CLONES
+void stratum_row(const StratumRow& s, int n, const int32_t* kx, const float* tx, const float* w_near,
+                 const float* w_far, int32_t ky, float ty, float wy_near, float wy_far, float* out) {
+    if (s.footprint_x > 0.0f || s.footprint_y > 0.0f)
+        stratum_row_impl<true>(s, n, kx, tx, w_near, w_far, ky, ty, wy_near, wy_far, out);
+    else
+        stratum_row_impl<false>(s, n, kx, tx, w_near, w_far, ky, ty, wy_near, wy_far, out);
+}
 
 LRP_CLONES
 void phasors(const float* p, float* co, float* si, int n) {

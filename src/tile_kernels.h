@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 
 namespace lrp {
 
@@ -26,6 +27,25 @@ void cell_factors(int terms, int stride, const float* amp, const float* freq, co
 // separable factors when a cell covers a few pixels only.
 void cell_direct(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph,
                  const float* ox, const float* oy, float* out);
+
+// One stratum of eq. (1) per pixel, for cells about a pixel wide or smaller, where a cell covers
+// too few pixels for the per-cell factors to pay: each lane is a pixel, and draws its 2 x 2
+// cells' cosines itself (hash.h, the reference's order). Vectorised over pixels: no per-cell
+// bookkeeping, at the cost of drawing each cell once per pixel.
+struct StratumRow {
+    uint32_t key_base = 0;          // cell_key's rounds that do not depend on the cell
+    uint32_t first = 0, count = 0;  // the stratum's cosines
+    const float* amplitude = nullptr;  // per cosine
+    const float* frequency = nullptr;  // per cosine, table_size (fx, fy) pairs
+    uint32_t table_size = 1, shift = 32;  // entry = draw >> shift (0 when shift is 32)
+    float bin_width = 0, delta = 1;
+    float footprint_x = 0, footprint_y = 0;  // eq. M17's filter; 0, 0: none
+};
+// For pixels c < n of one row (n a multiple of kAccumulateLanes; pad the inputs), with cell
+// index kx[c], fraction tx[c] and weights (w_near[c], w_far[c]) on x, and (ky, ty, wy_near,
+// wy_far) on y (as the fast engine's axis grids): out[c] += the stratum's value at the pixel.
+void stratum_row(const StratumRow& s, int n, const int32_t* kx, const float* tx, const float* w_near,
+                 const float* w_far, int32_t ky, float ty, float wy_near, float wy_far, float* out);
 
 // Rank-J complex update of a rows x cols block of `acc` (row stride `stride`):
 //   acc[r][c] += sum_j (ar[j][c] br[j][r] - ai[j][c] bi[j][r])

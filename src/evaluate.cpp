@@ -70,7 +70,7 @@ float stratum_value(const Model& model, const Channel& ch, uint32_t channel, uin
                                                 (shift < 32U ? d.table >> shift : 0U)) * 2];
                 const float fx = f[0] + (d.jitter_x - 0.5f) * bw;
                 const float fy = f[1] + (d.jitter_y - 0.5f) * bw;
-                const float h = box_attenuation(fp, fx, fy);
+                const float h = footprint_attenuation(fp, fx, fy);
                 if (h == 0.0f) continue;  // negligible under the footprint (M17)
                 local += ch.amplitude[k] * h * cos_cycles(fx * dx + fy * dy + d.phase);
             }
@@ -107,7 +107,7 @@ float structure_value(const Structure& st, uint32_t width, uint32_t height, doub
             const float dx = (gx.t - float(a)) * float(sx), dy = (gy.t - float(b)) * float(sy);
             float local = 0.0f;
             for (uint32_t j = 0; j < st.cosines; ++j, t += 4) {
-                const float h = box_attenuation(fp, t[0], t[1]);
+                const float h = footprint_attenuation(fp, t[0], t[1]);
                 if (h != 0.0f) local += t[2] * h * cos_cycles(t[0] * dx + t[1] * dy + t[3]);
             }
             const float weight = wx[a] * wy[b];

@@ -84,6 +84,8 @@ struct Scratch {
     std::vector<float> wx, ox, wy, oy, ar, ai, br, bi;  // one cell's padded runs and factors
     std::vector<int32_t> kx;                            // a padded axis grid, for stratum_row
     std::vector<float> tx, wn, wf, row;
+    Structure filtered;                                 // filtered_structure()
+    std::vector<uint32_t> kept;
     std::vector<std::vector<float>> acc;  // one per channel
     std::vector<Run> column_runs;
     std::vector<float> amp, fx, fy, ph;   // one block's terms
@@ -137,7 +139,7 @@ constexpr double kDirectCellPixels = 4.0;
 
 // Cells at most this many pixels wide are evaluated per pixel (stratum_row), and structure blocks
 // smaller than kPerPixelBlocks pixels, per pixel with the reference functions.
-constexpr double kPerPixelCells = 2.0, kPerPixelBlocks = 0.5;
+constexpr double kPerPixelCells = 2.0, kPerPixelBlocks = 1.0;
 
 void random_phase_tile(const Model& model, const Channel& ch, uint32_t channel, uint32_t seed,
                        Footprint fp, double pixel, Scratch& s, float* acc, int stride) {
@@ -207,7 +209,7 @@ void random_phase_tile(const Model& model, const Channel& ch, uint32_t channel, 
                 if (fp.active()) {
                     n = 0;
                     for (uint32_t j = 0; j < st.count; ++j) {
-                        const float h = box_attenuation(fp, fx[j], fy[j]);
+                        const float h = footprint_attenuation(fp, fx[j], fy[j]);
                         fx[n] = fx[j], fy[n] = fy[j], ph[n] = ph[j], amp[n] = amp[j] * h;
                         n += h != 0.0f;
                     }
@@ -268,7 +270,7 @@ void structure_tile(const Structure& st, uint32_t width, uint32_t height, Footpr
                         s.ph.resize(st.cosines);
                     int n = 0;
                     for (uint32_t j = 0; j < st.cosines; ++j) {
-                        const float h = box_attenuation(fp, t[4 * j], t[4 * j + 1]);
+                        const float h = footprint_attenuation(fp, t[4 * j], t[4 * j + 1]);
                         s.fx[n] = t[4 * j], s.fy[n] = t[4 * j + 1], s.amp[n] = t[4 * j + 2] * h,
                         s.ph[n] = t[4 * j + 3];
                         n += h != 0.0f;
@@ -312,6 +314,38 @@ void shifted_structure_tile(const Structure& st, uint32_t width, uint32_t height
 
 namespace {
 
+// `st` with every cosine's amplitude times its attenuation under `fp` and the negligible cosines
+// dropped (each block keeps the same order; blocks are padded with zero terms to the longest).
+// Evaluated without a footprint, it gives the reference's prefiltered values term for term.
+const Structure& filtered_structure(const Structure& st, Footprint fp, Scratch& s) {
+    Structure& f = s.filtered;
+    f.blocks_x = st.blocks_x, f.blocks_y = st.blocks_y;
+    const size_t blocks = st.block_count();
+    s.kept.assign(blocks, 0);
+    uint32_t longest = 0;
+    for (size_t b = 0; b < blocks; ++b) {
+        uint32_t n = 0;
+        for (uint32_t j = 0; j < st.cosines; ++j) {
+            const float* t = &st.terms[(b * st.cosines + j) * 4];
+            n += footprint_attenuation(fp, t[0], t[1]) != 0.0f;
+        }
+        s.kept[b] = n, longest = std::max(longest, n);
+    }
+    f.cosines = std::max(longest, 1U);
+    f.terms.assign(blocks * f.cosines * 4, 0.0f);
+    for (size_t b = 0; b < blocks; ++b) {
+        float* out = &f.terms[b * f.cosines * 4];
+        for (uint32_t j = 0; j < st.cosines; ++j) {
+            const float* t = &st.terms[(b * st.cosines + j) * 4];
+            const float h = footprint_attenuation(fp, t[0], t[1]);
+            if (h == 0.0f) continue;
+            out[0] = t[0], out[1] = t[1], out[2] = t[2] * h, out[3] = t[3];
+            out += 4;
+        }
+    }
+    return f;
+}
+
 // One block in the calling thread: the work of a tile of render_fast.
 void fast_block(const Model& model, const View& view, int64_t px0, int64_t py0, int tw, int th,
                 float* out, size_t out_stride, Scratch& s) {
@@ -337,19 +371,22 @@ void fast_block(const Model& model, const View& view, int64_t px0, int64_t py0, 
                                           double(model.input_height) / ch.structure.blocks_y);
             if ((p.turbulence > 0.0f && !model.turbulence.strata.empty()) ||
                 block < kPerPixelBlocks * pixel) {
-                // Turbulence: the read position is not separable; blocks smaller than half a
-                // pixel: per block the work would grow with the blocks a pixel covers. Per pixel.
+                // Turbulence: the read position is not separable; blocks smaller than a pixel: per
+                // block the work would grow with the blocks a pixel covers. Per pixel.
+                // Under a footprint, the blocks' cosines are attenuated once for the tile, the
+                // negligible ones dropped, instead of once per pixel.
+                const Structure& st = p.footprint.active() ? filtered_structure(ch.structure, p.footprint, s)
+                                                           : ch.structure;
                 for (int r = 0; r < th; ++r)
                     for (int k = 0; k < tw; ++k) {
                         double dx, dy;
                         turbulence_offset(model, p.seed, p.turbulence, s.xs[k], s.ys[r], dx, dy);
                         acc[size_t(r) * stride + k] +=
                             p.layer == Layer::Structure
-                                ? structure_value(ch.structure, model.input_width, model.input_height,
-                                                  s.xs[k] + dx, s.ys[r] + dy, p.footprint)
-                                : shifted_structure_value(ch.structure, model.input_width,
-                                                          model.input_height, p.seed, s.xs[k] + dx,
-                                                          s.ys[r] + dy, p.footprint);
+                                ? structure_value(st, model.input_width, model.input_height,
+                                                  s.xs[k] + dx, s.ys[r] + dy)
+                                : shifted_structure_value(st, model.input_width, model.input_height,
+                                                          p.seed, s.xs[k] + dx, s.ys[r] + dy);
                     }
             } else if (p.layer == Layer::Structure) {
                 structure_tile(ch.structure, model.input_width, model.input_height, p.footprint, s,

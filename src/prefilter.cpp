@@ -37,7 +37,7 @@ double residual_variance(const Model& model, const Channel& ch, const EvalParams
                 double h2 = 0;
                 for (uint32_t e = 0; e < model.table_size; ++e) {
                     const float* f = &ch.frequency[(size_t(k) * model.table_size + e) * 2];
-                    const double h = box_attenuation(fp, f[0], f[1]);
+                    const double h = footprint_attenuation(fp, f[0], f[1]);
                     h2 += h * h;
                 }
                 const double a = ch.amplitude[k];
@@ -75,7 +75,7 @@ bool stratum_negligible(const Model& model, const Channel& ch, const Stratum& st
 bool structure_negligible(const Structure& s, Footprint fp) {
     if (!fp.active()) return false;
     for (size_t t = 0; t < s.terms.size(); t += 4)
-        if (s.terms[t + 2] != 0.0f && box_attenuation(fp, s.terms[t], s.terms[t + 1]) != 0.0f) return false;
+        if (s.terms[t + 2] != 0.0f && footprint_attenuation(fp, s.terms[t], s.terms[t + 1]) != 0.0f) return false;
     return true;
 }
 

@@ -1,8 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Analytic band-limiting of a coarse view (a MIP level): a pixel covering a box of the texture
-// shows the box average, which for a sum of cosines is each cosine times the box's spectrum
-// (eq. M17, docs/method.md). A coarse pixel so costs what a fine one costs, and never aliases
-// more than the box filter a MIP chain is built with.
+// Analytic band-limiting of a coarse view (a MIP level): a pixel covering a footprint of the
+// texture shows the texture filtered over it, which for a sum of cosines is each cosine times the
+// filter's spectrum (eq. M17, docs/method.md): no finer samples are evaluated.
 #pragma once
 
 #include <cmath>
@@ -17,7 +16,7 @@ namespace lrp {
 // The pixel filter of a footprint of w_x x w_y texture units: a Gaussian with the variance of
 // that box (w^2 / 12 per axis). It matches the box's spectrum in its main lobe, so a level looks
 // like a box-downsampled finer one, but it has no side lobes: the frequencies a level cannot hold
-// are removed instead of aliased back at up to 20% (the box's), and a cosine above about 2 / w
+// are removed instead of aliased back at up to 22% (the box's), and a cosine above about 2 / w
 // is negligible, which is what makes a coarse pixel cheap. Response (eq. M17):
 //   H(f) = exp(-2 pi^2 (w_x^2 f_x^2 + w_y^2 f_y^2) / 12).
 constexpr float kFilterExponent = 2.0f * kPi * kPi / 12.0f;
@@ -29,7 +28,7 @@ constexpr float kNegligibleExponent = 6.90775528f;  // ln(1000)
 
 // Attenuation of a cosine of frequency (fx, fy) under `fp` (eq. M17); exactly 1 without a
 // footprint, exactly 0 where negligible.
-inline float box_attenuation(Footprint fp, float fx, float fy) {
+inline float footprint_attenuation(Footprint fp, float fx, float fy) {
     if (!fp.active()) return 1.0f;
     const float u = fp.x * fx, v = fp.y * fy;
     const float e = kFilterExponent * (u * u + v * v);

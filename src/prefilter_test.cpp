@@ -24,20 +24,20 @@ Model analysed(const Image& im, double r) {
 }
 
 TEST(Prefilter, ResponseIsTheGaussianOfTheBoxVariance) {
-    EXPECT_EQ(box_attenuation(Footprint{}, 0.3f, -0.2f), 1.0f);
-    EXPECT_EQ(box_attenuation(Footprint{2, 2}, 0.0f, 0.0f), 1.0f);
+    EXPECT_EQ(footprint_attenuation(Footprint{}, 0.3f, -0.2f), 1.0f);
+    EXPECT_EQ(footprint_attenuation(Footprint{2, 2}, 0.0f, 0.0f), 1.0f);
     // exp(-2 pi^2 sigma^2 f^2) with sigma^2 = w^2 / 12, per axis.
     for (float f : {0.05f, 0.125f, 0.25f})
-        EXPECT_NEAR(box_attenuation(Footprint{2, 4}, f, f),
+        EXPECT_NEAR(footprint_attenuation(Footprint{2, 4}, f, f),
                     std::exp(-2 * M_PI * M_PI * (4.0 / 12 + 16.0 / 12) * f * f), 1e-6);
     // Its main lobe follows the box's sinc: within 0.03 up to half the box's first zero.
     for (float f = 0; f <= 0.25f; f += 0.01f) {
         const double sinc = f == 0 ? 1.0 : std::sin(M_PI * f * 2) / (M_PI * f * 2);
-        EXPECT_NEAR(box_attenuation(Footprint{2, 0}, f, 0.0f), sinc, 0.03) << f;
+        EXPECT_NEAR(footprint_attenuation(Footprint{2, 0}, f, 0.0f), sinc, 0.03) << f;
     }
     // Negligible responses are exactly 0, so that both engines skip the same cosines.
-    EXPECT_EQ(box_attenuation(Footprint{8, 8}, 0.31f, 0.27f), 0.0f);
-    EXPECT_GT(box_attenuation(Footprint{8, 8}, 0.1f, 0.1f), 0.0f);
+    EXPECT_EQ(footprint_attenuation(Footprint{8, 8}, 0.31f, 0.27f), 0.0f);
+    EXPECT_GT(footprint_attenuation(Footprint{8, 8}, 0.1f, 0.1f), 0.0f);
 }
 
 // The footprint-free params are the point-sampled texture, bit for bit.

@@ -57,7 +57,7 @@ __attribute__((always_inline)) inline void stratum_row_impl(const StratumRow& s,
                              const float* w_near, const float* w_far, int32_t ky, float ty, float wy_near,
                              float wy_far, float* out) {
     constexpr int kLanes = kAccumulateLanes;
-    // The same thresholds as prefilter.h's box_attenuation (kept in step by the engine tests).
+    // The same thresholds as prefilter.h's footprint_attenuation (kept in step by the engine tests).
     constexpr float kExponent = 2.0f * 3.14159265358979323846f * 3.14159265358979323846f / 12.0f;
     constexpr float kNegligible = 6.90775528f;
     for (int c0 = 0; c0 < n; c0 += kLanes) {

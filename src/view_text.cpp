@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "view_text.h"
 
-#include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <system_error>
 
 namespace lrp {
 
@@ -16,11 +17,14 @@ bool parse_int(const std::string& s, long long& v) {
 }
 
 bool parse_double(const std::string& s, double& v) {
-    if (s.empty()) return false;
-    char* end = nullptr;
-    errno = 0;
-    const double d = std::strtod(s.c_str(), &end);
-    if (errno != 0 || end != s.c_str() + s.size() || !std::isfinite(d)) return false;
+    // from_chars, not strtod: the same in every locale (a host program may have set a decimal
+    // comma), no leading blanks, no hex.
+    const char* begin = s.data();
+    const char* end = s.data() + s.size();
+    if (begin != end && *begin == '+') ++begin;
+    double d = 0;
+    const auto [ptr, ec] = std::from_chars(begin, end, d);
+    if (ec != std::errc() || ptr != end || begin == end || !std::isfinite(d)) return false;
     v = d;
     return true;
 }

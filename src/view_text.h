@@ -13,7 +13,7 @@ namespace lrp {
 
 // Decimal digits only (no sign, at most 18 of them).
 bool parse_int(const std::string& text, long long& value);
-// A finite number as strtod reads it, the whole text.
+// A finite decimal number (optional sign, fraction, exponent), the whole text, in any locale.
 bool parse_double(const std::string& text, double& value);
 // "WxH" (or "WXH"): two parse_int.
 bool parse_size(const std::string& text, long long& width, long long& height);

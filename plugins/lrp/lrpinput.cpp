@@ -47,12 +47,19 @@ struct Arguments {
 // REST arguments into `args`; false with `error` naming the key and what is wrong with it.
 bool parse_arguments(const std::map<std::string, std::string>& rest, Arguments& args,
                      std::string& error) {
+    std::map<std::string, std::string> seen;  // upper-case key -> as written
     for (const auto& [key_text, value] : rest) {
         const std::string key = Strutil::upper(key_text);
+        // Escaped, so that the message stays one line whatever the name holds.
+        const std::string shown = Strutil::escape_chars(key_text + "=" + value);
         auto bad = [&](const char* expected) {
-            error = Strutil::fmt::format("{}={} is not {}", key_text, value, expected);
+            error = Strutil::fmt::format("{} is not {}", shown, expected);
             return false;
         };
+        if (!seen.emplace(key, key_text).second) {
+            error = "argument " + Strutil::escape_chars(key) + " is given twice";
+            return false;
+        }
         if (key == "RES") {
             if (!lrp::parse_size(value, args.width, args.height) || args.width < 1 ||
                 args.height < 1 || args.width > kMaxResolution || args.height > kMaxResolution)
@@ -72,8 +79,10 @@ bool parse_arguments(const std::map<std::string, std::string>& rest, Arguments& 
             if (!lrp::parse_layer(value, args.layer))
                 return bad("one of noise, structure, structure+shift, all");
         } else if (key == "TURBULENCE") {
-            if (!lrp::parse_double(value, args.turbulence) || args.turbulence < 0)
-                return bad("a number >= 0");
+            if (!lrp::parse_double(value, args.turbulence) || args.turbulence < 0 ||
+                args.turbulence > 1e6)
+                return bad("a number in 0..1e6 (texture units)");
+            args.turbulence += 0.0;  // -0 is 0
         } else {
             error = "unknown argument \"" + key_text +
                     "\" (known: RES, TILE, SEED, SCALE, ORIGIN, LAYER, TURBULENCE)";
@@ -83,7 +92,7 @@ bool parse_arguments(const std::map<std::string, std::string>& rest, Arguments& 
     const double reach = std::max(std::fabs(args.origin_x) + double(args.width) * args.scale,
                                   std::fabs(args.origin_y) + double(args.height) * args.scale);
     if (!(reach <= lrp::kMaxTextureCoordinate)) {
-        error = "ORIGIN and SCALE reach texture coordinates beyond 1e9";
+        error = "ORIGIN, SCALE and RES reach texture coordinates beyond 1e9";
         return false;
     }
     return true;
@@ -115,16 +124,26 @@ public:
     }
     bool close() override;
     int current_subimage() const override { return 0; }
-    int current_miplevel() const override { return m_level; }
+    int current_miplevel() const override {
+        lock_guard guard(*this);
+        return m_level;
+    }
     bool seek_subimage(int subimage, int miplevel) override;
     ImageSpec spec(int subimage, int miplevel) override;
     ImageSpec spec_dimensions(int subimage, int miplevel) override;
     bool read_native_scanline(int subimage, int miplevel, int y, int z, void* data) override;
     bool read_native_scanlines(int subimage, int miplevel, int ybegin, int yend, int z,
                                void* data) override;
+    using ImageInput::read_native_scanlines;
+    using ImageInput::read_native_tiles;
     bool read_native_tile(int subimage, int miplevel, int x, int y, int z, void* data) override;
     bool read_native_tiles(int subimage, int miplevel, int xbegin, int xend, int ybegin, int yend,
                            int zbegin, int zend, void* data) override;
+    // Channel subsets: all channels computed (they share the work), the subset copied out.
+    bool read_native_scanlines(int subimage, int miplevel, int ybegin, int yend, int z, int chbegin,
+                               int chend, void* data) override;
+    bool read_native_tiles(int subimage, int miplevel, int xbegin, int xend, int ybegin, int yend,
+                           int zbegin, int zend, int chbegin, int chend, void* data) override;
 
 private:
     // One MIP level: its spec and the view that maps its pixels to texture space.
@@ -253,28 +272,49 @@ bool LrpInput::valid_level(int subimage, int miplevel) {
 }
 
 bool LrpInput::seek_subimage(int subimage, int miplevel) {
-    lock_guard guard(*this);
-    if (subimage != 0 || miplevel < 0 || miplevel >= int(m_levels.size())) return false;
-    m_level = miplevel;
-    m_spec = m_levels[size_t(miplevel)].spec;
-    return true;
+    try {
+        lock_guard guard(*this);
+        if (!valid_level(subimage, miplevel)) return false;
+        if (miplevel == m_level && !m_levels.empty()) return true;  // OIIO seeks before each read
+        m_level = miplevel;
+        m_spec = m_levels[size_t(miplevel)].spec;
+        return true;
+    } catch (...) {
+        errorfmt("lrp: out of memory seeking MIP level {}", miplevel);
+        return false;
+    }
 }
 
 ImageSpec LrpInput::spec(int subimage, int miplevel) {
-    if (subimage != 0 || miplevel < 0 || miplevel >= int(m_levels.size())) return ImageSpec();
-    return m_levels[size_t(miplevel)].spec;
+    try {
+        if (subimage != 0 || miplevel < 0 || miplevel >= int(m_levels.size())) return ImageSpec();
+        return m_levels[size_t(miplevel)].spec;
+    } catch (...) {
+        return ImageSpec();
+    }
 }
 
 ImageSpec LrpInput::spec_dimensions(int subimage, int miplevel) {
-    ImageSpec s;
-    if (subimage != 0 || miplevel < 0 || miplevel >= int(m_levels.size())) return s;
-    s.copy_dimensions(m_levels[size_t(miplevel)].spec);
-    return s;
+    try {
+        ImageSpec s;
+        if (subimage != 0 || miplevel < 0 || miplevel >= int(m_levels.size())) return s;
+        s.copy_dimensions(m_levels[size_t(miplevel)].spec);
+        return s;
+    } catch (...) {
+        return ImageSpec();
+    }
 }
 
 void LrpInput::compute(int miplevel, int x0, int x1, int y0, int y1, float* out, size_t stride) const {
+    // In blocks of at most kFastTile^2 pixels: the engine's per-thread scratch stays small
+    // whatever the request (a whole 1048576-pixel row, a 4096^2 tile); values do not depend on
+    // the blocks.
     const Level& lv = m_levels[size_t(miplevel)];
-    lrp::render_fast_block(m_model, lv.view, x0, y0, x1 - x0, y1 - y0, out, stride);
+    const int nc = lv.spec.nchannels, b = lrp::kFastTile;
+    for (int y = y0; y < y1; y += b)
+        for (int x = x0; x < x1; x += b)
+            lrp::render_fast_block(m_model, lv.view, x, y, std::min(b, x1 - x), std::min(b, y1 - y),
+                                   out + size_t(y - y0) * stride + size_t(x - x0) * nc, stride);
 }
 
 bool LrpInput::read_native_scanline(int subimage, int miplevel, int y, int z, void* data) {
@@ -286,7 +326,8 @@ bool LrpInput::read_native_scanlines(int subimage, int miplevel, int ybegin, int
     try {
         if (!valid_level(subimage, miplevel)) return false;
         const ImageSpec& s = m_levels[size_t(miplevel)].spec;
-        if (ybegin < 0 || yend > s.height || ybegin >= yend || z != 0) {
+        if (ybegin == yend) return true;
+        if (ybegin < 0 || yend > s.height || ybegin > yend || z != 0) {
             errorfmt("lrp: scanlines {}..{} outside level {} (height {})", ybegin, yend, miplevel,
                      s.height);
             return false;
@@ -332,6 +373,7 @@ bool LrpInput::read_native_tiles(int subimage, int miplevel, int xbegin, int xen
     try {
         if (!valid_level(subimage, miplevel)) return false;
         const ImageSpec& s = m_levels[size_t(miplevel)].spec;
+        if (xbegin == xend || ybegin == yend) return true;
         // OIIO's contract: a tile-aligned block, packed; its ends either stop at the image's edge
         // or run to the edge's tile boundary (those pixels are 0).
         const int tw = s.tile_width, th = s.tile_height;
@@ -353,6 +395,64 @@ bool LrpInput::read_native_tiles(int subimage, int miplevel, int xbegin, int xen
         errorfmt("lrp: {}", e.what());
     } catch (...) {
         errorfmt("lrp: unexpected failure reading tiles");
+    }
+    return false;
+}
+
+namespace {
+
+// Copies channels [chbegin, chend) of `n` pixels of `nc` channels from `all` to `out`.
+void copy_channels(const std::vector<float>& all, size_t n, int nc, int chbegin, int chend, void* out) {
+    float* o = static_cast<float*>(out);
+    const int k = chend - chbegin;
+    for (size_t i = 0; i < n; ++i)
+        for (int c = 0; c < k; ++c) o[i * k + c] = all[i * nc + chbegin + c];
+}
+
+}  // namespace
+
+bool LrpInput::read_native_scanlines(int subimage, int miplevel, int ybegin, int yend, int z,
+                                     int chbegin, int chend, void* data) {
+    try {
+        if (!valid_level(subimage, miplevel)) return false;
+        const ImageSpec& s = m_levels[size_t(miplevel)].spec;
+        if (chbegin < 0 || chend > s.nchannels || chbegin >= chend) {
+            errorfmt("lrp: channels {}..{} outside 0..{}", chbegin, chend, s.nchannels);
+            return false;
+        }
+        if (chbegin == 0 && chend == s.nchannels)
+            return read_native_scanlines(subimage, miplevel, ybegin, yend, z, data);
+        if (ybegin == yend) return true;
+        std::vector<float> all(size_t(s.width) * size_t(std::max(yend - ybegin, 0)) * s.nchannels);
+        if (!read_native_scanlines(subimage, miplevel, ybegin, yend, z, all.data())) return false;
+        copy_channels(all, size_t(s.width) * size_t(yend - ybegin), s.nchannels, chbegin, chend, data);
+        return true;
+    } catch (...) {
+        errorfmt("lrp: out of memory reading scanlines {}..{}", ybegin, yend);
+    }
+    return false;
+}
+
+bool LrpInput::read_native_tiles(int subimage, int miplevel, int xbegin, int xend, int ybegin,
+                                 int yend, int zbegin, int zend, int chbegin, int chend, void* data) {
+    try {
+        if (!valid_level(subimage, miplevel)) return false;
+        const ImageSpec& s = m_levels[size_t(miplevel)].spec;
+        if (chbegin < 0 || chend > s.nchannels || chbegin >= chend) {
+            errorfmt("lrp: channels {}..{} outside 0..{}", chbegin, chend, s.nchannels);
+            return false;
+        }
+        if (chbegin == 0 && chend == s.nchannels)
+            return read_native_tiles(subimage, miplevel, xbegin, xend, ybegin, yend, zbegin, zend, data);
+        if (xbegin == xend || ybegin == yend) return true;
+        const size_t n = size_t(std::max(xend - xbegin, 0)) * size_t(std::max(yend - ybegin, 0));
+        std::vector<float> all(n * s.nchannels);
+        if (!read_native_tiles(subimage, miplevel, xbegin, xend, ybegin, yend, zbegin, zend, all.data()))
+            return false;
+        copy_channels(all, n, s.nchannels, chbegin, chend, data);
+        return true;
+    } catch (...) {
+        errorfmt("lrp: out of memory reading tiles");
     }
     return false;
 }

@@ -154,6 +154,18 @@ class Pixels(Case):
         self.check_level0(Models.grey, "?RES=128x96&TURBULENCE=6",
                           ["--size", "128x96", "--turbulence", "6"])
 
+    def test_channel_subsets_and_edge_tiles(self):
+        inp = oiio.ImageInput.open(Models.colour + "?RES=100x100&TILE=32")
+        self.assertTrue(inp, oiio.geterror())
+        full = inp.read_tiles(0, 1, 0, 32, 0, 32, 0, 1, 0, 3, "float")
+        green = inp.read_tiles(0, 1, 0, 32, 0, 32, 0, 1, 1, 2, "float")
+        np.testing.assert_array_equal(full[:, :, 1:2], green)
+        # The last tile of the 100-px level 0 holds 4 x 4 pixels of the image.
+        edge = inp.read_tiles(0, 0, 96, 100, 96, 100, 0, 1, 0, 3, "float")
+        whole = inp.read_image(0, 0, 0, 3, "float")
+        np.testing.assert_array_equal(edge, whole[96:100, 96:100, :])
+        inp.close()
+
     def test_tiles_do_not_change_pixels(self):
         a, _ = read_level(Models.colour + "?RES=300x300&TILE=64", 0)
         b, _ = read_level(Models.colour + "?RES=300x300&TILE=37", 0)
@@ -307,6 +319,9 @@ class Errors(Case):
         self.check_fails(g + "?SEED=x", "SEED=x is not a seed")
         self.check_fails(g + "?LAYER=bogus", "LAYER=bogus is not one of")
         self.check_fails(g + "?ORIGIN=1e9,0", "beyond 1e9")
+        self.check_fails(g + "?RES=64x64&res=32x32", "argument RES is given twice")
+        self.check_fails(g + "?TURBULENCE=1e7", "TURBULENCE=1e7 is not a number in 0..1e6")
+        self.check_fails(g + "?SCALE=0x1p3", "SCALE=0x1p3 is not a number")
 
     def test_bad_model_files_fail_open(self):
         with open(Models.grey, "rb") as f:

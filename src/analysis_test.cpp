@@ -59,7 +59,9 @@ TEST(Analysis, StructureTakesRJCosinesAndItsShareOfTheEnergy) {
         EXPECT_NEAR((noise + st.energy) / ch.variance, 1.0, 1e-3);  // orthogonal split (M9)
         EXPECT_GT(st.region_fraction, 0.0f);
         EXPECT_EQ(st.terms.size(), st.block_count() * st.cosines * 4);
-        if (r == 1.0) EXPECT_TRUE(ch.strata.empty());
+        if (r == 1.0) {
+            EXPECT_TRUE(ch.strata.empty());
+        }
     }
 }
 

@@ -239,12 +239,21 @@ void palette_colour(const Palette& p, float i, float v, float rgb[3]) {
 
 namespace {
 
-double normal_cdf(double z) { return 0.5 * std::erfc(-z * 0.70710678118654752440); }
-double normal_pdf(double z) { return 0.39894228040143267794 * std::exp(-0.5 * z * z); }
+// Beyond 8 standard deviations the normal tail is below 1e-15: exactly 0 or 1 there, which
+// spares the transcendentals for every colour and bound far from the texel's value.
+constexpr double kTail = 8.0;
+
+double normal_cdf(double z) {
+    if (z < -kTail) return 0.0;
+    if (z > kTail) return 1.0;
+    return 0.5 * std::erfc(-z * 0.70710678118654752440);
+}
+double normal_pdf(double z) { return std::fabs(z) > kTail ? 0.0 : 0.39894228040143267794 * std::exp(-0.5 * z * z); }
 
 // E[clamp(X, a, b)] for X ~ N(mu, sd^2), sd > 0: a P(X < a) + b P(X > b) + the truncated mean.
 double expected_clamp(double mu, double sd, double a, double b) {
     const double za = (a - mu) / sd, zb = (b - mu) / sd;
+    if (za < -kTail && zb > kTail) return mu;  // both bounds far: no clamping
     const double pa = normal_cdf(za), pb = normal_cdf(zb);
     return a * pa + b * (1.0 - pb) + mu * (pb - pa) + sd * (normal_pdf(za) - normal_pdf(zb));
 }

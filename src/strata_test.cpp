@@ -44,7 +44,9 @@ TEST(Strata, HalfPlaneHoldsEachCosineOnceAndAllEnergy) {
         EXPECT_TRUE(seen.insert({kx, ky}).second);
         int mx = ((-kx % n) + n) % n, my = ((-ky % n) + n) % n;
         bool self = ((kx + n) % n == mx) && ((ky + n) % n == my);
-        if (!self) EXPECT_EQ(seen.count({mx > n / 2 ? mx - n : mx, my > n / 2 ? my - n : my}), 0u);
+        if (!self) {
+            EXPECT_EQ(seen.count({mx > n / 2 ? mx - n : mx, my > n / 2 ? my - n : my}), 0u);
+        }
     }
     EXPECT_NEAR(e, total, 1e-9 * total);
 }
@@ -114,7 +116,9 @@ TEST(Strata, SubStrataPartitionTheStratumCompactly) {
             inner += d;
         }
         inner /= double(s.size());
-        if (s.size() > 24) EXPECT_LT(inner, 0.6 * spread);
+        if (s.size() > 24) {
+            EXPECT_LT(inner, 0.6 * spread);
+        }
     }
 }
 

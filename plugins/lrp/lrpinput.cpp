@@ -157,6 +157,10 @@ private:
 
     bool open_impl(const std::string& name, ImageSpec& newspec);
     bool valid_level(int subimage, int miplevel);
+    // A channel subset of what read_all(buffer) reads for all channels (`pixels` of them).
+    template <class ReadAll>
+    bool read_channels(int subimage, int miplevel, size_t pixels, int chbegin, int chend, void* data,
+                       ReadAll read_all);
     // Pixels [x0, x1) x [y0, y1) of a level, row stride `stride` floats; inside the level.
     void compute(int miplevel, int x0, int x1, int y0, int y1, float* out, size_t stride) const;
 };
@@ -399,62 +403,47 @@ bool LrpInput::read_native_tiles(int subimage, int miplevel, int xbegin, int xen
     return false;
 }
 
-namespace {
-
-// Copies channels [chbegin, chend) of `n` pixels of `nc` channels from `all` to `out`.
-void copy_channels(const std::vector<float>& all, size_t n, int nc, int chbegin, int chend, void* out) {
-    float* o = static_cast<float*>(out);
-    const int k = chend - chbegin;
-    for (size_t i = 0; i < n; ++i)
-        for (int c = 0; c < k; ++c) o[i * k + c] = all[i * nc + chbegin + c];
+template <class ReadAll>
+bool LrpInput::read_channels(int subimage, int miplevel, size_t pixels, int chbegin, int chend,
+                             void* data, ReadAll read_all) {
+    try {
+        if (!valid_level(subimage, miplevel)) return false;
+        const int nc = m_levels[size_t(miplevel)].spec.nchannels;
+        if (chbegin < 0 || chend > nc || chbegin >= chend) {
+            errorfmt("lrp: channels {}..{} outside 0..{}", chbegin, chend, nc);
+            return false;
+        }
+        if (chbegin == 0 && chend == nc) return read_all(data);
+        if (pixels == 0) return true;
+        std::vector<float> all(pixels * size_t(nc));
+        if (!read_all(all.data())) return false;
+        float* out = static_cast<float*>(data);
+        const int k = chend - chbegin;
+        for (size_t i = 0; i < pixels; ++i)
+            for (int c = 0; c < k; ++c) out[i * k + c] = all[i * nc + chbegin + c];
+        return true;
+    } catch (...) {
+        errorfmt("lrp: out of memory reading channels {}..{}", chbegin, chend);
+    }
+    return false;
 }
-
-}  // namespace
 
 bool LrpInput::read_native_scanlines(int subimage, int miplevel, int ybegin, int yend, int z,
                                      int chbegin, int chend, void* data) {
-    try {
-        if (!valid_level(subimage, miplevel)) return false;
-        const ImageSpec& s = m_levels[size_t(miplevel)].spec;
-        if (chbegin < 0 || chend > s.nchannels || chbegin >= chend) {
-            errorfmt("lrp: channels {}..{} outside 0..{}", chbegin, chend, s.nchannels);
-            return false;
-        }
-        if (chbegin == 0 && chend == s.nchannels)
-            return read_native_scanlines(subimage, miplevel, ybegin, yend, z, data);
-        if (ybegin == yend) return true;
-        std::vector<float> all(size_t(s.width) * size_t(std::max(yend - ybegin, 0)) * s.nchannels);
-        if (!read_native_scanlines(subimage, miplevel, ybegin, yend, z, all.data())) return false;
-        copy_channels(all, size_t(s.width) * size_t(yend - ybegin), s.nchannels, chbegin, chend, data);
-        return true;
-    } catch (...) {
-        errorfmt("lrp: out of memory reading scanlines {}..{}", ybegin, yend);
-    }
-    return false;
+    const bool ok = subimage == 0 && miplevel >= 0 && miplevel < int(m_levels.size());
+    const size_t width = ok ? size_t(m_levels[size_t(miplevel)].spec.width) : 0;  // else reported below
+    return read_channels(subimage, miplevel, width * size_t(std::max(yend - ybegin, 0)), chbegin, chend,
+                         data, [&](void* all) {
+                             return read_native_scanlines(subimage, miplevel, ybegin, yend, z, all);
+                         });
 }
 
 bool LrpInput::read_native_tiles(int subimage, int miplevel, int xbegin, int xend, int ybegin,
                                  int yend, int zbegin, int zend, int chbegin, int chend, void* data) {
-    try {
-        if (!valid_level(subimage, miplevel)) return false;
-        const ImageSpec& s = m_levels[size_t(miplevel)].spec;
-        if (chbegin < 0 || chend > s.nchannels || chbegin >= chend) {
-            errorfmt("lrp: channels {}..{} outside 0..{}", chbegin, chend, s.nchannels);
-            return false;
-        }
-        if (chbegin == 0 && chend == s.nchannels)
-            return read_native_tiles(subimage, miplevel, xbegin, xend, ybegin, yend, zbegin, zend, data);
-        if (xbegin == xend || ybegin == yend) return true;
-        const size_t n = size_t(std::max(xend - xbegin, 0)) * size_t(std::max(yend - ybegin, 0));
-        std::vector<float> all(n * s.nchannels);
-        if (!read_native_tiles(subimage, miplevel, xbegin, xend, ybegin, yend, zbegin, zend, all.data()))
-            return false;
-        copy_channels(all, n, s.nchannels, chbegin, chend, data);
-        return true;
-    } catch (...) {
-        errorfmt("lrp: out of memory reading tiles");
-    }
-    return false;
+    const size_t pixels = size_t(std::max(xend - xbegin, 0)) * size_t(std::max(yend - ybegin, 0));
+    return read_channels(subimage, miplevel, pixels, chbegin, chend, data, [&](void* all) {
+        return read_native_tiles(subimage, miplevel, xbegin, xend, ybegin, yend, zbegin, zend, all);
+    });
 }
 
 OIIO_PLUGIN_NAMESPACE_END

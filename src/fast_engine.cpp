@@ -77,6 +77,22 @@ void trim_run(Run& run) {
     run.end = run.begin + e, run.begin += b;
 }
 
+// n rounded up to whole vectors of the kernels.
+int padded(int n) { return (n + kAccumulateLanes - 1) / kAccumulateLanes * kAccumulateLanes; }
+
+// Under a footprint (eq. M17): each of the n terms' amplitude times its attenuation, the
+// negligible terms dropped (the others keep their order). Returns the terms kept.
+int attenuate_terms(Footprint fp, int n, float* amp, float* fx, float* fy, float* ph) {
+    if (!fp.active()) return n;
+    int kept = 0;
+    for (int j = 0; j < n; ++j) {
+        const float h = footprint_attenuation(fp, fx[j], fy[j]);
+        fx[kept] = fx[j], fy[kept] = fy[j], ph[kept] = ph[j], amp[kept] = amp[j] * h;
+        kept += h != 0.0f;
+    }
+    return kept;
+}
+
 // Scratch space for one tile, reused across tiles of a thread.
 struct Scratch {
     AxisGrid gx, gy;
@@ -85,7 +101,6 @@ struct Scratch {
     std::vector<int32_t> kx;                            // a padded axis grid, for stratum_row
     std::vector<float> tx, wn, wf, row;
     Structure filtered;                                 // filtered_structure()
-    std::vector<uint32_t> kept;
     std::vector<std::vector<float>> acc;  // one per channel
     std::vector<Run> column_runs;
     std::vector<float> amp, fx, fy, ph;   // one block's terms
@@ -100,8 +115,7 @@ void accumulate_cell(Scratch& s, float* acc, int stride, const Run& rx, const Ru
     if (nc <= 0 || nr <= 0 || terms <= 0) return;
     // Both runs padded to whole vectors with zero weights (their factors are 0, and the slack
     // columns of the accumulator receive + 0).
-    auto pad = [](int n) { return (n + kAccumulateLanes - 1) / kAccumulateLanes * kAccumulateLanes; };
-    const int pc = pad(nc), pr = pad(nr);
+    const int pc = padded(nc), pr = padded(nr);
     s.wx.assign(size_t(pc), 0.0f), s.ox.assign(size_t(pc), 0.0f);
     s.wy.assign(size_t(pr), 0.0f), s.oy.assign(size_t(pr), 0.0f);
     std::copy(rx.weight.begin(), rx.weight.begin() + nc, s.wx.begin());
@@ -122,7 +136,7 @@ void accumulate_cell_direct(Scratch& s, float* acc, int stride, const Run& rx, c
                             const float* ph) {
     const int nc = rx.end - rx.begin, nr = ry.end - ry.begin;
     if (nc <= 0 || nr <= 0 || terms <= 0) return;
-    const int n = nc * nr, pn = (n + kAccumulateLanes - 1) / kAccumulateLanes * kAccumulateLanes;
+    const int n = nc * nr, pn = padded(n);
     s.ox.assign(size_t(pn), 0.0f), s.oy.assign(size_t(pn), 0.0f), s.ar.resize(size_t(pn));
     for (int r = 0; r < nr; ++r)
         for (int c = 0; c < nc; ++c) s.ox[size_t(r) * nc + c] = rx.offset[c], s.oy[size_t(r) * nc + c] = ry.offset[r];
@@ -157,7 +171,7 @@ void random_phase_tile(const Model& model, const Channel& ch, uint32_t channel, 
             // Cells about a pixel wide or smaller (small strata, coarse MIP levels): per cell, the
             // work would grow with the cells a pixel covers; per pixel it is 2 x 2 cells, as in
             // the reference, vectorised over the pixels of a row.
-            const int pw = (tw + kAccumulateLanes - 1) / kAccumulateLanes * kAccumulateLanes;
+            const int pw = padded(tw);
             s.kx.assign(size_t(pw), s.gx.k.back());
             s.tx.assign(size_t(pw), 0.0f), s.wn.assign(size_t(pw), 0.0f), s.wf.assign(size_t(pw), 0.0f);
             std::copy(s.gx.k.begin(), s.gx.k.end(), s.kx.begin());
@@ -205,15 +219,7 @@ void random_phase_tile(const Model& model, const Channel& ch, uint32_t channel, 
                     amp[j] = ch.amplitude[k];
                 }
                 // ... then, under a footprint, attenuated, the negligible ones left out.
-                int n = int(st.count);
-                if (fp.active()) {
-                    n = 0;
-                    for (uint32_t j = 0; j < st.count; ++j) {
-                        const float h = footprint_attenuation(fp, fx[j], fy[j]);
-                        fx[n] = fx[j], fy[n] = fy[j], ph[n] = ph[j], amp[n] = amp[j] * h;
-                        n += h != 0.0f;
-                    }
-                }
+                const int n = attenuate_terms(fp, int(st.count), amp.data(), fx.data(), fy.data(), ph.data());
                 if (direct)
                     accumulate_cell_direct(s, acc, stride, rx, s.ry, n, amp.data(), fx.data(), fy.data(),
                                            ph.data());
@@ -268,13 +274,11 @@ void structure_tile(const Structure& st, uint32_t width, uint32_t height, Footpr
                     const float* t = &st.terms[(size_t(bby) * st.blocks_x + size_t(bbx)) * st.cosines * 4];
                     s.amp.resize(st.cosines), s.fx.resize(st.cosines), s.fy.resize(st.cosines),
                         s.ph.resize(st.cosines);
-                    int n = 0;
-                    for (uint32_t j = 0; j < st.cosines; ++j) {
-                        const float h = footprint_attenuation(fp, t[4 * j], t[4 * j + 1]);
-                        s.fx[n] = t[4 * j], s.fy[n] = t[4 * j + 1], s.amp[n] = t[4 * j + 2] * h,
-                        s.ph[n] = t[4 * j + 3];
-                        n += h != 0.0f;
-                    }
+                    for (uint32_t j = 0; j < st.cosines; ++j)
+                        s.fx[j] = t[4 * j], s.fy[j] = t[4 * j + 1], s.amp[j] = t[4 * j + 2],
+                        s.ph[j] = t[4 * j + 3];
+                    const int n = attenuate_terms(fp, int(st.cosines), s.amp.data(), s.fx.data(),
+                                                  s.fy.data(), s.ph.data());
                     accumulate_cell(s, acc, tw, rx, ry, n, s.amp.data(), s.fx.data(), s.fy.data(),
                                     s.ph.data());
                 }
@@ -310,39 +314,34 @@ void shifted_structure_tile(const Structure& st, uint32_t width, uint32_t height
     }
 }
 
-}  // namespace
-
-namespace {
-
 // `st` with every cosine's amplitude times its attenuation under `fp` and the negligible cosines
 // dropped (each block keeps the same order; blocks are padded with zero terms to the longest).
 // Evaluated without a footprint, it gives the reference's prefiltered values term for term.
 const Structure& filtered_structure(const Structure& st, Footprint fp, Scratch& s) {
     Structure& f = s.filtered;
     f.blocks_x = st.blocks_x, f.blocks_y = st.blocks_y;
-    const size_t blocks = st.block_count();
-    s.kept.assign(blocks, 0);
-    uint32_t longest = 0;
+    const size_t blocks = st.block_count(), in = size_t(st.cosines) * 4;
+    // Each block's kept terms at the start of its slot of the original size...
+    f.terms.assign(blocks * in, 0.0f);
+    size_t longest = 0;
     for (size_t b = 0; b < blocks; ++b) {
-        uint32_t n = 0;
+        float* out = &f.terms[b * in];
+        size_t n = 0;
         for (uint32_t j = 0; j < st.cosines; ++j) {
-            const float* t = &st.terms[(b * st.cosines + j) * 4];
-            n += footprint_attenuation(fp, t[0], t[1]) != 0.0f;
-        }
-        s.kept[b] = n, longest = std::max(longest, n);
-    }
-    f.cosines = std::max(longest, 1U);
-    f.terms.assign(blocks * f.cosines * 4, 0.0f);
-    for (size_t b = 0; b < blocks; ++b) {
-        float* out = &f.terms[b * f.cosines * 4];
-        for (uint32_t j = 0; j < st.cosines; ++j) {
-            const float* t = &st.terms[(b * st.cosines + j) * 4];
+            const float* t = &st.terms[b * in + j * 4];
             const float h = footprint_attenuation(fp, t[0], t[1]);
             if (h == 0.0f) continue;
-            out[0] = t[0], out[1] = t[1], out[2] = t[2] * h, out[3] = t[3];
-            out += 4;
+            out[4 * n] = t[0], out[4 * n + 1] = t[1], out[4 * n + 2] = t[2] * h, out[4 * n + 3] = t[3];
+            ++n;
         }
+        longest = std::max(longest, n);
     }
+    // ... then the slots shrunk to the longest (moving forward never overwrites a source).
+    f.cosines = uint32_t(std::max<size_t>(longest, 1));
+    const size_t kept = size_t(f.cosines) * 4;
+    if (kept < in)
+        for (size_t b = 1; b < blocks; ++b) std::copy_n(&f.terms[b * in], kept, &f.terms[b * kept]);
+    f.terms.resize(blocks * kept);
     return f;
 }
 

@@ -286,4 +286,3 @@ void expected_palette_colour(const Palette& p, float i, float v, float var_i, fl
 }
 
 }  // namespace lrp
-

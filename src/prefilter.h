@@ -23,7 +23,6 @@ constexpr float kFilterExponent = 2.0f * kPi * kPi / 12.0f;
 
 // Responses below 1e-3 are 0: such a cosine keeps under 1e-6 of its variance, and both engines
 // skip it. In terms of the exponent: H < 1e-3 where kFilterExponent a > ln(1000).
-constexpr float kNegligibleAttenuation = 1.0e-3f;
 constexpr float kNegligibleExponent = 6.90775528f;  // ln(1000)
 
 // Attenuation of a cosine of frequency (fx, fy) under `fp` (eq. M17); exactly 1 without a

@@ -2,6 +2,7 @@
 #include "tile_kernels.h"
 
 #include "hash.h"
+#include "prefilter.h"
 
 #include <cmath>
 
@@ -57,9 +58,6 @@ __attribute__((always_inline)) inline void stratum_row_impl(const StratumRow& s,
                              const float* w_near, const float* w_far, int32_t ky, float ty, float wy_near,
                              float wy_far, float* out) {
     constexpr int kLanes = kAccumulateLanes;
-    // The same thresholds as prefilter.h's footprint_attenuation (kept in step by the engine tests).
-    constexpr float kExponent = 2.0f * 3.14159265358979323846f * 3.14159265358979323846f / 12.0f;
-    constexpr float kNegligible = 6.90775528f;
     for (int c0 = 0; c0 < n; c0 += kLanes) {
         float sum[kLanes] = {};
         for (int b = 0; b < 2; ++b) {
@@ -103,8 +101,8 @@ __attribute__((always_inline)) inline void stratum_row_impl(const StratumRow& s,
                         float att = 1.0f;
                         if (kFiltered) {
                             const float u = s.footprint_x * f, v = s.footprint_y * g;
-                            const float e = kExponent * (u * u + v * v);
-                            att = e > kNegligible ? 0.0f : exp_neg(e);
+                            const float e = kFilterExponent * (u * u + v * v);
+                            att = e > kNegligibleExponent ? 0.0f : exp_neg(e);
                         }
                         float co, si;
                         phasor(f * dx[k] + g * dy + phase[k], co, si);

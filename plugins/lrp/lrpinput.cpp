@@ -348,28 +348,11 @@ bool LrpInput::read_native_scanlines(int subimage, int miplevel, int ybegin, int
 }
 
 bool LrpInput::read_native_tile(int subimage, int miplevel, int x, int y, int z, void* data) {
-    try {
-        if (!valid_level(subimage, miplevel)) return false;
-        const ImageSpec& s = m_levels[size_t(miplevel)].spec;
-        const int tw = s.tile_width, th = s.tile_height;
-        if (x < 0 || y < 0 || x >= s.width || y >= s.height || x % tw || y % th || z != 0) {
-            errorfmt("lrp: no tile at ({}, {}) in level {} ({}x{}, tiles {}x{})", x, y, miplevel,
-                     s.width, s.height, tw, th);
-            return false;
-        }
-        // A whole tile of data; pixels past the image's edge are 0.
-        float* out = static_cast<float*>(data);
-        const int x1 = std::min(x + tw, s.width), y1 = std::min(y + th, s.height);
-        if (x1 - x < tw || y1 - y < th)
-            std::fill(out, out + size_t(tw) * th * s.nchannels, 0.0f);
-        compute(miplevel, x, x1, y, y1, out, size_t(tw) * s.nchannels);
-        return true;
-    } catch (const std::exception& e) {
-        errorfmt("lrp: {}", e.what());
-    } catch (...) {
-        errorfmt("lrp: unexpected failure reading a tile");
-    }
-    return false;
+    // One tile is a block of one tile, whole even at the image's edge.
+    const bool ok = subimage == 0 && miplevel >= 0 && miplevel < int(m_levels.size());
+    const int tw = ok ? m_levels[size_t(miplevel)].spec.tile_width : 1;
+    const int th = ok ? m_levels[size_t(miplevel)].spec.tile_height : 1;
+    return read_native_tiles(subimage, miplevel, x, x + tw, y, y + th, z, z + 1, data);
 }
 
 bool LrpInput::read_native_tiles(int subimage, int miplevel, int xbegin, int xend, int ybegin,

@@ -4,11 +4,11 @@
 
 #include <vector>
 
-#include "analysis.h"
-#include "fast_engine.h"
-#include "render.h"
+#include <lrp/analysis.h>
+#include <lrp/engine.h>
+#include <lrp/evaluate.h>
 #include "synthetic.h"
-#include "tile_kernels.h"
+#include "engine/tile_kernels.h"
 
 namespace {
 

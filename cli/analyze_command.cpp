@@ -5,9 +5,9 @@
 #include <iostream>
 
 #include "commands.h"
-#include "colour_spaces.h"
-#include "image_input.h"
-#include "lrp.h"
+#include "io/colour_spaces.h"
+#include "io/image_input.h"
+#include <lrp/lrp.h>
 
 namespace lrp::cli {
 
@@ -15,27 +15,27 @@ void add_analyze(CLI::App& app, AnalyzeArgs& a) {
     CLI::App* c = app.add_subcommand("analyze", "Analyse an example image into a model (.lrp)");
     c->add_option("input", a.input, "Example image (any format OpenImageIO reads)")->required();
     c->add_option("-o,--output", a.output, "Model file to write (.lrp)")->required();
-    c->add_option("--cosines", a.cosines, "J: cosines per local noise, all strata together")
+    c->add_option("--cosines", a.options.cosines, "J: cosines per local noise, all strata together")
         ->check(CLI::Range(1u, kMaxCosines))
         ->capture_default_str();
-    c->add_option("--strata", a.strata, "L: number of strata")
+    c->add_option("--strata", a.options.strata, "L: number of strata")
         ->check(CLI::Range(1u, kMaxStrata))
         ->capture_default_str();
-    c->add_option("--seed", a.seed, "Default render seed stored in the model")
+    c->add_option("--seed", a.options.seed, "Default render seed stored in the model")
         ->capture_default_str();
-    c->add_option("--structure", a.structure,
+    c->add_option("--structure", a.options.structure,
                   "r: share of the energy whose phases are kept (0..1; paper: 0.30-0.35)")
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
-    c->add_option("--colors", a.colors,
+    c->add_option("--colors", a.options.colors,
                   "K: dominant colours of a colour example (supplement section 2)")
         ->check(CLI::Range(1u, kMaxColors))
         ->capture_default_str();
-    c->add_flag("--grey", a.grey, "Analyse a colour example's luminance only (one channel)");
+    c->add_flag("--grey", a.options.grey, "Analyse a colour example's luminance only (one channel)");
     c->add_option("--in-colorspace", a.in_colorspace,
                   "OCIO colourspace of the input (default: the file's metadata, else sRGB for "
                   "8/16-bit, linear for float)");
-    c->add_option("--delta-scale", a.delta_scale,
+    c->add_option("--delta-scale", a.options.delta_scale,
                   "Multiply the window size rule by this factor (supplement fig. 9-11)")
         ->check(CLI::Range(0.01f, 100.0f))
         ->capture_default_str();
@@ -53,14 +53,7 @@ int run_analyze(const AnalyzeArgs& a) {
     ro.spaces = &spaces;
     ro.in_colorspace = a.in_colorspace;
     if (!read_example(a.input, image, colorspace, error, ro)) return report_error(error);
-    AnalysisOptions opt;
-    opt.cosines = a.cosines;
-    opt.strata = a.strata;
-    opt.seed = a.seed;
-    opt.delta_scale = a.delta_scale;
-    opt.structure = a.structure;
-    opt.colors = a.colors;
-    opt.grey = a.grey;
+    AnalysisOptions opt = a.options;
     opt.source = std::filesystem::path(a.input).filename().string();
     Model model;
     std::string note;

@@ -10,19 +10,20 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include <lrp/lrp.h>
+
 #include "commands.h"
-#include "fast_engine.h"
-#include "lrp.h"
-#include "tile_kernels.h"
+#include "engine/isa.h"
+#include "io/view_spec.h"
 
 namespace lrp::cli {
 
 namespace {
 
 // Peak single-precision FMA rate of the machine, GFLOP/s (2 flops per FMA), all threads: many
-// independent FMA chains in the widest ISA the kernels use (256 floats: 16 AVX-512 registers,
+// independent FMA chains in the ISA path the kernels run (256 floats: 16 AVX-512 registers,
 // enough chains to hide the FMA latency on two ports).
-__attribute__((target_clones("avx512f", "arch=haswell", "default"))) float fma_chains(long iters) {
+__attribute__((always_inline)) inline float fma_chains_body(long iters) {
     float a[256], b = 1.0000001f, c = 1e-9f;
     for (int i = 0; i < 256; ++i) a[i] = float(i) * 1e-3f;
     for (long it = 0; it < iters; ++it)
@@ -30,6 +31,17 @@ __attribute__((target_clones("avx512f", "arch=haswell", "default"))) float fma_c
     float s = 0;
     for (float v : a) s += v;
     return s;
+}
+LRP_TARGET_AVX512 float fma_chains_avx512(long iters) { return fma_chains_body(iters); }
+LRP_TARGET_AVX2 float fma_chains_avx2(long iters) { return fma_chains_body(iters); }
+float fma_chains_sse2(long iters) { return fma_chains_body(iters); }
+
+float fma_chains(long iters) {
+    switch (kernel_isa()) {
+        case Isa::Avx512: return fma_chains_avx512(iters);
+        case Isa::Avx2: return fma_chains_avx2(iters);
+        default: return fma_chains_sse2(iters);
+    }
 }
 
 double peak_gflops(int threads) {
@@ -55,6 +67,8 @@ void add_bench(CLI::App& app, BenchArgs& a) {
         ->capture_default_str();
     c->add_option("--layer", a.layer, "noise | structure | structure+shift | all")
         ->capture_default_str();
+    c->add_option("--filter", a.filter, "box or none, as render's")->capture_default_str();
+    c->add_flag("--gradient", a.gradient, "Also compute the height's gradient (render --aov gradient)");
     c->add_option("--threads", a.threads, "Worker threads (0: all cores)")
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();
@@ -67,15 +81,18 @@ int run_bench(const BenchArgs& a) {
     long long w = 0, h = 0;
     if (!parse_size(a.size, w, h) || w < 1 || h < 1 || w > 16384 || h > 16384)
         return report_error("--size \"" + a.size + "\" is not WxH with sides in 1..16384");
-    View view;
-    if (!parse_layer(a.layer, view.params.layer))
+    ViewRequest request;
+    request.width = w, request.height = h;
+    if (!parse_layer(a.layer, request.layer))
         return report_error("--layer \"" + a.layer + "\" is not one of noise, structure, structure+shift, all");
+    if (!parse_filter(a.filter, request.filter)) return report_error("--filter \"" + a.filter + "\" is not box or none");
     Model model;
     std::string error;
     if (!read_model(a.model, model, error)) return report_error(error);
-    view.params.seed = model.seed;
+    View view = make_view(model, request);
+    view.aovs.gradient = a.gradient;
     const int threads = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
-    std::vector<float> frame(size_t(w) * size_t(h) * model.output_channels());
+    std::vector<float> frame(size_t(w) * size_t(h) * view_channels(model, view));
     tbb::task_arena arena(threads);
     auto render = [&] {
         arena.execute([&] {
@@ -97,7 +114,8 @@ int run_bench(const BenchArgs& a) {
     const double mpix = double(w) * double(h) * frames / seconds / 1e6;
     const double terms = terms_per_pixel(model, view);
     nlohmann::json j = {{"engine", a.engine},
-                        {"isa", a.engine == "fast" ? kernel_isa() : "scalar"},
+                        {"isa", a.engine == "fast" ? isa_name(kernel_isa()) : "scalar"},
+                        {"gradient", a.gradient},
                         {"threads", threads},
                         {"size", a.size},
                         {"layer", a.layer},

@@ -5,20 +5,16 @@
 
 #include <CLI/CLI.hpp>
 
-#include <string>
+#include <lrp/analysis.h>
 
-#include "evaluate.h"
-#include "view_text.h"
+#include <string>
+#include <vector>
 
 namespace lrp::cli {
 
 struct AnalyzeArgs {
     std::string input, output;
-    unsigned cosines = 50, strata = 4, seed = 0;
-    float delta_scale = 1.0f;
-    double structure = 0.3;
-    unsigned colors = 5;
-    bool grey = false;
+    AnalysisOptions options;  // the options bind to its fields; its defaults are the CLI's
     std::string in_colorspace;
 };
 void add_analyze(CLI::App& app, AnalyzeArgs& args);
@@ -31,12 +27,16 @@ struct RenderArgs {
     int threads = 0;      // 0: all cores
     std::string layer = "all";
     double turbulence = 0;
+    std::string filter = "box";
+    std::vector<std::string> aovs;
+    double bump_scale = 1.0;
     std::string out_colorspace, preview;
     std::string engine = "fast";
 };
 
 struct BenchArgs {
-    std::string model, size = "1200x1200", engine = "fast", layer = "all";
+    std::string model, size = "1200x1200", engine = "fast", layer = "all", filter = "box";
+    bool gradient = false;
     int threads = 0;
     double seconds = 2.0;
 };

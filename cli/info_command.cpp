@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "commands.h"
-#include "lrp.h"
+#include <lrp/lrp.h>
 
 namespace lrp::cli {
 

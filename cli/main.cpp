@@ -2,6 +2,8 @@
 // lrpnoise: analyse an example texture into a model, render the model to EXR, inspect a model.
 #include <iostream>
 
+#include <lrp/engine.h>
+
 #include "commands.h"
 
 int main(int argc, char** argv) {
@@ -27,6 +29,12 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         // One line, naming the option; CLI11's own handler would add a second line.
         std::cerr << "lrpnoise: error: " << e.what() << "\n";
+        return 2;
+    }
+    // LRP_ISA forces the kernels' instruction-set path (tests, benchmarks).
+    std::string isa_error;
+    if (!lrp::apply_isa_environment(isa_error)) {
+        std::cerr << "lrpnoise: error: " << isa_error << "\n";
         return 2;
     }
     if (app.got_subcommand("analyze")) return lrp::cli::run_analyze(analyze);

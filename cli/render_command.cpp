@@ -5,25 +5,24 @@
 
 #include <atomic>
 #include <cctype>
-#include <chrono>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <vector>
 
+#include <lrp/lrp.h>
+
 #include "commands.h"
-#include "colour_spaces.h"
-#include "fast_engine.h"
-#include "image_output.h"
-#include "lrp.h"
+#include "io/colour_spaces.h"
+#include "io/image_output.h"
+#include "io/view_spec.h"
 #include "progress.h"
 
 namespace lrp::cli {
 
 namespace {
 
-constexpr long long kMaxSide = 1LL << 20;  // 1048576: the largest side lrpnoise renders
-constexpr int kTile = 64;                 // EXR tiles
+constexpr int kTile = 64;         // EXR tiles
 constexpr int kBand = kFastTile;  // rows rendered (and streamed) at a time: whole EXR tile rows
 static_assert(kBand % kTile == 0, "bands hold whole rows of EXR tiles");
 
@@ -34,6 +33,79 @@ extern "C" void on_signal(int sig) {
     std::signal(sig, SIG_DFL);  // a second signal ends the process at once
 }
 
+// The options as a view, checked: false with the one-line message naming the option.
+bool view_request(const RenderArgs& a, ViewRequest& r, std::string& error) {
+    std::string ext = a.output.size() >= 4 ? a.output.substr(a.output.size() - 4) : "";
+    for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    if (ext != ".exr") return error = a.output + ": the output must be an .exr file", false;
+    if (!parse_size(a.size, r.width, r.height)) return error = "--size \"" + a.size + "\" is not WxH", false;
+    if (r.width < 1 || r.height < 1) return error = "--size " + a.size + " has a zero side", false;
+    if (!valid_side(r.width) || !valid_side(r.height))
+        return error = "--size " + a.size + " is too large (each side at most " + std::to_string(kMaxSide) + ")", false;
+    if (!parse_pair(a.origin, r.origin_x, r.origin_y))
+        return error = "--origin \"" + a.origin + "\" is not X,Y (two finite numbers)", false;
+    if (!valid_scale(a.scale) || !std::isfinite(a.scale)) return error = "--scale must be a finite number > 0", false;
+    r.scale = a.scale;
+    if (!within_reach(r)) return error = "--origin/--scale reach texture coordinates beyond 1e9", false;
+    if (!parse_layer(a.layer, r.layer))
+        return error = "--layer \"" + a.layer + "\" is not one of noise, structure, structure+shift, all", false;
+    if (!std::isfinite(a.turbulence) || !valid_turbulence(a.turbulence))
+        return error = "--turbulence must be a finite number in 0..1e6", false;
+    r.turbulence = a.turbulence;
+    if (!parse_filter(a.filter, r.filter)) return error = "--filter \"" + a.filter + "\" is not box or none", false;
+    r.seed = a.seed;
+    return true;
+}
+
+// The extra planes asked for with --aov.
+struct AovRequest {
+    bool height = false, gradient = false, normal = false;
+    double bump_scale = 1;
+};
+
+bool aov_request(const RenderArgs& a, AovRequest& aov, std::string& error) {
+    for (const std::string& name : a.aovs) {
+        if (name == "height") aov.height = true;
+        else if (name == "gradient") aov.gradient = true;
+        else if (name == "normal") aov.normal = true;
+        else return error = "--aov \"" + name + "\" is not one of height, gradient, normal", false;
+    }
+    if (!std::isfinite(a.bump_scale) || !(a.bump_scale > 0) || a.bump_scale > 1e6)
+        return error = "--bump-scale must be a finite number in (0, 1e6]", false;
+    aov.bump_scale = a.bump_scale;
+    return true;
+}
+
+// The EXR's channels: the model's, then the AOVs asked for.
+std::vector<std::string> channel_names(const Model& model, const AovRequest& aov) {
+    std::vector<std::string> names = model.output_names();
+    if (aov.height) names.push_back("height");
+    if (aov.gradient) names.insert(names.end(), {"gradient.X", "gradient.Y"});
+    if (aov.normal) names.insert(names.end(), {"N.X", "N.Y", "N.Z"});
+    return names;
+}
+
+// One band of the engine's output (colours, height?, gradient?) into the EXR's channels, the
+// normal derived from the gradient (OpenGL tangent space, +Y up the image; the texture's y runs
+// down the rows): N = normalize(-S dh/dx, S dh/dy, 1).
+void compose(const Model& model, const View& view, const AovRequest& aov, const std::vector<float>& in, size_t count,
+             int out_channels, std::vector<float>& out) {
+    const int in_channels = int(view_channels(model, view)), colours = int(model.output_channels());
+    const int gradient_at = colours + (view.aovs.height ? 1 : 0);
+    out.resize(count * size_t(out_channels));
+    for (size_t i = 0; i < count; ++i) {
+        const float* p = &in[i * in_channels];
+        float* o = &out[i * out_channels];
+        for (int c = 0; c < gradient_at; ++c) *o++ = p[c];
+        if (aov.gradient) *o++ = p[gradient_at], *o++ = p[gradient_at + 1];
+        if (aov.normal) {
+            const double nx = -aov.bump_scale * p[gradient_at], ny = aov.bump_scale * p[gradient_at + 1];
+            const double inv = 1.0 / std::sqrt(nx * nx + ny * ny + 1.0);
+            *o++ = float(nx * inv), *o++ = float(ny * inv), *o++ = float(inv);
+        }
+    }
+}
+
 }  // namespace
 
 void add_render(CLI::App& app, RenderArgs& a) {
@@ -41,142 +113,148 @@ void add_render(CLI::App& app, RenderArgs& a) {
     c->add_option("model", a.model, "Model file (.lrp)")->required();
     c->add_option("-o,--output", a.output, "EXR file to write")->required();
     c->add_option("--size", a.size, "Image size WxH in pixels (each side 1..1048576)")->required();
-    c->add_option("--origin", a.origin,
-                  "Texture position X,Y of the image's top-left corner (texture units)")
+    c->add_option("--origin", a.origin, "Texture position X,Y of the image's top-left corner (texture units)")
         ->capture_default_str();
     c->add_option("--scale", a.scale, "Texture units per pixel (> 0)")->capture_default_str();
-    c->add_option("--seed", a.seed, "Seed (0..4294967295; default: the model's)")
-        ->check(CLI::Range(0LL, 4294967295LL));
-    c->add_option("--layer", a.layer,
-                  "noise | structure | structure+shift | all (supplement fig. 1)")
+    c->add_option("--filter", a.filter,
+                  "box: each pixel shows the texture filtered over its footprint (anti-aliased when "
+                  "--scale > 1); none: point samples")
+        ->capture_default_str();
+    c->add_option("--seed", a.seed, "Seed (0..4294967295; default: the model's)")->check(CLI::Range(0LL, kMaxSeed));
+    c->add_option("--layer", a.layer, "noise | structure | structure+shift | all (supplement fig. 1)")
         ->capture_default_str();
     c->add_option("--turbulence", a.turbulence,
                   "Turbulence sigma in texture units (0: off): structure read at x + sigma n_T(x)")
         ->capture_default_str();
+    c->add_option("--aov", a.aovs,
+                  "Extra channels, comma-separated: height (the value, or a colour model's palette "
+                  "index), gradient (gradient.X, gradient.Y: its derivatives per texture unit), normal "
+                  "(N.X, N.Y, N.Z: tangent-space normal, OpenGL convention)")
+        ->delimiter(',');
+    c->add_option("--bump-scale", a.bump_scale, "Height units per texture unit for --aov normal")
+        ->capture_default_str();
     c->add_option("--out-colorspace", a.out_colorspace,
-                  "OCIO colourspace of the EXR (default: the config's scene_linear)");
-    c->add_option("--preview", a.preview,
-                  "Also write a display-referred 8-bit preview of the same pixels (e.g. .png)");
+                  "OCIO colourspace of the EXR's colour channels (default: the config's scene_linear)");
+    c->add_option("--preview", a.preview, "Also write a display-referred 8-bit preview of the same pixels (e.g. .png)");
     c->add_option("--engine", a.engine, "fast (SIMD + TBB, default) or reference (scalar)")
         ->check(CLI::IsMember({"fast", "reference"}))
         ->capture_default_str();
-    c->add_option("--threads", a.threads, "Worker threads (0: all cores)")
-        ->check(CLI::Range(0, 1024))
-        ->capture_default_str();
+    c->add_option("--threads", a.threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024))->capture_default_str();
 }
 
-int run_render(const RenderArgs& a) {
-    std::string ext = a.output.size() >= 4 ? a.output.substr(a.output.size() - 4) : "";
-    for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-    if (ext != ".exr") return report_error(a.output + ": the output must be an .exr file");
-    long long w = 0, h = 0;
-    if (!parse_size(a.size, w, h)) return report_error("--size \"" + a.size + "\" is not WxH");
-    if (w < 1 || h < 1) return report_error("--size " + a.size + " has a zero side");
-    if (w > kMaxSide || h > kMaxSide)
-        return report_error("--size " + a.size + " is too large (each side at most 1048576)");
-    View view;
-    if (!parse_pair(a.origin, view.origin_x, view.origin_y))
-        return report_error("--origin \"" + a.origin + "\" is not X,Y (two finite numbers)");
-    if (!(a.scale > 0) || !std::isfinite(a.scale))
-        return report_error("--scale must be a finite number > 0");
-    view.scale_x = view.scale_y = a.scale;
-    double reach_x = std::fabs(view.origin_x) + double(w) * a.scale;
-    double reach_y = std::fabs(view.origin_y) + double(h) * a.scale;
-    if (reach_x > kMaxTextureCoordinate || reach_y > kMaxTextureCoordinate)
-        return report_error("--origin/--scale reach texture coordinates beyond 1e9");
+namespace {
 
-    if (!parse_layer(a.layer, view.params.layer))
-        return report_error("--layer \"" + a.layer +
-                            "\" is not one of noise, structure, structure+shift, all");
-    if (!(a.turbulence >= 0) || !std::isfinite(a.turbulence) || a.turbulence > 1e6)
-        return report_error("--turbulence must be a finite number in 0..1e6");
-    view.params.turbulence = float(a.turbulence);
-
-    ColourSpaces spaces;
-    std::string error;
-    if (!spaces.load(error)) return report_error(error);
-    const std::string out_cs = a.out_colorspace.empty() ? spaces.scene_linear() : a.out_colorspace;
-    if (!spaces.has(out_cs))
-        return report_error("--out-colorspace \"" + out_cs + "\" is not in the OCIO config " +
-                            spaces.config_path());
-    if (!a.preview.empty() && a.preview == a.output)
-        return report_error("--preview must not be the output file");
-
-    Model model;
-    if (!read_model(a.model, model, error)) return report_error(error);
-    view.params.seed = a.seed >= 0 ? uint32_t(a.seed) : model.seed;
-    const int threads = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
-    const int nc = int(model.output_channels());
-    const std::vector<std::string> names = model.output_names();
+// The EXR header: which texture (view_spec.h), its colourspace, the engine, the normal's convention.
+OIIO::ParamValueList exr_attributes(const Model& model, const ViewRequest& request, const View& view,
+                                    const std::string& out_cs, const std::string& ocio_config, const std::string& engine,
+                                    const AovRequest& aov) {
     OIIO::ParamValueList attrs;
+    add_view_attributes(attrs, model, request, view.plan.params.seed);
     // OIIO's EXR writer keeps no "oiio:ColorSpace" (it reads every EXR back as linear), so the
     // colourspace also goes in plain string attributes that survive the file.
     attrs.attribute("oiio:ColorSpace", out_cs);
     attrs.attribute("colorspace", out_cs);
     attrs.attribute("lrp:colorspace", out_cs);
-    attrs.attribute("lrp:ocio_config", spaces.config_path());
-    attrs.attribute("software", "lrpnoise " LRP_VERSION);
-    attrs.attribute("lrp:source", model.source);
-    attrs.attribute("lrp:cosines", int(model.cosines));
-    attrs.attribute("lrp:strata", int(model.channels[0].strata.size()));
-    attrs.attribute("lrp:welch_block", int(model.welch_block));
-    attrs.attribute("lrp:seed", int(view.params.seed));  // as int32 bits; lrp:seed_text is exact
-    attrs.attribute("lrp:seed_text", std::to_string(view.params.seed));
-    attrs.attribute("lrp:origin", OIIO::TypeDesc(OIIO::TypeDesc::DOUBLE, 2),
-                    std::vector<double>{view.origin_x, view.origin_y}.data());
-    attrs.attribute("lrp:scale", OIIO::TypeDesc::DOUBLE, &view.scale_x);
-    attrs.attribute("lrp:engine", a.engine);
-    attrs.attribute("lrp:layer", layer_name(view.params.layer));
-    attrs.attribute("lrp:turbulence", view.params.turbulence);
-    attrs.attribute("lrp:structure", model.channels[0].structure.proportion);
-    std::string deltas;
-    for (const Stratum& st : model.channels[0].strata)
-        deltas += (deltas.empty() ? "" : ",") + std::to_string(st.delta);
-    attrs.attribute("lrp:delta", deltas);
+    attrs.attribute("lrp:ocio_config", ocio_config);
+    attrs.attribute("lrp:engine", engine);
+    if (aov.normal) {
+        attrs.attribute("lrp:normal", "tangent space, OpenGL convention (+Y up the image; the texture's y runs down "
+                                      "the rows): N = normalize(-S dh/dx, S dh/dy, 1), components in [-1, 1], "
+                                      "S = lrp:bump_scale height units per texture unit");
+        attrs.attribute("lrp:bump_scale", float(aov.bump_scale));
+    }
+    return attrs;
+}
 
-    BandedImageWriter writer;
-    if (!writer.open_tiled_exr(a.output, int(w), int(h), names, kTile, attrs, error))
-        return report_error(error);
-    BandedImageWriter preview;
-    if (!a.preview.empty() && !preview.open_preview(a.preview, int(w), int(h), nc, error))
-        return report_error(error);
+// The open outputs of a render and what goes into them.
+struct Outputs {
+    BandedImageWriter exr, preview;
+    bool with_preview = false;
+    std::string out_cs;
+    const ColourSpaces* spaces = nullptr;
+};
 
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+// Renders the view band by band (kBand rows, TBB-parallel inside a band on `threads`), streaming
+// each band to the outputs. False with `error`, or with g_interrupted set.
+bool render_bands(const Model& model, const View& view, const AovRequest& aov, const RenderArgs& a, long long w,
+                  long long h, int channels, Outputs& out, std::string& error) {
+    const int colours = int(model.output_channels());
+    const int threads = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
     Progress progress(uint64_t(w) * uint64_t(h));
     tbb::task_arena arena(threads);
-    std::vector<float> band(size_t(w) * kBand * nc), display;
+    std::vector<float> band(size_t(w) * kBand * view_channels(model, view)), composed, display;
     for (long long y0 = 0; y0 < h; y0 += kBand) {
         const int rows = int(std::min<long long>(kBand, h - y0));
         arena.execute([&] {
             if (a.engine == "reference")
-                render_reference(model, view, 0, y0, int(w), rows, band.data(), kTile,
-                                 &g_interrupted);
+                render_reference(model, view, 0, y0, int(w), rows, band.data(), kTile, &g_interrupted);
             else
-                render_fast(model, view, 0, y0, int(w), rows, band.data(), kFastTile,
-                            &g_interrupted);
+                render_fast(model, view, 0, y0, int(w), rows, band.data(), kFastTile, &g_interrupted);
         });
-        if (g_interrupted.load()) break;
-        const size_t count = size_t(w) * size_t(rows);
-        if (!a.preview.empty()) {
-            display = band;
-            if (!spaces.to_display(display.data(), count, nc, error) ||
-                !preview.write_band(int(y0), rows, display.data(), error))
-                return report_error(error);
+        if (g_interrupted.load()) {
+            progress.finish();
+            return false;
         }
-        if (!spaces.convert(band.data(), count, nc, spaces.scene_linear(), out_cs, error))
-            return report_error(error);
-        if (!writer.write_band(int(y0), rows, band.data(), error)) return report_error(error);
+        const size_t count = size_t(w) * size_t(rows);
+        compose(model, view, aov, band, count, channels, composed);
+        if (out.with_preview) {
+            display.resize(count * size_t(colours));
+            for (size_t i = 0; i < count; ++i)
+                for (int c = 0; c < colours; ++c) display[i * colours + c] = composed[i * channels + c];
+            if (!out.spaces->to_display(display.data(), count, colours, colours, error) ||
+                !out.preview.write_band(int(y0), rows, display.data(), error))
+                return false;
+        }
+        if (!out.spaces->convert(composed.data(), count, channels, colours, out.spaces->scene_linear(), out.out_cs,
+                                 error) ||
+            !out.exr.write_band(int(y0), rows, composed.data(), error))
+            return false;
         progress.update(uint64_t(y0 + rows) * uint64_t(w));
     }
     progress.finish();
-    if (g_interrupted.load()) {
-        writer.abandon();
-        preview.abandon();
+    return true;
+}
+
+}  // namespace
+
+int run_render(const RenderArgs& a) {
+    ViewRequest request;
+    AovRequest aov;
+    std::string error;
+    if (!view_request(a, request, error) || !aov_request(a, aov, error)) return report_error(error);
+    ColourSpaces spaces;
+    if (!spaces.load(error)) return report_error(error);
+    Outputs out;
+    out.spaces = &spaces;
+    out.out_cs = a.out_colorspace.empty() ? spaces.scene_linear() : a.out_colorspace;
+    if (!spaces.has(out.out_cs))
+        return report_error("--out-colorspace \"" + out.out_cs + "\" is not in the OCIO config " + spaces.config_path());
+    if (!a.preview.empty() && a.preview == a.output) return report_error("--preview must not be the output file");
+
+    Model model;
+    if (!read_model(a.model, model, error)) return report_error(error);
+    View view = make_view(model, request);
+    view.aovs.height = aov.height;
+    view.aovs.gradient = aov.gradient || aov.normal;
+    const std::vector<std::string> names = channel_names(model, aov);
+    const int w = int(request.width), h = int(request.height);
+    const OIIO::ParamValueList attrs =
+        exr_attributes(model, request, view, out.out_cs, spaces.config_path(), a.engine, aov);
+    if (!out.exr.open_tiled_exr(a.output, w, h, names, kTile, attrs, error)) return report_error(error);
+    out.with_preview = !a.preview.empty();
+    if (out.with_preview && !out.preview.open_preview(a.preview, w, h, int(model.output_channels()), error))
+        return report_error(error);
+
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    if (!render_bands(model, view, aov, a, w, h, int(names.size()), out, error)) {
+        if (!g_interrupted.load()) return report_error(error);
+        out.exr.abandon();
+        out.preview.abandon();
         return report_error(a.output + ": interrupted; no file written") + 129;
     }
-    if (!writer.finish(error)) return report_error(error);
-    if (!a.preview.empty() && !preview.finish(error)) return report_error(error);
+    if (!out.exr.finish(error)) return report_error(error);
+    if (out.with_preview && !out.preview.finish(error)) return report_error(error);
     return 0;
 }
 

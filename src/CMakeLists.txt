@@ -1,48 +1,69 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# lrp: the core (analysis, model, evaluation). No image I/O, so it links into any host.
-add_library(lrp STATIC
-  analysis.cpp
-  atomic_file.cpp
-  evaluate.cpp
-  fast_engine.cpp
-  fft.cpp
-  model.cpp
-  model_io.cpp
-  palette.cpp
-  prefilter.cpp
-  render.cpp
-  spectral_distance.cpp
-  strata.cpp
-  tile_kernels.cpp
-  view_text.cpp
-  structure.cpp
-  structure_table.cpp
-  welch.cpp
-  window.cpp)
-target_include_directories(lrp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lrp PUBLIC TBB::tbb PRIVATE PkgConfig::KISSFFT nlohmann_json::nlohmann_json
-                      ZLIB::ZLIB)
+# The core library, one static library per layer (docs/layout.md): core <- eval <- {analysis,
+# engine}; io (OpenImageIO) on top for the CLI and the plugin. lrp::lrp is all but io.
+# Public headers: include/lrp (installed, included as <lrp/...>). Internal headers are included
+# by layer ("core/hash.h", "eval/prefilter.h") from this folder, in the build tree only.
 
-# lrp_imageio: reading examples and writing EXRs through OpenImageIO.
-add_library(lrp_imageio STATIC image_input.cpp image_output.cpp colour_spaces.cpp)
-target_link_libraries(lrp_imageio PUBLIC lrp PkgConfig::OIIO)
-target_compile_definitions(lrp_imageio PRIVATE
-  LRP_SOURCE_OCIO_CONFIG="${PROJECT_SOURCE_DIR}/data/ocio/config.ocio")
-install(FILES ${PROJECT_SOURCE_DIR}/data/ocio/config.ocio DESTINATION share/lrpnoise/ocio)
+function(lrp_layer name)
+  add_library(${name} STATIC ${ARGN})
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+endfunction()
+
+# core: the model and its file, hashing, the window, FFTs, atomic files.
+lrp_layer(lrp_core core/atomic_file.cpp core/fft.cpp core/model.cpp core/model_file.cpp core/window.cpp)
+target_link_libraries(lrp_core PRIVATE PkgConfig::KISSFFT nlohmann_json::nlohmann_json ZLIB::ZLIB)
+
+# eval: the reference evaluator and what every engine and mirror shares (the contract).
+lrp_layer(lrp_eval eval/evaluate.cpp eval/palette_eval.cpp eval/prefilter.cpp eval/prepare.cpp
+          eval/random_phase.cpp eval/render_reference.cpp eval/structure_table.cpp eval/structure_value.cpp
+          eval/turbulence.cpp)
+target_link_libraries(lrp_eval PUBLIC lrp_core PRIVATE TBB::tbb)
+
+# analysis: example -> model.
+lrp_layer(lrp_analysis analysis/analysis.cpp analysis/palette_fit.cpp analysis/random_phase_fit.cpp
+          analysis/spectral_distance.cpp analysis/strata.cpp analysis/structure_fit.cpp analysis/welch.cpp)
+target_link_libraries(lrp_analysis PUBLIC lrp_eval PRIVATE TBB::tbb)
+
+# engine: the fast engine, its SIMD kernels and the ISA dispatcher.
+lrp_layer(lrp_engine engine/fast_engine.cpp engine/isa.cpp engine/palette_kernels.cpp engine/random_phase_tile.cpp
+          engine/structure_tile.cpp engine/tile.cpp engine/tile_kernels.cpp)
+target_link_libraries(lrp_engine PUBLIC lrp_eval PRIVATE TBB::tbb)
+
+add_library(lrp INTERFACE)
+target_link_libraries(lrp INTERFACE lrp_core lrp_eval lrp_analysis lrp_engine)
+add_library(lrp::lrp ALIAS lrp)
+
+install(TARGETS lrp lrp_core lrp_eval lrp_analysis lrp_engine EXPORT lrpnoiseTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/lrp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# io: image input and output, colourspaces, the view shared by the CLI and the plugin.
+if(LRP_WITH_OIIO)
+  lrp_layer(lrp_io io/colour_spaces.cpp io/image_input.cpp io/image_output.cpp io/view_spec.cpp io/view_text.cpp)
+  target_link_libraries(lrp_io PUBLIC lrp_eval PkgConfig::OIIO)
+  target_compile_definitions(lrp_io PRIVATE LRP_SOURCE_OCIO_CONFIG="${PROJECT_SOURCE_DIR}/data/ocio/config.ocio")
+  install(FILES ${PROJECT_SOURCE_DIR}/data/ocio/config.ocio DESTINATION share/lrpnoise/ocio)
+endif()
 
 if(LRP_BUILD_TESTS)
-  add_executable(lrp_unit_tests
-    analysis_test.cpp
-    evaluate_test.cpp
-    fast_engine_test.cpp
-    hash_test.cpp
-    model_io_test.cpp
-    prefilter_test.cpp
-    structure_table_test.cpp
-    strata_test.cpp
-    welch_test.cpp
-    window_test.cpp)
-  target_link_libraries(lrp_unit_tests PRIVATE lrp lrp_test_support GTest::gtest_main)
   include(GoogleTest)
-  gtest_discover_tests(lrp_unit_tests DISCOVERY_TIMEOUT 60)
+  # One test program per layer; eval's links neither the engine nor io.
+  add_executable(lrp_core_tests core/hash_test.cpp core/model_file_test.cpp core/window_test.cpp)
+  target_link_libraries(lrp_core_tests PRIVATE lrp_core lrp_analysis lrp_test_synthetic GTest::gtest_main)
+  add_executable(lrp_analysis_tests analysis/analysis_test.cpp analysis/strata_test.cpp analysis/welch_test.cpp)
+  target_link_libraries(lrp_analysis_tests PRIVATE lrp_analysis lrp_test_synthetic GTest::gtest_main)
+  add_executable(lrp_eval_tests eval/evaluate_test.cpp eval/golden_test.cpp eval/palette_eval_test.cpp
+                 eval/prefilter_test.cpp eval/structure_table_test.cpp)
+  target_link_libraries(lrp_eval_tests PRIVATE lrp_eval lrp_analysis lrp_test_synthetic GTest::gtest_main TBB::tbb)
+  target_compile_definitions(lrp_eval_tests PRIVATE LRP_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/ref")
+  add_executable(lrp_engine_tests engine/fast_engine_test.cpp engine/golden_fast_test.cpp engine/isa_test.cpp
+                 engine/tile_kernels_test.cpp)
+  target_link_libraries(lrp_engine_tests PRIVATE lrp_engine lrp_analysis lrp_test_synthetic GTest::gtest_main TBB::tbb)
+  target_compile_definitions(lrp_engine_tests PRIVATE LRP_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/ref")
+  foreach(t lrp_core_tests lrp_analysis_tests lrp_eval_tests lrp_engine_tests)
+    gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endforeach()
 endif()

@@ -1,10 +1,37 @@
 # SPDX-License-Identifier: BSD-3-Clause
 include(GoogleTest)
-add_library(lrp_test_support STATIC support/synthetic.cpp support/fidelity.cpp support/metrics.cpp
-            support/examples.cpp)
-target_include_directories(lrp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(lrp_test_support PUBLIC lrp lrp_imageio)
-target_compile_definitions(lrp_test_support PRIVATE LRP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# The layering of src/ (docs/layout.md): each layer includes only the layers below it, and no
+# header cycle exists; tools/check_layers.py fails otherwise.
+add_test(NAME layout.layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
+                                    ${PROJECT_SOURCE_DIR})
+
+# The golden vectors' writer (tests/ref/README.md): lrp_golden write|check DIR.
+add_executable(lrp_golden golden_tool.cpp)
+target_link_libraries(lrp_golden PRIVATE lrp lrp_test_synthetic)
+
+# A C++ user of the install: find_package(lrpnoise) and lrp::lrp (tests/consumer/).
+add_test(NAME package.find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR}
+                                           ${PROJECT_SOURCE_DIR})
+set_tests_properties(package.find_package PROPERTIES TIMEOUT 600)
+
+if(NOT LRP_WITH_OIIO)
+  return()
+endif()
+
+# The core library and its eval tests, configured and built without OpenImageIO (2 cores).
+add_test(NAME build.without_oiio COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_without_oiio.sh
+                                         ${PROJECT_SOURCE_DIR} ${Python3_EXECUTABLE})
+set_tests_properties(build.without_oiio PROPERTIES TIMEOUT 900 PROCESSORS 2)
+
+# The command and plugin tests run Python with numpy and OpenImageIO's bindings.
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy, OpenImageIO" RESULT_VARIABLE lrp_python_ok
+                OUTPUT_QUIET ERROR_QUIET)
+if(NOT lrp_python_ok EQUAL 0)
+  message(FATAL_ERROR "The command tests need a Python 3 with numpy and OpenImageIO (Debian: python3-numpy "
+                      "python3-openimageio, in /usr/bin/python3); ${Python3_EXECUTABLE} lacks them: pass "
+                      "-DPython3_EXECUTABLE=... or -DLRP_BUILD_TESTS=OFF")
+endif()
 
 add_executable(lrp_fidelity_report fidelity_report.cpp)
 target_link_libraries(lrp_fidelity_report PRIVATE lrp_test_support)
@@ -13,12 +40,13 @@ add_executable(lrp_fidelity_tests fidelity_test.cpp)
 target_link_libraries(lrp_fidelity_tests PRIVATE lrp_test_support GTest::gtest_main)
 gtest_discover_tests(lrp_fidelity_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
-# Command tests: the real executable on real files (Debian's python3 has numpy and OIIO).
-foreach(suite AnalyzeErrors RenderErrors Render Colour)
+# Command tests: the real executable on real files.
+foreach(suite AnalyzeErrors RenderErrors Render Colour Aov Isa)
   add_test(NAME cli.${suite}
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:lrpnoise>
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:lrpnoise>
                    ${PROJECT_SOURCE_DIR}/data ${suite})
-  set_tests_properties(cli.${suite} PROPERTIES TIMEOUT 600)
+  set_tests_properties(cli.${suite} PROPERTIES TIMEOUT 600
+                       ENVIRONMENT "LRP_TEST_CACHE=${CMAKE_BINARY_DIR}/tests/model_cache")
 endforeach()
 
 add_executable(lrp_structure_tests structure_test.cpp)
@@ -29,5 +57,5 @@ add_executable(lrp_structure_report structure_report.cpp)
 target_link_libraries(lrp_structure_report PRIVATE lrp_test_support)
 
 add_executable(lrp_colour_tests colour_test.cpp)
-target_link_libraries(lrp_colour_tests PRIVATE lrp_test_support GTest::gtest_main)
+target_link_libraries(lrp_colour_tests PRIVATE lrp_test_support lrp_engine GTest::gtest_main)
 gtest_discover_tests(lrp_colour_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

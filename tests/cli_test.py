@@ -16,6 +16,9 @@ import unittest
 import numpy as np
 import OpenImageIO as oiio
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "support"))
+import model_cache  # noqa: E402
+
 LRPNOISE = None
 DATA = None
 
@@ -30,6 +33,12 @@ def read_pixels(path):
     px = buf.get_pixels(oiio.FLOAT)
     assert px is not None and px.size > 0, path
     return px, buf.spec()
+
+
+def read_channels(path):
+    """A file's channels by name (OpenEXR stores them sorted: read them by name, not by order)."""
+    px, spec = read_pixels(path)
+    return {name: px[:, :, i] for i, name in enumerate(spec.channelnames)}, spec
 
 
 def write_image(path, array, fmt="float"):
@@ -54,9 +63,10 @@ class Case(unittest.TestCase):
         return os.path.join(self.dir, name)
 
     def model(self, image="brick.png", *extra):
+        """The model of a bundled example, analysed once per build (support/model_cache.py)."""
         out = self.path("m.lrp")
-        r = run("analyze", os.path.join(DATA, image), "-o", out, *extra)
-        self.assertEqual(r.returncode, 0, r.stderr)
+        r = model_cache.analysed(LRPNOISE, os.path.join(DATA, image), out, *extra)
+        self.assertTrue(r is None or r.returncode == 0, r and r.stderr)
         return out
 
     def assertFails(self, result, *words, output=None):
@@ -397,15 +407,47 @@ class Render(Case):
         self.assertFails(run("bench", model, "--size", "0x8"), "--size")
 
     def test_scale_is_texture_units_per_pixel(self):
-        # Pixel (i, j) shows origin + (i + 0.5, j + 0.5) * scale: a scale-2 render equals every
-        # other pixel of a scale-1 render shifted by half a pixel.
+        # Pixel (i, j) shows origin + (i + 0.5, j + 0.5) * scale: a point-sampled scale-2 render
+        # equals every other pixel of a scale-1 render shifted by half a pixel.
         model = self.model()
         s1, s2 = self.path("s1.exr"), self.path("s2.exr")
         run("render", model, "-o", s1, "--size", "128x128", "--origin", "0.5,0.5")
-        run("render", model, "-o", s2, "--size", "64x64", "--scale", "2")
+        run("render", model, "-o", s2, "--size", "64x64", "--scale", "2", "--filter", "none")
         a, _ = read_pixels(s1)
         b, _ = read_pixels(s2)
         np.testing.assert_array_equal(b, a[0::2, 0::2])
+
+    def test_filter_box_is_the_default_and_anti_aliases(self):
+        # At scale <= 1 the box filter is no filter (eq. M20): the same bits as --filter none.
+        model = self.model()
+        box, none = self.path("box.exr"), self.path("none.exr")
+        for scale in ("1", "0.6"):
+            run("render", model, "-o", box, "--size", "96x64", "--scale", scale)
+            run("render", model, "-o", none, "--size", "96x64", "--scale", scale, "--filter", "none")
+            np.testing.assert_array_equal(read_pixels(box)[0], read_pixels(none)[0])
+        # At scale 16, against the mean of 16 x 16 point samples per pixel (a 16x supersampled
+        # render): the filtered render is much closer than point sampling, which aliases.
+        fine = self.path("fine.exr")
+        self.assertEqual(run("render", model, "-o", fine, "--size", "1024x1024", "--filter", "none").returncode, 0)
+        truth = read_pixels(fine)[0][:, :, 0].reshape(64, 16, 64, 16).mean((1, 3))
+        run("render", model, "-o", box, "--size", "64x64", "--scale", "16")
+        r = run("render", model, "-o", none, "--size", "64x64", "--scale", "16", "--filter", "none")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        a, spec = read_pixels(box)
+        b, _ = read_pixels(none)
+        self.assertEqual(spec.get_string_attribute("lrp:filter"), "box")
+        rms_box = float(np.sqrt(((a[:, :, 0] - truth) ** 2).mean()))
+        rms_none = float(np.sqrt(((b[:, :, 0] - truth) ** 2).mean()))
+        print("[filter] scale 16 against 16x16 supersampling: RMS box %.4g, none %.4g (truth std %.4g)"
+              % (rms_box, rms_none, truth.std()), file=sys.stderr)
+        self.assertLess(rms_box, 0.5 * rms_none)
+        # Filtered regions are crops, bit for bit.
+        full, region = self.path("full.exr"), self.path("region.exr")
+        run("render", model, "-o", full, "--size", "200x150", "--scale", "3")
+        run("render", model, "-o", region, "--size", "61x47", "--scale", "3", "--origin", "99,60")
+        np.testing.assert_array_equal(read_pixels(region)[0], read_pixels(full)[0][20:67, 33:94])
+        self.assertFails(run("render", model, "-o", self.path("x.exr"), "--size", "8x8", "--filter", "gauss"),
+                         "--filter")
 
     def test_model_round_trip_and_deterministic_analysis(self):
         m1 = self.model()
@@ -435,6 +477,114 @@ class Render(Case):
         info = run("info", out).stdout
         mean = float(info.split("mean ")[1].split(",")[0])
         self.assertAlmostEqual(mean, linear.mean(), places=3)
+
+
+def central_differences(model, path, args, channel, h=0.01):
+    """d/dx and d/dy of one channel of a render, by central differences of renders moved by h."""
+    def at(dx, dy):
+        out = path + "%g_%g.exr" % (dx, dy)
+        r = run("render", model, "-o", out, "--origin", "%r,%r" % (10.0 + dx, 20.0 + dy), *args)
+        assert r.returncode == 0, r.stderr
+        return read_channels(out)[0][channel].astype(np.float64)
+    return (at(h, 0) - at(-h, 0)) / (2 * h), (at(0, h) - at(0, -h)) / (2 * h)
+
+
+class Aov(Case):
+    def check(self, model, colours):
+        out = self.path("aov.exr")
+        args = ["--size", "80x60", "--aov", "height,gradient,normal", "--bump-scale", "7"]
+        r = run("render", model, "-o", out, "--origin", "10,20", *args)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        ch, spec = read_channels(out)
+        self.assertEqual(sorted(ch), sorted(colours + ["height", "gradient.X", "gradient.Y", "N.X", "N.Y", "N.Z"]))
+        self.assertIn("OpenGL", spec.get_string_attribute("lrp:normal"))
+        self.assertAlmostEqual(spec.get_float_attribute("lrp:bump_scale"), 7.0)
+        h, gx, gy = ch["height"], ch["gradient.X"], ch["gradient.Y"]
+        if colours == ["Y"]:
+            np.testing.assert_array_equal(h, ch["Y"])  # a grey model's height is its value
+        # The gradient is the height's, against central differences (relative RMS).
+        dx, dy = central_differences(model, self.path("d"), args, "height")
+        err = np.sqrt(((gx - dx) ** 2 + (gy - dy) ** 2).mean() / (gx ** 2 + gy ** 2).mean())
+        print("[aov] gradient against central differences of the height: relative RMS %.2e" % err,
+              file=sys.stderr)
+        self.assertLess(err, 1e-3)
+        # The normal: unit length, OpenGL tangent space (+Y up the image, the texture's y down).
+        n = np.stack([ch["N.X"], ch["N.Y"], ch["N.Z"]], axis=2).astype(np.float64)
+        np.testing.assert_allclose(np.linalg.norm(n, axis=2), 1.0, atol=1e-6)
+        np.testing.assert_allclose(n[:, :, 0] / n[:, :, 2], -7 * gx, rtol=1e-4, atol=1e-6)
+        np.testing.assert_allclose(n[:, :, 1] / n[:, :, 2], 7 * gy, rtol=1e-4, atol=1e-6)
+        # Colour conversion leaves the AOVs as they are (they are data).
+        srgb = self.path("srgb.exr")
+        self.assertEqual(run("render", model, "-o", srgb, "--origin", "10,20", "--out-colorspace", "sRGB",
+                             *args).returncode, 0)
+        q, _ = read_channels(srgb)
+        for name in ch:
+            if name in colours:
+                self.assertGreater(np.abs(q[name] - ch[name]).max(), 1e-3)
+            else:
+                np.testing.assert_array_equal(q[name], ch[name])
+        # The preview shows the colour channels only.
+        png = self.path("p.png")
+        self.assertEqual(run("render", model, "-o", self.path("v.exr"), "--preview", png, *args).returncode, 0)
+        self.assertEqual(read_pixels(png)[1].nchannels, len(colours))
+
+    def test_grey_height_gradient_and_normal(self):
+        self.check(self.model("brick.png", "--structure", "0.3"), ["Y"])
+
+    def test_colour_height_is_the_index(self):
+        src = self.path("pal.png")
+        palette_png(src)
+        model = self.path("c.lrp")
+        self.assertEqual(run("analyze", src, "-o", model).returncode, 0)
+        self.check(model, ["R", "G", "B"])
+
+    def test_bad_aovs(self):
+        model = self.model()
+        out = self.path("o.exr")
+        self.assertFails(run("render", model, "-o", out, "--size", "8x8", "--aov", "height,depth"),
+                         "--aov", "depth", output=out)
+        self.assertFails(run("render", model, "-o", out, "--size", "8x8", "--aov", "normal", "--bump-scale", "0"),
+                         "--bump-scale", output=out)
+
+
+class Isa(Case):
+    def render(self, model, out, isa, *args):
+        env = dict(os.environ, LRP_ISA=isa)
+        return subprocess.run([LRPNOISE, "render", model, "-o", out, *args], capture_output=True, text=True,
+                              timeout=300, stdin=subprocess.DEVNULL, env=env)
+
+    def test_every_path_this_cpu_runs_gives_the_same_bits(self):
+        model = self.model("brick.png", "--structure", "0.3")
+        args = ["--size", "150x100", "--turbulence", "3", "--aov", "height,gradient"]
+        ran = {}
+        for isa in ("sse2", "avx2", "avx512"):
+            for scale in ("1", "3", "20"):
+                out = self.path("%s_%s.exr" % (isa, scale))
+                r = self.render(model, out, isa, "--scale", scale, *args)
+                if r.returncode != 0 and "cannot run" in r.stderr:
+                    break  # above this CPU
+                self.assertEqual(r.returncode, 0, r.stderr)
+                ran.setdefault(isa, []).append(read_pixels(out)[0])
+        self.assertIn("sse2", ran)
+        print("[isa] paths run here: %s" % ", ".join(ran), file=sys.stderr)
+        for isa, images in ran.items():
+            for a, b in zip(images, ran["sse2"]):
+                np.testing.assert_array_equal(a, b, isa)
+        # bench reports the path that ran.
+        for isa in ran:
+            env = dict(os.environ, LRP_ISA=isa)
+            r = subprocess.run([LRPNOISE, "bench", model, "--size", "64x64", "--seconds", "0.1"],
+                               capture_output=True, text=True, env=env, stdin=subprocess.DEVNULL)
+            self.assertEqual(json.loads(r.stdout.strip().splitlines()[-1])["isa"], isa)
+
+    def test_bad_isa_is_a_one_line_error(self):
+        model = self.model()
+        out = self.path("o.exr")
+        r = self.render(model, out, "avx1024", "--size", "8x8")
+        self.assertEqual(r.returncode, 2)
+        self.assertEqual(r.stderr.strip().splitlines(), ["lrpnoise: error: LRP_ISA=avx1024 is not one of avx512, "
+                                                         "avx2, sse2"])
+        self.assertFalse(os.path.exists(out))
 
 
 if __name__ == "__main__":

@@ -10,14 +10,15 @@
 #include <array>
 #include <unordered_map>
 
-#include "analysis.h"
-#include "colour_spaces.h"
+#include <lrp/analysis.h>
+#include "io/colour_spaces.h"
 #include "fidelity.h"
-#include "model_io.h"
-#include "palette.h"
-#include "fast_engine.h"
-#include "render.h"
-#include "spectral_distance.h"
+#include <lrp/model.h>
+#include "analysis/palette_fit.h"
+#include "eval/palette_eval.h"
+#include <lrp/engine.h>
+#include <lrp/evaluate.h>
+#include "analysis/spectral_distance.h"
 #include "synthetic.h"
 
 namespace lrp {
@@ -94,7 +95,7 @@ ColourScore score(const Image& example, const std::vector<float>& rgb, size_t pi
 std::vector<float> render_rgb(const Model& m, int n) {
     std::vector<float> out(size_t(n) * n * 3);
     View v;
-    v.params.seed = 2;
+    v.plan = prepare_eval(m, EvalParams{2});
     render_fast(m, v, 0, 0, n, n, out.data());
     return out;
 }
@@ -165,7 +166,7 @@ TEST(PaletteModel, IndexAndCoordinateKeepTheirSpectra) {
         single.channels = {m.channels[c]};
         std::vector<float> out(size_t(n) * n);
         View v;
-        v.params.seed = 1;
+        v.plan = prepare_eval(single, EvalParams{1});
         render_fast(single, v, 0, 0, n, n, out.data());
         const WelchOptions wo = metric_welch_options(512, 512);
         const auto p_in = welch_psd(signal.data(), 512, 512, wo);
@@ -231,18 +232,18 @@ TEST(ColourSpaces, SrgbRoundTripIsExactToAnEighthOfACodeValue) {
     std::vector<float> v(256 * 3), orig;
     for (int i = 0; i < 256; ++i) v[3 * i] = v[3 * i + 1] = v[3 * i + 2] = i / 255.0f;
     orig = v;
-    ASSERT_TRUE(cs.convert(v.data(), 256, 3, "sRGB", "linear", err)) << err;
+    ASSERT_TRUE(cs.convert(v.data(), 256, 3, 3, "sRGB", "linear", err)) << err;
     for (int i = 0; i < 256; ++i) {
         const double c = i / 255.0;
         const double expect = c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
         EXPECT_NEAR(v[3 * i], expect, 2e-6) << i;
     }
-    ASSERT_TRUE(cs.convert(v.data(), 256, 3, "linear", "sRGB", err)) << err;
+    ASSERT_TRUE(cs.convert(v.data(), 256, 3, 3, "linear", "sRGB", err)) << err;
     for (size_t i = 0; i < v.size(); ++i) EXPECT_NEAR(v[i], orig[i], 1.0 / 255.0 / 8.0) << i;
     EXPECT_TRUE(cs.has("sRGB"));
     EXPECT_TRUE(cs.has("lin_srgb"));  // an alias
     EXPECT_FALSE(cs.has("ACEScg"));
-    EXPECT_FALSE(cs.convert(v.data(), 1, 3, "sRGB", "nonsense", err));
+    EXPECT_FALSE(cs.convert(v.data(), 1, 3, 3, "sRGB", "nonsense", err));
 }
 
 TEST(ColourSpaces, BrokenOcioConfigIsNamed) {

@@ -11,7 +11,7 @@
 #include "fidelity.h"
 #include "examples.h"
 #include "metrics.h"
-#include "model_io.h"
+#include <lrp/model.h>
 
 int main(int argc, char** argv) {
     unsigned cosines = 50;

@@ -7,12 +7,12 @@
 #include <cstdio>
 #include <string>
 
-#include "analysis.h"
+#include <lrp/analysis.h>
 #include "fidelity.h"
 #include "examples.h"
 #include "metrics.h"
-#include "model_io.h"
-#include "spectral_distance.h"
+#include <lrp/model.h>
+#include "analysis/spectral_distance.h"
 #include "synthetic.h"
 
 namespace lrp {

@@ -3,7 +3,7 @@
 
 #include <cstdio>
 
-#include "image_input.h"
+#include "io/image_input.h"
 
 namespace lrp::test {
 

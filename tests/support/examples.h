@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "image.h"
+#include <lrp/image.h>
 
 namespace lrp::test {
 

@@ -4,10 +4,10 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "model_io.h"
-#include "fast_engine.h"
-#include "render.h"
-#include "spectral_distance.h"
+#include <lrp/model.h>
+#include <lrp/engine.h>
+#include <lrp/evaluate.h>
+#include "analysis/spectral_distance.h"
 #include "synthetic.h"
 
 namespace lrp::test {
@@ -16,7 +16,7 @@ std::vector<float> render_channel0(const Model& model, const EvalParams& params,
     const size_t nc = model.output_channels();
     std::vector<float> all(size_t(w) * h * nc), out(size_t(w) * h);
     View view;
-    view.params = params;
+    view.plan = prepare_eval(model, params);
     render_fast(model, view, 0, 0, w, h, all.data());
     for (size_t i = 0; i < out.size(); ++i) out[i] = all[i * nc];
     return out;

@@ -5,9 +5,9 @@
 
 #include <vector>
 
-#include "analysis.h"
-#include "evaluate.h"
-#include "image.h"
+#include <lrp/analysis.h>
+#include <lrp/evaluate.h>
+#include <lrp/image.h>
 
 namespace lrp::test {
 
@@ -20,7 +20,7 @@ struct Fidelity {
 };
 
 // Channel 0 of the render of pixels [0, w) x [0, h) at scale 1 from the origin, by the fast
-// engine (the default one; src/fast_engine_test.cpp pins it to the reference evaluator).
+// engine (the default one; src/engine/fast_engine_test.cpp pins it to the reference evaluator).
 std::vector<float> render_channel0(const Model& model, const EvalParams& params, int w, int h);
 
 // Channel 0 of an image as a plain vector.

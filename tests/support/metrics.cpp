@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "fft.h"
+#include "core/fft.h"
 
 namespace lrp::test {
 

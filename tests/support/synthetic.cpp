@@ -1,12 +1,16 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "synthetic.h"
 
+#include <gtest/gtest.h>
+
+#include <lrp/analysis.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "fft.h"
-#include "hash.h"
+#include "core/fft.h"
+#include "core/hash.h"
 
 namespace lrp::test {
 
@@ -140,6 +144,15 @@ Image spot_noise(const Image& input, int n, uint32_t seed) {
     Image out(n, n, 1);
     for (size_t i = 0; i < a.size(); ++i) out.pixels[i] = float(mean) + a[i].real();
     return out;
+}
+
+Model analysed(const Image& image, double r) {
+    AnalysisOptions opt;
+    opt.structure = r;
+    Model m;
+    std::string err;
+    EXPECT_TRUE(analyze(image, opt, m, err)) << err;
+    return m;
 }
 
 }  // namespace lrp::test

@@ -5,7 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "image.h"
+#include <lrp/image.h>
+#include <lrp/model.h>
 
 namespace lrp::test {
 
@@ -32,5 +33,9 @@ Image palette_texture(int n, uint32_t seed);
 // phase texture with the input's periodogram, the ideal that LRP noise approximates. n must be
 // >= the input's sides.
 Image spot_noise(const Image& input, int n, uint32_t seed);
+
+// `image` analysed with the default options but structure r (a failed analysis fails the calling
+// test and returns an empty model).
+Model analysed(const Image& image, double r);
 
 }  // namespace lrp::test

@@ -1,0 +1,139 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include <lrp/analysis.h>
+#include "analysis/random_phase_fit.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include <lrp/model.h>
+#include "synthetic.h"
+
+namespace lrp {
+namespace {
+
+TEST(Analysis, ModelCarriesTheInputsMeanVarianceAndBudget) {
+    Image im = test::filtered_noise(200, 4, 0.25, 0.07, test::pink_isotropic);
+    Model m;
+    std::string err;
+    AnalysisOptions opt;
+    opt.cosines = 50;
+    opt.structure = 0;
+    ASSERT_TRUE(analyze(im, opt, m, err)) << err;
+    const Channel& ch = m.channels[0];
+    EXPECT_NEAR(ch.mean, 0.25, 1e-5);
+    EXPECT_NEAR(ch.variance, 0.07 * 0.07, 1e-6);
+    double energy = 0, amp = 0;
+    for (const Stratum& s : ch.strata) energy += s.energy;
+    for (float a : ch.amplitude) amp += 0.5 * double(a) * a;  // eq. M3: Var = sum A^2 / 2
+    EXPECT_NEAR(energy / ch.variance, 1.0, 1e-4);
+    EXPECT_NEAR(amp / ch.variance, 1.0, 1e-4);
+    EXPECT_EQ(ch.amplitude.size(), 50u);
+    EXPECT_EQ(ch.strata.size(), 4u);
+    EXPECT_EQ(m.welch_block, 64u);
+    // Strata are equal-energy shares.
+    for (const Stratum& s : ch.strata) EXPECT_NEAR(s.energy / ch.variance, 0.25, 0.05);
+    // Higher-PSD strata have fewer bins and larger windows.
+    for (size_t s = 1; s < ch.strata.size(); ++s) {
+        EXPECT_GE(ch.strata[s].bins, ch.strata[s - 1].bins);
+        EXPECT_LE(ch.strata[s].delta, ch.strata[s - 1].delta);
+    }
+}
+
+TEST(Analysis, StructureTakesRJCosinesAndItsShareOfTheEnergy) {
+    Image im = test::filtered_noise(128, 4, 0.25, 0.07, test::oriented_bandpass);
+    for (double r : {0.1, 0.3, 0.5, 1.0}) {
+        Model m;
+        std::string err;
+        AnalysisOptions opt;
+        opt.cosines = 50;
+        opt.structure = r;
+        ASSERT_TRUE(analyze(im, opt, m, err)) << err;
+        const Channel& ch = m.channels[0];
+        const Structure& st = ch.structure;
+        EXPECT_EQ(st.cosines, uint32_t(std::lround(r * 50)));
+        EXPECT_EQ(ch.amplitude.size(), 50u - st.cosines);
+        EXPECT_GE(st.energy / ch.variance, r - 1e-3);  // R holds at least r of the energy
+        double noise = 0;
+        for (const Stratum& s : ch.strata) noise += s.energy;
+        EXPECT_NEAR((noise + st.energy) / ch.variance, 1.0, 1e-3);  // orthogonal split (M9)
+        EXPECT_GT(st.region_fraction, 0.0f);
+        EXPECT_EQ(st.terms.size(), st.block_count() * st.cosines * 4);
+        if (r == 1.0) {
+            EXPECT_TRUE(ch.strata.empty());
+        }
+    }
+}
+
+TEST(Analysis, IsDeterministic) {
+    Image im = test::filtered_noise(128, 8, 0.5, 0.1, test::oriented_bandpass);
+    Model a, b;
+    std::string err;
+    ASSERT_TRUE(analyze(im, AnalysisOptions{}, a, err));
+    ASSERT_TRUE(analyze(im, AnalysisOptions{}, b, err));
+    EXPECT_EQ(encode_model(a), encode_model(b));
+}
+
+TEST(Analysis, DeltaRuleFollowsTheWindowBandwidth) {
+    // Eq. M5: Delta = N sqrt(J_S / |S|_eff) / c^2, so 4x the bins halves Delta.
+    EXPECT_NEAR(stratum_delta(256, 12, 4000, 1.0f) / stratum_delta(256, 12, 1000, 1.0f), 0.5, 1e-6);
+    EXPECT_NEAR(stratum_delta(256, 12, 1000, 2.0f) / stratum_delta(256, 12, 1000, 1.0f), 2.0, 1e-6);
+    EXPECT_EQ(stratum_delta(256, 12, 1, 1.0f), 256.0f);     // clamped to the block size
+    EXPECT_EQ(stratum_delta(256, 1, 1e9, 1.0f), 2.0f);      // and to 2 px
+    EXPECT_EQ(analysis_block_size(512, 512), 256);
+    EXPECT_EQ(analysis_block_size(300, 1000), 128);
+    EXPECT_EQ(analysis_block_size(16, 16), 8);
+}
+
+TEST(Analysis, BadImagesAreRefusedWithAReason) {
+    Model m;
+    std::string err;
+    Image small(15, 40, 1);
+    EXPECT_FALSE(analyze(small, AnalysisOptions{}, m, err));
+    EXPECT_NE(err.find("smaller"), std::string::npos);
+
+    Image flat(64, 64, 1);
+    for (float& p : flat.pixels) p = 0.7f;
+    EXPECT_FALSE(analyze(flat, AnalysisOptions{}, m, err));
+    EXPECT_NE(err.find("constant"), std::string::npos);
+
+    Image nan = test::filtered_noise(64, 1, 0.5, 0.1, test::oriented_bandpass);
+    nan.at(10, 20) = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_FALSE(analyze(nan, AnalysisOptions{}, m, err));
+    EXPECT_NE(err.find("(10, 20)"), std::string::npos);
+    nan.at(10, 20) = std::numeric_limits<float>::infinity();
+    EXPECT_FALSE(analyze(nan, AnalysisOptions{}, m, err));
+
+    Image ok = test::filtered_noise(64, 1, 0.5, 0.1, test::oriented_bandpass);
+    AnalysisOptions zero;
+    zero.cosines = 0;
+    EXPECT_FALSE(analyze(ok, zero, m, err));
+    AnalysisOptions huge;
+    huge.cosines = 100000;
+    EXPECT_FALSE(analyze(ok, huge, m, err));
+    EXPECT_NE(err.find("cosines"), std::string::npos);
+    for (double r : {-0.01, 1.01}) {
+        AnalysisOptions bad_r;
+        bad_r.structure = r;
+        EXPECT_FALSE(analyze(ok, bad_r, m, err));
+        EXPECT_NE(err.find("[0, 1]"), std::string::npos);
+    }
+}
+
+TEST(Analysis, ColourInputIsReducedToLuminance) {
+    Image grey = test::filtered_noise(64, 2, 0.5, 0.1, test::oriented_bandpass);
+    Image rgb(64, 64, 3);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x)
+            for (int c = 0; c < 3; ++c) rgb.at(x, y, c) = grey.at(x, y);
+    Model a, b;
+    std::string err;
+    ASSERT_TRUE(analyze(grey, AnalysisOptions{}, a, err));
+    ASSERT_TRUE(analyze(rgb, AnalysisOptions{}, b, err));
+    EXPECT_NEAR(a.channels[0].variance, b.channels[0].variance, 1e-6 * a.channels[0].variance);
+    EXPECT_NEAR(a.channels[0].mean, b.channels[0].mean, 1e-6);
+}
+
+}  // namespace
+}  // namespace lrp

@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Fitting the principal-variation colour space (supplement section 2; Vanhoey et al. 2013) to an
+// example: dominant colours, their principal variations, and the per-pixel (index, coordinate)
+// decomposition (docs/method.md, section 13). Evaluating a palette is src/eval/palette_eval.h.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <lrp/image.h>
+#include <lrp/model.h>
+
+namespace lrp {
+
+// CIE L*a*b* (D65) of a scene-linear sRGB/Rec.709 colour; dE76 is the Euclidean distance.
+void linear_rgb_to_lab(const float rgb[3], float lab[3]);
+
+// Standard normal quantile, for the index thresholds (eq. M15).
+double normal_quantile(double p);
+
+// The example decomposed on its palette.
+struct PaletteSplit {
+    Palette palette;
+    std::vector<float> index;      // I(i(p)) per pixel, in [-1, 1] (eq. M14)
+    std::vector<float> variation;  // v(p) per pixel, unit variance inside each cluster
+    uint32_t asked = 0;            // K asked for; palette.size() may be smaller (see note)
+    std::string note;              // why K was reduced, if it was
+};
+
+// Clusters the colours of `image` (3 channels, scene-linear) into at most `colours` dominant
+// colours: k-means in L*a*b* (deterministic seeding), then per cluster the mean D_k and the first
+// principal axis V_k in linear RGB. Fewer colours than asked when the image has fewer distinct
+// colours (or a cluster empties), and `note` says so.
+PaletteSplit split_palette(const Image& image, uint32_t colours);
+
+}  // namespace lrp

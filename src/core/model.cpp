@@ -1,0 +1,199 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include <lrp/model.h>
+
+#include <cmath>
+#include <string>
+
+namespace lrp {
+
+namespace {
+
+bool is_pow2(uint32_t v) { return v && !(v & (v - 1)); }
+
+bool fail(std::string& error, std::string msg) {
+    error = std::move(msg);
+    return false;
+}
+
+bool validate_random_phase(const Channel& ch, uint32_t table_size, const std::string& where,
+                           std::string& error) {
+    if (ch.strata.size() > kMaxChannelStrata)
+        return fail(error, where + "stratum count " + std::to_string(ch.strata.size()) +
+                               " is above " + std::to_string(kMaxChannelStrata));
+    uint32_t next = 0;
+    for (size_t s = 0; s < ch.strata.size(); ++s) {
+        const Stratum& st = ch.strata[s];
+        const std::string ws = where + "stratum " + std::to_string(s) + ": ";
+        if (!std::isfinite(st.delta) || st.delta < 0.5f || st.delta > 1.0e6f)
+            return fail(error, ws + "delta is outside 0.5..1e6");
+        if (st.count < 1 || st.count > 4096)
+            return fail(error, ws + "cosine count " + std::to_string(st.count) +
+                                   " is outside 1..4096");
+        if (st.first != next)
+            return fail(error, ws + "cosines are not contiguous (first " +
+                                   std::to_string(st.first) + ", expected " +
+                                   std::to_string(next) + ")");
+        if (!std::isfinite(st.effective_bins) || st.effective_bins < 0 ||
+            st.effective_bins > float(st.bins) * 1.001f + 1.0f)
+            return fail(error, ws + "effective_bins is outside 0..bins");
+        if (!std::isfinite(st.energy) || st.energy < 0)
+            return fail(error, ws + "energy is not a non-negative finite number");
+        next += st.count;
+    }
+    if (ch.amplitude.size() != next)
+        return fail(error, where + "amplitude table has " + std::to_string(ch.amplitude.size()) +
+                               " entries, strata need " + std::to_string(next));
+    if (ch.frequency.size() != size_t(next) * table_size * 2)
+        return fail(error, where + "frequency table has " + std::to_string(ch.frequency.size()) +
+                               " entries, expected " +
+                               std::to_string(size_t(next) * table_size * 2));
+    for (float a : ch.amplitude)
+        if (!std::isfinite(a) || a < 0)
+            return fail(error, where + "an amplitude is negative or not finite");
+    for (float f : ch.frequency)
+        if (!std::isfinite(f) || std::fabs(f) > 0.5f)
+            return fail(error, where + "a frequency is outside [-0.5, 0.5] cycles/unit");
+    return true;
+}
+
+bool validate_palette(const Palette& p, size_t channels, std::string& error) {
+    if (!p.present()) {
+        if (!p.colour.empty() || !p.variation.empty() || !p.v_max.empty() ||
+            !p.index_value.empty() || !p.threshold.empty() || !p.share.empty())
+            return fail(error, "palette: has tables but no colours");
+        return true;
+    }
+    const size_t k = p.size();
+    if (k > 16) return fail(error, "palette: " + std::to_string(k) + " colours, at most 16");
+    if (channels != 2) return fail(error, "palette: a colour model needs exactly 2 channels (I, v)");
+    if (p.colour.size() != 3 * k || p.variation.size() != 3 * k || p.v_max.size() != k ||
+        p.index_value.size() != k || p.share.size() != k || p.threshold.size() != k - 1)
+        return fail(error, "palette: table sizes do not match its " + std::to_string(k) +
+                               " colours");
+    auto finite = [](const std::vector<float>& v) {
+        for (float x : v)
+            if (!std::isfinite(x)) return false;
+        return true;
+    };
+    if (!finite(p.colour) || !finite(p.variation) || !finite(p.v_min) || !finite(p.v_max) ||
+        !finite(p.index_value) || !finite(p.threshold) || !finite(p.share))
+        return fail(error, "palette: a value is not finite");
+    for (size_t i = 0; i < k; ++i) {
+        if (p.v_min[i] > p.v_max[i]) return fail(error, "palette: v_min > v_max");
+        if (p.share[i] < 0 || p.share[i] > 1) return fail(error, "palette: a share is outside [0, 1]");
+        if (i > 0 && !(p.index_value[i] > p.index_value[i - 1]))
+            return fail(error, "palette: index values are not increasing");
+        if (i > 0 && !(p.threshold[i - 1] > p.index_value[i - 1] &&
+                       p.threshold[i - 1] < p.index_value[i]))
+            return fail(error, "palette: threshold " + std::to_string(i - 1) +
+                                   " is not between its index values");
+    }
+    return true;
+}
+
+bool validate_structure(const Structure& st, const std::string& where, std::string& error) {
+    const std::string w = where + "structure: ";
+    if (!(st.proportion >= 0 && st.proportion <= 1))
+        return fail(error, w + "proportion r is outside [0, 1]");
+    if (!st.present()) {
+        if (!st.terms.empty() || st.blocks_x || st.blocks_y)
+            return fail(error, w + "has blocks but no cosines");
+        return true;
+    }
+    if (st.cosines > 4096)
+        return fail(error, w + "cosines " + std::to_string(st.cosines) + " is above 4096");
+    if (st.blocks_x < 1 || st.blocks_y < 1 || st.blocks_x > 65536 || st.blocks_y > 65536)
+        return fail(error, w + "block grid is outside 1..65536 per side");
+    if (st.block_count() * st.cosines > (size_t(1) << 24))
+        return fail(error, w + "more than 2^24 terms");
+    if (st.terms.size() != st.block_count() * st.cosines * 4)
+        return fail(error, w + "term table has " + std::to_string(st.terms.size()) +
+                               " floats, expected " +
+                               std::to_string(st.block_count() * st.cosines * 4));
+    if (!(st.region_fraction >= 0 && st.region_fraction <= 1))
+        return fail(error, w + "region fraction is outside [0, 1]");
+    if (!std::isfinite(st.energy) || st.energy < 0)
+        return fail(error, w + "energy is not a non-negative finite number");
+    if (!std::isfinite(st.relative_error) || st.relative_error < 0)
+        return fail(error, w + "relative error is not a non-negative finite number");
+    if (st.halvings > 16) return fail(error, w + "more than 16 halvings");
+    for (size_t i = 0; i < st.terms.size(); i += 4) {
+        const float fx = st.terms[i], fy = st.terms[i + 1], a = st.terms[i + 2],
+                    ph = st.terms[i + 3];
+        if (!std::isfinite(fx) || !std::isfinite(fy) || std::fabs(fx) > 0.5f ||
+            std::fabs(fy) > 0.5f)
+            return fail(error, w + "a frequency is outside [-0.5, 0.5] cycles/unit");
+        if (!std::isfinite(a) || a < 0)
+            return fail(error, w + "an amplitude is negative or not finite");
+        if (!std::isfinite(ph) || ph < 0 || ph >= 1)
+            return fail(error, w + "a phase is outside [0, 1) cycles");
+    }
+    return true;
+}
+
+}  // namespace
+
+std::vector<std::string> Model::output_names() const {
+    if (palette.present()) return {"R", "G", "B"};
+    std::vector<std::string> names;
+    for (const Channel& ch : channels) names.push_back(ch.name);
+    return names;
+}
+
+uint32_t Model::table_bits() const {
+    uint32_t b = 0;
+    while ((1U << b) < table_size) ++b;
+    return b;
+}
+
+bool validate_model(const Model& m, std::string& error) {
+    // Ranges are what the evaluator and the file format can serve, not what the analysis makes.
+    if (m.input_width < 16 || m.input_height < 16 || m.input_width > (1U << 20) ||
+        m.input_height > (1U << 20))
+        return fail(error, "input size " + std::to_string(m.input_width) + "x" +
+                               std::to_string(m.input_height) + " is outside 16..1048576");
+    if (!is_pow2(m.welch_block) || m.welch_block < 8 || m.welch_block > 4096)
+        return fail(error, "welch_block " + std::to_string(m.welch_block) +
+                               " is not a power of two in 8..4096");
+    if (!is_pow2(m.table_size) || m.table_size > 1024)
+        return fail(error, "table_size " + std::to_string(m.table_size) +
+                               " is not a power of two in 1..1024");
+    if (m.cosines < 1 || m.cosines > 4096)
+        return fail(error, "cosines " + std::to_string(m.cosines) + " is outside 1..4096");
+    if (m.strata_asked < 1 || m.strata_asked > 64)
+        return fail(error, "strata " + std::to_string(m.strata_asked) + " is outside 1..64");
+    if (!std::isfinite(m.delta_scale) || m.delta_scale < 0.01f || m.delta_scale > 100.0f)
+        return fail(error, "delta_scale is outside 0.01..100");
+    if (m.channels.empty() || m.channels.size() > kMaxChannels)
+        return fail(error, "channel count " + std::to_string(m.channels.size()) +
+                               " is outside 1..4");
+    for (size_t c = 0; c < m.channels.size(); ++c) {
+        const Channel& ch = m.channels[c];
+        const std::string where = "channel " + std::to_string(c) + ": ";
+        if (ch.name.empty() || ch.name.size() > 32)
+            return fail(error, where + "name is empty or longer than 32 bytes");
+        if (!std::isfinite(ch.mean)) return fail(error, where + "mean is not finite");
+        // A palette's index or coordinate may be constant (one colour, flat colours): it then
+        // has variance 0 and neither strata nor structure. Any other channel varies.
+        const bool constant = m.palette.present() && ch.variance == 0;
+        if (!std::isfinite(ch.variance) || ch.variance < 0 || (ch.variance == 0 && !constant))
+            return fail(error, where + "variance is not a positive finite number");
+        if (!validate_structure(ch.structure, where, error)) return false;
+        if (constant && (!ch.strata.empty() || ch.structure.present()))
+            return fail(error, where + "is constant but has strata or structure");
+        // Strata may be empty only when the structure holds the whole energy (r = 1).
+        if (!constant && ch.strata.empty() && !ch.structure.present())
+            return fail(error, where + "has neither strata nor structure");
+        if (!validate_random_phase(ch, m.table_size, where, error)) return false;
+    }
+    if (!validate_palette(m.palette, m.channels.size(), error)) return false;
+    if (!m.turbulence.strata.empty()) {
+        if (m.turbulence.structure.present())
+            return fail(error, "turbulence: must not have a structure");
+        if (!validate_random_phase(m.turbulence, m.table_size, "turbulence: ", error))
+            return false;
+    }
+    return true;
+}
+
+}  // namespace lrp

@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "engine/palette_kernels.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/isa.h"
+#include "eval/palette_math.h"
+
+#define LRP_INLINE __attribute__((always_inline)) inline
+
+namespace lrp {
+
+namespace {
+
+constexpr int kLanes = 16;
+
+// palette_colour() for pixels c < n: per lane the colour index (thresholds counted up to the first
+// that i does not exceed, as palette_colour), then each colour's clamp and variation selected
+// where the lane's index is that colour; the selected lane computes palette_colour's operations,
+// the others keep what they had.
+LRP_INLINE void colours_body(const Palette& p, int n, const float* index, const float* coord, float* r, float* g,
+                             float* b) {
+    const uint32_t colours = uint32_t(p.threshold.size()) + 1;
+    for (int c0 = 0; c0 < n; c0 += kLanes) {
+        const int m = n - c0 < kLanes ? n - c0 : kLanes;
+        float i[kLanes], v[kLanes], acc0[kLanes] = {}, acc1[kLanes] = {}, acc2[kLanes] = {};
+        int32_t k[kLanes] = {}, alive[kLanes];
+        for (int l = 0; l < kLanes; ++l) {
+            i[l] = index[c0 + (l < m ? l : m - 1)], v[l] = coord[c0 + (l < m ? l : m - 1)];
+            alive[l] = 1;
+        }
+        for (uint32_t t = 0; t + 1 < colours; ++t) {
+            const float th = p.threshold[t];
+            for (int l = 0; l < kLanes; ++l) {
+                alive[l] = alive[l] & (i[l] > th ? 1 : 0);
+                k[l] += alive[l];
+            }
+        }
+        for (uint32_t q = 0; q < colours; ++q) {
+            const float lo = p.v_min[q], hi = p.v_max[q];
+            const float d0 = p.colour[3 * q], d1 = p.colour[3 * q + 1], d2 = p.colour[3 * q + 2];
+            const float v0 = p.variation[3 * q], v1 = p.variation[3 * q + 1], v2 = p.variation[3 * q + 2];
+            for (int l = 0; l < kLanes; ++l) {
+                const float up = v[l] < lo ? lo : v[l], e = hi < up ? hi : up;  // std::min(std::max(v, lo), hi)
+                const bool here = k[l] == int32_t(q);
+                const float x0 = d0 + e * v0, x1 = d1 + e * v1, x2 = d2 + e * v2;
+                acc0[l] = here ? x0 : acc0[l], acc1[l] = here ? x1 : acc1[l], acc2[l] = here ? x2 : acc2[l];
+            }
+        }
+        for (int l = 0; l < m; ++l) r[c0 + l] = acc0[l], g[c0 + l] = acc1[l], b[c0 + l] = acc2[l];
+    }
+}
+
+// expected_palette_colour() for pixels c < n, both standard deviations > 0: lanes of 16 pixels
+// (the short tail padded with its last pixel), the loop over lanes innermost so that it
+// vectorises; every lane runs expected_colour_term() as the scalar twin does.
+LRP_INLINE void expected_body(const Palette& p, const PaletteSpread& q, int n, const float* index, const float* coord,
+                              float* r, float* g, float* b) {
+    const uint32_t colours = uint32_t(p.threshold.size()) + 1;
+    for (int c0 = 0; c0 < n; c0 += kLanes) {
+        const int m = n - c0 < kLanes ? n - c0 : kLanes;
+        float i[kLanes], v[kLanes], acc0[kLanes] = {}, acc1[kLanes] = {}, acc2[kLanes] = {}, below[kLanes] = {};
+        for (int l = 0; l < kLanes; ++l) i[l] = index[c0 + (l < m ? l : m - 1)], v[l] = coord[c0 + (l < m ? l : m - 1)];
+        for (uint32_t k = 0; k < colours; ++k) {
+            const PaletteEntry e = palette_entry(p, k, colours);
+            for (int l = 0; l < kLanes; ++l) expected_colour_term(e, q, i[l], v[l], below[l], acc0[l], acc1[l], acc2[l]);
+        }
+        for (int l = 0; l < m; ++l) r[c0 + l] = acc0[l], g[c0 + l] = acc1[l], b[c0 + l] = acc2[l];
+    }
+}
+
+#define LRP_PATHS(name, params, ...)                             \
+    LRP_TARGET_AVX512 void name##_avx512 params { __VA_ARGS__; } \
+    LRP_TARGET_AVX2 void name##_avx2 params { __VA_ARGS__; }     \
+    void name##_sse2 params { __VA_ARGS__; }
+
+LRP_PATHS(colours_path,
+          (const Palette& p, int n, const float* index, const float* coord, float* r, float* g, float* b),
+          colours_body(p, n, index, coord, r, g, b))
+LRP_PATHS(expected_path,
+          (const Palette& p, const PaletteSpread& q, int n, const float* index, const float* coord, float* r,
+           float* g, float* b),
+          expected_body(p, q, n, index, coord, r, g, b))
+
+constexpr decltype(&colours_path_sse2) kColours[3] = {colours_path_sse2, colours_path_avx2, colours_path_avx512};
+constexpr decltype(&expected_path_sse2) kExpected[3] = {expected_path_sse2, expected_path_avx2, expected_path_avx512};
+
+}  // namespace
+
+void expected_palette_colours(const Palette& p, int n, const float* index, const float* coord, float var_i,
+                              float var_v, float* r, float* g, float* b) {
+    const int isa = active_isa_index();
+    if (!(var_i > 0.0f) && !(var_v > 0.0f)) {
+        kColours[isa](p, n, index, coord, r, g, b);
+        return;
+    }
+    const float sd_i = std::sqrt(std::max(var_i, kTinyVariance)), sd_v = std::sqrt(std::max(var_v, kTinyVariance));
+    kExpected[isa](p, PaletteSpread{1.0f / sd_i, sd_v, 1.0f / sd_v}, n, index, coord, r, g, b);
+}
+
+}  // namespace lrp

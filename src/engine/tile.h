@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// What the fast engine's tile functions share: a tile's per-axis grids and runs (eqs. M1, M2,
+// M12), its scratch space, and the accumulation of one cell's terms into the tile (eq. 1 and
+// M11 factorised; docs/engine.md).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <lrp/evaluate.h>
+
+#include "engine/tile_kernels.h"
+#include "eval/structure_table.h"
+
+namespace lrp {
+
+// One axis of a tile against a grid of cells of side `side` (eq. M1): per pixel, the cell k
+// before it, the fraction t, the two window weights and, with derivatives, their derivatives per
+// texture unit (eq. M21).
+struct AxisGrid {
+    std::vector<int32_t> k;
+    std::vector<float> t, w_near, w_far, dw_near, dw_far;
+    bool derivatives() const { return !dw_near.empty(); }
+};
+// `shift` selects the narrow cross-fade of the shift grid (eq. M12) instead of the window.
+void axis_grid(const std::vector<double>& pos, double side, AxisGrid& g, bool shift, bool derivatives);
+
+// The pixels of one axis that a cell touches: a run [begin, end) with per-pixel weight, offset
+// from the cell centre and (with derivatives) the weight's slope. Positions are monotone along a
+// tile, so the run is contiguous.
+struct Run {
+    int begin = 0, end = 0;
+    std::vector<float> weight, slope, offset;
+};
+// Pixels whose cell k or k + 1 is `cell` (k non-decreasing along the axis).
+void cell_run(const AxisGrid& g, int32_t cell, float side, Run& run);
+// Drops the pixels of zero weight at the ends of a run (the shift grid's plateaus, where the
+// slope is 0 too); weights rise then fall along a run, so zeros only sit at its ends.
+void trim_run(Run& run);
+
+// n rounded up to whole vectors of the kernels.
+inline int padded(int n) { return (n + kAccumulateLanes - 1) / kAccumulateLanes * kAccumulateLanes; }
+
+// The accumulators of one channel over the tile, row stride `stride` floats (slack for the
+// kernels' padded columns): its value and, for the height channel when a gradient is asked, its
+// derivatives (dx null otherwise).
+struct Planes {
+    float* value = nullptr;
+    float* dx = nullptr;
+    float* dy = nullptr;
+    int stride = 0;
+    bool gradient() const { return dx != nullptr; }
+    Planes offset(size_t at) const { return {value + at, dx ? dx + at : nullptr, dy ? dy + at : nullptr, stride}; }
+};
+
+// Scratch space for one tile, reused across tiles of a thread.
+struct TileScratch {
+    std::vector<double> xs, ys, sx, sy;  // texture positions of the tile's columns and rows
+    AxisGrid gx, gy;
+    Run ry;
+    std::vector<Run> column_runs;
+    // One cell's padded runs and factors (and their derivatives).
+    std::vector<float> wx, sx_, ox, wy, sy_, oy, ar, ai, br, bi, axr, axi, byr, byi;
+    std::vector<float> amp, fx, fy, ph;  // one cell's or block's terms
+    // stratum_row's padded column grid and row outputs.
+    std::vector<int32_t> kx;
+    std::vector<float> tx, wn, wf, dwn, dwf, row, row_x, row_y;
+    std::vector<float> split;  // StratumRow::split
+    Structure filtered;        // filtered_structure()
+    std::vector<float> plane[kMaxChannels], plane_x, plane_y;  // the accumulators
+    std::vector<float> index, coord, red, green, blue;          // one row of a colour model
+    std::vector<TableTaps> column_taps, row_taps;               // tabled structure
+    std::vector<float> shift_wx, shift_wy, shift_dx, shift_dy;  // a shift cell's weights over the tile
+};
+
+// Terms of one local noise or block, accumulated into `p` (eq. M1-M4 or M11): term j has
+// amplitude amp[j], frequency (fx[j], fy[j]) and phase ph[j] (cycles), on the columns and rows
+// runs: by the separable factors (2 FMAs per term and pixel, 6 with the gradient).
+void accumulate_cell(TileScratch& s, const Planes& p, const Run& rx, const Run& ry, int terms, const float* amp,
+                     const float* fx, const float* fy, const float* ph);
+
+// The same for a small cell, evaluated directly (cell_direct), times the window weights.
+void accumulate_cell_direct(TileScratch& s, const Planes& p, const Run& rx, const Run& ry, int terms,
+                            const float* amp, const float* fx, const float* fy, const float* ph);
+
+// The random-phase noise of channel `channel` over the tile (eq. 1; the strata `plan` leaves out
+// skipped), `pixel` the larger side of a pixel in texture units.
+void random_phase_tile(const Model& model, uint32_t channel, const EvalPlan& plan, double pixel, TileScratch& s,
+                       const Planes& p);
+
+// The structure n_R of channel `channel` over the tile as plan.params.layer reads it (eqs. M11,
+// M12, M13, M19).
+void structure_tile(const Model& model, uint32_t channel, const EvalPlan& plan, double pixel, TileScratch& s,
+                    const Planes& p);
+
+}  // namespace lrp

@@ -1,0 +1,386 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The kernels' bodies, each always inlined into one function per instruction-set path (isa.h), so
+// every loop vectorises at its path's width from the same source.
+#include "engine/tile_kernels.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "core/constants.h"
+#include "core/hash.h"
+#include "engine/isa.h"
+
+#define LRP_INLINE __attribute__((always_inline)) inline
+
+namespace lrp {
+
+namespace {
+
+// ---- Trigonometry in cycles
+
+// cos(2 pi p), sin(2 pi p): reduction in cycles, then octant polynomials.
+LRP_INLINE void phasor(float p, float& co, float& si) {
+    // Cycles: r in [-1/2, 1/2]; octant q = round(4 r); s in [-1/8, 1/8]; theta = 2 pi s.
+    const float r = p - __builtin_nearbyintf(p);
+    const float q = __builtin_nearbyintf(4.0f * r);
+    const float t = kTwoPi * (r - 0.25f * q);
+    const float t2 = t * t;
+    // Taylor to t^9 / t^8 on |t| <= pi/4: error below 4e-9 before rounding. Horner steps as
+    // explicit FMAs: half the instructions, and every path rounds alike.
+    const float s = t * std::fma(t2, std::fma(t2, std::fma(t2, std::fma(t2, 1.0f / 362880, -1.0f / 5040),
+                                                           1.0f / 120),
+                                              -1.0f / 6),
+                                 1.0f);
+    const float c = std::fma(t2, std::fma(t2, std::fma(t2, std::fma(t2, 1.0f / 40320, -1.0f / 720), 1.0f / 24),
+                                          -0.5f),
+                             1.0f);
+    // Rotate by q quarter turns (q in -2..2).
+    const int k = int(q) & 3;
+    co = k == 0 ? c : k == 1 ? -s : k == 2 ? -c : s;
+    si = k == 0 ? s : k == 1 ? c : k == 2 ? -s : -c;
+}
+
+// cos(2 pi p) alone, for the kernels that need no sine: reduction in cycles, folded to
+// [0, 1/4] by the symmetries of the cosine, then one Taylor polynomial to degree 14 on
+// [0, pi/2] (remainder below 7e-9): half the polynomial work of phasor(), no octant selection.
+LRP_INLINE float cos_cycles(float p) {
+    const float r = p - __builtin_nearbyintf(p);  // [-1/2, 1/2]
+    const float a = __builtin_fabsf(r);
+    const float folded = 0.5f - a;
+    const bool flip = a > 0.25f;
+    const float t = kTwoPi * (flip ? folded : a), t2 = t * t;
+    float c = std::fma(t2, -1.0f / 87178291200.0f, 1.0f / 479001600.0f);
+    c = std::fma(t2, c, -1.0f / 3628800.0f), c = std::fma(t2, c, 1.0f / 40320.0f);
+    c = std::fma(t2, c, -1.0f / 720.0f), c = std::fma(t2, c, 1.0f / 24.0f);
+    c = std::fma(t2, c, -0.5f), c = std::fma(t2, c, 1.0f);
+    const float negated = -c;
+    return flip ? negated : c;
+}
+
+// sin(2 pi p) = cos(2 pi (p - 1/4)); p - 1/4 is exact for |p| < 2^21, far above any argument
+// here (offsets from a cell centre times frequencies below 1/2).
+LRP_INLINE float sin_cycles(float p) { return cos_cycles(p - 0.25f); }
+
+// ---- Bodies
+
+LRP_INLINE void phasors_body(const float* p, float* co, float* si, int n) {
+    for (int i = 0; i < n; ++i) phasor(p[i], co[i], si[i]);
+}
+
+template <bool kSlope>
+LRP_INLINE void cell_factors_body(int terms, int stride, const float* amp, const float* freq, const float* phase,
+                                  const float* weight, const float* slope, const float* offset, float* re,
+                                  float* im, float* dre, float* dim) {
+    for (int j = 0; j < terms; ++j) {
+        const float f = freq[j], a = amp ? amp[j] : 1.0f, ph = phase ? phase[j] : 0.0f;
+        float* xr = re + size_t(j) * stride;
+        float* xi = im + size_t(j) * stride;
+        float* dr = kSlope ? dre + size_t(j) * stride : nullptr;
+        float* di = kSlope ? dim + size_t(j) * stride : nullptr;
+        const float spin = kTwoPi * f;  // d/dx of the phase, radians
+        // Whole vectors (stride is a multiple of the lane count): no scalar remainder. Without a
+        // phase the argument is f offset alone (not + 0, which would turn -0 into +0).
+        for (int c = 0; c < stride; ++c) {
+            float co, si;
+            phasor(phase ? f * offset[c] + ph : f * offset[c], co, si);
+            const float w = a * weight[c];
+            xr[c] = w * co, xi[c] = w * si;
+            if (kSlope) {
+                // a (w' + 2 pi i f w) e^{i theta}.
+                const float ds = a * slope[c], dw = spin * w;
+                dr[c] = ds * co - dw * si, di[c] = ds * si + dw * co;
+            }
+        }
+    }
+}
+
+template <bool kGradient>
+LRP_INLINE void cell_direct_body(int terms, int n, const float* amp, const float* fx, const float* fy,
+                                 const float* ph, const float* ox, const float* oy, float* out, float* out_x,
+                                 float* out_y) {
+    // One vector of pixels at a time, its sums kept in registers across the terms.
+    constexpr int kLanes = kAccumulateLanes;
+    for (int p0 = 0; p0 < n; p0 += kLanes) {
+        float v[kLanes] = {}, vx[kLanes] = {}, vy[kLanes] = {};
+        for (int j = 0; j < terms; ++j) {
+            const float a = amp[j], f = fx[j], g = fy[j], q = ph[j];
+            const float spin = kTwoPi * a;
+            // The reference's expression, term by term: a cos(2 pi (fx dx + fy dy + phi)).
+            for (int k = 0; k < kLanes; ++k) {
+                const float arg = f * ox[p0 + k] + g * oy[p0 + k] + q;
+                v[k] = v[k] + a * cos_cycles(arg);
+                if (kGradient) {
+                    const float s = spin * sin_cycles(arg);
+                    vx[k] = vx[k] - f * s, vy[k] = vy[k] - g * s;
+                }
+            }
+        }
+        for (int k = 0; k < kLanes; ++k) {
+            out[p0 + k] = v[k];
+            if (kGradient) out_x[p0 + k] = vx[k], out_y[p0 + k] = vy[k];
+        }
+    }
+}
+
+// Table lookups lane by lane: one load per lane.
+struct LaneLoads {
+    const StratumRow& s;
+    LRP_INLINE void operator()(uint32_t cosine, const uint32_t* entry, float* fx, float* fy, float* att) const {
+        const float* table = s.frequency + size_t(cosine) * s.table_size * 2;
+        const float* k_table = s.attenuation ? s.attenuation + size_t(cosine) * s.table_size : nullptr;
+        for (int k = 0; k < kAccumulateLanes; ++k) {
+            const uint32_t e = s.shift < 32U ? entry[k] >> s.shift : 0U;
+            fx[k] = table[2 * e], fy[k] = table[2 * e + 1];
+            att[k] = k_table ? k_table[e] : 1.0f;
+        }
+    }
+};
+
+// The AVX-512 lookup: a cosine's 32 x and 32 y values sit in four registers, and one two-source
+// permute per coordinate picks 16 lanes' entries (vpermt2ps; GCC 12 emits no gathers here, and
+// the lane-by-lane loads, stored as scalars and reloaded as a vector, stalled store forwarding).
+// Written with GCC's generic vectors; instantiated in the AVX-512 path only.
+typedef float Floats16 __attribute__((vector_size(64)));
+typedef uint32_t Indices16 __attribute__((vector_size(64)));
+struct PermuteLookup {
+    const StratumRow& s;
+    LRP_INLINE void operator()(uint32_t cosine, const uint32_t* entry, float* fx, float* fy, float* att) const {
+        static_assert(kAccumulateLanes == 16 && kRowTable == 32, "one 16-lane permute over 32 entries");
+        const float* t = s.split + size_t(cosine - s.first) * 3 * kRowTable;
+        Indices16 e;
+        std::memcpy(&e, entry, sizeof e);
+        e = s.shift < 32U ? e >> s.shift : e & 0U;  // unsigned: a logical shift
+        Floats16 x0, x1, y0, y1, k0, k1;
+        std::memcpy(&x0, t, sizeof x0), std::memcpy(&x1, t + 16, sizeof x1);
+        std::memcpy(&y0, t + 32, sizeof y0), std::memcpy(&y1, t + 48, sizeof y1);
+        std::memcpy(&k0, t + 64, sizeof k0), std::memcpy(&k1, t + 80, sizeof k1);
+        const Floats16 x = __builtin_shuffle(x0, x1, e), y = __builtin_shuffle(y0, y1, e);
+        const Floats16 k = __builtin_shuffle(k0, k1, e);
+        std::memcpy(fx, &x, sizeof x), std::memcpy(fy, &y, sizeof y), std::memcpy(att, &k, sizeof k);
+    }
+};
+
+template <bool kFiltered, bool kGradient, class Lookup>
+LRP_INLINE void stratum_row_lanes(const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out,
+                                  float* out_x, float* out_y, const Lookup& lookup) {
+    constexpr int kLanes = kAccumulateLanes;
+    for (int c0 = 0; c0 < n; c0 += kLanes) {
+        float sum[kLanes] = {}, sum_x[kLanes] = {}, sum_y[kLanes] = {};
+        for (int b = 0; b < 2; ++b) {
+            const uint32_t row_key = cell_row_term(int32_t(uint32_t(y.k) + uint32_t(b)));
+            const float wy = b ? y.w_far : y.w_near, dwy = b ? y.dw_far : y.dw_near;
+            const float dy = (y.t - float(b)) * s.delta;
+            for (int a = 0; a < 2; ++a) {
+                uint32_t key[kLanes];
+                float dx[kLanes], local[kLanes], local_x[kLanes], local_y[kLanes];
+                for (int k = 0; k < kLanes; ++k) {
+                    key[k] = cell_key_from_base(s.key_base, int32_t(uint32_t(x.k[c0 + k]) + uint32_t(a)), row_key);
+                    dx[k] = (x.t[c0 + k] - float(a)) * s.delta;
+                    local[k] = local_x[k] = local_y[k] = 0.0f;
+                }
+                for (uint32_t j = 0; j < s.count; ++j) {
+                    const uint32_t cosine = s.first + j;
+                    const float amp = s.amplitude[cosine];
+                    // cosine_draw(key, j), lane-wise: the hashes (vectorised)...
+                    uint32_t entry[kLanes];
+                    float phase[kLanes], jx[kLanes], jy[kLanes], fx[kLanes], fy[kLanes], att[kLanes];
+                    for (int k = 0; k < kLanes; ++k) {
+                        const uint32_t h1 = cosine_hash(key[k], j), h2 = hash_u32(h1);
+                        entry[k] = h1;
+                        jx[k] = hash_unit_low(h1);
+                        phase[k] = hash_unit_high(h2);
+                        jy[k] = hash_unit_low(h2);
+                    }
+                    // ... the table entries and their K (M17) ...
+                    lookup(cosine, entry, fx, fy, att);
+                    // ... and the cosines (vectorised).
+                    for (int k = 0; k < kLanes; ++k) {
+                        const float f = fx[k] + (jx[k] - 0.5f) * s.bin_width;
+                        const float g = fy[k] + (jy[k] - 0.5f) * s.bin_width;
+                        const float arg = f * dx[k] + g * dy + phase[k];
+                        const float a_k = kFiltered ? amp * att[k] : amp;
+                        local[k] = local[k] + a_k * cos_cycles(arg);
+                        if (kGradient) {
+                            const float slope = kTwoPi * a_k * sin_cycles(arg);
+                            local_x[k] = local_x[k] - f * slope, local_y[k] = local_y[k] - g * slope;
+                        }
+                    }
+                }
+                const float* w = a ? x.w_far : x.w_near;
+                const float* dw = a ? x.dw_far : x.dw_near;
+                for (int k = 0; k < kLanes; ++k) {
+                    sum[k] = sum[k] + w[c0 + k] * wy * local[k];
+                    if (kGradient) {
+                        sum_x[k] = sum_x[k] + (dw[c0 + k] * wy * local[k] + w[c0 + k] * wy * local_x[k]);
+                        sum_y[k] = sum_y[k] + (w[c0 + k] * dwy * local[k] + w[c0 + k] * wy * local_y[k]);
+                    }
+                }
+            }
+        }
+        for (int k = 0; k < kLanes; ++k) {
+            out[c0 + k] += sum[k];
+            if (kGradient) out_x[c0 + k] += sum_x[k], out_y[c0 + k] += sum_y[k];
+        }
+    }
+}
+
+template <bool kGradient, class Lookup>
+LRP_INLINE void stratum_row_body(const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out,
+                                 float* out_x, float* out_y, const Lookup& lookup) {
+    if (s.attenuation)
+        stratum_row_lanes<true, kGradient>(s, n, x, y, out, out_x, out_y, lookup);
+    else
+        stratum_row_lanes<false, kGradient>(s, n, x, y, out, out_x, out_y, lookup);
+}
+
+// Register blocking: kRows rows x kLanes columns stay in registers across all terms; each term's
+// column phasors are loaded once for the rows, and the rows are independent FMA chains (latency
+// hidden). cols is a multiple of kLanes: callers pad the a* rows with zeros and the accumulator
+// rows with slack. Two explicit FMAs per output, so every path rounds the same way and a pixel's
+// value does not depend on its tile, nor on whether the gradient is computed beside it.
+template <bool kGradient, int kRows>
+LRP_INLINE void accumulate_body(float* acc, float* acc_x, float* acc_y, int stride, int rows, int cols, int terms,
+                                const TermFactors& f) {
+    constexpr int kLanes = kAccumulateLanes;
+    for (int r0 = 0; r0 < rows; r0 += kRows) {
+        const int nr = rows - r0 < kRows ? rows - r0 : kRows;
+        for (int c0 = 0; c0 < cols; c0 += kLanes) {
+            float v[kRows][kLanes], vx[kRows][kLanes], vy[kRows][kLanes];
+            for (int q = 0; q < kRows; ++q)
+                for (int k = 0; k < kLanes; ++k) {
+                    const size_t at = size_t(r0 + q) * stride + c0 + k;
+                    v[q][k] = q < nr ? acc[at] : 0.0f;
+                    if (kGradient) vx[q][k] = q < nr ? acc_x[at] : 0.0f, vy[q][k] = q < nr ? acc_y[at] : 0.0f;
+                }
+            for (int j = 0; j < terms; ++j) {
+                const size_t col = size_t(j) * cols + c0;
+                const float *xr = f.ar + col, *xi = f.ai + col;
+                const float *dxr = kGradient ? f.axr + col : nullptr, *dxi = kGradient ? f.axi + col : nullptr;
+                float vr[kRows], vi[kRows], dvr[kRows], dvi[kRows];
+                for (int q = 0; q < kRows; ++q) {
+                    const size_t row = size_t(j) * f.bstride + size_t(q < nr ? r0 + q : r0);
+                    vr[q] = f.br[row], vi[q] = f.bi[row];
+                    if (kGradient) dvr[q] = f.byr[row], dvi[q] = f.byi[row];
+                }
+                for (int q = 0; q < kRows; ++q)
+                    for (int k = 0; k < kLanes; ++k) {
+                        v[q][k] = std::fma(xr[k], vr[q], std::fma(-xi[k], vi[q], v[q][k]));
+                        if (kGradient) {
+                            vx[q][k] = std::fma(dxr[k], vr[q], std::fma(-dxi[k], vi[q], vx[q][k]));
+                            vy[q][k] = std::fma(xr[k], dvr[q], std::fma(-xi[k], dvi[q], vy[q][k]));
+                        }
+                    }
+            }
+            for (int q = 0; q < nr; ++q)
+                for (int k = 0; k < kLanes; ++k) {
+                    const size_t at = size_t(r0 + q) * stride + c0 + k;
+                    acc[at] = v[q][k];
+                    if (kGradient) acc_x[at] = vx[q][k], acc_y[at] = vy[q][k];
+                }
+        }
+    }
+}
+
+// ---- One function per path and kernel
+
+// Defines name##_avx512, name##_avx2 and name##_sse2, each running the body under its target.
+#define LRP_PATHS(name, params, ...)                             \
+    LRP_TARGET_AVX512 void name##_avx512 params { __VA_ARGS__; } \
+    LRP_TARGET_AVX2 void name##_avx2 params { __VA_ARGS__; }     \
+    void name##_sse2 params { __VA_ARGS__; }
+
+LRP_PATHS(phasors_path, (const float* p, float* co, float* si, int n), phasors_body(p, co, si, n))
+LRP_PATHS(cell_factors_path,
+          (int terms, int stride, const float* amp, const float* freq, const float* phase, const float* weight,
+           const float* slope, const float* offset, float* re, float* im, float* dre, float* dim),
+          if (slope) cell_factors_body<true>(terms, stride, amp, freq, phase, weight, slope, offset, re, im, dre, dim);
+          else cell_factors_body<false>(terms, stride, amp, freq, phase, weight, slope, offset, re, im, dre, dim))
+LRP_PATHS(cell_direct_path,
+          (int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph, const float* ox,
+           const float* oy, float* out, float* out_x, float* out_y),
+          if (out_x) cell_direct_body<true>(terms, n, amp, fx, fy, ph, ox, oy, out, out_x, out_y);
+          else cell_direct_body<false>(terms, n, amp, fx, fy, ph, ox, oy, out, out_x, out_y))
+LRP_PATHS(accumulate_path,
+          (float* acc, float* acc_x, float* acc_y, int stride, int rows, int cols, int terms, const TermFactors& f),
+          if (acc_x) accumulate_body<true, 2>(acc, acc_x, acc_y, stride, rows, cols, terms, f);
+          else accumulate_body<false, 4>(acc, acc_x, acc_y, stride, rows, cols, terms, f))
+
+// stratum_row: the AVX-512 path looks its table up with permutes when the stratum has a split
+// table; the lookup only moves data, so every path computes the same values.
+#define LRP_ROW_PARAMS \
+    (const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out, float* ox, float* oy)
+#define LRP_ROW_BODY(lookup)                                             \
+    if (ox)                                                              \
+        stratum_row_body<true>(s, n, x, y, out, ox, oy, lookup{s});      \
+    else                                                                 \
+        stratum_row_body<false>(s, n, x, y, out, ox, oy, lookup{s})
+LRP_TARGET_AVX512 void stratum_row_path_avx512 LRP_ROW_PARAMS {
+    if (s.split && s.table_size <= kRowTable) {
+        LRP_ROW_BODY(PermuteLookup);
+    } else {
+        LRP_ROW_BODY(LaneLoads);
+    }
+}
+LRP_TARGET_AVX2 void stratum_row_path_avx2 LRP_ROW_PARAMS { LRP_ROW_BODY(LaneLoads); }
+void stratum_row_path_sse2 LRP_ROW_PARAMS { LRP_ROW_BODY(LaneLoads); }
+
+// The paths' tables, indexed by active_isa_index().
+struct Kernels {
+    decltype(&phasors_path_sse2) phasors;
+    decltype(&cell_factors_path_sse2) cell_factors;
+    decltype(&cell_direct_path_sse2) cell_direct;
+    decltype(&accumulate_path_sse2) accumulate;
+    decltype(&stratum_row_path_sse2) stratum_row;
+};
+#define LRP_KERNELS(isa) \
+    {phasors_path_##isa, cell_factors_path_##isa, cell_direct_path_##isa, accumulate_path_##isa, stratum_row_path_##isa}
+const Kernels kKernels[3] = {LRP_KERNELS(sse2), LRP_KERNELS(avx2), LRP_KERNELS(avx512)};
+
+const Kernels& kernels() { return kKernels[active_isa_index()]; }
+
+}  // namespace
+
+void phasors(const float* p, float* co, float* si, int n) { kernels().phasors(p, co, si, n); }
+
+void cell_factors(int terms, int stride, const float* amp, const float* freq, const float* phase,
+                  const float* weight, const float* offset, float* re, float* im) {
+    kernels().cell_factors(terms, stride, amp, freq, phase, weight, nullptr, offset, re, im, nullptr, nullptr);
+}
+
+void cell_factors_slope(int terms, int stride, const float* amp, const float* freq, const float* phase,
+                        const float* weight, const float* slope, const float* offset, float* re, float* im,
+                        float* dre, float* dim) {
+    kernels().cell_factors(terms, stride, amp, freq, phase, weight, slope, offset, re, im, dre, dim);
+}
+
+void cell_direct(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph,
+                 const float* ox, const float* oy, float* out) {
+    kernels().cell_direct(terms, n, amp, fx, fy, ph, ox, oy, out, nullptr, nullptr);
+}
+
+void cell_direct_gradient(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph,
+                          const float* ox, const float* oy, float* out, float* out_x, float* out_y) {
+    kernels().cell_direct(terms, n, amp, fx, fy, ph, ox, oy, out, out_x, out_y);
+}
+
+void stratum_row(const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out) {
+    kernels().stratum_row(s, n, x, y, out, nullptr, nullptr);
+}
+
+void stratum_row_gradient(const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out,
+                          float* out_x, float* out_y) {
+    kernels().stratum_row(s, n, x, y, out, out_x, out_y);
+}
+
+void accumulate_terms(float* acc, int stride, int rows, int cols, int terms, const float* ar, const float* ai,
+                      const float* br, const float* bi, int bstride) {
+    const TermFactors f{ar, ai, nullptr, nullptr, br, bi, nullptr, nullptr, bstride};
+    kernels().accumulate(acc, nullptr, nullptr, stride, rows, cols, terms, f);
+}
+
+void accumulate_terms_gradient(float* acc, float* acc_x, float* acc_y, int stride, int rows, int cols, int terms,
+                               const TermFactors& f) {
+    kernels().accumulate(acc, acc_x, acc_y, stride, rows, cols, terms, f);
+}
+
+}  // namespace lrp

@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The fast engine's inner loops (docs/engine.md). Each is written once as plain loops over lanes
+// (tile_kernels.cpp) and compiled for every instruction-set path of the dispatcher (isa.h); a
+// call runs the active path. Every path computes the same bits: explicit FMAs, no implicit
+// contraction, no reassociation, so a vector lane rounds as the scalar loop does.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace lrp {
+
+// The lane count the kernels' callers pad to (one AVX-512 vector of floats).
+constexpr int kAccumulateLanes = 16;
+
+// cos(2 pi p[i]) and sin(2 pi p[i]) for n values: reduction in cycles, then octant polynomials
+// (max error 1e-7 absolute, measured in tile_kernels_test.cpp).
+void phasors(const float* p, float* cos_out, float* sin_out, int n);
+
+// The separable factors of a cell's terms (docs/engine.md): for term j < terms and c < stride,
+//   re + i im [j * stride + c] = amp[j] weight[c] e^{2 pi i (freq[j] offset[c] + phase[j])}
+// (amp or phase null: 1 or 0). `stride` must be a multiple of kAccumulateLanes; padding entries
+// of `weight` must be 0, which makes their factors 0.
+void cell_factors(int terms, int stride, const float* amp, const float* freq, const float* phase,
+                  const float* weight, const float* offset, float* re, float* im);
+
+// The same and their derivatives along the axis (eq. M21): with slope[c] = d weight[c] / dx,
+//   dre + i dim = amp (slope + 2 pi i freq weight) e^{2 pi i (freq offset + phase)}.
+// re and im are those of cell_factors bit for bit.
+void cell_factors_slope(int terms, int stride, const float* amp, const float* freq, const float* phase,
+                        const float* weight, const float* slope, const float* offset, float* re, float* im,
+                        float* dre, float* dim);
+
+// A small cell evaluated directly: for each of its pixels p < n (n a multiple of
+// kAccumulateLanes; padding entries compute values nobody reads),
+//   out[p] = sum_j amp[j] cos(2 pi (fx[j] ox[p] + fy[j] oy[p] + ph[j])).
+// One cosine per term and pixel, no padding to whole rows and columns: cheaper than the
+// separable factors when a cell covers a few pixels only.
+void cell_direct(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph,
+                 const float* ox, const float* oy, float* out);
+// The same (out bit for bit) and the derivatives of the sum: out_x[p], out_y[p] = d/dx, d/dy.
+void cell_direct_gradient(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph,
+                          const float* ox, const float* oy, float* out, float* out_x, float* out_y);
+
+// One stratum of eq. (1) per pixel, for cells about a pixel wide or smaller, where a cell covers
+// too few pixels for the per-cell factors to pay: each lane is a pixel, and draws its 2 x 2
+// cells' cosines itself (hash.h, the reference's order). Vectorised over pixels: no per-cell
+// bookkeeping, at the cost of drawing each cell once per pixel.
+struct StratumRow {
+    uint32_t key_base = 0;          // cell_key's rounds that do not depend on the cell
+    uint32_t first = 0, count = 0;  // the stratum's cosines
+    const float* amplitude = nullptr;  // per cosine
+    const float* frequency = nullptr;  // per cosine, table_size (fx, fy) pairs
+    uint32_t table_size = 1, shift = 32;  // entry = draw >> shift (0 when shift is 32)
+    float bin_width = 0, delta = 1;
+    const float* attenuation = nullptr;  // per cosine, table_size K values (eq. M17); null: none
+    // Optional, for table_size <= kRowTable: the same frequencies and K as `frequency` and
+    // `attenuation`, per cosine of the stratum from `first` on, kRowTable x values, kRowTable y
+    // values, kRowTable K values (entries past table_size unused). With them the AVX-512 path
+    // looks entries up with register permutes instead of one load per lane.
+    const float* split = nullptr;
+};
+constexpr uint32_t kRowTable = 32;
+
+// The pixels of a row against the stratum's cell grid: per pixel c (n of them, a multiple of
+// kAccumulateLanes; pad the inputs), cell index k[c], fraction t[c] and the two window weights
+// (eq. M1, M2) and, for gradients, their derivatives per texture unit.
+struct RowColumns {
+    const int32_t* k = nullptr;
+    const float *t = nullptr, *w_near = nullptr, *w_far = nullptr;
+    const float *dw_near = nullptr, *dw_far = nullptr;
+};
+// The row itself on that grid: its cell index, fraction, weights and their derivatives.
+struct RowLine {
+    int32_t k = 0;
+    float t = 0, w_near = 0, w_far = 0, dw_near = 0, dw_far = 0;
+};
+// out[c] += the stratum's value at pixel c of the row.
+void stratum_row(const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out);
+// The same (out bit for bit) and the gradient: out_x[c], out_y[c] += d/dx, d/dy.
+void stratum_row_gradient(const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out,
+                          float* out_x, float* out_y);
+
+// Rank-J complex update of a rows x cols block of `acc` (row stride `stride`):
+//   acc[r][c] += sum_j (ar[j][c] br[j][r] - ai[j][c] bi[j][r])
+// with a* laid out [j * cols + c] and b* laid out [j * bstride + r]. 2 FMAs per term and pixel.
+// `cols` must be a multiple of kAccumulateLanes; padded columns must hold a* = 0, and each
+// accumulator row must have room for them (they receive + 0).
+void accumulate_terms(float* acc, int stride, int rows, int cols, int terms, const float* ar, const float* ai,
+                      const float* br, const float* bi, int bstride);
+
+// The same with the gradient (eq. M21): acc as accumulate_terms bit for bit, and
+//   acc_x += Re(sum_j ax_j b_j),  acc_y += Re(sum_j a_j by_j)
+// with ax* the column factors' derivatives and by* the row factors' (cell_factors_slope).
+struct TermFactors {
+    const float *ar, *ai, *axr, *axi;  // columns, [j * cols + c]
+    const float *br, *bi, *byr, *byi;  // rows, [j * bstride + r]
+    int bstride;
+};
+void accumulate_terms_gradient(float* acc, float* acc_x, float* acc_y, int stride, int rows, int cols, int terms,
+                               const TermFactors& f);
+
+}  // namespace lrp

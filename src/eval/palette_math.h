@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The arithmetic of the expected palette colour (eq. M18), once: the scalar evaluator
+// (palette_eval.cpp) and the vectorised engine kernel (src/engine/palette_kernels.cpp) both call
+// these, so both round alike. Plain operations only (no libm, selects instead of branches), so
+// that a loop over pixels calling them vectorises at any ISA and every path gives the same bits.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+
+#include <lrp/model.h>
+
+namespace lrp {
+
+// exp(-e) for e >= 0 in float, exactly 0 above e = 80 (exp(-80) = 1.8e-35: no subnormal ever
+// enters the sums, which some processors compute slowly): 2^-n times 2^(n - y),
+// y = e log2 e, n = nearbyint(y) (floor does not vectorise under IEEE traps), the second factor
+// by its Taylor series to degree 8 on |x| <= ln2 / 2 (relative error below 1e-8).
+__attribute__((always_inline)) inline float exp_neg(float e) {
+    const float y = (e < 80.0f ? e : 80.0f) * 1.44269504088896341f;
+    const float n = __builtin_nearbyintf(y);  // builtins: <cmath>'s wrappers need not inline
+    const float x = (n - y) * 0.69314718055994531f;
+    float p = 1.0f / 40320;
+    p = p * x + 1.0f / 5040, p = p * x + 1.0f / 720, p = p * x + 1.0f / 120, p = p * x + 1.0f / 24;
+    p = p * x + 1.0f / 6, p = p * x + 0.5f, p = p * x + 1.0f, p = p * x + 1.0f;
+    const int32_t bits = (127 - int32_t(n)) << 23;  // 2^-n, n in [0, 115]
+    float scale;
+    std::memcpy(&scale, &bits, sizeof scale);
+    const float value = p * scale;
+    return e < 80.0f ? value : 0.0f;
+}
+
+// Standard normal CDF Phi(z) and density phi(z) together: Abramowitz & Stegun 7.1.26 for the
+// tail, 0.5 erfc(|z| / sqrt 2) = 0.5 t P(t) exp(-z^2 / 2), t = 1 / (1 + p |z| / sqrt 2),
+// absolute error below 1.5e-7 (measured in palette_eval_test.cpp).
+__attribute__((always_inline)) inline void normal_cdf_pdf(float z, float& cdf, float& pdf) {
+    const float g = exp_neg(0.5f * z * z);
+    const float t = 1.0f / (1.0f + 0.3275911f * 0.70710678118654752f * __builtin_fabsf(z));
+    const float poly =
+        t * (0.254829592f + t * (-0.284496736f + t * (1.421413741f + t * (-1.453152027f + t * 1.061405429f))));
+    const float tail = 0.5f * poly * g;  // P(Z > |z|)
+    // Both sides computed first: a select, not a branch (FP operations are not speculated).
+    const float upper = 1.0f - tail;
+    cdf = z >= 0.0f ? upper : tail;
+    pdf = 0.39894228040143268f * g;
+}
+
+// The per-view constants of the expectation: 1 / s_I, s_v and 1 / s_v (both s > 0).
+struct PaletteSpread {
+    float inv_sd_i, sd_v, inv_sd_v;
+};
+
+// A variance of 0 on one channel: the step (index) or the clamp (coordinate) taken exactly, by
+// the smallest variance that leaves each Phi exactly 0 or 1 at float precision: none of the
+// palette's bounds sits within 1e-30 of a texel value that matters.
+constexpr float kTinyVariance = 1e-30f;
+
+// Colour k of a palette of `colours`, as the expectation reads it.
+struct PaletteEntry {
+    bool last;          // the brightest colour: no threshold above it
+    float t, lo, hi;    // threshold t_k (unused when last), v_min_k, v_max_k
+    float d[3], v[3];   // D_k, V_k
+};
+inline PaletteEntry palette_entry(const Palette& p, uint32_t k, uint32_t colours) {
+    PaletteEntry e;
+    e.last = k + 1 == colours;
+    e.t = e.last ? 0.0f : p.threshold[k], e.lo = p.v_min[k], e.hi = p.v_max[k];
+    for (int j = 0; j < 3; ++j) e.d[j] = p.colour[3 * k + j], e.v[j] = p.variation[3 * k + j];
+    return e;
+}
+
+// Colour k's share of a texel and its expected colour (eq. M18), added to acc0..2: the index
+// I ~ N(i, s_I^2) falls in (t_(k-1), t_k] with probability P_k = Phi(t_k) - Phi(t_(k-1)) (colour k
+// shows there: palette_colour counts thresholds below I), and the coordinate v ~ N(v, s_v^2)
+// clamped to [v_min_k, v_max_k] has the mean
+//   E[clamp(v, a, b)] = a Phi(za) + b (1 - Phi(zb)) + v (Phi(zb) - Phi(za)) + s (phi(za) - phi(zb)).
+// `below` carries Phi(t_(k-1)) from one colour to the next (0 before the first).
+__attribute__((always_inline)) inline void expected_colour_term(const PaletteEntry& c, const PaletteSpread& q,
+                                                                float i, float v, float& below, float& acc0,
+                                                                float& acc1, float& acc2) {
+    float upto = 1.0f, unused;
+    normal_cdf_pdf((c.t - i) * q.inv_sd_i, upto, unused);
+    upto = c.last ? 1.0f : upto;
+    const float gain = upto - below, share = gain > 0.0f ? gain : 0.0f;
+    below = upto > below ? upto : below;
+    float ca, pa, cb, pb;
+    normal_cdf_pdf((c.lo - v) * q.inv_sd_v, ca, pa);
+    normal_cdf_pdf((c.hi - v) * q.inv_sd_v, cb, pb);
+    const float e = c.lo * ca + c.hi * (1.0f - cb) + v * (cb - ca) + q.sd_v * (pa - pb);
+    acc0 = acc0 + share * (c.d[0] + e * c.v[0]);
+    acc1 = acc1 + share * (c.d[1] + e * c.v[1]);
+    acc2 = acc2 + share * (c.d[2] + e * c.v[2]);
+}
+
+}  // namespace lrp

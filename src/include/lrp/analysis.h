@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Noise by example: from an example image to a Model (docs/method.md, supplement section 3).
+// Implemented in src/analysis/.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include <lrp/image.h>
+#include <lrp/model.h>
+
+namespace lrp {
+
+struct AnalysisOptions {
+    uint32_t cosines = 50;     // J: cosines per local noise, all strata together
+    uint32_t strata = 4;       // L
+    uint32_t seed = 0;         // stored as the model's default render seed
+    uint32_t table_size = 32;  // M: pre-sampled frequencies per sub-stratum (power of two)
+    float delta_scale = 1.0f;  // multiplies the Delta rule (eq. M5); 1 is the documented rule
+    double structure = 0.3;    // r in [0, 1]: share of the energy whose phases are kept
+    uint32_t colors = 5;       // K: dominant colours of a colour example (supplement section 2)
+    bool grey = false;         // analyse a colour example's luminance only
+    std::string source;        // example's file name, recorded in the model
+};
+
+// Limits of the options, shared by the CLI's checks and analyze() itself.
+constexpr uint32_t kMaxCosines = 1024;
+constexpr uint32_t kMaxStrata = 16;
+constexpr int kMinInputSide = 16;
+constexpr uint32_t kMaxColors = 16;
+
+// Analyses `image` (scene-linear). One channel, or RGB with R = G = B everywhere, or `grey`:
+// a luminance (Rec. 709) model with one channel. Otherwise (3 or more channels; beyond RGB
+// ignored) a colour model: a palette of at most K colours and two channels, I and v
+// (docs/method.md, section 13). Requires both sides >= 16, finite pixels and non-zero variance.
+// On success fills `model` (which then validates) and returns true, and `note` (if given)
+// receives a remark such as a reduced K; otherwise returns false with `error` set to one sentence.
+bool analyze(const Image& image, const AnalysisOptions& options, Model& model, std::string& error,
+             std::string* note = nullptr);
+
+}  // namespace lrp

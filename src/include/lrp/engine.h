@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The fast engine (docs/engine.md): the same texture as the reference evaluator, computed per
+// tile with SIMD kernels and TBB. Everything that does not depend on the pixel is done once per
+// tile and cell: the cosine of an affine function over a pixel grid factors into a column phasor
+// times a row phasor, and the window is separable, so each term costs 2 FMAs per pixel.
+// Implemented in src/engine/.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include <lrp/evaluate.h>
+
+namespace lrp {
+
+// Same contract as render_reference (lrp/evaluate.h): pixels [x0, x0 + w) x [y0, y0 + h) of
+// `view`, view_channels() interleaved floats per pixel. Every pixel's value depends only on its
+// position (the work is ordered per pixel the same way whatever the tiling), so regions equal
+// crops and thread counts do not matter, and every instruction-set path gives the same bits.
+// Matches the reference within 1e-4 of the noise's standard deviation (values and gradients).
+// Tiles of kFastTile px are the default: a cell cut by a tile border is prepared once per tile it
+// touches, so larger tiles waste less; the values do not depend on the tile size.
+constexpr int kFastTile = 256;
+void render_fast(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h,
+                 float* out, int tile = kFastTile, const std::atomic<bool>* cancel = nullptr);
+
+// One block of pixels [x0, x0 + w) x [y0, y0 + h) of `view` in the calling thread, no TBB: for
+// hosts that bring their own threads (the OIIO plugin's tiles). Row stride `out_stride` floats.
+// The same values as render_fast for every pixel, whatever the block.
+void render_fast_block(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h,
+                       float* out, size_t out_stride);
+
+// Cosine terms per pixel the fast engine evaluates for `view` (for the benchmark's terms/s).
+double terms_per_pixel(const Model& model, const View& view);
+
+// ---- Instruction sets. The kernels exist for each; one explicit dispatcher picks the best the
+// CPU has (by feature: AVX-512 = x86-64-v4, AVX2 = x86-64-v3 with FMA, SSE2 = the x86-64
+// baseline), or the one LRP_ISA names. Every path computes the same bits.
+enum class Isa { Sse2, Avx2, Avx512 };
+const char* isa_name(Isa isa);  // "sse2", "avx2", "avx512"
+Isa best_isa();                 // the best this CPU runs
+Isa kernel_isa();               // the path renders use now
+// Forces a path (tests, benchmarks). False, and nothing changes, if the CPU cannot run it.
+bool set_kernel_isa(Isa isa, std::string& error);
+// Applies LRP_ISA (avx512, avx2 or sse2; unset or empty: the best): false with a one-line `error`
+// when it names no path or one above the CPU's (the best path stays in use then).
+bool apply_isa_environment(std::string& error);
+
+}  // namespace lrp

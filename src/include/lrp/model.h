@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The spectral model: everything evaluation needs, nothing of the input image. Plain tables of
+// floats, so the GLSL and OSL mirrors upload them unchanged. File layout: docs/model-format.md.
+// Implemented in src/core/ (model.cpp: validation; model_file.cpp: the .lrp file).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lrp {
+
+// Channels a model may have (validate_model); every per-channel array of the evaluator has this
+// many slots.
+constexpr uint32_t kMaxChannels = 4;
+// Strata a channel may have: a view's skip mask is one bit per stratum of a uint64_t.
+constexpr uint32_t kMaxChannelStrata = 64;
+
+// One stratum S of the random-phase noise (docs/method.md, "Strata"): a set of frequency bins of
+// roughly equal energy, evaluated on its own grid of cells of side `delta`.
+struct Stratum {
+    float delta = 0;       // cell side Delta_S, texture units (1 unit = 1 input pixel)
+    uint32_t first = 0;    // index of its first cosine (sub-stratum) in Channel tables
+    uint32_t count = 0;    // J_S: cosines per local noise, one per sub-stratum
+    uint32_t bins = 0;     // |S|: half-plane frequency bins of the Welch PSD it covers
+    float effective_bins = 0;  // |S|_eff = (sum e)^2 / sum e^2: bins its energy really covers
+    float energy = 0;      // variance it carries (sum of its bins' PSD)
+};
+
+// The structure n_R of one channel (docs/method.md, section 10): the part R of the example's
+// spectrum whose phases are kept, as a grid of blocks over one period of the example (its size),
+// each block a sum of `cosines` cosines valid around the block, blended with the window.
+struct Structure {
+    float proportion = 0;       // r asked: share of the energy in R
+    float energy = 0;           // variance of the structure image (energy of R)
+    float region_fraction = 0;  // |R| / (W H): share of the spectrum's bins in R
+    uint32_t blocks_x = 0, blocks_y = 0;  // grid over one period; block side W/bx x H/by
+    uint32_t cosines = 0;       // J_R per block; 0 means no structure
+    uint32_t halvings = 0;      // subdivision steps taken from one block
+    float relative_error = 0;   // RMS(blocks - structure image) / RMS(structure image)
+    // Per block (row-major), `cosines` terms of (fx, fy, amplitude, phase), the phase in cycles
+    // relative to the block centre. Unused terms have amplitude 0.
+    std::vector<float> terms;
+
+    bool present() const { return cosines > 0; }
+    size_t block_count() const { return size_t(blocks_x) * blocks_y; }
+};
+
+// One scalar channel: mean + structure + random-phase noise.
+struct Channel {
+    std::string name;                // "Y" for luminance
+    float mean = 0;                  // added to the noise: the input's mean, scene-linear
+    float variance = 0;              // the input's variance = structure + strata energies
+    Structure structure;
+    std::vector<Stratum> strata;     // random phase: disjoint, in decreasing PSD order
+    std::vector<float> amplitude;    // per cosine: A_k = sqrt(2 E_k), E_k its sub-stratum energy
+    // Per cosine, `table_size` pre-sampled frequencies (fx, fy) in cycles per texture unit,
+    // drawn in proportion to the PSD inside the sub-stratum: frequency[(k * table_size + m) * 2].
+    std::vector<float> frequency;
+};
+
+// The principal-variation colour space (supplement section 2; Vanhoey et al. 2013): K dominant
+// colours D_k, each with a principal variation V_k, sorted by increasing luminance. A colour
+// model renders D_k + v V_k, k chosen by thresholding the index channel (docs/method.md, 13).
+struct Palette {
+    std::vector<float> colour;     // K x 3: D_k, scene-linear RGB
+    std::vector<float> variation;  // K x 3: V_k, so that v has unit variance inside cluster k
+    std::vector<float> v_min, v_max;  // K: the range of v the cluster showed (0.5 / 99.5 %)
+    std::vector<float> index_value;   // K: I(k), the value the index channel takes for colour k
+    std::vector<float> threshold;     // K - 1: colour k where threshold[k-1] < I <= threshold[k]
+    std::vector<float> share;         // K: the share of the example's pixels in cluster k
+
+    size_t size() const { return v_min.size(); }
+    bool present() const { return !v_min.empty(); }
+};
+
+struct Model {
+    static constexpr uint32_t kFormatVersion = 1;
+
+    uint32_t input_width = 0;    // size of the analysed example, pixels
+    uint32_t input_height = 0;
+    uint32_t welch_block = 0;    // N: side of the Welch blocks; bins are 1/N apart
+    uint32_t table_size = 0;     // M: frequencies per sub-stratum, a power of two
+    uint32_t cosines = 0;        // J asked for (per channel)
+    uint32_t strata_asked = 0;   // L asked for
+    float delta_scale = 1;       // factor applied to the Delta rule at analysis (fig. 9-11)
+    uint32_t seed = 0;           // default render seed
+    std::string source;          // file name of the example (no directory), for `info`
+    // Grey: one channel "Y". Colour: channel 0 "I" (the palette index, J cosines) and channel 1
+    // "v" (the coordinate along the variation, J/2 cosines), and a palette.
+    std::vector<Channel> channels;
+    Palette palette;
+    // n_T of the turbulence (docs/method.md, section 12): unit-variance random-phase noise from
+    // the strongest third of the spectrum; its strata and tables only (no mean, no structure).
+    // Empty in a model without structure (turbulence only moves n_R).
+    Channel turbulence;
+
+    float bin_width() const { return welch_block ? 1.0f / float(welch_block) : 0.0f; }
+    // Channels of a rendered image: 3 (R, G, B) for a colour model, else one per channel.
+    uint32_t output_channels() const { return palette.present() ? 3U : uint32_t(channels.size()); }
+    std::vector<std::string> output_names() const;
+    uint32_t table_bits() const;  // log2(table_size)
+};
+
+// Checks every invariant that evaluation relies on (sizes, ranges, finiteness, contiguity).
+// Returns false and sets `error` to one sentence naming the first violation.
+bool validate_model(const Model& model, std::string& error);
+
+// ---- The .lrp file: a fixed binary prologue, a JSON header describing the model, and a payload of
+// little-endian float32 tables; a CRC-32 covers header and payload (docs/model-format.md).
+
+// Serialises `model` (which must validate) into the bytes of a .lrp file.
+std::string encode_model(const Model& model);
+
+// Parses and validates the bytes of a .lrp file. On failure returns false and sets `error` to
+// one sentence saying what is wrong (the caller prefixes the file name).
+bool decode_model(const std::string& bytes, Model& model, std::string& error);
+
+// The model's identity: CRC-32 of its encoding, 8 hex digits (the checksum a file of this format
+// version stores). Two models with the same identity render the same texture.
+std::string model_identity(const Model& model);
+
+// File wrappers: errors are "PATH: what is wrong". read_model reads regular files only;
+// write_model writes then renames, so PATH holds the old file or the whole new one.
+bool read_model(const std::string& path, Model& model, std::string& error);
+bool write_model(const std::string& path, const Model& model, std::string& error);
+
+}  // namespace lrp

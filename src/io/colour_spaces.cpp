@@ -1,0 +1,99 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "io/colour_spaces.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <vector>
+
+#include "core/constants.h"
+#include "io/image_input.h"
+
+namespace lrp {
+
+std::string shipped_ocio_config() {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        const fs::path installed = exe.parent_path() / ".." / "share" / "lrpnoise" / "ocio" / "config.ocio";
+        if (fs::exists(installed, ec)) return fs::weakly_canonical(installed, ec).string();
+    }
+    return LRP_SOURCE_OCIO_CONFIG;
+}
+
+bool ColourSpaces::load(std::string& error) {
+    const char* env = std::getenv("OCIO");
+    from_env_ = env && *env;
+    path_ = from_env_ ? std::string(env) : shipped_ocio_config();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path_, ec)) {
+        error = std::string(from_env_ ? "$OCIO" : "shipped OCIO config") + " " + path_ +
+                ": not a readable file";
+        return false;
+    }
+    config_ = std::make_unique<OIIO::ColorConfig>(path_);
+    if (config_->has_error() || config_->getNumColorSpaces() < 1) {
+        std::string why = config_->geterror();
+        error = std::string(from_env_ ? "$OCIO" : "shipped OCIO config") + " " + path_ +
+                ": broken OCIO config: " + one_line(why.empty() ? "no colourspaces" : why);
+        return false;
+    }
+    return true;
+}
+
+bool ColourSpaces::has(const std::string& name) const {
+    if (name.empty() || !config_) return false;
+    for (const std::string& n : config_->getColorSpaceNames()) {
+        if (n == name) return true;
+        for (const std::string& a : config_->getAliases(n))
+            if (a == name) return true;
+    }
+    return config_->getColorSpaceNameByRole(name) != nullptr;
+}
+
+std::string ColourSpaces::scene_linear() const {
+    const char* n = config_ ? config_->getColorSpaceNameByRole("scene_linear") : nullptr;
+    return n ? n : "linear";
+}
+
+bool ColourSpaces::apply(const OIIO::ColorProcessorHandle& p, float* px, size_t count, int stride,
+                         int colours) const {
+    if (!p) return false;
+    if (p->isNoOp()) return true;
+    if (colours == 3) {
+        p->apply(px, int(count), 1, 3, sizeof(float), OIIO::stride_t(stride * sizeof(float)),
+                 OIIO::stride_t(count * stride * sizeof(float)));
+        return true;
+    }
+    std::vector<float> rgb(count * 3);
+    for (size_t i = 0; i < count; ++i) rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = px[i * stride];
+    p->apply(rgb.data(), int(count), 1, 3, sizeof(float), 3 * sizeof(float),
+             OIIO::stride_t(count * 3 * sizeof(float)));
+    for (size_t i = 0; i < count; ++i) px[i * stride] = luminance(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]);
+    return true;
+}
+
+bool ColourSpaces::convert(float* px, size_t count, int stride, int colours, const std::string& from,
+                           const std::string& to, std::string& error) const {
+    if (from == to) return true;
+    if (!apply(config_->createColorProcessor(from, to), px, count, stride, colours)) {
+        error = "no OCIO transform from \"" + from + "\" to \"" + to + "\" in " + path_;
+        return false;
+    }
+    return true;
+}
+
+bool ColourSpaces::to_display(float* px, size_t count, int stride, int colours, std::string& error) const {
+    const char* display = config_->getDefaultDisplayName();
+    const char* view = display ? config_->getDefaultViewName(display) : nullptr;
+    if (!display || !view) return error = path_ + ": the OCIO config has no display", false;
+    if (!apply(config_->createDisplayTransform(display, view, scene_linear()), px, count, stride, colours)) {
+        error = path_ + ": no OCIO display transform " + display + "/" + view;
+        return false;
+    }
+    return true;
+}
+
+}  // namespace lrp

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "io/image_output.h"
+
+#include "io/image_input.h"
+
+namespace lrp {
+
+BandedImageWriter::~BandedImageWriter() { abandon(); }
+
+bool BandedImageWriter::open(const std::string& path, const OIIO::ImageSpec& spec,
+                             const char* format, std::string& error) {
+    pending_ = std::make_unique<PendingFile>(path);
+    out_ = format ? OIIO::ImageOutput::create(format) : OIIO::ImageOutput::create(path);
+    if (!out_) return error = path + ": OpenImageIO cannot write this format", false;
+    width_ = spec.width;
+    tiled_ = spec.tile_width > 0;
+    if (!out_->open(pending_->temp_path(), spec)) {
+        error = path + ": cannot create file: " + one_line(out_->geterror());
+        out_.reset();
+        pending_->discard();
+        return false;
+    }
+    return true;
+}
+
+bool BandedImageWriter::open_tiled_exr(const std::string& path, int width, int height,
+                                       const std::vector<std::string>& channel_names, int tile,
+                                       const OIIO::ParamValueList& attributes, std::string& error) {
+    OIIO::ImageSpec spec(width, height, int(channel_names.size()), OIIO::TypeDesc::FLOAT);
+    spec.channelnames = channel_names;
+    spec.tile_width = tile;
+    spec.tile_height = tile;
+    spec.attribute("compression", "zip");
+    for (const OIIO::ParamValue& p : attributes) spec.attribute(p.name(), p.type(), p.data());
+    return open(path, spec, "openexr", error);
+}
+
+bool BandedImageWriter::open_preview(const std::string& path, int width, int height,
+                                     int channels, std::string& error) {
+    OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
+    spec.attribute("oiio:ColorSpace", "sRGB");
+    return open(path, spec, nullptr, error);
+}
+
+bool BandedImageWriter::write_band(int y0, int rows, const float* pixels, std::string& error) {
+    const bool ok = tiled_ ? out_->write_tiles(0, width_, y0, y0 + rows, 0, 1,
+                                               OIIO::TypeDesc::FLOAT, pixels)
+                           : out_->write_scanlines(y0, y0 + rows, 0, OIIO::TypeDesc::FLOAT, pixels);
+    if (!ok) error = pending_->final_path() + ": write failed: " + one_line(out_->geterror());
+    return ok;
+}
+
+bool BandedImageWriter::finish(std::string& error) {
+    bool ok = out_->close();
+    if (!ok) error = pending_->final_path() + ": close failed: " + one_line(out_->geterror());
+    out_.reset();
+    if (!ok) {
+        pending_->discard();
+        return false;
+    }
+    return pending_->commit(error);
+}
+
+void BandedImageWriter::abandon() {
+    if (out_) {
+        out_->close();
+        out_.reset();
+    }
+    if (pending_) pending_->discard();
+}
+
+}  // namespace lrp

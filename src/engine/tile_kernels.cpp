@@ -67,30 +67,41 @@ LRP_INLINE void phasors_body(const float* p, float* co, float* si, int n) {
     for (int i = 0; i < n; ++i) phasor(p[i], co[i], si[i]);
 }
 
+// The factors of one term over `stride` columns; kPhase: with the term's phase (without, the
+// argument is f offset alone: adding 0 would turn -0 into +0). Restrict: the outputs never alias
+// the inputs, which lets the loop vectorise without runtime alias checks.
+template <bool kSlope, bool kPhase>
+LRP_INLINE void term_factors(int stride, float f, float a, float ph, const float* __restrict weight,
+                             const float* __restrict slope, const float* __restrict offset, float* __restrict xr,
+                             float* __restrict xi, float* __restrict dr, float* __restrict di) {
+    const float spin = kTwoPi * f;  // d/dx of the phase, radians
+    for (int c = 0; c < stride; ++c) {
+        float co, si;
+        phasor(kPhase ? f * offset[c] + ph : f * offset[c], co, si);
+        const float w = a * weight[c];
+        xr[c] = w * co, xi[c] = w * si;
+        if (kSlope) {
+            // a (w' + 2 pi i f w) e^{i theta}.
+            const float ds = a * slope[c], dw = spin * w;
+            dr[c] = ds * co - dw * si, di[c] = ds * si + dw * co;
+        }
+    }
+}
+
 template <bool kSlope>
 LRP_INLINE void cell_factors_body(int terms, int stride, const float* amp, const float* freq, const float* phase,
                                   const float* weight, const float* slope, const float* offset, float* re,
                                   float* im, float* dre, float* dim) {
+    // Whole vectors (stride is a multiple of the lane count): no scalar remainder.
     for (int j = 0; j < terms; ++j) {
-        const float f = freq[j], a = amp ? amp[j] : 1.0f, ph = phase ? phase[j] : 0.0f;
-        float* xr = re + size_t(j) * stride;
-        float* xi = im + size_t(j) * stride;
-        float* dr = kSlope ? dre + size_t(j) * stride : nullptr;
-        float* di = kSlope ? dim + size_t(j) * stride : nullptr;
-        const float spin = kTwoPi * f;  // d/dx of the phase, radians
-        // Whole vectors (stride is a multiple of the lane count): no scalar remainder. Without a
-        // phase the argument is f offset alone (not + 0, which would turn -0 into +0).
-        for (int c = 0; c < stride; ++c) {
-            float co, si;
-            phasor(phase ? f * offset[c] + ph : f * offset[c], co, si);
-            const float w = a * weight[c];
-            xr[c] = w * co, xi[c] = w * si;
-            if (kSlope) {
-                // a (w' + 2 pi i f w) e^{i theta}.
-                const float ds = a * slope[c], dw = spin * w;
-                dr[c] = ds * co - dw * si, di[c] = ds * si + dw * co;
-            }
-        }
+        const size_t row = size_t(j) * stride;
+        const float a = amp ? amp[j] : 1.0f;
+        float* dr = kSlope ? dre + row : nullptr;
+        float* di = kSlope ? dim + row : nullptr;
+        if (phase)
+            term_factors<kSlope, true>(stride, freq[j], a, phase[j], weight, slope, offset, re + row, im + row, dr, di);
+        else
+            term_factors<kSlope, false>(stride, freq[j], a, 0.0f, weight, slope, offset, re + row, im + row, dr, di);
     }
 }
 

@@ -149,7 +149,7 @@ OIIO::ParamValueList exr_attributes(const Model& model, const ViewRequest& reque
                                     const std::string& out_cs, const std::string& ocio_config, const std::string& engine,
                                     const AovRequest& aov) {
     OIIO::ParamValueList attrs;
-    add_view_attributes(attrs, model, request, view.plan.params.seed);
+    add_view_attributes(attrs, model, model_identity(model), request, view.plan.params.seed);
     // OIIO's EXR writer keeps no "oiio:ColorSpace" (it reads every EXR back as linear), so the
     // colourspace also goes in plain string attributes that survive the file.
     attrs.attribute("oiio:ColorSpace", out_cs);

@@ -218,6 +218,7 @@ bool LrpInput::open_impl(const std::string& name, ImageSpec& newspec) {
         if (w == 1 && h == 1) break;
     }
     std::vector<lrp::View> views = lrp::make_views(m_model, request, scales);
+    const std::string identity = lrp::model_identity(m_model);
     for (size_t level = 0; level < views.size(); ++level) {
         Level lv;
         ImageSpec& s = lv.spec;
@@ -231,7 +232,7 @@ bool LrpInput::open_impl(const std::string& name, ImageSpec& newspec) {
         s.attribute("oiio:ColorSpace", "linear");
         s.attribute("lrp:model", Filesystem::filename(path));
         s.attribute("lrp:miplevel", int(level));
-        lrp::add_view_attributes(s.extra_attribs, m_model, request, views[level].plan.params.seed);
+        lrp::add_view_attributes(s.extra_attribs, m_model, identity, request, views[level].plan.params.seed);
         lv.view = std::move(views[level]);
         m_levels.push_back(std::move(lv));
     }

@@ -137,15 +137,34 @@ CopyWeights copy_weights(TileScratch& s, const Run& rx, const Run& ry) {
     return cw;
 }
 
-// The table at one pixel, times the copy's weight w (slopes wdx, wdy), into the planes at `at`.
-inline void add_table_sample(const StructureTable& t, const TableTaps& tx, const TableTaps& ty, float w, float wdx,
-                             float wdy, const Planes& p, size_t at) {
-    const float v = table_value(t, tx, ty);
-    p.value[at] += w * v;
-    if (!p.gradient()) return;
-    float g[2];
-    table_gradient(t, tx, ty, g);
-    p.dx[at] += wdx * v + w * g[0], p.dy[at] += wdy * v + w * g[1];
+// The table over the rectangle of a copy: per pixel the 4 x 4 interpolation at its column's and
+// row's taps (taps indexed by tile column and row), times the copy's separable weight (wx, wy
+// from index c0, r0; null: 1) and, with a gradient, its slopes by the product rule.
+void table_rect(const StructureTable& t, const TileScratch& s, int c0, int c1, int r0, int r1, const float* wx,
+                const float* dwx, const float* wy, const float* dwy, const Planes& p) {
+    for (int r = r0; r < r1; ++r) {
+        const TableTaps& ty = s.row_taps[r];
+        const float y = wy ? wy[r - r0] : 1.0f;
+        float* v = p.value + size_t(r) * p.stride;
+        if (!p.gradient()) {
+            if (wx)
+                for (int c = c0; c < c1; ++c) v[c] += wx[c - c0] * y * table_value(t, s.column_taps[c], ty);
+            else
+                for (int c = c0; c < c1; ++c) v[c] += table_value(t, s.column_taps[c], ty);
+            continue;
+        }
+        float *vx = p.dx + size_t(r) * p.stride, *vy = p.dy + size_t(r) * p.stride;
+        const float dy = dwy ? dwy[r - r0] : 0.0f;
+        for (int c = c0; c < c1; ++c) {
+            const TableTaps& tx = s.column_taps[c];
+            const float x = wx ? wx[c - c0] : 1.0f, dx = dwx ? dwx[c - c0] : 0.0f, w = x * y;
+            const float value = table_value(t, tx, ty);
+            float g[2];
+            table_gradient(t, tx, ty, g);
+            v[c] += w * value;
+            vx[c] += dx * y * value + w * g[0], vy[c] += x * dy * value + w * g[1];
+        }
+    }
 }
 
 // n_R read from a coarse view's table (eq. M19), unshifted (`plain`) or shifted (M12): per shift
@@ -159,22 +178,14 @@ void tabled_tile(const StructureTable& t, bool plain, uint32_t width, uint32_t h
     if (plain) {
         for (int c = 0; c < tw; ++c) s.column_taps[c] = table_taps(s.xs[c], t.nx, t.width, gradient);
         for (int r = 0; r < th; ++r) s.row_taps[r] = table_taps(s.ys[r], t.ny, t.height, gradient);
-        for (int r = 0; r < th; ++r)
-            for (int c = 0; c < tw; ++c)
-                add_table_sample(t, s.column_taps[c], s.row_taps[r], 1.0f, 0.0f, 0.0f, p, size_t(r) * p.stride + c);
+        table_rect(t, s, 0, tw, 0, th, nullptr, nullptr, nullptr, nullptr, p);
         return;
     }
     for_each_shift_cell(s, width, height, seed, gradient, [&](const Run& rx, const Run& ry, double ox, double oy) {
         for (int c = rx.begin; c < rx.end; ++c) s.column_taps[c] = table_taps(s.xs[c] + ox, t.nx, t.width, gradient);
         for (int r = ry.begin; r < ry.end; ++r) s.row_taps[r] = table_taps(s.ys[r] + oy, t.ny, t.height, gradient);
-        for (int r = ry.begin; r < ry.end; ++r) {
-            const float wy = ry.weight[r - ry.begin], dwy = gradient ? ry.slope[r - ry.begin] : 0.0f;
-            for (int c = rx.begin; c < rx.end; ++c) {
-                const float wx = rx.weight[c - rx.begin], dwx = gradient ? rx.slope[c - rx.begin] : 0.0f;
-                add_table_sample(t, s.column_taps[c], s.row_taps[r], wx * wy, dwx * wy, wx * dwy, p,
-                                 size_t(r) * p.stride + c);
-            }
-        }
+        table_rect(t, s, rx.begin, rx.end, ry.begin, ry.end, rx.weight.data(), gradient ? rx.slope.data() : nullptr,
+                   ry.weight.data(), gradient ? ry.slope.data() : nullptr, p);
     });
 }
 

@@ -11,6 +11,13 @@
 
 namespace lrp {
 
+// floor(x), exactly, for |x| < 2^62 (every coordinate here is below 2^31 cells): a truncation and
+// a correction, inline, where std::floor is a libm call on the x86-64 baseline.
+inline double floor_exact(double x) {
+    const double t = double(int64_t(x));
+    return t > x ? t - 1.0 : t;
+}
+
 // Eq. M1: position of x between the centres of cells k and k + 1 of side `side` (centres at
 // (k + 1/2) side), t in [0, 1). In double, so that huge coordinates address cells exactly.
 struct GridPoint {
@@ -19,7 +26,7 @@ struct GridPoint {
 };
 inline GridPoint grid_point(double x, double side) {
     const double u = x / side - 0.5;
-    const double f = std::floor(u);
+    const double f = floor_exact(u);
     return {int32_t(int64_t(f)), float(u - f)};
 }
 
@@ -49,6 +56,6 @@ inline Neighbourhood neighbourhood(double x, double y, double sx, double sy, boo
 // The index of cell k + a on a grid whose indices wrap at 2^32 (two's complement).
 inline int32_t neighbour(int32_t k, int a) { return int32_t(uint32_t(k) + uint32_t(a)); }
 
-inline double wrap_period(double x, double period) { return x - period * std::floor(x / period); }
+inline double wrap_period(double x, double period) { return x - period * floor_exact(x / period); }
 
 }  // namespace lrp

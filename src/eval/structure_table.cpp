@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 
 #include "core/constants.h"
 #include "core/fft.h"
@@ -51,6 +52,26 @@ inline void catmull_rom_slopes(float t, float w[4]) {
     w[3] = 0.5f * (3.0f * t2 - 2.0f * t);
 }
 
+// scale weight[c] e^{2 pi i (f offset[c] + phase)} for each sample c of a block's axis: along a run
+// of samples spaced `step` apart the phasor is rotated by e^{2 pi i f step} (one complex multiply
+// instead of a sine and a cosine per sample), and computed afresh where the run wraps around the
+// period.
+void axis_phasors(const std::vector<double>& offset, const std::vector<double>& weight, float f, float phase,
+                  double scale, double step, std::vector<float>& re, std::vector<float>& im) {
+    const size_t n = offset.size();
+    re.resize(n), im.resize(n);
+    const std::complex<double> turn = std::polar(1.0, kTwoPiD * double(f) * step);
+    std::complex<double> z;
+    for (size_t c = 0; c < n; ++c) {
+        if (c == 0 || std::fabs(offset[c] - offset[c - 1] - step) > 1e-9 * step)
+            z = std::polar(1.0, kTwoPiD * (double(f) * offset[c] + phase));
+        else
+            z *= turn;
+        const double w = scale * weight[c];
+        re[c] = float(w * z.real()), im[c] = float(w * z.imag());
+    }
+}
+
 // One axis of the period against one axis of the block grid: for each block column q, the
 // samples its window touches, with the squared window weight and the offset from its centre.
 struct BlockAxis {
@@ -94,15 +115,8 @@ std::vector<float> structure_period(const Structure& st, uint32_t width, uint32_
             for (uint32_t j = 0; j < st.cosines; ++j, t += 4) {
                 if (t[2] == 0.0f) continue;
                 cr.resize(nc), ci.resize(nc), rr.resize(nr), ri.resize(nr);
-                for (size_t c = 0; c < nc; ++c) {
-                    const double a = kTwoPiD * (double(t[0]) * ax.offset[bx][c] + t[3]);
-                    const double w = double(t[2]) * ax.weight[bx][c];
-                    cr[c] = float(w * std::cos(a)), ci[c] = float(w * std::sin(a));
-                }
-                for (size_t r = 0; r < nr; ++r) {
-                    const double b = kTwoPiD * double(t[1]) * ay.offset[by][r];
-                    rr[r] = float(ay.weight[by][r] * std::cos(b)), ri[r] = float(ay.weight[by][r] * std::sin(b));
-                }
+                axis_phasors(ax.offset[bx], ax.weight[bx], t[0], t[3], double(t[2]), double(width) / samples_x, cr, ci);
+                axis_phasors(ay.offset[by], ay.weight[by], t[1], 0.0f, 1.0, height / double(samples_y), rr, ri);
                 for (size_t r = 0; r < nr; ++r) {
                     float* row = &out[size_t(ay.sample[by][r]) * samples_x];
                     const uint32_t* cols = ax.sample[bx].data();
@@ -162,6 +176,10 @@ std::vector<StructureTable> make_structure_tables(const std::vector<float>& peri
     return tables;
 }
 
+// Per pixel and shifted copy of a coarse view: cloned by GCC for x86-64-v3 (one rounding
+// instruction per floor, where the baseline calls libm), resolved by CPU feature level. A scalar
+// function of exact operations: every clone computes the same bits.
+__attribute__((target_clones("arch=x86-64-v3", "default")))
 TableTaps table_taps(double x, uint32_t samples, double period, bool slopes) {
     // Sample coordinate, wrapped to the period: sample s sits at 0.5 + s period / samples. The
     // wrap subtracts a whole number of periods, exact in double, so the fraction is unchanged.

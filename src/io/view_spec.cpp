@@ -32,9 +32,10 @@ std::vector<View> make_views(const Model& model, const ViewRequest& r, const std
 
 View make_view(const Model& model, const ViewRequest& request) { return make_views(model, request, {PixelScale{}})[0]; }
 
-void add_view_attributes(OIIO::ParamValueList& a, const Model& model, const ViewRequest& r, uint32_t seed) {
+void add_view_attributes(OIIO::ParamValueList& a, const Model& model, const std::string& model_id,
+                         const ViewRequest& r, uint32_t seed) {
     a.attribute("software", "lrpnoise " LRP_VERSION);
-    a.attribute("lrp:model_id", model_identity(model));
+    a.attribute("lrp:model_id", model_id);
     a.attribute("lrp:source", model.source);
     a.attribute("lrp:cosines", int(model.cosines));
     a.attribute("lrp:strata", int(model.channels[0].strata.size()));

@@ -50,9 +50,9 @@ struct PixelScale {
 std::vector<View> make_views(const Model& model, const ViewRequest& request, const std::vector<PixelScale>& pixel_scales);
 
 // The header attributes that say which texture an image holds: software, the model (lrp:model_id,
-// lrp:source and its analysis), the view (lrp:seed, lrp:seed_text, lrp:origin, lrp:scale,
-// lrp:layer, lrp:turbulence, lrp:filter).
-void add_view_attributes(OIIO::ParamValueList& attributes, const Model& model, const ViewRequest& request,
-                         uint32_t seed);
+// which is `model_id` = model_identity(model), lrp:source and its analysis), the view (lrp:seed,
+// lrp:seed_text, lrp:origin, lrp:scale, lrp:layer, lrp:turbulence, lrp:filter).
+void add_view_attributes(OIIO::ParamValueList& attributes, const Model& model, const std::string& model_id,
+                         const ViewRequest& request, uint32_t seed);
 
 }  // namespace lrp

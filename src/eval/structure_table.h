@@ -35,8 +35,11 @@ uint32_t period_samples(uint32_t size);
 // Whether `fp` reads the structure from a table: its blocks are narrower than 8 footprints
 // (below that, per-block attenuation neglects more of the window's spread, and a tile covers so
 // many blocks that their per-block set-up dominates), and the table, 8 samples per footprint,
-// stays within kMaxTableSide per axis.
-constexpr uint32_t kMaxTableSide = 1024;
+// stays within kMaxTableSide per axis. 1536: the footprint of a MIP level (eq. M20,
+// sqrt(4^L - 1) level-0 pixels) is a little narrower than 2^L, so the 8 samples per footprint of a
+// 512-texel example's level 2 need 1080 samples, just above a power of two (a table of 1536^2
+// floats is 9 MB; a level falls back to the blocks above it).
+constexpr uint32_t kMaxTableSide = 1536;
 // And the period's samples within kMaxPeriodSamples (2048^2; examples larger than that use the
 // blocks, which keeps opening a view within a second and 100 MB of scratch).
 constexpr uint64_t kMaxPeriodSamples = uint64_t(2048) * 2048;

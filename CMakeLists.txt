@@ -24,6 +24,31 @@ option(LRP_BUILD_OIIO_PLUGIN "Build the OpenImageIO plugin lrp.imageio.so (plugi
 add_compile_definitions(LRP_VERSION="${PROJECT_VERSION}")
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers -ffp-contract=off)
 
+# Sanitizers (tools/sanitize.sh, docs/layout.md): -DLRP_SANITIZE=address,undefined or thread
+# compiles and links every target below with -fsanitize=...; a UBSan finding aborts the program
+# (so it fails its test) instead of printing and going on. The options above stay as they are.
+set(LRP_SANITIZE "" CACHE STRING "Sanitizers for every target, as -fsanitize= takes them (address,undefined; thread); empty: none")
+if(LRP_SANITIZE)
+  set(lrp_sanitize_options -fsanitize=${LRP_SANITIZE} -fno-omit-frame-pointer)
+  if(LRP_SANITIZE MATCHES "undefined")
+    list(APPEND lrp_sanitize_options -fno-sanitize-recover=all)
+  endif()
+  add_compile_options(${lrp_sanitize_options})
+  add_link_options(${lrp_sanitize_options})
+  message(STATUS "lrpnoise: sanitizers ${LRP_SANITIZE}")
+endif()
+
+# Fuzzers (tests/fuzz, tools/fuzz.sh): clang and libFuzzer. Every target is built with coverage
+# for libFuzzer and with ASan + UBSan, so that a finding in the project's code stops the fuzzer.
+option(LRP_BUILD_FUZZERS "Build the libFuzzer targets (tests/fuzz; needs clang and libclang-rt-14-dev)" OFF)
+if(LRP_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "LRP_BUILD_FUZZERS needs clang: configure with CXX=clang++ (tools/fuzz.sh does)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(PkgConfig REQUIRED)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -48,6 +73,21 @@ if(LRP_BUILD_TESTS)
 endif()
 
 add_subdirectory(src)
+if(LRP_SANITIZE MATCHES "thread")
+  # GCC 12 instruments the resolver of a target_clones function with TSan's function entry hook,
+  # and the dynamic loader runs that resolver (an IRELATIVE relocation) before the TSan runtime is
+  # set up: every program that links it segfaults before main. Sources that declare clones keep
+  # their memory accesses instrumented but lose the entry/exit hooks (their frames are missing
+  # from TSan's stacks).
+  file(GLOB_RECURSE lrp_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+  foreach(f ${lrp_sources})
+    file(STRINGS ${f} clones REGEX "target_clones *\\(")
+    if(clones)
+      set_property(SOURCE ${f} DIRECTORY ${PROJECT_SOURCE_DIR}/src APPEND PROPERTY COMPILE_OPTIONS
+                   --param=tsan-instrument-func-entry-exit=0)
+    endif()
+  endforeach()
+endif()
 if(LRP_WITH_OIIO)
   add_subdirectory(cli)
 endif()
@@ -57,6 +97,9 @@ endif()
 
 if(LRP_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(LRP_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(LRP_BUILD_BENCHMARKS)

@@ -5,6 +5,8 @@
 #include <iostream>
 
 #include "commands.h"
+#include "core/atomic_file.h"
+#include "core/text.h"
 #include "io/colour_spaces.h"
 #include "io/image_input.h"
 #include <lrp/lrp.h>
@@ -16,27 +18,38 @@ void add_analyze(CLI::App& app, AnalyzeArgs& a) {
     c->add_option("input", a.input, "Example image (any format OpenImageIO reads)")->required();
     c->add_option("-o,--output", a.output, "Model file to write (.lrp)")->required();
     c->add_option("--cosines", a.options.cosines, "J: cosines per local noise, all strata together")
+        ->check(decimal_integer())
         ->check(CLI::Range(1u, kMaxCosines))
         ->capture_default_str();
     c->add_option("--strata", a.options.strata, "L: number of strata")
+        ->check(decimal_integer())
         ->check(CLI::Range(1u, kMaxStrata))
         ->capture_default_str();
-    c->add_option("--seed", a.options.seed, "Default render seed stored in the model")
+    c->add_option("--seed", a.options.seed, "Default render seed stored in the model (0..4294967295)")
+        ->check(decimal_integer())
         ->capture_default_str();
     c->add_option("--structure", a.options.structure,
                   "r: share of the energy whose phases are kept (0..1; paper: 0.30-0.35)")
+        ->check(finite_number())
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
     c->add_option("--colors", a.options.colors,
                   "K: dominant colours of a colour example (supplement section 2)")
+        ->check(decimal_integer())
         ->check(CLI::Range(1u, kMaxColors))
         ->capture_default_str();
     c->add_flag("--grey", a.options.grey, "Analyse a colour example's luminance only (one channel)");
     c->add_option("--in-colorspace", a.in_colorspace,
                   "OCIO colourspace of the input (default: the file's metadata, else sRGB for "
                   "8/16-bit, linear for float)");
+    c->add_option("--max-pixels", a.max_pixels,
+                  "Refuse examples with more pixels than this (read from the header, before any pixel)")
+        ->check(decimal_integer())
+        ->check(CLI::Range(uint64_t(256), uint64_t(1) << 40))
+        ->capture_default_str();
     c->add_option("--delta-scale", a.options.delta_scale,
                   "Multiply the window size rule by this factor (supplement fig. 9-11)")
+        ->check(finite_number())
         ->check(CLI::Range(0.01f, 100.0f))
         ->capture_default_str();
 }
@@ -48,17 +61,21 @@ int run_analyze(const AnalyzeArgs& a) {
     if (!a.in_colorspace.empty() && !spaces.has(a.in_colorspace))
         return report_error("--in-colorspace \"" + a.in_colorspace + "\" is not in the OCIO config " +
                             spaces.config_path());
+    // Before the (possibly long) analysis: the model must not replace the example, nor anything
+    // that is not a regular file.
+    if (!check_output_path(a.output, {a.input}, error)) return report_error(error);
     Image image;
     ReadOptions ro;
     ro.spaces = &spaces;
     ro.in_colorspace = a.in_colorspace;
+    ro.max_pixels = a.max_pixels;
     if (!read_example(a.input, image, colorspace, error, ro)) return report_error(error);
     AnalysisOptions opt = a.options;
     opt.source = std::filesystem::path(a.input).filename().string();
     Model model;
     std::string note;
     if (!analyze(image, opt, model, error, &note)) return report_error(a.input + ": " + error);
-    if (!note.empty()) std::fprintf(stderr, "lrpnoise: note: %s: %s\n", a.input.c_str(), note.c_str());
+    if (!note.empty()) std::fprintf(stderr, "lrpnoise: note: %s: %s\n", printable(a.input).c_str(), note.c_str());
     if (!write_model(a.output, model, error)) return report_error(error);
 
     std::error_code ec;
@@ -67,7 +84,7 @@ int run_analyze(const AnalyzeArgs& a) {
     const Structure& st = ch.structure;
     std::printf("%s: %dx%d %s -> %s (%.1f KB): J = %u, %zu strata, Welch blocks %u, variance "
                 "%.6g, structure r = %.0f%% |R| = %.3f%% (%ux%u blocks of J_R = %u)%s\n",
-                a.input.c_str(), image.width, image.height, colorspace.c_str(), a.output.c_str(),
+                printable(a.input).c_str(), image.width, image.height, colorspace.c_str(), printable(a.output).c_str(),
                 double(bytes) / 1024.0, model.cosines, ch.strata.size(), model.welch_block,
                 double(ch.variance), 100.0 * st.proportion, 100.0 * st.region_fraction,
                 st.blocks_x, st.blocks_y, st.cosines,

@@ -70,9 +70,11 @@ void add_bench(CLI::App& app, BenchArgs& a) {
     c->add_option("--filter", a.filter, "box or none, as render's")->capture_default_str();
     c->add_flag("--gradient", a.gradient, "Also compute the height's gradient (render --aov gradient)");
     c->add_option("--threads", a.threads, "Worker threads (0: all cores)")
+        ->check(decimal_integer())
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();
     c->add_option("--seconds", a.seconds, "Minimum time to measure over")
+        ->check(finite_number())
         ->check(CLI::Range(0.1, 600.0))
         ->capture_default_str();
 }

@@ -7,6 +7,8 @@
 
 #include <lrp/analysis.h>
 
+#include "io/image_input.h"
+
 #include <string>
 #include <vector>
 
@@ -16,6 +18,7 @@ struct AnalyzeArgs {
     std::string input, output;
     AnalysisOptions options;  // the options bind to its fields; its defaults are the CLI's
     std::string in_colorspace;
+    uint64_t max_pixels = kDefaultMaxExamplePixels;
 };
 void add_analyze(CLI::App& app, AnalyzeArgs& args);
 int run_analyze(const AnalyzeArgs& args);
@@ -51,8 +54,14 @@ struct InfoArgs {
 void add_info(CLI::App& app, InfoArgs& args);
 int run_info(const InfoArgs& args);
 
-// "lrpnoise: error: MESSAGE" on stderr; returns the exit status for errors (1).
+// "lrpnoise: error: MESSAGE" on stderr, MESSAGE escaped onto one line; returns the exit
+// status for errors (1).
 int report_error(const std::string& message);
+
+// Checks on an option's text before CLI11 converts it, with the spellings of view_text.h:
+// CLI11 alone would take "0x10", " 5", "1e3" as integers and "nan" or "inf" as numbers.
+CLI::Validator decimal_integer();  // decimal digits only
+CLI::Validator finite_number();    // a finite decimal number
 
 
 }  // namespace lrp::cli

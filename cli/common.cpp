@@ -2,13 +2,33 @@
 #include <iostream>
 
 #include "commands.h"
+#include "core/text.h"
+#include "io/view_text.h"
 
 namespace lrp::cli {
 
 int report_error(const std::string& message) {
-    std::string line = message.substr(0, message.find('\n'));
-    std::cerr << "lrpnoise: error: " << line << "\n";
+    // Escaped whole: a file or channel name with a newline stays on the one line.
+    std::cerr << "lrpnoise: error: " << printable(message) << "\n";
     return 1;
+}
+
+CLI::Validator decimal_integer() {
+    return CLI::Validator(
+        [](std::string& text) {
+            long long v;
+            return parse_int(text, v) ? std::string() : "\"" + printable(text) + "\" is not a decimal integer";
+        },
+        "INT");
+}
+
+CLI::Validator finite_number() {
+    return CLI::Validator(
+        [](std::string& text) {
+            double v;
+            return parse_double(text, v) ? std::string() : "\"" + printable(text) + "\" is not a finite number";
+        },
+        "NUMBER");
 }
 
 }  // namespace lrp::cli

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "core/text.h"
 #include <lrp/lrp.h>
 
 namespace lrp::cli {
@@ -20,9 +21,9 @@ int run_info(const InfoArgs& a) {
     if (!read_model(a.model, m, error)) return report_error(error);
     std::error_code ec;
     auto bytes = std::filesystem::file_size(a.model, ec);
-    std::printf("%s: lrpnoise model, format version %u, %.1f KB\n", a.model.c_str(),
+    std::printf("%s: lrpnoise model, format version %u, %.1f KB\n", printable(a.model).c_str(),
                 Model::kFormatVersion, double(bytes) / 1024.0);
-    std::printf("  input          %s, %u x %u px\n", m.source.empty() ? "-" : m.source.c_str(),
+    std::printf("  input          %s, %u x %u px\n", m.source.empty() ? "-" : printable(m.source).c_str(),
                 m.input_width, m.input_height);
     std::printf("  cosines J      %u asked, strata L %u asked\n", m.cosines, m.strata_asked);
     std::printf("  Welch blocks   %u x %u (bins 1/%u cycle/px)\n", m.welch_block, m.welch_block,

@@ -1,10 +1,35 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // lrpnoise: analyse an example texture into a model, render the model to EXR, inspect a model.
+#include <exception>
 #include <iostream>
 
 #include <lrp/engine.h>
 
 #include "commands.h"
+#include "signals.h"
+
+namespace {
+
+// The chosen subcommand; whatever a library throws (OpenEXR, OCIO, TBB, std::bad_alloc) ends as
+// the one-line error and exit status 1, never as std::terminate.
+int run(CLI::App& app, const lrp::cli::AnalyzeArgs& analyze, const lrp::cli::RenderArgs& render,
+        const lrp::cli::InfoArgs& info, const lrp::cli::BenchArgs& bench) {
+    try {
+        if (app.got_subcommand("analyze")) return lrp::cli::run_analyze(analyze);
+        if (app.got_subcommand("render")) return lrp::cli::run_render(render);
+        if (app.got_subcommand("info")) return lrp::cli::run_info(info);
+        if (app.got_subcommand("bench")) return lrp::cli::run_bench(bench);
+    } catch (const std::bad_alloc&) {
+        return lrp::cli::report_error("out of memory");
+    } catch (const std::exception& e) {
+        return lrp::cli::report_error(std::string("unexpected failure: ") + e.what());
+    } catch (...) {
+        return lrp::cli::report_error("unexpected failure");
+    }
+    return 2;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"lrpnoise: Local Random-Phase noise by example (Gilet et al. 2014)", "lrpnoise"};
@@ -37,9 +62,6 @@ int main(int argc, char** argv) {
         std::cerr << "lrpnoise: error: " << isa_error << "\n";
         return 2;
     }
-    if (app.got_subcommand("analyze")) return lrp::cli::run_analyze(analyze);
-    if (app.got_subcommand("render")) return lrp::cli::run_render(render);
-    if (app.got_subcommand("info")) return lrp::cli::run_info(info);
-    if (app.got_subcommand("bench")) return lrp::cli::run_bench(bench);
-    return 2;
+    lrp::cli::install_signal_handlers();
+    return run(app, analyze, render, info, bench);
 }

@@ -13,10 +13,12 @@
 #include <lrp/lrp.h>
 
 #include "commands.h"
+#include "core/atomic_file.h"
 #include "io/colour_spaces.h"
 #include "io/image_output.h"
 #include "io/view_spec.h"
 #include "progress.h"
+#include "signals.h"
 
 namespace lrp::cli {
 
@@ -25,13 +27,14 @@ namespace {
 constexpr int kTile = 64;         // EXR tiles
 constexpr int kBand = kFastTile;  // rows rendered (and streamed) at a time: whole EXR tile rows
 static_assert(kBand % kTile == 0, "bands hold whole rows of EXR tiles");
-
-std::atomic<bool> g_interrupted{false};
-
-extern "C" void on_signal(int sig) {
-    g_interrupted.store(true);
-    std::signal(sig, SIG_DFL);  // a second signal ends the process at once
-}
+// A band is rendered and written in blocks at most this wide, so that memory does not grow with
+// the image's width (docs/engine.md, "Memory"): whole EXR tiles, and 32 fast-engine tiles, enough
+// tasks for a 32-core machine.
+constexpr int kBlockWidth = 32 * kFastTile;
+static_assert(kBlockWidth % kTile == 0, "blocks hold whole EXR tiles");
+// An 8-bit preview is written in whole scanlines, so its band is as wide as the image: it is
+// for looking at, and limited to this width (a 65536 x 256 band of RGB floats is 192 MiB).
+constexpr long long kMaxPreviewWidth = 65536;
 
 // The options as a view, checked: false with the one-line message naming the option.
 bool view_request(const RenderArgs& a, ViewRequest& r, std::string& error) {
@@ -54,6 +57,9 @@ bool view_request(const RenderArgs& a, ViewRequest& r, std::string& error) {
     r.turbulence = a.turbulence;
     if (!parse_filter(a.filter, r.filter)) return error = "--filter \"" + a.filter + "\" is not box or none", false;
     r.seed = a.seed;
+    if (!a.preview.empty() && r.width > kMaxPreviewWidth)
+        return error = "--preview is limited to images at most " + std::to_string(kMaxPreviewWidth) + " pixels wide",
+               false;
     return true;
 }
 
@@ -76,13 +82,19 @@ bool aov_request(const RenderArgs& a, AovRequest& aov, std::string& error) {
     return true;
 }
 
-// The EXR's channels: the model's, then the AOVs asked for.
-std::vector<std::string> channel_names(const Model& model, const AovRequest& aov) {
-    std::vector<std::string> names = model.output_names();
+// The EXR's channels: the model's, then the AOVs asked for. False when an AOV's name is also one
+// of the model's channels (a grey model's channel may be called "height").
+bool channel_names(const Model& model, const AovRequest& aov, std::vector<std::string>& names, std::string& error) {
+    names = model.output_names();
+    const size_t colours = names.size();
     if (aov.height) names.push_back("height");
     if (aov.gradient) names.insert(names.end(), {"gradient.X", "gradient.Y"});
     if (aov.normal) names.insert(names.end(), {"N.X", "N.Y", "N.Z"});
-    return names;
+    for (size_t i = colours; i < names.size(); ++i)
+        for (size_t c = 0; c < colours; ++c)
+            if (names[c] == names[i])
+                return error = "--aov: the model has a channel named \"" + names[c] + "\" already", false;
+    return true;
 }
 
 // One band of the engine's output (colours, height?, gradient?) into the EXR's channels, the
@@ -115,16 +127,17 @@ void add_render(CLI::App& app, RenderArgs& a) {
     c->add_option("--size", a.size, "Image size WxH in pixels (each side 1..1048576)")->required();
     c->add_option("--origin", a.origin, "Texture position X,Y of the image's top-left corner (texture units)")
         ->capture_default_str();
-    c->add_option("--scale", a.scale, "Texture units per pixel (> 0)")->capture_default_str();
+    c->add_option("--scale", a.scale, "Texture units per pixel (> 0)")->check(finite_number())->capture_default_str();
     c->add_option("--filter", a.filter,
                   "box: each pixel shows the texture filtered over its footprint (anti-aliased when "
                   "--scale > 1); none: point samples")
         ->capture_default_str();
-    c->add_option("--seed", a.seed, "Seed (0..4294967295; default: the model's)")->check(CLI::Range(0LL, kMaxSeed));
+    c->add_option("--seed", a.seed, "Seed (0..4294967295; default: the model's)")->check(decimal_integer())->check(CLI::Range(0LL, kMaxSeed));
     c->add_option("--layer", a.layer, "noise | structure | structure+shift | all (supplement fig. 1)")
         ->capture_default_str();
     c->add_option("--turbulence", a.turbulence,
                   "Turbulence sigma in texture units (0: off): structure read at x + sigma n_T(x)")
+        ->check(finite_number())
         ->capture_default_str();
     c->add_option("--aov", a.aovs,
                   "Extra channels, comma-separated: height (the value, or a colour model's palette "
@@ -132,6 +145,7 @@ void add_render(CLI::App& app, RenderArgs& a) {
                   "(N.X, N.Y, N.Z: tangent-space normal, OpenGL convention)")
         ->delimiter(',');
     c->add_option("--bump-scale", a.bump_scale, "Height units per texture unit for --aov normal")
+        ->check(finite_number())
         ->capture_default_str();
     c->add_option("--out-colorspace", a.out_colorspace,
                   "OCIO colourspace of the EXR's colour channels (default: the config's scene_linear)");
@@ -139,7 +153,7 @@ void add_render(CLI::App& app, RenderArgs& a) {
     c->add_option("--engine", a.engine, "fast (SIMD + TBB, default) or reference (scalar)")
         ->check(CLI::IsMember({"fast", "reference"}))
         ->capture_default_str();
-    c->add_option("--threads", a.threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024))->capture_default_str();
+    c->add_option("--threads", a.threads, "Worker threads (0: all cores)")->check(decimal_integer())->check(CLI::Range(0, 1024))->capture_default_str();
 }
 
 namespace {
@@ -174,42 +188,51 @@ struct Outputs {
     const ColourSpaces* spaces = nullptr;
 };
 
-// Renders the view band by band (kBand rows, TBB-parallel inside a band on `threads`), streaming
-// each band to the outputs. False with `error`, or with g_interrupted set.
+// Renders the view band by band (kBand rows), each band block by block (kBlockWidth columns,
+// TBB-parallel inside a block on `threads`), streaming each block to the EXR as whole tiles; the
+// preview takes whole bands. False with `error`, or with `cancel` set.
 bool render_bands(const Model& model, const View& view, const AovRequest& aov, const RenderArgs& a, long long w,
-                  long long h, int channels, Outputs& out, std::string& error) {
+                  long long h, int channels, Outputs& out, const std::atomic<bool>* cancel, std::string& error) {
     const int colours = int(model.output_channels());
     const int threads = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
+    const int block_width = int(std::min<long long>(kBlockWidth, w));
     Progress progress(uint64_t(w) * uint64_t(h));
     tbb::task_arena arena(threads);
-    std::vector<float> band(size_t(w) * kBand * view_channels(model, view)), composed, display;
+    std::vector<float> block(size_t(block_width) * kBand * view_channels(model, view)), composed, display;
+    if (out.with_preview) display.resize(size_t(w) * kBand * size_t(colours));
     for (long long y0 = 0; y0 < h; y0 += kBand) {
         const int rows = int(std::min<long long>(kBand, h - y0));
-        arena.execute([&] {
-            if (a.engine == "reference")
-                render_reference(model, view, 0, y0, int(w), rows, band.data(), kTile, &g_interrupted);
-            else
-                render_fast(model, view, 0, y0, int(w), rows, band.data(), kFastTile, &g_interrupted);
-        });
-        if (g_interrupted.load()) {
-            progress.finish();
-            return false;
+        for (long long x0 = 0; x0 < w; x0 += block_width) {
+            const int cols = int(std::min<long long>(block_width, w - x0));
+            arena.execute([&] {
+                if (a.engine == "reference")
+                    render_reference(model, view, x0, y0, cols, rows, block.data(), kTile, cancel);
+                else
+                    render_fast(model, view, x0, y0, cols, rows, block.data(), kFastTile, cancel);
+            });
+            if (cancel->load()) {
+                progress.finish();
+                return false;
+            }
+            const size_t count = size_t(cols) * size_t(rows);
+            compose(model, view, aov, block, count, channels, composed);
+            if (out.with_preview)
+                for (size_t i = 0; i < count; ++i)
+                    for (int c = 0; c < colours; ++c)
+                        display[((i / cols) * size_t(w) + size_t(x0) + i % cols) * colours + c] =
+                            composed[i * channels + c];
+            if (!out.spaces->convert(composed.data(), count, channels, colours, out.spaces->scene_linear(),
+                                     out.out_cs, error) ||
+                !out.exr.write_block(int(x0), int(y0), cols, rows, composed.data(), error))
+                return false;
+            progress.update(uint64_t(y0) * uint64_t(w) + uint64_t(x0 + cols) * uint64_t(rows));
         }
-        const size_t count = size_t(w) * size_t(rows);
-        compose(model, view, aov, band, count, channels, composed);
         if (out.with_preview) {
-            display.resize(count * size_t(colours));
-            for (size_t i = 0; i < count; ++i)
-                for (int c = 0; c < colours; ++c) display[i * colours + c] = composed[i * channels + c];
+            const size_t count = size_t(w) * size_t(rows);
             if (!out.spaces->to_display(display.data(), count, colours, colours, error) ||
                 !out.preview.write_band(int(y0), rows, display.data(), error))
                 return false;
         }
-        if (!out.spaces->convert(composed.data(), count, channels, colours, out.spaces->scene_linear(), out.out_cs,
-                                 error) ||
-            !out.exr.write_band(int(y0), rows, composed.data(), error))
-            return false;
-        progress.update(uint64_t(y0 + rows) * uint64_t(w));
     }
     progress.finish();
     return true;
@@ -221,6 +244,9 @@ int run_render(const RenderArgs& a) {
     ViewRequest request;
     AovRequest aov;
     std::string error;
+    // Neither output may destroy the model, nor be the other output; checked first, so that a
+    // folder given as the output is named as such.
+    if (!check_output_path(a.output, {a.model}, error)) return report_error(error);
     if (!view_request(a, request, error) || !aov_request(a, aov, error)) return report_error(error);
     ColourSpaces spaces;
     if (!spaces.load(error)) return report_error(error);
@@ -229,14 +255,18 @@ int run_render(const RenderArgs& a) {
     out.out_cs = a.out_colorspace.empty() ? spaces.scene_linear() : a.out_colorspace;
     if (!spaces.has(out.out_cs))
         return report_error("--out-colorspace \"" + out.out_cs + "\" is not in the OCIO config " + spaces.config_path());
-    if (!a.preview.empty() && a.preview == a.output) return report_error("--preview must not be the output file");
+    if (!a.preview.empty()) {
+        if (!check_output_path(a.preview, {a.model, a.output}, error)) return report_error(error);
+        if (same_target(a.preview, a.output)) return report_error("--preview must not be the output file");
+    }
 
     Model model;
     if (!read_model(a.model, model, error)) return report_error(error);
     View view = make_view(model, request);
     view.aovs.height = aov.height;
     view.aovs.gradient = aov.gradient || aov.normal;
-    const std::vector<std::string> names = channel_names(model, aov);
+    std::vector<std::string> names;
+    if (!channel_names(model, aov, names, error)) return report_error(error);
     const int w = int(request.width), h = int(request.height);
     const OIIO::ParamValueList attrs =
         exr_attributes(model, request, view, out.out_cs, spaces.config_path(), a.engine, aov);
@@ -245,10 +275,11 @@ int run_render(const RenderArgs& a) {
     if (out.with_preview && !out.preview.open_preview(a.preview, w, h, int(model.output_channels()), error))
         return report_error(error);
 
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
-    if (!render_bands(model, view, aov, a, w, h, int(names.size()), out, error)) {
-        if (!g_interrupted.load()) return report_error(error);
+    const std::atomic<bool>* cancel = begin_cancellable();
+    const bool rendered = render_bands(model, view, aov, a, w, h, int(names.size()), out, cancel, error);
+    end_cancellable();
+    if (!rendered) {
+        if (!interrupted()) return report_error(error);
         out.exr.abandon();
         out.preview.abandon();
         return report_error(a.output + ": interrupted; no file written") + 129;

@@ -13,7 +13,8 @@ function(lrp_layer name)
 endfunction()
 
 # core: the model and its file, hashing, the window, FFTs, atomic files.
-lrp_layer(lrp_core core/atomic_file.cpp core/fft.cpp core/model.cpp core/model_file.cpp core/window.cpp)
+lrp_layer(lrp_core core/atomic_file.cpp core/fft.cpp core/model.cpp core/model_file.cpp core/text.cpp
+          core/window.cpp)
 target_link_libraries(lrp_core PRIVATE PkgConfig::KISSFFT nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 # eval: the reference evaluator and what every engine and mirror shares (the contract).
@@ -48,7 +49,8 @@ install(DIRECTORY include/lrp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # io: image input and output, colourspaces, the view shared by the CLI and the plugin.
 if(LRP_WITH_OIIO)
-  lrp_layer(lrp_io io/colour_spaces.cpp io/image_input.cpp io/image_output.cpp io/view_spec.cpp io/view_text.cpp)
+  lrp_layer(lrp_io io/colour_spaces.cpp io/image_input.cpp io/image_output.cpp io/rest_arguments.cpp
+            io/view_spec.cpp io/view_text.cpp)
   target_link_libraries(lrp_io PUBLIC lrp_eval PkgConfig::OIIO)
   target_compile_definitions(lrp_io PRIVATE LRP_SOURCE_OCIO_CONFIG="${PROJECT_SOURCE_DIR}/data/ocio/config.ocio")
   install(FILES ${PROJECT_SOURCE_DIR}/data/ocio/config.ocio DESTINATION share/lrpnoise/ocio)
@@ -57,7 +59,8 @@ endif()
 if(LRP_BUILD_TESTS)
   include(GoogleTest)
   # One test program per layer; eval's links neither the engine nor io.
-  add_executable(lrp_core_tests core/hash_test.cpp core/model_file_test.cpp core/window_test.cpp)
+  add_executable(lrp_core_tests core/atomic_file_test.cpp core/hash_test.cpp core/model_file_test.cpp core/text_test.cpp
+                 core/window_test.cpp)
   target_link_libraries(lrp_core_tests PRIVATE lrp_core lrp_analysis lrp_test_synthetic GTest::gtest_main)
   add_executable(lrp_analysis_tests analysis/analysis_test.cpp analysis/strata_test.cpp analysis/welch_test.cpp)
   target_link_libraries(lrp_analysis_tests PRIVATE lrp_analysis lrp_test_synthetic GTest::gtest_main)
@@ -69,7 +72,13 @@ if(LRP_BUILD_TESTS)
                  engine/tile_kernels_test.cpp)
   target_link_libraries(lrp_engine_tests PRIVATE lrp_engine lrp_analysis lrp_test_synthetic GTest::gtest_main TBB::tbb)
   target_compile_definitions(lrp_engine_tests PRIVATE LRP_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/ref")
-  foreach(t lrp_core_tests lrp_analysis_tests lrp_eval_tests lrp_engine_tests)
+  set(lrp_layer_tests lrp_core_tests lrp_analysis_tests lrp_eval_tests lrp_engine_tests)
+  if(LRP_WITH_OIIO)
+    add_executable(lrp_io_tests io/rest_arguments_test.cpp)
+    target_link_libraries(lrp_io_tests PRIVATE lrp_io GTest::gtest_main)
+    list(APPEND lrp_layer_tests lrp_io_tests)
+  endif()
+  foreach(t ${lrp_layer_tests})
     gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endforeach()
 endif()

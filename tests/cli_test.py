@@ -6,18 +6,23 @@ Run as: /usr/bin/python3 cli_test.py LRPNOISE DATA_DIR [unittest args]
 """
 import json
 import os
+import resource
 import signal
+import stat
+import struct
 import subprocess
 import sys
 import tempfile
 import time
 import unittest
+import zlib
 
 import numpy as np
 import OpenImageIO as oiio
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "support"))
 import model_cache  # noqa: E402
+from model_edit import rewrite_model  # noqa: E402
 
 LRPNOISE = None
 DATA = None
@@ -81,6 +86,21 @@ class Case(unittest.TestCase):
             self.assertFalse(os.path.exists(output), output + " was left behind")
         leftovers = [f for f in os.listdir(self.dir) if ".tmp" in f]
         self.assertEqual(leftovers, [], "temporary files left behind")
+
+
+def png_chunk(kind, data):
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+
+def grey_png_bomb(path, side, rows=None):
+    """A flat grey 8-bit PNG of side x side that compresses to almost nothing (a decompression
+    bomb); `rows` < side writes only that many rows (a file whose header lies)."""
+    z = zlib.compressobj(9)
+    row = b"\0" + b"\x80" * side
+    idat = b"".join(z.compress(row) for _ in range(side if rows is None else rows)) + z.flush()
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + png_chunk(b"IHDR", struct.pack(">IIBBBBB", side, side, 8, 0, 0, 0, 0)) +
+                png_chunk(b"IDAT", idat) + png_chunk(b"IEND", b""))
 
 
 def palette_png(path, n=128):
@@ -585,6 +605,190 @@ class Isa(Case):
         self.assertEqual(r.stderr.strip().splitlines(), ["lrpnoise: error: LRP_ISA=avx1024 is not one of avx512, "
                                                          "avx2, sse2"])
         self.assertFalse(os.path.exists(out))
+
+
+class Hardening(Case):
+    """What a hostile file, a careless path or a signal does (issue #12): one line and a non-zero
+    exit, never an abort, never a destroyed file, bounded memory."""
+
+    def test_channel_names_that_would_abort_openexr_are_refused(self):
+        out = self.path("o.exr")
+        for name, bad in {"nul": "\u0000", "newline": "a\nb", "empty": ""}.items():
+            m = rewrite_model(self.model(), self.path(name + ".lrp"),
+                              lambda h: h["channels"][0].__setitem__("name", bad))
+            with self.subTest(name=name):
+                r = run("render", m, "-o", out, "--size", "16x16")
+                self.assertEqual(r.returncode, 1, r.stderr)  # not 134 (std::terminate)
+                self.assertFails(r, name + ".lrp", "channel 0: name", output=out)
+                self.assertFails(run("info", m), "channel 0: name")
+
+    def test_aov_names_may_not_repeat_a_channel(self):
+        m = rewrite_model(self.model(), self.path("h.lrp"), lambda h: h["channels"][0].__setitem__("name", "height"))
+        out = self.path("o.exr")
+        self.assertFails(run("render", m, "-o", out, "--size", "16x16", "--aov", "height"), "height", output=out)
+
+    def test_special_files_are_never_replaced(self):
+        model = self.model()
+        fifo = self.path("fifo.exr")
+        os.mkfifo(fifo)
+        self.assertFails(run("render", model, "-o", fifo, "--size", "16x16"), "fifo.exr", "not a regular file")
+        self.assertTrue(stat.S_ISFIFO(os.lstat(fifo).st_mode))
+        os.remove(fifo)
+        if os.geteuid() == 0:  # a device node needs root (CI runs as root)
+            dev = self.path("null.lrp")
+            os.mknod(dev, 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+            self.assertFails(run("analyze", os.path.join(DATA, "brick.png"), "-o", dev), "null.lrp",
+                             "not a regular file")
+            self.assertTrue(stat.S_ISCHR(os.lstat(dev).st_mode))
+            os.remove(dev)
+
+    def test_symlinks_are_written_through(self):
+        model = self.model()
+        os.mkdir(self.path("real"))
+        link = self.path("link.exr")
+        os.symlink("real/t.exr", link)
+        r = run("render", model, "-o", link, "--size", "16x16")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(os.path.islink(link))
+        self.assertEqual(read_pixels(self.path("real/t.exr"))[0].shape, (16, 16, 1))
+
+    def test_an_input_is_never_the_output(self):
+        png = self.path("ex.png")
+        with open(os.path.join(DATA, "brick.png"), "rb") as f:
+            original = f.read()
+        with open(png, "wb") as f:
+            f.write(original)
+        os.link(png, self.path("hard.png"))
+        os.symlink("ex.png", self.path("soft.png"))
+        for out in ("ex.png", "hard.png", "soft.png"):
+            with self.subTest(out=out):
+                self.assertFails(run("analyze", png, "-o", self.path(out)), out, "is the input")
+        with open(png, "rb") as f:
+            self.assertEqual(f.read(), original)
+        # A model named .exr, rendered onto itself.
+        model = self.path("m.exr")
+        with open(self.model(), "rb") as f, open(model, "wb") as g:
+            g.write(f.read())
+        size = os.path.getsize(model)
+        self.assertFails(run("render", model, "-o", model, "--size", "8x8"), "is the input")
+        self.assertEqual(os.path.getsize(model), size)
+        self.assertFails(run("render", self.model(), "-o", self.path("o.exr"), "--size", "8x8", "--preview",
+                             self.model()), "is the input")
+
+    def test_output_folder_messages_name_the_path_given(self):
+        model = self.model()
+        self.assertFails(run("render", model, "-o", self.dir + "/", "--size", "8x8"), self.dir + "/", "folder")
+        self.assertFails(run("render", model, "-o", self.dir, "--size", "8x8"), "is a folder")
+        missing = os.path.join(self.dir, "no-such-dir", "o.exr")
+        r = run("render", model, "-o", missing, "--size", "8x8")
+        self.assertFails(r, missing, "does not exist")
+        self.assertNotIn(".tmp", r.stderr)
+
+    def test_decompression_bomb_is_refused_from_its_header(self):
+        bomb = self.path("bomb.png")
+        grey_png_bomb(bomb, 30000)
+        self.assertLess(os.path.getsize(bomb), 2 << 20)
+        out = self.path("b.lrp")
+
+        def limit():  # 1 GiB of address space: reading the pixels would need 3.4
+            resource.setrlimit(resource.RLIMIT_AS, (1 << 30, 1 << 30))
+
+        r = subprocess.run([LRPNOISE, "analyze", bomb, "-o", out], capture_output=True, text=True, timeout=60,
+                           stdin=subprocess.DEVNULL, preexec_fn=limit)
+        self.assertFails(r, "bomb.png", "30000x30000", "--max-pixels", output=out)
+        # A header that claims 100000^2 with a few rows of data: refused before any read.
+        liar = self.path("liar.png")
+        grey_png_bomb(liar, 100000, rows=4)
+        r = subprocess.run([LRPNOISE, "analyze", liar, "-o", out], capture_output=True, text=True, timeout=60,
+                           stdin=subprocess.DEVNULL, preexec_fn=limit)
+        self.assertFails(r, "100000x100000", output=out)
+        # Raised above it, the allocation fails cleanly under the limit: one line, no abort.
+        r = subprocess.run([LRPNOISE, "analyze", liar, "-o", out, "--max-pixels", str(100000 * 100000)],
+                           capture_output=True, text=True, timeout=60, stdin=subprocess.DEVNULL, preexec_fn=limit)
+        self.assertFails(r, "liar.png", "not enough memory", output=out)
+        # With a real size and a lying body, a read error on one line (libpng's own lines captured).
+        small_liar = self.path("small_liar.png")
+        grey_png_bomb(small_liar, 256, rows=4)
+        self.assertFails(run("analyze", small_liar, "-o", out), "small_liar.png", "cannot read image", output=out)
+
+    def test_truncated_png_is_one_line(self):
+        with open(os.path.join(DATA, "brick.png"), "rb") as f:
+            data = f.read()
+        png = self.path("cut.png")
+        with open(png, "wb") as f:
+            f.write(data[:len(data) // 3])
+        r = run("analyze", png, "-o", self.path("c.lrp"))
+        self.assertFails(r, "cut.png", "cannot read image")  # one line: libpng's own are captured
+
+    def test_wide_render_memory_does_not_grow_with_the_width(self):
+        model = self.model()
+        peaks = {}
+        for w in (4096, 1048576):
+            out = self.path("w%d.exr" % w)
+            proc = subprocess.Popen([LRPNOISE, "render", model, "-o", out, "--size", "%dx64" % w],
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL)
+            _, status, usage = os.wait4(proc.pid, 0)
+            err = proc.stderr.read().decode()
+            proc.stderr.close()
+            proc.returncode = os.waitstatus_to_exitcode(status)
+            self.assertEqual(proc.returncode, 0, err)
+            peaks[w] = usage.ru_maxrss / 1024.0  # MiB
+            os.remove(out)
+        print("peak RSS (MiB) by width:", peaks, file=sys.stderr)
+        # Blocks are 8192 columns: a render across a block's edge is the region render of the same
+        # pixels, bit for bit.
+        wide, part = self.path("wide.exr"), self.path("part.exr")
+        self.assertEqual(run("render", model, "-o", wide, "--size", "8320x64").returncode, 0)
+        self.assertEqual(run("render", model, "-o", part, "--size", "256x64", "--origin", "8064,0").returncode, 0)
+        np.testing.assert_array_equal(read_pixels(wide)[0][:, 8064:8320], read_pixels(part)[0])
+        # docs/engine.md, "Memory": a render's own memory is bounded whatever the width.
+        self.assertLess(peaks[1048576], 256, peaks)
+        self.assertLess(peaks[1048576], peaks[4096] + 64, peaks)
+
+    def render_and_signal(self, signals, gap=0.0):
+        out = self.path("big.exr")
+        proc = subprocess.Popen([LRPNOISE, "render", self.model(), "-o", out, "--size", "8192x8192",
+                                 "--preview", self.path("big.png")],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        time.sleep(1.5)
+        for sig in signals:
+            proc.send_signal(sig)
+            time.sleep(gap)
+        _, err = proc.communicate(timeout=120)
+        return proc, out, err
+
+    def test_hup_quit_and_a_second_int_leave_nothing(self):
+        for signals in ([signal.SIGHUP], [signal.SIGQUIT], [signal.SIGINT, signal.SIGINT]):
+            with self.subTest(signals=signals):
+                proc, out, _ = self.render_and_signal(signals, gap=0.01)
+                self.assertNotEqual(proc.returncode, 0)
+                self.assertFalse(os.path.exists(out))
+                self.assertEqual([f for f in os.listdir(self.dir) if ".tmp" in f], [])
+
+    def test_sigkill_leftovers_go_with_the_next_run(self):
+        proc, out, _ = self.render_and_signal([signal.SIGKILL])
+        self.assertEqual(proc.returncode, -signal.SIGKILL)
+        left = [f for f in os.listdir(self.dir) if ".tmp" in f]
+        self.assertEqual(len(left), 2, left)  # the EXR's and the preview's: SIGKILL cannot be caught
+        self.assertFalse(os.path.exists(out))
+        r = run("render", self.model(), "-o", out, "--size", "64x64", "--preview", self.path("big.png"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual([f for f in os.listdir(self.dir) if ".tmp" in f], [])
+        self.assertEqual(read_pixels(out)[0].shape, (64, 64, 1))
+
+    def test_numbers_are_decimal_and_finite(self):
+        model = self.model()
+        out = self.path("o.exr")
+        for args, word in ((["--seed", "0x10"], "0x10"), (["--seed", " 5"], "--seed"), (["--scale", "nan"], "nan"),
+                           (["--threads", "1e1"], "1e1")):
+            with self.subTest(args=args):
+                r = run("render", model, "-o", out, "--size", "8x8", *args)
+                self.assertEqual(r.returncode, 2, r.stderr)
+                self.assertFails(r, word, output=out)
+        r = run("bench", model, "--seconds", "nan", "--size", "8x8")
+        self.assertFails(r, "nan")
+        r = run("analyze", os.path.join(DATA, "brick.png"), "-o", self.path("s.lrp"), "--seed", "0x10")
+        self.assertFails(r, "0x10")
 
 
 if __name__ == "__main__":

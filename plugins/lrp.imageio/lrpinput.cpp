@@ -17,73 +17,17 @@
 #include <cstring>
 #include <exception>
 #include <fstream>
-#include <map>
 #include <string>
 #include <vector>
 
 #include <lrp/lrp.h>
 
-#include "io/view_spec.h"
+#include "core/text.h"
+#include "io/rest_arguments.h"
 
 OIIO_PLUGIN_NAMESPACE_BEGIN
 
 namespace {
-
-// The view a file name selects, before the model is read: lrpnoise render's, and the tile side.
-struct Arguments {
-    lrp::ViewRequest view;
-    long long tile = 64;
-    Arguments() { view.width = view.height = 4096; }
-};
-
-// REST arguments into `args`; false with `error` naming the key and what is wrong with it.
-bool parse_arguments(const std::map<std::string, std::string>& rest, Arguments& args, std::string& error) {
-    lrp::ViewRequest& v = args.view;
-    std::map<std::string, std::string> seen;  // upper-case key -> as written
-    for (const auto& [key_text, value] : rest) {
-        const std::string key = Strutil::upper(key_text);
-        // Escaped, so that the message stays one line whatever the name holds.
-        const std::string shown = Strutil::escape_chars(key_text + "=" + value);
-        auto bad = [&](const char* expected) {
-            error = Strutil::fmt::format("{} is not {}", shown, expected);
-            return false;
-        };
-        if (!seen.emplace(key, key_text).second) {
-            error = "argument " + Strutil::escape_chars(key) + " is given twice";
-            return false;
-        }
-        if (key == "RES") {
-            if (!lrp::parse_size(value, v.width, v.height) || !lrp::valid_side(v.width) || !lrp::valid_side(v.height))
-                return bad("WxH with 1 <= W, H <= 1048576");
-        } else if (key == "TILE") {
-            if (!lrp::parse_int(value, args.tile) || args.tile < 1 || args.tile > lrp::kMaxTile)
-                return bad("a tile size in 1..4096");
-        } else if (key == "SEED") {
-            if (!lrp::parse_int(value, v.seed) || !lrp::valid_seed(v.seed)) return bad("a seed in 0..4294967295");
-        } else if (key == "SCALE") {
-            if (!lrp::parse_double(value, v.scale) || !lrp::valid_scale(v.scale))
-                return bad("a number > 0 (texture units per pixel)");
-        } else if (key == "ORIGIN") {
-            if (!lrp::parse_pair(value, v.origin_x, v.origin_y)) return bad("X,Y");
-        } else if (key == "LAYER") {
-            if (!lrp::parse_layer(value, v.layer)) return bad("one of noise, structure, structure+shift, all");
-        } else if (key == "TURBULENCE") {
-            if (!lrp::parse_double(value, v.turbulence) || !lrp::valid_turbulence(v.turbulence))
-                return bad("a number in 0..1e6 (texture units)");
-        } else if (key == "FILTER") {
-            if (!lrp::parse_filter(value, v.filter)) return bad("box or none");
-        } else {
-            error = "unknown argument \"" + key_text +
-                    "\" (known: RES, TILE, SEED, SCALE, ORIGIN, LAYER, TURBULENCE, FILTER)";
-            return false;
-        }
-    }
-    if (!lrp::within_reach(v)) {
-        error = "ORIGIN, SCALE and RES reach texture coordinates beyond 1e9";
-        return false;
-    }
-    return true;
-}
 
 // True if the file starts like a model (the 8-byte magic of docs/model-format.md).
 bool has_model_magic(const std::string& path) {
@@ -160,10 +104,7 @@ private:
 
 bool LrpInput::valid_file(const std::string& filename) const {
     try {
-        std::string path;
-        std::map<std::string, std::string> rest;
-        if (!Strutil::get_rest_arguments(filename, path, rest)) return false;
-        return has_model_magic(path);
+        return has_model_magic(filename.substr(0, filename.find('?')));
     } catch (...) {
         return false;
     }
@@ -173,9 +114,9 @@ bool LrpInput::open(const std::string& name, ImageSpec& newspec) {
     try {
         if (open_impl(name, newspec)) return true;
     } catch (const std::exception& e) {
-        errorfmt("lrp: {}: {}", name, e.what());
+        errorfmt("lrp: {}: {}", lrp::printable(name), lrp::printable(e.what()));
     } catch (...) {
-        errorfmt("lrp: {}: unexpected failure", name);
+        errorfmt("lrp: {}: unexpected failure", lrp::printable(name));
     }
     close();
     return false;
@@ -184,23 +125,18 @@ bool LrpInput::open(const std::string& name, ImageSpec& newspec) {
 bool LrpInput::open_impl(const std::string& name, ImageSpec& newspec) {
     close();
     std::string path, error;
-    std::map<std::string, std::string> rest;
-    if (!Strutil::get_rest_arguments(name, path, rest)) {
-        errorfmt("lrp: {}: malformed arguments after '?' (expected KEY=VALUE&KEY=VALUE)", name);
-        return false;
-    }
     // LRP_ISA forces the kernels' path (lrp/engine.h); a wrong one fails the open, never the host.
     if (!lrp::apply_isa_environment(error)) {
         errorfmt("lrp: {}", error);
         return false;
     }
-    Arguments args;
-    if (!parse_arguments(rest, args, error)) {
-        errorfmt("lrp: {}: {}", name, error);
+    lrp::PluginView args;
+    if (!lrp::parse_plugin_name(name, path, args, error)) {
+        errorfmt("lrp: {}", lrp::printable(error));
         return false;
     }
     if (!lrp::read_model(path, m_model, error)) {
-        errorfmt("lrp: {}", error);
+        errorfmt("lrp: {}", lrp::printable(error));
         return false;
     }
 
@@ -230,7 +166,7 @@ bool LrpInput::open_impl(const std::string& name, ImageSpec& newspec) {
         s.attribute("textureformat", "Plain Texture");
         // The model's values are scene-linear (analysis converts the example; docs/method.md, 14).
         s.attribute("oiio:ColorSpace", "linear");
-        s.attribute("lrp:model", Filesystem::filename(path));
+        s.attribute("lrp:model", Filesystem::filename(path));  // the file name as it is: an attribute, not a message
         s.attribute("lrp:miplevel", int(level));
         lrp::add_view_attributes(s.extra_attribs, m_model, identity, request, views[level].plan.params.seed);
         lv.view = std::move(views[level]);
@@ -255,7 +191,7 @@ bool LrpInput::guarded(const char* what, Read read) {
     try {
         return read();
     } catch (const std::exception& e) {
-        errorfmt("lrp: {}", e.what());
+        errorfmt("lrp: {}", lrp::printable(e.what()));
     } catch (...) {
         errorfmt("lrp: unexpected failure {}", what);
     }

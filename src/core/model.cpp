@@ -26,9 +26,9 @@ bool validate_random_phase(const Channel& ch, uint32_t table_size, const std::st
         const std::string ws = where + "stratum " + std::to_string(s) + ": ";
         if (!std::isfinite(st.delta) || st.delta < 0.5f || st.delta > 1.0e6f)
             return fail(error, ws + "delta is outside 0.5..1e6");
-        if (st.count < 1 || st.count > 4096)
+        if (st.count < 1 || st.count > kMaxModelCosines)
             return fail(error, ws + "cosine count " + std::to_string(st.count) +
-                                   " is outside 1..4096");
+                                   " is outside 1.." + std::to_string(kMaxModelCosines));
         if (st.first != next)
             return fail(error, ws + "cosines are not contiguous (first " +
                                    std::to_string(st.first) + ", expected " +
@@ -36,8 +36,8 @@ bool validate_random_phase(const Channel& ch, uint32_t table_size, const std::st
         if (!std::isfinite(st.effective_bins) || st.effective_bins < 0 ||
             st.effective_bins > float(st.bins) * 1.001f + 1.0f)
             return fail(error, ws + "effective_bins is outside 0..bins");
-        if (!std::isfinite(st.energy) || st.energy < 0)
-            return fail(error, ws + "energy is not a non-negative finite number");
+        if (!std::isfinite(st.energy) || st.energy < 0 || st.energy > kMaxValue * kMaxValue)
+            return fail(error, ws + "energy is not a number in 0..1e18");
         next += st.count;
     }
     if (ch.amplitude.size() != next)
@@ -48,8 +48,8 @@ bool validate_random_phase(const Channel& ch, uint32_t table_size, const std::st
                                " entries, expected " +
                                std::to_string(size_t(next) * table_size * 2));
     for (float a : ch.amplitude)
-        if (!std::isfinite(a) || a < 0)
-            return fail(error, where + "an amplitude is negative or not finite");
+        if (!std::isfinite(a) || a < 0 || a > kMaxValue)
+            return fail(error, where + "an amplitude is outside 0..1e9");
     for (float f : ch.frequency)
         if (!std::isfinite(f) || std::fabs(f) > 0.5f)
             return fail(error, where + "a frequency is outside [-0.5, 0.5] cycles/unit");
@@ -72,12 +72,12 @@ bool validate_palette(const Palette& p, size_t channels, std::string& error) {
                                " colours");
     auto finite = [](const std::vector<float>& v) {
         for (float x : v)
-            if (!std::isfinite(x)) return false;
+            if (!std::isfinite(x) || std::fabs(x) > kMaxValue) return false;
         return true;
     };
     if (!finite(p.colour) || !finite(p.variation) || !finite(p.v_min) || !finite(p.v_max) ||
         !finite(p.index_value) || !finite(p.threshold) || !finite(p.share))
-        return fail(error, "palette: a value is not finite");
+        return fail(error, "palette: a value is not finite or beyond 1e9 in magnitude");
     for (size_t i = 0; i < k; ++i) {
         if (p.v_min[i] > p.v_max[i]) return fail(error, "palette: v_min > v_max");
         if (p.share[i] < 0 || p.share[i] > 1) return fail(error, "palette: a share is outside [0, 1]");
@@ -93,41 +93,52 @@ bool validate_palette(const Palette& p, size_t channels, std::string& error) {
 
 bool validate_structure(const Structure& st, const std::string& where, std::string& error) {
     const std::string w = where + "structure: ";
+    // The scalar fields are checked whether or not the channel has a structure: a file's header
+    // must say what docs/model-format.md allows, not what the evaluator happens to ignore.
     if (!(st.proportion >= 0 && st.proportion <= 1))
         return fail(error, w + "proportion r is outside [0, 1]");
+    if (!(st.region_fraction >= 0 && st.region_fraction <= 1))
+        return fail(error, w + "region fraction is outside [0, 1]");
+    if (!std::isfinite(st.energy) || st.energy < 0 || st.energy > kMaxValue * kMaxValue)
+        return fail(error, w + "energy is not a number in 0..1e18");
+    if (!std::isfinite(st.relative_error) || st.relative_error < 0)
+        return fail(error, w + "relative error is not a non-negative finite number");
+    if (st.halvings > 16) return fail(error, w + "more than 16 halvings");
     if (!st.present()) {
         if (!st.terms.empty() || st.blocks_x || st.blocks_y)
             return fail(error, w + "has blocks but no cosines");
         return true;
     }
-    if (st.cosines > 4096)
-        return fail(error, w + "cosines " + std::to_string(st.cosines) + " is above 4096");
+    if (st.cosines > kMaxModelCosines)
+        return fail(error, w + "cosines " + std::to_string(st.cosines) + " is above " +
+                               std::to_string(kMaxModelCosines));
     if (st.blocks_x < 1 || st.blocks_y < 1 || st.blocks_x > 65536 || st.blocks_y > 65536)
         return fail(error, w + "block grid is outside 1..65536 per side");
-    if (st.block_count() * st.cosines > (size_t(1) << 24))
-        return fail(error, w + "more than 2^24 terms");
+    if (uint64_t(st.block_count()) * st.cosines > kMaxStructureTerms)
+        return fail(error, w + "more than " + std::to_string(kMaxStructureTerms) + " terms");
     if (st.terms.size() != st.block_count() * st.cosines * 4)
         return fail(error, w + "term table has " + std::to_string(st.terms.size()) +
                                " floats, expected " +
                                std::to_string(st.block_count() * st.cosines * 4));
-    if (!(st.region_fraction >= 0 && st.region_fraction <= 1))
-        return fail(error, w + "region fraction is outside [0, 1]");
-    if (!std::isfinite(st.energy) || st.energy < 0)
-        return fail(error, w + "energy is not a non-negative finite number");
-    if (!std::isfinite(st.relative_error) || st.relative_error < 0)
-        return fail(error, w + "relative error is not a non-negative finite number");
-    if (st.halvings > 16) return fail(error, w + "more than 16 halvings");
     for (size_t i = 0; i < st.terms.size(); i += 4) {
         const float fx = st.terms[i], fy = st.terms[i + 1], a = st.terms[i + 2],
                     ph = st.terms[i + 3];
         if (!std::isfinite(fx) || !std::isfinite(fy) || std::fabs(fx) > 0.5f ||
             std::fabs(fy) > 0.5f)
             return fail(error, w + "a frequency is outside [-0.5, 0.5] cycles/unit");
-        if (!std::isfinite(a) || a < 0)
-            return fail(error, w + "an amplitude is negative or not finite");
+        if (!std::isfinite(a) || a < 0 || a > kMaxValue)
+            return fail(error, w + "an amplitude is outside 0..1e9");
         if (!std::isfinite(ph) || ph < 0 || ph >= 1)
             return fail(error, w + "a phase is outside [0, 1) cycles");
     }
+    return true;
+}
+
+// An EXR channel name that every host accepts and every message can show on one line.
+bool valid_channel_name(const std::string& name) {
+    if (name.empty() || name.size() > kMaxChannelName) return false;
+    for (char c : name)
+        if (c < 0x21 || c > 0x7e) return false;  // printable ASCII, no space
     return true;
 }
 
@@ -155,11 +166,12 @@ bool validate_model(const Model& m, std::string& error) {
     if (!is_pow2(m.welch_block) || m.welch_block < 8 || m.welch_block > 4096)
         return fail(error, "welch_block " + std::to_string(m.welch_block) +
                                " is not a power of two in 8..4096");
-    if (!is_pow2(m.table_size) || m.table_size > 1024)
+    if (!is_pow2(m.table_size) || m.table_size > kMaxTableSize)
         return fail(error, "table_size " + std::to_string(m.table_size) +
-                               " is not a power of two in 1..1024");
-    if (m.cosines < 1 || m.cosines > 4096)
-        return fail(error, "cosines " + std::to_string(m.cosines) + " is outside 1..4096");
+                               " is not a power of two in 1.." + std::to_string(kMaxTableSize));
+    if (m.cosines < 1 || m.cosines > kMaxModelCosines)
+        return fail(error, "cosines " + std::to_string(m.cosines) + " is outside 1.." +
+                               std::to_string(kMaxModelCosines));
     if (m.strata_asked < 1 || m.strata_asked > 64)
         return fail(error, "strata " + std::to_string(m.strata_asked) + " is outside 1..64");
     if (!std::isfinite(m.delta_scale) || m.delta_scale < 0.01f || m.delta_scale > 100.0f)
@@ -170,13 +182,20 @@ bool validate_model(const Model& m, std::string& error) {
     for (size_t c = 0; c < m.channels.size(); ++c) {
         const Channel& ch = m.channels[c];
         const std::string where = "channel " + std::to_string(c) + ": ";
-        if (ch.name.empty() || ch.name.size() > 32)
-            return fail(error, where + "name is empty or longer than 32 bytes");
-        if (!std::isfinite(ch.mean)) return fail(error, where + "mean is not finite");
+        if (!valid_channel_name(ch.name))
+            return fail(error, where + "name is not 1.." + std::to_string(kMaxChannelName) +
+                                   " printable ASCII characters without spaces");
+        for (size_t d = 0; d < c; ++d)
+            if (m.channels[d].name == ch.name)
+                return fail(error, where + "name \"" + ch.name + "\" is also channel " +
+                                       std::to_string(d) + "'s");
+        if (!std::isfinite(ch.mean) || std::fabs(ch.mean) > kMaxValue)
+            return fail(error, where + "mean is not a number in -1e9..1e9");
         // A palette's index or coordinate may be constant (one colour, flat colours): it then
         // has variance 0 and neither strata nor structure. Any other channel varies.
         const bool constant = m.palette.present() && ch.variance == 0;
-        if (!std::isfinite(ch.variance) || ch.variance < 0 || (ch.variance == 0 && !constant))
+        if (!std::isfinite(ch.variance) || ch.variance < 0 || ch.variance > kMaxValue * kMaxValue ||
+            (ch.variance == 0 && !constant))
             return fail(error, where + "variance is not a positive finite number");
         if (!validate_structure(ch.structure, where, error)) return false;
         if (constant && (!ch.strata.empty() || ch.structure.present()))
@@ -185,6 +204,12 @@ bool validate_model(const Model& m, std::string& error) {
         if (!constant && ch.strata.empty() && !ch.structure.present())
             return fail(error, where + "has neither strata nor structure");
         if (!validate_random_phase(ch, m.table_size, where, error)) return false;
+        // The cost bound of docs/model-format.md: a channel's cosines, random phase and one
+        // structure block together, are at most the model's J (analysis splits J between them).
+        const uint64_t cosines = uint64_t(ch.amplitude.size()) + ch.structure.cosines;
+        if (cosines > m.cosines)
+            return fail(error, where + std::to_string(cosines) + " cosines (random phase + structure) "
+                                   "are more than the model's J = " + std::to_string(m.cosines));
     }
     if (!validate_palette(m.palette, m.channels.size(), error)) return false;
     if (!m.turbulence.strata.empty()) {
@@ -192,6 +217,9 @@ bool validate_model(const Model& m, std::string& error) {
             return fail(error, "turbulence: must not have a structure");
         if (!validate_random_phase(m.turbulence, m.table_size, "turbulence: ", error))
             return false;
+        if (m.turbulence.amplitude.size() > kMaxTurbulenceCosines)
+            return fail(error, "turbulence: " + std::to_string(m.turbulence.amplitude.size()) +
+                                   " cosines, at most " + std::to_string(kMaxTurbulenceCosines));
     }
     return true;
 }

@@ -120,6 +120,94 @@ TEST(ModelIo, OutOfRangeValuesAreRejectedWithTheirName) {
               std::string::npos);
     EXPECT_NE(with([](Model& m) { m.turbulence.amplitude[0] = -1; }).find("turbulence"),
               std::string::npos);
+    // Finite is not enough: squares of a pixel's terms must not overflow (found by fuzz_model).
+    EXPECT_NE(with([](Model& m) { m.channels[0].amplitude[0] = 4e30f; }).find("amplitude is outside 0..1e9"),
+              std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.channels[0].structure.terms[2] = 4e30f; }).find("amplitude is outside 0..1e9"),
+              std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.channels[0].mean = 2e9f; }).find("mean"), std::string::npos);
+}
+
+// Names become EXR channel names and message text: a NUL, a newline, a space, an empty or a
+// repeated name would abort OpenEXR or break a one-line message (issue #12's reproducers).
+TEST(ModelIo, ChannelNamesAreExrNames) {
+    Model good = example_model();
+    good.channels.push_back(good.channels[0]);
+    good.channels[1].name = "Z";
+    std::string err;
+    ASSERT_TRUE(validate_model(good, err)) << err;
+    for (const std::string bad : {std::string(1, '\0'), std::string("a\nb"), std::string("two words"), std::string(),
+                                  std::string(33, 'x'), std::string("\x7f"), std::string("caf\xc3\xa9")}) {
+        Model m = good;
+        m.channels[0].name = bad;
+        EXPECT_NE(decode_error(encode_model(m)).find("channel 0: name is not"), std::string::npos) << bad;
+    }
+    Model dup = good;
+    dup.channels[1].name = dup.channels[0].name;
+    EXPECT_NE(decode_error(encode_model(dup)).find("is also channel 0's"), std::string::npos);
+}
+
+// The structure's scalars are checked even in a channel without structure (r = 0).
+TEST(ModelIo, StructureFieldsAreCheckedWithoutAStructure) {
+    Image im = test::filtered_noise(64, 5, 0.4, 0.1, test::oriented_bandpass);
+    AnalysisOptions opt;
+    opt.structure = 0;
+    Model good;
+    std::string err;
+    ASSERT_TRUE(analyze(im, opt, good, err)) << err;
+    ASSERT_FALSE(good.channels[0].structure.present());
+    auto with = [&](auto mutate) {
+        Model m = good;
+        mutate(m.channels[0].structure);
+        return decode_error(encode_model(m));
+    };
+    EXPECT_NE(with([](Structure& s) { s.halvings = 1048576; }).find("halvings"), std::string::npos);
+    EXPECT_NE(with([](Structure& s) { s.region_fraction = 4095; }).find("region fraction"), std::string::npos);
+    EXPECT_NE(with([](Structure& s) { s.relative_error = -0.5f; }).find("relative error"), std::string::npos);
+    EXPECT_NE(with([](Structure& s) { s.energy = -1; }).find("energy"), std::string::npos);
+}
+
+// The cost of a pixel is bounded by the model limits (docs/model-format.md): what analyze can
+// produce passes, anything costlier is refused.
+TEST(ModelIo, CostLimitsAreWhatAnalyzeProduces) {
+    Image im = test::filtered_noise(64, 5, 0.4, 0.1, test::oriented_bandpass);
+    AnalysisOptions opt;
+    opt.cosines = kMaxCosines;
+    opt.strata = kMaxStrata;
+    Model big;
+    std::string err;
+    ASSERT_TRUE(analyze(im, opt, big, err)) << err;
+    ASSERT_TRUE(validate_model(big, err)) << err;  // the largest analysis validates
+    const Model good = example_model();
+    auto with = [&](auto mutate) {
+        Model m = good;
+        mutate(m);
+        return decode_error(encode_model(m));
+    };
+    EXPECT_NE(with([](Model& m) { m.cosines = kMaxModelCosines + 1; }).find("cosines"), std::string::npos);
+    // More cosines in a channel than the model's J: the stratum table grows by one cosine.
+    EXPECT_NE(with([](Model& m) {
+                  Channel& ch = m.channels[0];
+                  m.cosines = uint32_t(ch.amplitude.size() + ch.structure.cosines) - 1;
+              }).find("more than the model's J"),
+              std::string::npos);
+    EXPECT_NE(with([](Model& m) {
+                  Channel& t = m.turbulence;
+                  const uint32_t extra = kMaxTurbulenceCosines;  // one stratum of 64 more cosines
+                  Stratum st = t.strata.back();
+                  st.first = uint32_t(t.amplitude.size()), st.count = extra;
+                  t.strata.push_back(st);
+                  t.amplitude.resize(t.amplitude.size() + extra, 0.1f);
+                  t.frequency.resize(t.frequency.size() + size_t(extra) * m.table_size * 2, 0.1f);
+              }).find("turbulence"),
+              std::string::npos);
+    EXPECT_NE(with([](Model& m) {
+                  Structure& s = m.channels[0].structure;
+                  s.blocks_x = 512, s.blocks_y = 64;  // 2^15 blocks of J_R >= 9 cosines: > 2^18 terms
+                  ASSERT_GE(s.cosines, 9u);
+                  s.terms.assign(s.block_count() * s.cosines * 4, 0.0f);
+              }).find("terms"),
+              std::string::npos);
 }
 
 TEST(ModelIo, ColourModelRoundTripsAndItsPaletteIsValidated) {

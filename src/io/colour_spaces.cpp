@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/constants.h"
-#include "io/image_input.h"
+#include "core/text.h"
 
 namespace lrp {
 
@@ -61,17 +61,27 @@ std::string ColourSpaces::scene_linear() const {
 bool ColourSpaces::apply(const OIIO::ColorProcessorHandle& p, float* px, size_t count, int stride,
                          int colours) const {
     if (!p) return false;
-    if (p->isNoOp()) return true;
-    if (colours == 3) {
-        p->apply(px, int(count), 1, 3, sizeof(float), OIIO::stride_t(stride * sizeof(float)),
-                 OIIO::stride_t(count * stride * sizeof(float)));
-        return true;
+    if (p->isNoOp() || count == 0) return true;  // OCIO refuses an empty buffer
+    // In runs of at most kRun pixels: OIIO counts pixels in an int, and a grey run goes through a
+    // small RGB buffer. OCIO reports errors by throwing; none may leave this function.
+    constexpr size_t kRun = size_t(1) << 16;
+    std::vector<float> rgb(colours == 3 ? 0 : std::min(count, kRun) * 3);
+    try {
+        for (size_t at = 0; at < count; at += kRun) {
+            const size_t n = std::min(kRun, count - at);
+            float* run = px + at * size_t(stride);
+            if (colours == 3) {
+                p->apply(run, int(n), 1, 3, sizeof(float), OIIO::stride_t(stride * sizeof(float)),
+                         OIIO::stride_t(n * stride * sizeof(float)));
+                continue;
+            }
+            for (size_t i = 0; i < n; ++i) rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = run[i * stride];
+            p->apply(rgb.data(), int(n), 1, 3, sizeof(float), 3 * sizeof(float), OIIO::stride_t(n * 3 * sizeof(float)));
+            for (size_t i = 0; i < n; ++i) run[i * stride] = luminance(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]);
+        }
+    } catch (...) {
+        return false;
     }
-    std::vector<float> rgb(count * 3);
-    for (size_t i = 0; i < count; ++i) rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = px[i * stride];
-    p->apply(rgb.data(), int(count), 1, 3, sizeof(float), 3 * sizeof(float),
-             OIIO::stride_t(count * 3 * sizeof(float)));
-    for (size_t i = 0; i < count; ++i) px[i * stride] = luminance(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]);
     return true;
 }
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "io/image_output.h"
 
-#include "io/image_input.h"
+#include "core/text.h"
 
 namespace lrp {
 
@@ -46,6 +46,12 @@ bool BandedImageWriter::write_band(int y0, int rows, const float* pixels, std::s
     const bool ok = tiled_ ? out_->write_tiles(0, width_, y0, y0 + rows, 0, 1,
                                                OIIO::TypeDesc::FLOAT, pixels)
                            : out_->write_scanlines(y0, y0 + rows, 0, OIIO::TypeDesc::FLOAT, pixels);
+    if (!ok) error = pending_->final_path() + ": write failed: " + one_line(out_->geterror());
+    return ok;
+}
+
+bool BandedImageWriter::write_block(int x0, int y0, int cols, int rows, const float* pixels, std::string& error) {
+    const bool ok = out_->write_tiles(x0, x0 + cols, y0, y0 + rows, 0, 1, OIIO::TypeDesc::FLOAT, pixels);
     if (!ok) error = pending_->final_path() + ": write failed: " + one_line(out_->geterror());
     return ok;
 }

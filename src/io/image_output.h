@@ -28,6 +28,10 @@ class BandedImageWriter {
     // Rows [y0, y0 + rows), full width, interleaved float channels (a tiled file takes whole rows
     // of tiles: y0 a multiple of the tile size, rows = the tile size except at the bottom).
     bool write_band(int y0, int rows, const float* pixels, std::string& error);
+    // A tiled file's block [x0, x0 + cols) x [y0, y0 + rows) of whole tiles (x0 and y0 multiples
+    // of the tile size; cols and rows too, except at the image's right and bottom edges),
+    // interleaved float channels. Blocks go in rows of tiles, left to right.
+    bool write_block(int x0, int y0, int cols, int rows, const float* pixels, std::string& error);
     // Closes and renames into place.
     bool finish(std::string& error);
     // Closes and removes the temporary file.

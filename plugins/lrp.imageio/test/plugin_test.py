@@ -19,6 +19,7 @@ sys.path.insert(0, os.path.join(_root, "tools"))
 sys.path.insert(0, os.path.join(_root, "tests", "support"))
 import colour_example  # noqa: E402
 import model_cache  # noqa: E402
+from model_edit import rewrite_model  # noqa: E402
 
 LRPNOISE = PLUGIN_DIR = DATA = None
 oiio = None  # imported once OIIO_LIBRARY_PATH is set
@@ -353,6 +354,30 @@ class Errors(Case):
             f.write(data[:-9] + bytes([data[-9] ^ 0xFF]) + data[-8:])
         self.check_fails(flipped, "lrp")
         self.check_fails(self.path("missing.lrp"), "missing.lrp")
+
+    def test_what_aborted_hosts_now_fails_cleanly(self):
+        # issue #12: each of these aborted oiiotool (exit 134) before.
+        nul = self.path("nul.lrp")
+        rewrite_model(Models.grey, nul, lambda h: h["channels"][0].__setitem__("name", "\u0000"))
+        self.check_fails(nul, "channel 0: name is not")
+        r = run("oiiotool", nul + "?RES=64x64", "-o", self.path("x.exr"))
+        self.assertGreater(r.returncode, 0, r.stderr)
+        self.assertFalse(os.path.exists(self.path("x.exr")))
+        big = Models.grey + "?RES=1048576x1048576&TILE=16"
+        self.check_fails(big, "RES=1048576x1048576 in TILE=16 tiles")
+        r = run("oiiotool", big, "--cut", "16x16+0+0", "-o", self.path("t.exr"))
+        self.assertGreater(r.returncode, 0, r.stderr)
+        self.check_fails(Models.grey + "?RES=64x64&RES=32x32", "argument RES is given twice")
+
+    def test_messages_stay_on_one_line(self):
+        odd = self.path("two\nlines.lrp")
+        with open(Models.grey, "rb") as f, open(odd, "wb") as g:
+            g.write(f.read()[:100])  # truncated: open fails and names the file
+        r = run("iinfo", "-v", odd)
+        self.assertGreater(r.returncode, 0)
+        lines = [line for line in (r.stdout + r.stderr).splitlines() if "lrp:" in line]
+        self.assertEqual(len(lines), 1, r.stdout + r.stderr)
+        self.assertIn("two\\nlines.lrp", lines[0])
 
     def test_a_guest_prints_nothing(self):
         # Loading the plugin (every OIIO program loads every plugin) changes nothing another

@@ -25,7 +25,7 @@ struct AnalysisOptions {
 };
 
 // Limits of the options, shared by the CLI's checks and analyze() itself.
-constexpr uint32_t kMaxCosines = 1024;
+constexpr uint32_t kMaxCosines = kMaxModelCosines;
 constexpr uint32_t kMaxStrata = 16;
 constexpr int kMinInputSide = 16;
 constexpr uint32_t kMaxColors = 16;

@@ -16,6 +16,25 @@ constexpr uint32_t kMaxChannels = 4;
 // Strata a channel may have: a view's skip mask is one bit per stratum of a uint64_t.
 constexpr uint32_t kMaxChannelStrata = 64;
 
+// ---- Limits of a model, what `analyze` can produce (validate_model; docs/model-format.md). They
+// bound what one pixel costs whatever the file says: a channel sums at most kMaxModelCosines
+// random-phase and structure cosines (J; J_R per block), the turbulence at most
+// kMaxTurbulenceCosines, so a pixel evaluates at most
+//   4 (kMaxChannels kMaxModelCosines (1 + t)^2 + kMaxTurbulenceCosines) cosines
+// (4 window cells or blocks, t the shift's transition share), and a model file holds at most
+// kMaxStructureTerms structure terms per channel.
+constexpr uint32_t kMaxModelCosines = 1024;
+constexpr uint32_t kMaxTurbulenceCosines = 64;
+constexpr uint64_t kMaxStructureTerms = uint64_t(1) << 18;
+constexpr uint32_t kMaxTableSize = 1024;  // pre-sampled frequencies per cosine
+// Values are scene-linear and at most kMaxValue in magnitude (means, amplitudes, palette
+// entries; variances and energies at most kMaxValue^2): an HDR example's brightest pixels are
+// ~1e5, and with this bound no sum or square of a pixel's terms overflows a float (fuzzing found
+// a valid-looking amplitude of 4e30 that made filtered colours NaN).
+constexpr float kMaxValue = 1.0e9f;
+// Channel names are EXR channel names: 1..kMaxChannelName printable ASCII bytes, unique.
+constexpr size_t kMaxChannelName = 32;
+
 // One stratum S of the random-phase noise (docs/method.md, "Strata"): a set of frequency bins of
 // roughly equal energy, evaluated on its own grid of cells of side `delta`.
 struct Stratum {

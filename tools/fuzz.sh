@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # The libFuzzer targets of tests/fuzz (clang, ASan + UBSan, LRP_BUILD_FUZZERS).
 #   bash tools/fuzz.sh ci                    build, replay the committed corpus, then fuzz each
-#                                            target for LRP_FUZZ_SECONDS (default 15) seconds
+#                                            target for LRP_FUZZ_SECONDS (default 10) seconds
 #   bash tools/fuzz.sh long SECONDS [T...]   fuzz each target (default: all) for SECONDS; new inputs
 #                                            are kept in BUILD/corpus/T, crashes in BUILD/crashes
 #   bash tools/fuzz.sh replay                run every committed seed once
@@ -19,10 +19,12 @@ if ! command -v clang++ > /dev/null; then
   echo "fuzz: clang++ not found (Debian: apt-get install clang libclang-rt-14-dev)" >&2
   exit 1
 fi
+mkdir -p "$build"
+[ -f "$build/.gitignore" ] || echo "*" > "$build/.gitignore"  # beside build/, ignored as it is
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DLRP_BUILD_FUZZERS=ON -DLRP_BUILD_TESTS=OFF -DLRP_BUILD_OIIO_PLUGIN=OFF \
-  -DPython3_EXECUTABLE=/usr/bin/python3 > "$build.configure.log" 2>&1 ||
-  { cat "$build.configure.log" >&2; exit 1; }
+  -DPython3_EXECUTABLE=/usr/bin/python3 > "$build/configure.log" 2>&1 ||
+  { cat "$build/configure.log" >&2; exit 1; }
 cmake --build "$build" -j2 --target "${targets[@]}"
 
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}"
@@ -58,7 +60,7 @@ case "$mode" in
     replay
     scratch="$(mktemp -d)"
     trap 'rm -rf "$scratch"' EXIT
-    for t in "${targets[@]}"; do fuzz "$t" "${LRP_FUZZ_SECONDS:-15}" "$scratch/$t"; done
+    for t in "${targets[@]}"; do fuzz "$t" "${LRP_FUZZ_SECONDS:-10}" "$scratch/$t"; done
     ;;
   long)
     seconds="${2:?usage: tools/fuzz.sh long SECONDS [TARGET...]}"

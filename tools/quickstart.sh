@@ -3,7 +3,9 @@
 # Set-up, build and run on Debian 12 (bookworm).
 #   bash tools/quickstart.sh demo   install what is missing, build (Release), analyse the bundled
 #                                   example and render an EXR into out/
-#   bash tools/quickstart.sh test   install what is missing, build, run the whole test suite
+#   bash tools/quickstart.sh test   install what is missing, build, run the whole test suite, then
+#                                   the sanitizer jobs (tools/sanitize.sh all: ASan+UBSan and
+#                                   TSan builds beside the build folder) and tools/fuzz.sh ci
 set -euo pipefail
 
 mode="${1:-demo}"
@@ -18,7 +20,9 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev libkissfft-dev zlib1g-dev
   libgtest-dev libbenchmark-dev
   python3 python3-numpy python3-openimageio
+  clang libclang-rt-14-dev
 )
+# The sanitizer runtimes (libasan8, libubsan1, libtsan2) come with g++ (libgcc-12-dev).
 
 missing=()
 for p in "${packages[@]}"; do
@@ -47,6 +51,12 @@ case "$mode" in
     ;;
   test)
     ctest --test-dir "$build" --output-on-failure -j2
+    # After the suite: the sanitizer jobs (docs/layout.md, "Sanitizers"), then the fuzzers; a
+    # sanitizer failure is reported once the fuzzers have run.
+    sanitize_status=0
+    LRP_BUILD_DIR="$build" bash "$root/tools/sanitize.sh" all || sanitize_status=$?
+    LRP_BUILD_DIR="$build" bash "$root/tools/fuzz.sh" ci
+    exit "$sanitize_status"
     ;;
   *)
     echo "usage: $0 demo|test" >&2

@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <thread>
+#include <vector>
 
 #include <lrp/analysis.h>
 #include "synthetic.h"
@@ -116,6 +118,36 @@ TEST(FastEngineDeterminism, RegionEqualsCropAtAnyThreadCountAndTile) {
     EXPECT_EQ(one, full);
     render_fast(m, v, 0, 0, w, h, other.data(), 40);
     EXPECT_EQ(other, full);
+}
+
+// Hosts bring their own threads (the plugin's tiles under a renderer): blocks of one shared
+// prepared view, a colour model filtered under a footprint (tables, K, palette), rendered by 8
+// std::threads at once give what one thread gives. Without TBB, so that ThreadSanitizer sees
+// every hand-over (tools/sanitize.sh tsan runs it).
+TEST(FastEngineThreads, ConcurrentBlocksOfOneViewAreWhatOneThreadGives) {
+    AnalysisOptions opt;
+    opt.structure = 0.3;
+    Model m;
+    std::string err;
+    ASSERT_TRUE(analyze(test::palette_texture(96, 3), opt, m, err)) << err;
+    View v;
+    v.scale_x = v.scale_y = 6.0;
+    v.plan = prepare_eval(m, EvalParams{5, Layer::All, 2.0f, pixel_footprint(6.0, 6.0)});
+    v.aovs.height = v.aovs.gradient = true;
+    const int side = 48, blocks = 16, nc = int(view_channels(m, v));
+    const size_t block_floats = size_t(side) * side * nc;
+    std::vector<float> serial(block_floats * blocks), threaded(serial.size());
+    for (int b = 0; b < blocks; ++b)
+        render_fast_block(m, v, b * side, (b % 3) * side, side, side, &serial[b * block_floats], size_t(side) * nc);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 8; ++t)
+        threads.emplace_back([&, t] {
+            for (int b = t; b < blocks; b += 8)
+                render_fast_block(m, v, b * side, (b % 3) * side, side, side, &threaded[b * block_floats],
+                                  size_t(side) * nc);
+        });
+    for (std::thread& th : threads) th.join();
+    EXPECT_EQ(threaded, serial);
 }
 
 // The same on prefiltered views (MIP levels: per-pixel strata, structure tables per shift cell

@@ -79,7 +79,8 @@ TEST(TextureSystem, ClosestTexelsAreTheRenderedPixels) {
         }
 }
 
-// Several threads share one TextureSystem: every lookup gives what one thread gets.
+// Eight threads share one TextureSystem: every lookup gives what one thread gets (also run under
+// ThreadSanitizer: tools/sanitize.sh tsan).
 TEST(TextureSystem, ThreadsSeeTheSameTexture) {
     const OIIO::ustring name(model_path() + "?RES=8192x8192");
     const int n = 300;
@@ -101,7 +102,7 @@ TEST(TextureSystem, ThreadsSeeTheSameTexture) {
     }
     Ts t;
     std::vector<std::thread> threads;
-    for (int k = 0; k < 4; ++k) threads.emplace_back([&, k] { lookups(t.ts, k, 4, shared); });
+    for (int k = 0; k < 8; ++k) threads.emplace_back([&, k] { lookups(t.ts, k, 8, shared); });
     for (auto& th : threads) th.join();
     for (size_t i = 0; i < single.size(); ++i) {
         ASSERT_TRUE(std::isfinite(single[i])) << i;

@@ -32,6 +32,8 @@ int run(CLI::App& app, const lrp::cli::AnalyzeArgs& analyze, const lrp::cli::Ren
 }  // namespace
 
 int main(int argc, char** argv) {
+    // First: a signal during start-up also ends with the one line and no temporary file.
+    lrp::cli::install_signal_handlers();
     CLI::App app{"lrpnoise: Local Random-Phase noise by example (Gilet et al. 2014)", "lrpnoise"};
     app.set_version_flag("--version", "lrpnoise " LRP_VERSION);
     app.require_subcommand(1);
@@ -62,6 +64,5 @@ int main(int argc, char** argv) {
         std::cerr << "lrpnoise: error: " << isa_error << "\n";
         return 2;
     }
-    lrp::cli::install_signal_handlers();
     return run(app, analyze, render, info, bench);
 }

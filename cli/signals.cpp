@@ -2,6 +2,7 @@
 #include "signals.h"
 
 #include <signal.h>
+#include <unistd.h>
 
 #include "core/atomic_file.h"
 
@@ -16,6 +17,9 @@ extern "C" void on_signal(int sig) {
     // Only async-signal-safe work here: atomics, unlink (in remove_pending_files_now), signal, raise.
     if (g_cancellable.load() && !g_interrupted.exchange(true)) return;  // the operation stops itself
     remove_pending_files_now();
+    static const char message[] = "lrpnoise: error: interrupted; no file written\n";
+    ssize_t ignored = write(2, message, sizeof message - 1);
+    (void)ignored;
     signal(sig, SIG_DFL);
     raise(sig);
 }

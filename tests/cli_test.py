@@ -88,6 +88,19 @@ class Case(unittest.TestCase):
         self.assertEqual(leftovers, [], "temporary files left behind")
 
 
+def wait_for_render(proc, folder, timeout=60):
+    """Returns once `proc` renders: its temporary output exists (the EXR is open; a process still
+    loading its libraries, half a second here and more on a loaded machine, is not interrupted
+    mid-render but at start-up)."""
+    end = time.time() + timeout
+    while time.time() < end and proc.poll() is None:
+        if any(".tmp" in f for f in os.listdir(folder)):
+            time.sleep(0.3)  # into the first band
+            return
+        time.sleep(0.02)
+    raise AssertionError("the render did not start")
+
+
 def png_chunk(kind, data):
     return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
 
@@ -241,7 +254,7 @@ class RenderErrors(Case):
         out = self.path("big.exr")
         proc = subprocess.Popen([LRPNOISE, "render", model, "-o", out, "--size", "8192x8192"],
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        time.sleep(1.5)
+        wait_for_render(proc, self.dir)
         proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=120)
         self.assertNotEqual(proc.returncode, 0)
@@ -750,7 +763,7 @@ class Hardening(Case):
         proc = subprocess.Popen([LRPNOISE, "render", self.model(), "-o", out, "--size", "8192x8192",
                                  "--preview", self.path("big.png")],
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        time.sleep(1.5)
+        wait_for_render(proc, self.dir)
         for sig in signals:
             proc.send_signal(sig)
             time.sleep(gap)

@@ -3,9 +3,10 @@
 # Set-up, build and run on Debian 12 (bookworm).
 #   bash tools/quickstart.sh demo   install what is missing, build (Release), analyse the bundled
 #                                   example and render an EXR into out/
-#   bash tools/quickstart.sh test   install what is missing, build, run the whole test suite, then
-#                                   the sanitizer jobs (tools/sanitize.sh all: ASan+UBSan and
-#                                   TSan builds beside the build folder) and tools/fuzz.sh ci
+#   bash tools/quickstart.sh test   install what is missing, build, run the whole test suite
+#   bash tools/quickstart.sh hardening   after `test`: the sanitizer jobs (tools/sanitize.sh all:
+#                                   ASan+UBSan and TSan builds beside the build folder) and
+#                                   tools/fuzz.sh ci
 set -euo pipefail
 
 mode="${1:-demo}"
@@ -51,15 +52,19 @@ case "$mode" in
     ;;
   test)
     ctest --test-dir "$build" --output-on-failure -j2
-    # After the suite: the sanitizer jobs (docs/layout.md, "Sanitizers"), then the fuzzers; a
-    # sanitizer failure is reported once the fuzzers have run.
+    # The sanitizer jobs (tools/sanitize.sh all) and the fuzzers (tools/fuzz.sh ci) are not run
+    # here yet: together with the suite they exceed its 25-minute budget on 2 cores (issue #12).
+    ;;
+  hardening)
+    # The sanitizer jobs, then the fuzzers (docs/robustness.md); a sanitizer failure is reported
+    # once the fuzzers have run.
     sanitize_status=0
     LRP_BUILD_DIR="$build" bash "$root/tools/sanitize.sh" all || sanitize_status=$?
     LRP_BUILD_DIR="$build" bash "$root/tools/fuzz.sh" ci
     exit "$sanitize_status"
     ;;
   *)
-    echo "usage: $0 demo|test" >&2
+    echo "usage: $0 demo|test|hardening" >&2
     exit 2
     ;;
 esac

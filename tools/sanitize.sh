@@ -3,16 +3,19 @@
 # Sanitizer jobs (issue #12; docs/layout.md, "Sanitizers"). Each configures its own build folder
 # with -DLRP_SANITIZE, builds only the targets it runs, runs its part of the suite and prints its
 # wall and CPU time; the exit status is non-zero when a build, a test or a sanitizer report fails.
-#   bash tools/sanitize.sh asan      ASan + UBSan: the unit tests of the four layers, the plugin in
-#                                    a C++ host, in OIIO's programs and in Python
-#   bash tools/sanitize.sh tsan      TSan: the fast engine's tiles on TBB's threads, the plugin on
-#                                    the threads of one shared TextureSystem
+#   bash tools/sanitize.sh asan      ASan + UBSan: the unit tests of the layers' programs, the
+#                                    plugin in a C++ host, in OIIO's programs and in Python
+#   bash tools/sanitize.sh tsan      TSan: the fast engine's blocks and the plugin's tiles on the
+#                                    threads of a host (8 std::threads); the engine's tiles on
+#                                    TBB's threads with an instrumented libtbb (LRP_TBB_TSAN_LIB)
 #   bash tools/sanitize.sh all       asan, then tsan (what tools/quickstart.sh test runs)
 #   bash tools/sanitize.sh asan-cli  ASan + UBSan on lrpnoise and its command tests' error paths
 #                                    (not in `all`: the CLI's build alone takes minutes)
 # Build folders: $LRP_BUILD_DIR-asan and -tsan, LRP_BUILD_DIR as in tools/quickstart.sh (default
 # build/). The plugin's Python tests use the Release lrpnoise of $LRP_BUILD_DIR (for the models
 # and the reference renders) and its model cache: build it first (tools/quickstart.sh does).
+# Options: LRP_SANITIZE_ALL_PLUGIN=1 (plugin_test.py Pixels too), LRP_TBB_TSAN_LIB=DIR|build,
+# LRP_SANITIZE_CLI_SUITES (asan-cli, default AnalyzeErrors|RenderErrors), LRP_SANITIZE_JOBS (2).
 set -uo pipefail
 
 mode="${1:-all}"
@@ -20,6 +23,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 base="${LRP_BUILD_DIR:-$root/build}"
 jobs="${LRP_SANITIZE_JOBS:-2}"
 failed=()
+ctest_prefix=()  # a command that runs ctest (taskset in the TSan job)
 
 # CPU seconds (user + system) of this script's finished child processes so far.
 cpu() { awk -v hz="$(getconf CLK_TCK)" '{ printf "%d", ($16 + $17) / hz }' "/proc/$$/stat"; }
@@ -47,7 +51,8 @@ run_tests() {  # JOB DIR CTEST-ARGS...
   local job="$1" dir="$2" before
   shift 2
   before="$(ls "$dir/sanitizer-logs" 2>/dev/null | wc -l)"
-  ctest --test-dir "$dir" --output-on-failure --no-tests=error -j"$jobs" "$@" || failed+=("$job: ctest $*")
+  "${ctest_prefix[@]}" ctest --test-dir "$dir" --output-on-failure --no-tests=error -j"$jobs" "$@" ||
+    failed+=("$job: ctest $*")
   if new_logs "$dir" "$before"; then failed+=("$job: sanitizer reports (ctest $*)"); fi
 }
 
@@ -99,9 +104,9 @@ job_asan() {
   # makes a finding a SIGABRT, which every test, and every test of a child process, sees as a crash.
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:abort_on_error=1"
 
-  # 1. The unit tests of the four layers (every test of the gtest programs built here; the
-  #    placeholders of those not built, and the command and plugin tests, left out), every check,
-  #    leaks included.
+  # 1. The unit tests of the layers' programs (core, analysis, eval, engine, io: every test of the
+  #    gtest programs built here; the placeholders of those not built, and the command and plugin
+  #    tests, left out), every check, leaks included.
   ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_init_order=1:$common" \
     run_tests asan "$dir" -E '^(plugin|cli|layout|package|build)\.|^TextureSystem\.|_NOT_BUILT$'
 
@@ -127,10 +132,11 @@ job_asan() {
   before="$(ls "$dir/sanitizer-logs" | wc -l)"
   # Pixels (renders compared with idiff) only with LRP_SANITIZE_ALL_PLUGIN=1: the values are the
   # unit tests' (same engine, instrumented above), and the suite's time budget is 25 minutes.
-  local -a groups=("Errors TextureLookups Cut Info")
+  # Two processes at once (about 40 and 25 s here), one per core.
+  local -a groups=("Errors" "TextureLookups Cut Info")
   if [ -n "${LRP_SANITIZE_ALL_PLUGIN:-}" ]; then groups+=("Pixels"); fi
   local -a pids=()
-  local i
+  local i t2=$SECONDS
   for i in "${!groups[@]}"; do
     # shellcheck disable=SC2086  # the suites are words
     LD_PRELOAD="$preload" LRP_TEST_CACHE="$base/tests/model_cache" \
@@ -141,12 +147,13 @@ job_asan() {
   done
   for i in "${!groups[@]}"; do
     if wait "${pids[$i]}"; then
-      echo "sanitize: asan: plugin_test.py ${groups[$i]}: passed"
+      echo "sanitize: asan: plugin_test.py ${groups[$i]}: passed ($(grep -Eo '^Ran [0-9]+ tests? in [0-9.]+s' "$dir/plugin-tests-$i.log"))"
     else
       cat "$dir/plugin-tests-$i.log"
       failed+=("asan: plugin_test.py ${groups[$i]}")
     fi
   done
+  echo "sanitize: asan: plugin_test.py: $((SECONDS - t2)) s"
   if new_logs "$dir" "$before"; then failed+=("asan: sanitizer reports (plugin_test.py)"); fi
   unset UBSAN_OPTIONS
   show_logs "$dir"
@@ -171,12 +178,59 @@ job_asan_cli() {
 }
 
 # TBB: Debian's libtbb is not instrumented, so TSan cannot see a task handed to a TBB worker and
-# would report the tile code itself (tools/tsan.supp). The job therefore runs the tests whose
+# reports the code the task runs (tools/tsan.supp). By default the job runs the tests whose
 # threads are std::threads, as a host's are: the fast engine's blocks of one view on 8 threads
-# (FastEngineThreads), the plugin under one TextureSystem shared by 8 threads. With
-# LRP_TBB_TSAN_LIB, a folder holding a libtbb.so.12 built with -fsanitize=thread (oneTBB's
-# TBB_SANITIZE=thread, same version as libtbb-dev), it also runs the TBB tests
-# (FastEngineDeterminism). Nothing is downloaded.
+# (FastEngineThreads) and the plugin under one TextureSystem shared by 8 threads; and it runs
+# them on one CPU (taskset), where TBB, which sizes its pool by the affinity mask, starts no
+# worker: the analyses these tests begin with use TBB, and would otherwise report TBB's hand-overs
+# (81 reports in FastEngineThreads alone). TSan orders accesses by synchronisation, not by time,
+# so the 8 threads are checked all the same. With LRP_TBB_TSAN_LIB, a folder holding a
+# libtbb.so.12 built with -fsanitize=thread (oneTBB's TBB_SANITIZE=thread, the version of
+# libtbb-dev), the tests run on every CPU and the TBB ones (FastEngineDeterminism: tiles on TBB's
+# workers) run too; LRP_TBB_TSAN_LIB=build builds that library here (tsan_tbb). Nothing is
+# downloaded otherwise.
+tsan_tbb() {  # DIR: prints the folder of an instrumented libtbb.so.12 built under DIR/_deps
+  local deps="$1/_deps" version sha lib src
+  version="$(dpkg-query -W -f='${Version}' libtbb-dev 2>/dev/null)"
+  version="${version%%-*}"
+  lib="$(find "$deps/tbb-build" -name libtbb.so.12 2>/dev/null | head -1)"
+  if [ -n "$lib" ] && [ "$(cat "$deps/tbb-build/.version" 2>/dev/null)" = "$version" ]; then
+    dirname "$lib"
+    return
+  fi
+  # Debian's upstream tarball of that version (the source of libtbb-dev, checksum pinned).
+  case "$version" in
+    2021.8.0) sha=7e9111b8bb59c8800bf6d0b06afe7b0891937443d2dae1ee1101c8e2ede6a7ef ;;
+    *)
+      echo "sanitize: no checksum for oneTBB '$version' (libtbb-dev): add it to tsan_tbb" >&2
+      return 1
+      ;;
+  esac
+  mkdir -p "$deps"
+  src="$deps/oneTBB-$version"
+  if [ ! -f "$src/CMakeLists.txt" ]; then
+    /usr/bin/python3 - "http://deb.debian.org/debian/pool/main/o/onetbb/onetbb_$version.orig.tar.xz" \
+                       "$sha" "$deps" <<'PY' >&2 || return 1
+import hashlib, io, sys, tarfile, urllib.request
+url, sha, out = sys.argv[1:]
+data = urllib.request.urlopen(url, timeout=120).read()
+if hashlib.sha256(data).hexdigest() != sha:
+    sys.exit("sanitize: %s: checksum mismatch" % url)
+tarfile.open(fileobj=io.BytesIO(data), mode="r:xz").extractall(out)
+PY
+  fi
+  cmake -S "$src" -B "$deps/tbb-build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DTBB_SANITIZE=thread -DTBB_TEST=OFF -DTBB_EXAMPLES=OFF \
+        -DTBB_STRICT=OFF -DTBBMALLOC_BUILD=OFF > "$deps/tbb-configure.log" 2>&1 ||
+    { cat "$deps/tbb-configure.log" >&2; return 1; }
+  cmake --build "$deps/tbb-build" --target tbb -j"$jobs" > "$deps/tbb-build.log" 2>&1 ||
+    { tail -30 "$deps/tbb-build.log" >&2; return 1; }
+  echo "$version" > "$deps/tbb-build/.version"
+  lib="$(find "$deps/tbb-build" -name libtbb.so.12 | head -1)"
+  [ -n "$lib" ] || return 1
+  dirname "$lib"
+}
+
 job_tsan() {
   local dir="$base-tsan" t0=$SECONDS c0 t1 c1 tbb="${LRP_TBB_TSAN_LIB:-}"
   c0=$(cpu)
@@ -186,37 +240,51 @@ job_tsan() {
     failed+=("tsan: build")
     return
   fi
+  if [ "$tbb" = build ]; then
+    tbb="$(tsan_tbb "$dir")" || { failed+=("tsan: instrumented libtbb"); return; }
+  fi
   local tests='^FastEngineThreads\.|^TextureSystem\.ThreadsSeeTheSameTexture$'
+  local -a pin=()
   if [ -n "$tbb" ]; then
     if ! LD_LIBRARY_PATH="$tbb" ldd "$dir/src/lrp_engine_tests" | grep -q "libtbb.so.12 => $tbb/"; then
       failed+=("tsan: the tests do not load $tbb/libtbb.so.12")
       return
     fi
     tests="$tests|^FastEngineDeterminism\."
+  else
+    pin=(taskset -c "$(/usr/bin/python3 -c 'import os; print(min(os.sched_getaffinity(0)))')")
   fi
   t1=$SECONDS c1=$(cpu)
   start_logs "$dir"
+  ctest_prefix=("${pin[@]}")
   LD_LIBRARY_PATH="$tbb" \
   TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/tools/tsan.supp:log_path=$dir/sanitizer-logs/tsan" \
     run_tests tsan "$dir" -R "$tests"
+  ctest_prefix=()
   show_logs "$dir"
   report tsan "$t0" "$t1" "$c0" "$c1"
 }
 
-t_all=$SECONDS
-case "$mode" in
-  asan) job_asan ;;
-  asan-cli) job_asan_cli ;;
-  tsan) job_tsan ;;
-  all) job_asan; job_tsan ;;
-  *)
-    echo "usage: $0 asan|tsan|all|asan-cli" >&2
-    exit 2
-    ;;
-esac
-echo "sanitize: $mode: $((SECONDS - t_all)) s (CPU $(cpu) s)"
-if ((${#failed[@]})); then
-  printf 'sanitize: FAILED: %s\n' "${failed[@]}" >&2
-  exit 1
-fi
-echo "sanitize: $mode: passed"
+# The whole script is read before it runs (a checkout or commit that rewrites it mid-run changes
+# nothing).
+main() {
+  t_all=$SECONDS
+  case "$mode" in
+    asan) job_asan ;;
+    asan-cli) job_asan_cli ;;
+    tsan) job_tsan ;;
+    all) job_asan; job_tsan ;;
+    *)
+      echo "usage: $0 asan|tsan|all|asan-cli" >&2
+      exit 2
+      ;;
+  esac
+  echo "sanitize: $mode: $((SECONDS - t_all)) s (CPU $(cpu) s)"
+  if ((${#failed[@]})); then
+    printf 'sanitize: FAILED: %s\n' "${failed[@]}" >&2
+    exit 1
+  fi
+  echo "sanitize: $mode: passed"
+}
+
+main "$@"; exit $?

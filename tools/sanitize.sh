@@ -8,7 +8,7 @@
 #   bash tools/sanitize.sh tsan      TSan: the fast engine's blocks and the plugin's tiles on the
 #                                    threads of a host (8 std::threads); the engine's tiles on
 #                                    TBB's threads with an instrumented libtbb (LRP_TBB_TSAN_LIB)
-#   bash tools/sanitize.sh all       asan, then tsan (what tools/quickstart.sh test runs)
+#   bash tools/sanitize.sh all       asan, then tsan (what tools/quickstart.sh hardening runs)
 #   bash tools/sanitize.sh asan-cli  ASan + UBSan on lrpnoise and its command tests' error paths
 #                                    (not in `all`: the CLI's build alone takes minutes)
 # Build folders: $LRP_BUILD_DIR-asan and -tsan, LRP_BUILD_DIR as in tools/quickstart.sh (default
@@ -132,17 +132,23 @@ job_asan() {
   before="$(ls "$dir/sanitizer-logs" | wc -l)"
   # Pixels (renders compared with idiff) only with LRP_SANITIZE_ALL_PLUGIN=1: the values are the
   # unit tests' (same engine, instrumented above), and the suite's time budget is 25 minutes.
-  # Two processes at once (about 40 and 25 s here), one per core.
+  # Two processes at once (about 40 and 25 s here), one per core, after a short test that makes
+  # sure the models are in the cache (both would analyse them otherwise).
   local -a groups=("Errors" "TextureLookups Cut Info")
   if [ -n "${LRP_SANITIZE_ALL_PLUGIN:-}" ]; then groups+=("Pixels"); fi
   local -a pids=()
   local i t2=$SECONDS
+  local -a plugin_test=(/usr/bin/python3 "$root/plugins/lrp.imageio/test/plugin_test.py" "$lrpnoise" "$dir/plugins"
+                        "$root/data")
+  LD_PRELOAD="$preload" LRP_TEST_CACHE="$base/tests/model_cache" \
+  ASAN_OPTIONS="detect_leaks=0:verify_asan_link_order=0:new_delete_type_mismatch=0:$common" \
+    "${plugin_test[@]}" Info.test_procedural_and_known_format > "$dir/plugin-tests-models.log" 2>&1 ||
+    { cat "$dir/plugin-tests-models.log"; failed+=("asan: plugin_test.py (models)"); }
   for i in "${!groups[@]}"; do
     # shellcheck disable=SC2086  # the suites are words
     LD_PRELOAD="$preload" LRP_TEST_CACHE="$base/tests/model_cache" \
     ASAN_OPTIONS="detect_leaks=0:verify_asan_link_order=0:new_delete_type_mismatch=0:$common" \
-      /usr/bin/python3 "$root/plugins/lrp.imageio/test/plugin_test.py" "$lrpnoise" "$dir/plugins" "$root/data" \
-      ${groups[$i]} > "$dir/plugin-tests-$i.log" 2>&1 &
+      "${plugin_test[@]}" ${groups[$i]} > "$dir/plugin-tests-$i.log" 2>&1 &
     pids+=($!)
   done
   for i in "${!groups[@]}"; do

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // lrpnoise analyze INPUT -o MODEL.lrp: example image -> spectral model.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -47,6 +48,16 @@ void add_analyze(CLI::App& app, AnalyzeArgs& a) {
         ->check(decimal_integer())
         ->check(CLI::Range(uint64_t(256), uint64_t(1) << 40))
         ->capture_default_str();
+    c->add_option("--histogram", a.histogram,
+                  "on: keep the example's value distribution (its histogram, eq. M22); off: Gaussian "
+                  "values, as the random-phase noise makes them")
+        ->check(CLI::IsMember({"on", "off"}))
+        ->capture_default_str();
+    c->add_option("--max-kb", a.options.max_kb,
+                  "Size budget of the model in KB (r < 1): the structure's blocks stop subdividing before "
+                  "the model exceeds it; the summary line says what that gave up")
+        ->check(positive_at_most(kMaxBudgetKb))
+        ->capture_default_str();
     c->add_option("--delta-scale", a.options.delta_scale,
                   "Multiply the window size rule by this factor (supplement fig. 9-11)")
         ->check(finite_number())
@@ -71,10 +82,11 @@ int run_analyze(const AnalyzeArgs& a) {
     ro.max_pixels = a.max_pixels;
     if (!read_example(a.input, image, colorspace, error, ro)) return report_error(error);
     AnalysisOptions opt = a.options;
+    opt.histogram = a.histogram == "on";
     opt.source = std::filesystem::path(a.input).filename().string();
     Model model;
-    std::string note;
-    if (!analyze(image, opt, model, error, &note)) return report_error(a.input + ": " + error);
+    std::string note, budget;
+    if (!analyze(image, opt, model, error, &note, &budget)) return report_error(a.input + ": " + error);
     if (!note.empty()) std::fprintf(stderr, "lrpnoise: note: %s: %s\n", printable(a.input).c_str(), note.c_str());
     if (!write_model(a.output, model, error)) return report_error(error);
 
@@ -83,14 +95,15 @@ int run_analyze(const AnalyzeArgs& a) {
     const Channel& ch = model.channels[0];
     const Structure& st = ch.structure;
     std::printf("%s: %dx%d %s -> %s (%.1f KB): J = %u, %zu strata, Welch blocks %u, variance "
-                "%.6g, structure r = %.0f%% |R| = %.3f%% (%ux%u blocks of J_R = %u)%s\n",
+                "%.6g, structure r = %.0f%% |R| = %.3f%% (%ux%u blocks of J_R = %u)%s%s; %s\n",
                 printable(a.input).c_str(), image.width, image.height, colorspace.c_str(), printable(a.output).c_str(),
                 double(bytes) / 1024.0, model.cosines, ch.strata.size(), model.welch_block,
                 double(ch.variance), 100.0 * st.proportion, 100.0 * st.region_fraction,
                 st.blocks_x, st.blocks_y, st.cosines,
                 model.palette.present()
                     ? (", " + std::to_string(model.palette.size()) + " colours").c_str()
-                    : ", grey");
+                    : ", grey",
+                opt.histogram ? ", histogram kept" : ", Gaussian values", budget.c_str());
     return 0;
 }
 

@@ -19,6 +19,7 @@ struct AnalyzeArgs {
     AnalysisOptions options;  // the options bind to its fields; its defaults are the CLI's
     std::string in_colorspace;
     uint64_t max_pixels = kDefaultMaxExamplePixels;
+    std::string histogram = "on";  // --histogram on|off (eq. M22)
 };
 void add_analyze(CLI::App& app, AnalyzeArgs& args);
 int run_analyze(const AnalyzeArgs& args);
@@ -62,6 +63,7 @@ int report_error(const std::string& message);
 // CLI11 alone would take "0x10", " 5", "1e3" as integers and "nan" or "inf" as numbers.
 CLI::Validator decimal_integer();  // decimal digits only
 CLI::Validator finite_number();    // a finite decimal number
+CLI::Validator positive_at_most(double limit);  // a finite number in (0, limit]
 
 
 }  // namespace lrp::cli

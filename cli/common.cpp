@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
+#include <cstdio>
 #include <iostream>
 
 #include "commands.h"
@@ -27,6 +28,20 @@ CLI::Validator finite_number() {
         [](std::string& text) {
             double v;
             return parse_double(text, v) ? std::string() : "\"" + printable(text) + "\" is not a finite number";
+        },
+        "NUMBER");
+}
+
+CLI::Validator positive_at_most(double limit) {
+    return CLI::Validator(
+        [limit](std::string& text) {
+            double v;
+            if (!parse_double(text, v) || !(v > 0.0) || v > limit) {
+                char bound[32];
+                std::snprintf(bound, sizeof bound, "%g", limit);
+                return "\"" + printable(text) + "\" is not a number above 0 and at most " + bound;
+            }
+            return std::string();
         },
         "NUMBER");
 }

@@ -46,11 +46,21 @@ int run_info(const InfoArgs& a) {
         std::string t;
         for (float x : p.threshold) t += (t.empty() ? "" : ", ") + std::to_string(x);
         std::printf("    index thresholds: %s\n", t.empty() ? "-" : t.c_str());
+        if (p.coordinate.empty())
+            std::printf("    coordinate: clamped to [v_min, v_max] (no value tables)\n");
+        else
+            std::printf("    coordinate: one value table per colour (eq. M22), %zu knots each\n",
+                        p.coordinate.front().y.size());
     }
     for (const Channel& ch : m.channels) {
         std::printf("  channel %s: mean %.6g, variance %.6g (std %.6g), %zu strata, %zu cosines\n",
                     ch.name.c_str(), double(ch.mean), double(ch.variance),
                     std::sqrt(double(ch.variance)), ch.strata.size(), ch.amplitude.size());
+        if (ch.histogram.present())
+            std::printf("    values: Gaussianised; value table of %zu knots on z in [%.3f, %.3f] back to "
+                        "[%.6g, %.6g] (eq. M22)\n",
+                        ch.histogram.y.size(), double(ch.histogram.z_lo), double(ch.histogram.z_hi),
+                        double(ch.histogram.y.front()), double(ch.histogram.y.back()));
         const Structure& st = ch.structure;
         if (st.present()) {
             std::printf("    structure: r = %.1f%%, |R| = %.3f%% of the spectrum, energy %.6g "

@@ -20,11 +20,11 @@ target_link_libraries(lrp_core PRIVATE PkgConfig::KISSFFT nlohmann_json::nlohman
 # eval: the reference evaluator and what every engine and mirror shares (the contract).
 lrp_layer(lrp_eval eval/evaluate.cpp eval/palette_eval.cpp eval/prefilter.cpp eval/prepare.cpp
           eval/random_phase.cpp eval/render_reference.cpp eval/structure_table.cpp eval/structure_value.cpp
-          eval/turbulence.cpp)
+          eval/turbulence.cpp eval/value_table.cpp)
 target_link_libraries(lrp_eval PUBLIC lrp_core PRIVATE TBB::tbb)
 
 # analysis: example -> model.
-lrp_layer(lrp_analysis analysis/analysis.cpp analysis/palette_fit.cpp analysis/random_phase_fit.cpp
+lrp_layer(lrp_analysis analysis/analysis.cpp analysis/histogram_fit.cpp analysis/palette_fit.cpp analysis/random_phase_fit.cpp
           analysis/spectral_distance.cpp analysis/strata.cpp analysis/structure_fit.cpp analysis/welch.cpp)
 target_link_libraries(lrp_analysis PUBLIC lrp_eval PRIVATE TBB::tbb)
 
@@ -62,10 +62,10 @@ if(LRP_BUILD_TESTS)
   add_executable(lrp_core_tests core/atomic_file_test.cpp core/hash_test.cpp core/model_file_test.cpp core/text_test.cpp
                  core/window_test.cpp)
   target_link_libraries(lrp_core_tests PRIVATE lrp_core lrp_analysis lrp_test_synthetic GTest::gtest_main)
-  add_executable(lrp_analysis_tests analysis/analysis_test.cpp analysis/strata_test.cpp analysis/welch_test.cpp)
+  add_executable(lrp_analysis_tests analysis/analysis_test.cpp analysis/histogram_fit_test.cpp analysis/strata_test.cpp analysis/welch_test.cpp)
   target_link_libraries(lrp_analysis_tests PRIVATE lrp_analysis lrp_test_synthetic GTest::gtest_main)
   add_executable(lrp_eval_tests eval/evaluate_test.cpp eval/golden_test.cpp eval/palette_eval_test.cpp
-                 eval/prefilter_test.cpp eval/structure_table_test.cpp)
+                 eval/prefilter_test.cpp eval/structure_table_test.cpp eval/value_table_test.cpp)
   target_link_libraries(lrp_eval_tests PRIVATE lrp_eval lrp_analysis lrp_test_synthetic GTest::gtest_main TBB::tbb)
   target_compile_definitions(lrp_eval_tests PRIVATE LRP_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/ref")
   add_executable(lrp_engine_tests engine/fast_engine_test.cpp engine/golden_fast_test.cpp engine/isa_test.cpp

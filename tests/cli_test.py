@@ -34,10 +34,15 @@ def run(*args, timeout=300):
 
 
 def read_pixels(path):
-    buf = oiio.ImageBuf(path)
-    px = buf.get_pixels(oiio.FLOAT)
+    # ImageInput, not ImageBuf: ImageBuf reads through OIIO's ImageCache, which may serve a file
+    # rewritten under the same name (a test's second render) from its first read.
+    inp = oiio.ImageInput.open(path)
+    assert inp is not None, path
+    spec = inp.spec()
+    px = inp.read_image(0, 0, 0, spec.nchannels, oiio.FLOAT)
+    inp.close()
     assert px is not None and px.size > 0, path
-    return px, buf.spec()
+    return px.reshape(spec.height, spec.width, spec.nchannels), spec
 
 
 def read_channels(path):
@@ -181,13 +186,72 @@ class AnalyzeErrors(Case):
                            (["--structure", "abc"], "--structure"),
                            (["--colors", "0"], "--colors"), (["--colors", "17"], "--colors"),
                            (["--colors", "x"], "--colors"),
+                           (["--max-kb", "0"], "--max-kb"), (["--max-kb", "-5"], "--max-kb"),
+                           (["--max-kb", "nan"], "--max-kb"), (["--max-kb", "1e7"], "--max-kb"),
+                           (["--histogram", "yes"], "--histogram"), (["--histogram", ""], "--histogram"),
                            (["--in-colorspace", "NoSuchSpace"], "NoSuchSpace")):
             self.assertFails(run("analyze", brick, "-o", out, *args), word, output=out)
+            if word in ("--max-kb", "--histogram"):
+                self.assertEqual(run("analyze", brick, "-o", out, *args).returncode, 2)
 
     def test_unwritable_output(self):
         out = os.path.join(self.dir, "missing-dir", "o.lrp")
         self.assertFails(run("analyze", os.path.join(DATA, "brick.png"), "-o", out),
                          "missing-dir", output=out)
+
+
+class Histogram(Case):
+    """Issue #13: the example's value distribution and the size budget, through the command."""
+
+    def test_values_stay_in_the_example_range(self):
+        # A dark example with sparse bright specks: skewed, non-negative.
+        rng = np.random.default_rng(5)
+        img = 0.02 + 0.03 * rng.random((96, 96))
+        img[rng.random((96, 96)) < 0.03] = 0.9
+        src = self.path("specks.exr")
+        write_image(src, img)
+        for hist, inside in (("on", True), ("off", False)):
+            model, out = self.path("s_%s.lrp" % hist), self.path("s_%s.exr" % hist)
+            r = run("analyze", src, "-o", model, "--structure", "0", "--histogram", hist)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("histogram kept" if hist == "on" else "Gaussian values", r.stdout)
+            self.assertEqual(run("render", model, "-o", out, "--size", "256x256").returncode, 0)
+            px = read_pixels(out)[0][:, :, 0]
+            outside = np.mean((px < img.min() - 1e-6) | (px > img.max() + 1e-6))
+            print("[histogram] %s: %.2f%% of the pixels outside the example's range, min %.4f (example %.4f)"
+                  % (hist, 100 * outside, px.min(), img.min()), file=sys.stderr)
+            if inside:
+                self.assertEqual(outside, 0.0)
+            else:
+                self.assertGreater(outside, 0.01)  # Gaussian values: what the table is for
+
+    def test_two_values_stay_two_values(self):
+        # A mask: the table keeps its two values, finite and in order, and the render shows them
+        # (point samples at the levels, between them only where the noise crosses).
+        img = np.where(np.add.outer(np.arange(64), np.arange(64)) % 16 < 5, 1.0, 0.0)
+        src = self.path("mask.exr")
+        write_image(src, img)
+        model, out = self.path("mask.lrp"), self.path("mask.exr")
+        self.assertEqual(run("analyze", src, "-o", model, "--structure", "0").returncode, 0)
+        self.assertEqual(run("render", model, "-o", out, "--size", "128x128").returncode, 0)
+        px = read_pixels(out)[0][:, :, 0]
+        self.assertTrue(np.isfinite(px).all())
+        self.assertGreaterEqual(px.min(), 0.0)
+        self.assertLessEqual(px.max(), 1.0)
+        self.assertGreater(np.mean((px == 0.0) | (px == 1.0)), 0.5)
+
+    def test_budget_is_kept_and_reported(self):
+        # grass.png at r = 0.3 made 253 KB before the budget.
+        out = self.path("g.lrp")
+        r = run("analyze", os.path.join(DATA, "grass.png"), "-o", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertLessEqual(os.path.getsize(out), 64 * 1024)
+        self.assertIn("of the 64 KB budget", r.stdout)
+        self.assertIn("stopped at", r.stdout)  # what the budget gave up
+        small = self.path("s.lrp")
+        r = run("analyze", os.path.join(DATA, "grass.png"), "-o", small, "--max-kb", "24")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertLessEqual(os.path.getsize(small), 24 * 1024)
 
 
 class RenderErrors(Case):
@@ -387,7 +451,9 @@ class Render(Case):
         self.assertGreater(np.abs(a - d).mean(), 0.1 * a.std())
 
     def test_layers_and_turbulence(self):
-        model = self.model("gravel.png", "--structure", "0.4")
+        # Gaussian values (--histogram off): through a value table (eq. M22) the layers are not
+        # additive.
+        model = self.model("gravel.png", "--structure", "0.4", "--histogram", "off")
         px = {}
         for layer in ("noise", "structure", "structure+shift", "all"):
             out = self.path(layer + ".exr")
@@ -504,7 +570,8 @@ class Render(Case):
         src = self.path("ramp.png")
         write_image(src, ramp, "uint8")
         out = self.path("ramp.lrp")
-        self.assertEqual(run("analyze", src, "-o", out).returncode, 0)
+        # The channel's own mean (with a value table the channel is Gaussianised, mean 0).
+        self.assertEqual(run("analyze", src, "-o", out, "--histogram", "off").returncode, 0)
         codes = np.round(ramp * 255) / 255
         linear = np.where(codes <= 0.04045, codes / 12.92, ((codes + 0.055) / 1.055) ** 2.4)
         info = run("info", out).stdout
@@ -523,7 +590,7 @@ def central_differences(model, path, args, channel, h=0.01):
 
 
 class Aov(Case):
-    def check(self, model, colours):
+    def check(self, model, colours, step=0.01):
         out = self.path("aov.exr")
         args = ["--size", "80x60", "--aov", "height,gradient,normal", "--bump-scale", "7"]
         r = run("render", model, "-o", out, "--origin", "10,20", *args)
@@ -536,7 +603,7 @@ class Aov(Case):
         if colours == ["Y"]:
             np.testing.assert_array_equal(h, ch["Y"])  # a grey model's height is its value
         # The gradient is the height's, against central differences (relative RMS).
-        dx, dy = central_differences(model, self.path("d"), args, "height")
+        dx, dy = central_differences(model, self.path("d"), args, "height", step)
         err = np.sqrt(((gx - dx) ** 2 + (gy - dy) ** 2).mean() / (gx ** 2 + gy ** 2).mean())
         print("[aov] gradient against central differences of the height: relative RMS %.2e" % err,
               file=sys.stderr)
@@ -562,7 +629,11 @@ class Aov(Case):
         self.assertEqual(read_pixels(png)[1].nchannels, len(colours))
 
     def test_grey_height_gradient_and_normal(self):
-        self.check(self.model("brick.png", "--structure", "0.3"), ["Y"])
+        # Gaussian values, and through the value table (eq. M22), whose cubic pieces curve more
+        # than the cosines: there steps of 1e-3 keep the differences' own error small (float32
+        # heights near 0.2 round to 1e-8, 1e-5 of the differences).
+        self.check(self.model("brick.png", "--structure", "0.3", "--histogram", "off"), ["Y"])
+        self.check(self.model("brick.png", "--structure", "0.3"), ["Y"], step=1e-3)
 
     def test_colour_height_is_the_index(self):
         src = self.path("pal.png")

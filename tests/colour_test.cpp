@@ -155,6 +155,8 @@ TEST(PaletteModel, IndexAndCoordinateKeepTheirSpectra) {
     std::string err;
     ASSERT_TRUE(analyze(example, opt, m, err)) << err;
     PaletteSplit split = split_palette(example, 5);
+    gaussianise_coordinate(split);  // what the model's v channel describes (eq. M22)
+    ASSERT_EQ(m.palette.coordinate.size(), m.palette.size());
     const int n = 2048;
     for (uint32_t c = 0; c < 2; ++c) {
         const std::vector<float>& signal = c == 0 ? split.index : split.variation;
@@ -180,12 +182,17 @@ TEST(PaletteModel, IndexAndCoordinateKeepTheirSpectra) {
                     lsd_ideal);
         EXPECT_LE(lsd, lsd_ideal + 1.0);
     }
-    // The palette itself costs at most 2 KB of the model file.
-    Model without = m;
+    // The palette itself costs at most 2 KB of the model file, and its coordinate tables (eq. M22)
+    // 4 bytes per knot and about a hundred for their header entries.
+    Model untabled = m, without = m;
+    untabled.palette.coordinate.clear();
     without.palette = Palette{};
-    const double palette_bytes = double(encode_model(m).size()) - double(encode_model(without).size());
-    std::printf("[colour] palette: %zu colours, %.0f bytes\n", m.palette.size(), palette_bytes);
+    const double palette_bytes = double(encode_model(untabled).size()) - double(encode_model(without).size());
+    const double table_bytes = double(encode_model(m).size()) - double(encode_model(untabled).size());
+    std::printf("[colour] palette: %zu colours, %.0f bytes, coordinate tables %.0f bytes\n", m.palette.size(),
+                palette_bytes, table_bytes);
     EXPECT_LE(palette_bytes, 2048.0);
+    EXPECT_LE(table_bytes, double(m.palette.size()) * (4.0 * kValueTableKnots + 120.0));
 }
 
 TEST(PaletteModel, FewerDistinctColoursReduceK) {

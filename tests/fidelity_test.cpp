@@ -25,6 +25,7 @@ struct Case {
     bool deterministic_structure = false;
 };
 
+
 Image bandpass_input() { return test::filtered_noise(512, 11, 0.3, 0.08, test::oriented_bandpass); }
 Image bandpass_truth() { return test::filtered_noise(2048, 12, 0.3, 0.08, test::oriented_bandpass); }
 Image pink_input() { return test::filtered_noise(512, 21, 0.2, 0.05, test::pink_isotropic); }
@@ -48,6 +49,9 @@ test::Fidelity measure(const Case& c, double r) {
     AnalysisOptions opt;
     opt.cosines = 50;
     opt.structure = r;
+    // The random phase's and the structure's spectrum, on the Gaussian values (the value table
+    // of eq. M22 maps them afterwards; its effect on the spectrum is measured with it on below).
+    opt.histogram = false;
     test::Fidelity f = test::measure_fidelity(input, c.make_truth ? &truth : nullptr, opt, 2048);
     std::printf("[fidelity] %-10s J=50 r=%.1f LSD %.3f dB (ideal %.3f dB, excess %.3f) variance "
                 "ratio %.4f model %.1f KB render %.1f s\n",

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <cstdio>
 #include <string>
 
@@ -40,6 +41,7 @@ struct Texture {
     const char* name;
     Image (*make)();
 };
+
 Image brick() { return test::bundled_example("brick.png"); }
 Image grass() { return test::bundled_example("grass.png"); }
 Image gravel() { return test::bundled_example("gravel.png"); }
@@ -52,8 +54,11 @@ class StructurePsnr : public ::testing::TestWithParam<Texture> {};
 // PSNR of n_R (layer "structure", one period at the best-matching position) against the input
 // rises with r and reaches 35 dB at r = 1 (supplement fig. 8).
 TEST_P(StructurePsnr, RisesWithRAndReproducesTheInputAtR1) {
-    const Image input = GetParam().make();
-    ASSERT_GT(input.width, 0);
+    // 256 x 256 crops of the bundled 512^2 photographs: the same content, a quarter of the fits
+    // (r = 1 fits 8 px blocks of J_R = 50 over the whole example).
+    const Image full = GetParam().make();
+    ASSERT_GT(full.width, 0);
+    const Image input = full.width > 256 ? crop(full, 0, 0, 256, 256) : full;
     const std::vector<float> y = test::channel0(input);
     double previous = -1e9, first = 0;
     for (double r : {0.1, 0.3, 0.5, 1.0}) {

@@ -3,10 +3,11 @@
 # Set-up, build and run on Debian 12 (bookworm).
 #   bash tools/quickstart.sh demo   install what is missing, build (Release), analyse the bundled
 #                                   example and render an EXR into out/
-#   bash tools/quickstart.sh test   install what is missing, build, run the whole test suite
-#   bash tools/quickstart.sh hardening   after `test`: the sanitizer jobs (tools/sanitize.sh all:
-#                                   ASan+UBSan and TSan builds beside the build folder) and
-#                                   tools/fuzz.sh ci
+#   bash tools/quickstart.sh test   install what is missing, build, run the whole test suite: the
+#                                   tests (ctest), the sanitizer jobs (tools/sanitize.sh all: ASan +
+#                                   UBSan and TSan builds beside the build folder) and the fuzzers
+#                                   (tools/fuzz.sh ci); each job prints its time
+#   bash tools/quickstart.sh hardening   the sanitizer jobs and the fuzzers only (after a build)
 set -euo pipefail
 
 mode="${1:-demo}"
@@ -50,18 +51,21 @@ case "$mode" in
     "$build/cli/lrpnoise" render "$root/out/brick.lrp" -o "$root/out/brick.exr" --size 1024x1024
     echo "quickstart: wrote $root/out/brick.lrp and $root/out/brick.exr"
     ;;
-  test)
-    ctest --test-dir "$build" --output-on-failure -j2
-    # The sanitizer jobs (tools/sanitize.sh all) and the fuzzers (tools/fuzz.sh ci) are not run
-    # here yet: together with the suite they exceed its 25-minute budget on 2 cores (issue #12).
-    ;;
-  hardening)
-    # The sanitizer jobs, then the fuzzers (docs/robustness.md); a sanitizer failure is reported
-    # once the fuzzers have run.
-    sanitize_status=0
-    LRP_BUILD_DIR="$build" bash "$root/tools/sanitize.sh" all || sanitize_status=$?
-    LRP_BUILD_DIR="$build" bash "$root/tools/fuzz.sh" ci
-    exit "$sanitize_status"
+  test | hardening)
+    # Every job runs, whatever an earlier one gave; the status is the first failure's. The
+    # sanitizer jobs and the fuzzers: docs/robustness.md.
+    status=0
+    job() {  # NAME COMMAND...: runs it, prints its wall time, remembers a failure
+      local name="$1" t0=$SECONDS rc=0
+      shift
+      "$@" || rc=$?
+      echo "quickstart: $name: $((SECONDS - t0)) s, $([ "$rc" -eq 0 ] && echo passed || echo "FAILED ($rc)")"
+      if [ "$rc" -ne 0 ] && [ "$status" -eq 0 ]; then status=$rc; fi
+    }
+    if [ "$mode" = test ]; then job "tests (ctest -j2)" ctest --test-dir "$build" --output-on-failure -j2; fi
+    job "sanitizers (tools/sanitize.sh all)" env LRP_BUILD_DIR="$build" bash "$root/tools/sanitize.sh" all
+    job "fuzzers (tools/fuzz.sh ci)" env LRP_BUILD_DIR="$build" bash "$root/tools/fuzz.sh" ci
+    exit "$status"
     ;;
   *)
     echo "usage: $0 demo|test|hardening" >&2

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
+#include "analysis/histogram_fit.h"
 #include "analysis/palette_fit.h"
 #include "analysis/random_phase_fit.h"
 #include "analysis/structure_fit.h"
@@ -18,6 +20,8 @@ namespace {
 // spectrum (a third), with 3 strata of 4 cosines.
 constexpr double kTurbulenceParts = 3.0;
 constexpr uint32_t kTurbulenceStrata = 3, kTurbulenceCosines = 12;
+// The smallest structure block a budgeted analysis makes (r < 1), px.
+constexpr double kMinBudgetBlockSide = 16.0;
 
 bool fail(std::string& error, std::string msg) {
     error = std::move(msg);
@@ -78,6 +82,8 @@ bool check_input(const Image& image, const AnalysisOptions& opt, std::string& er
         return fail(error, "delta scale must be in 0.01..100");
     if (!(opt.structure >= 0.0 && opt.structure <= 1.0))
         return fail(error, "structure proportion r must be in [0, 1]");
+    if (!(opt.max_kb > 0.0 && opt.max_kb <= kMaxBudgetKb))
+        return fail(error, "size budget (max KB) must be in (0, 1e6]");
     if (opt.colors < 1 || opt.colors > kMaxColors)
         return fail(error, "colours (K) must be in 1.." + std::to_string(kMaxColors));
     for (size_t i = 0; i < image.pixels.size(); ++i)
@@ -90,8 +96,33 @@ bool check_input(const Image& image, const AnalysisOptions& opt, std::string& er
 // One scalar channel (docs/method.md, sections 3-11): mean, structure with r J cosines per
 // block, random phase with the rest. A constant channel (possible for a palette's index or
 // coordinate) keeps only its mean.
+double mean_square(const std::vector<float>& v) {
+    double s = 0;
+    for (float x : v) s += double(x) * x;
+    return v.empty() ? 0.0 : s / double(v.size());
+}
+
+// J_R of a channel of `cosines` (supplement section 3): r J, at least 1 and at most J - 1 for
+// 0 < r < 1, J at r = 1; 0 for r = 0 or a J of 1 at 0 < r < 1 (which analyze() refuses).
+uint32_t structure_cosines(double r, uint32_t cosines) {
+    if (r >= 1.0) return cosines;
+    if (!(r > 0.0) || cosines < 2) return 0;
+    return uint32_t(std::clamp<long>(std::lround(r * cosines), 1L, long(cosines) - 1));
+}
+
+// What a channel's structure may cost and what it reached (docs/method.md, section 11,
+// "Compact models"): at most `max_floats` floats of terms, blocks no smaller than `min_side`.
+struct StructureBudget {
+    size_t max_floats = size_t(1) << 20;
+    double min_side = 4.0;
+    // Out: the structure stopped before its error goal, at this relative error and goal.
+    bool limited = false;
+    double reached = 0, goal = 0;
+};
+
 bool analyze_channel(const std::vector<float>& values, int w, int h, const std::string& name,
-                     uint32_t cosines, const AnalysisOptions& opt, int n, Channel& ch,
+                     uint32_t cosines, const AnalysisOptions& opt, int n, StructureBudget& budget,
+                     const ValueTable* histogram, const std::vector<float>* original, Channel& ch,
                      std::string& error) {
     ch.name = name;
     double mean, var;
@@ -107,16 +138,12 @@ bool analyze_channel(const std::vector<float>& values, int w, int h, const std::
 
     // Budget (supplement section 3): J_R = r J for the structure, the rest for random phase.
     const double r = opt.structure;
-    uint32_t j_structure = 0;
-    if (r >= 1.0) {
-        j_structure = cosines;
-    } else if (r > 0.0) {
-        if (cosines < 2) return error = "0 < r < 1 needs at least 2 cosines per channel", false;
-        j_structure = uint32_t(std::clamp<long>(std::lround(r * cosines), 1L, long(cosines) - 1));
-    }
+    if (r > 0.0 && r < 1.0 && cosines < 2) return error = "0 < r < 1 needs at least 2 cosines per channel", false;
+    const uint32_t j_structure = structure_cosines(r, cosines);
     // What the random phase models: the channel less its structure.
     const std::vector<float>* residual = &y0;
     StructureSplit split;
+    double shown_var = 0;
     if (j_structure > 0) {
         split = split_structure(y0, w, h, r);
         ch.structure.proportion = float(r);
@@ -126,18 +153,51 @@ bool analyze_channel(const std::vector<float>& values, int w, int h, const std::
         blocks.reference_rms = std::sqrt(var);
         const auto range = std::minmax_element(values.begin(), values.end());
         blocks.peak = double(*range.second) - double(*range.first);
+        blocks.max_terms = budget.max_floats;
+        blocks.min_side = budget.min_side;
         fit_structure_blocks(split.structure, w, h, j_structure, blocks, ch.structure);
+        // Relative to the structure's RMS, as `info` reports the error.
+        const double rms = std::sqrt(split.energy);
+        budget.goal = rms > 0 ? std::min(blocks.tolerance * blocks.reference_rms,
+                                         blocks.peak * std::pow(10.0, -blocks.min_psnr_db / 20.0)) / rms
+                              : 0.0;
+        budget.reached = ch.structure.relative_error;
+        budget.limited = budget.reached > budget.goal;
+        // The random phase models everything the blocks do not show: the residual of R and
+        // what the blocks missed of R (a budgeted structure's error), so no energy is lost.
+        const std::vector<float> shown = structure_reconstruction(ch.structure, w, h);
+        for (size_t i = 0; i < y0.size(); ++i) split.residual[i] = y0[i] - shown[i];
         residual = &split.residual;
+        shown_var = mean_square(shown);
     }
     const uint32_t j_noise = cosines - j_structure;
     double residual_var = 0;
     for (float v : *residual) residual_var += double(v) * v;
     residual_var /= double(residual->size());
+    // The structure and the noise are independent in the output, so their variances add: the
+    // noise carries what the blocks do not show, the example's variance less the blocks' (the
+    // blocks' fit is not orthogonal to the rest of the example: measured on grass.png with 8 x 8
+    // blocks, var(blocks) + var(residual) fell 5% short of the variance).
+    if (j_structure > 0) residual_var = std::max(var - shown_var, 0.0);
     if (j_noise > 0 && residual_var > 1e-9 * var) {
         RandomPhaseOptions rp;
         rp.strata = opt.strata, rp.cosines = j_noise, rp.table_size = opt.table_size;
         rp.delta_scale = opt.delta_scale;
-        fit_random_phase(sorted_bins(example_psd(*residual, w, h, n, residual_var), n), n, rp, ch);
+        std::vector<double> psd = example_psd(*residual, w, h, n, residual_var);
+        if (histogram && original) {
+            // Eq. M24: the PSD the Gaussian field needs for table(G) to have the example's.
+            double om, ov;
+            mean_variance(*original, om, ov);
+            std::vector<float> o0(original->size());
+            for (size_t i = 0; i < o0.size(); ++i) o0[i] = float((*original)[i] - om);
+            const std::vector<double> factor =
+                spectrum_correction(*histogram, example_psd(o0, w, h, n, ov), example_psd(y0, w, h, n, var), n);
+            double before = 0, after = 0;
+            for (size_t i = 0; i < psd.size(); ++i) before += psd[i], psd[i] *= factor[i], after += psd[i];
+            if (after > 0)
+                for (double& p : psd) p *= before / after;
+        }
+        fit_random_phase(sorted_bins(psd, n), n, rp, ch);
     }
     return true;
 }
@@ -174,7 +234,7 @@ Channel fit_turbulence(const std::vector<float>& y0, int w, int h, int n, double
 }  // namespace
 
 bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::string& error,
-             std::string* note_out) {
+             std::string* note_out, std::string* budget_out) {
     if (!check_input(image, opt, error)) return false;
     const int w = image.width, h = image.height;
     std::vector<float> y = luminance_of(image);
@@ -207,17 +267,67 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
     std::string note;
     if (image.channels >= 3 && !opt.grey && !is_grey(image)) {
         PaletteSplit split = split_palette(image, opt.colors);
+        if (opt.histogram) gaussianise_coordinate(split);
         m.palette = std::move(split.palette);
         note = split.note;
         // Supplement section 2: J cosines for the index, J/2 for the coordinate.
         signals.push_back({"I", std::move(split.index), opt.cosines});
         signals.push_back({"v", std::move(split.variation), std::max(1U, opt.cosines / 2)});
     } else {
-        signals.push_back({"Y", std::move(y), opt.cosines});
+        signals.push_back({"Y", y, opt.cosines});
     }
-    for (Signal& sig : signals) {
+    // The size budget (--max-kb; docs/method.md, "Compact models"): what the model holds besides
+    // the structure is known before any fit (the random phase's tables, the value tables, the
+    // turbulence, the header); the structure channels share the rest in proportion to their J_R.
+    // At r = 1 the structure reproduces the example, and the budget does not apply.
+    const double r = opt.structure;
+    const bool budgeted = r < 1.0;
+    std::vector<StructureBudget> budgets(signals.size());
+    if (budgeted && r > 0.0) {
+        const double per_cosine = 1.0 + 2.0 * opt.table_size;  // an amplitude and M frequencies
+        double fixed = 4096.0 + 24.0;  // the JSON header, measured at most ~3 KB, and the prologue
+        uint64_t structure_cosine_sum = 0;
+        for (const Signal& sig : signals) {
+            const uint32_t jr = structure_cosines(r, sig.cosines);
+            fixed += 4.0 * (per_cosine * (sig.cosines - jr) + (opt.histogram ? kValueTableKnots : 0));
+            structure_cosine_sum += jr;
+        }
+        fixed += 4.0 * per_cosine * kTurbulenceCosines;
+        if (image.channels >= 3 && opt.histogram) fixed += 4.0 * kValueTableKnots * opt.colors + 4096.0;
+        const double left = std::max(0.0, opt.max_kb * 1024.0 - fixed);
+        for (size_t s = 0; s < signals.size(); ++s) {
+            const uint32_t jr = structure_cosines(r, signals[s].cosines);
+            budgets[s].max_floats = std::min<size_t>(budgets[s].max_floats,
+                                                     size_t(left / 4.0 * double(jr) / double(structure_cosine_sum)));
+            // Blocks model the structure, they do not store the example: no smaller than 16 px.
+            budgets[s].min_side = kMinBudgetBlockSide;
+        }
+    }
+    std::string gave_up;
+    for (size_t s = 0; s < signals.size(); ++s) {
+        Signal& sig = signals[s];
         Channel ch;
-        if (!analyze_channel(sig.values, w, h, sig.name, sig.cosines, opt, n, ch, error)) return false;
+        // Eq. M22: a grey channel is analysed Gaussianised and keeps the table back.
+        ValueTable histogram;
+        std::vector<float> original;
+        if (opt.histogram && !m.palette.present()) {
+            Gaussianised g = gaussianise(sig.values);
+            original = std::move(sig.values);
+            sig.values = std::move(g.values);
+            histogram = std::move(g.table);
+        }
+        if (!analyze_channel(sig.values, w, h, sig.name, sig.cosines, opt, n, budgets[s],
+                             histogram.present() ? &histogram : nullptr, original.empty() ? nullptr : &original, ch,
+                             error))
+            return false;
+        ch.histogram = std::move(histogram);
+        if (budgeted && budgets[s].limited) {
+            char text[200];
+            std::snprintf(text, sizeof text, "%sstructure of %s stopped at %ux%u blocks, error %.3f (goal %.3f)",
+                          gave_up.empty() ? "" : "; ", sig.name.c_str(), ch.structure.blocks_x,
+                          ch.structure.blocks_y, budgets[s].reached, budgets[s].goal);
+            gave_up += text;
+        }
         m.channels.push_back(std::move(ch));
     }
     // Turbulence only moves n_R, so a model without structure does not carry it.
@@ -227,6 +337,17 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
     if (!validate_model(m, error)) return fail(error, "analysis made an invalid model: " + error);
     model = std::move(m);
     if (note_out) *note_out = note;
+    if (budget_out) {
+        const double kb = double(encode_model(model).size()) / 1024.0;
+        char text[160];
+        if (kb > opt.max_kb)
+            std::snprintf(text, sizeof text, "%.1f KB, over the %.6g KB budget%s", kb, opt.max_kb,
+                          budgeted ? "" : " (r = 1 reproduces the example: no budget)");
+        else
+            std::snprintf(text, sizeof text, "%.1f KB of the %.6g KB budget", kb, opt.max_kb);
+        *budget_out = text;
+        if (!gave_up.empty()) *budget_out += ": " + gave_up;
+    }
     return true;
 }
 

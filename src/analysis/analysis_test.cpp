@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -13,6 +14,28 @@
 namespace lrp {
 namespace {
 
+// Eq. M22: by default the channel describes the Gaussianised example (mean 0, variance 1) and
+// its table spans the example's range, from its minimum to its maximum.
+TEST(Analysis, HistogramModelsTheGaussianisedExample) {
+    Image im = test::filtered_noise(200, 4, 0.25, 0.07, test::pink_isotropic);
+    for (float& v : im.pixels) v = v * v * 4.0f;  // skewed, non-negative
+    Model m;
+    std::string err;
+    AnalysisOptions opt;
+    opt.structure = 0.3;
+    ASSERT_TRUE(analyze(im, opt, m, err)) << err;
+    const Channel& ch = m.channels[0];
+    ASSERT_TRUE(ch.histogram.present());
+    EXPECT_EQ(ch.histogram.y.size(), kValueTableKnots);
+    EXPECT_NEAR(ch.mean, 0.0, 1e-3);
+    EXPECT_NEAR(ch.variance, 1.0, 0.01);
+    const auto range = std::minmax_element(im.pixels.begin(), im.pixels.end());
+    EXPECT_EQ(ch.histogram.y.front(), *range.first);
+    EXPECT_EQ(ch.histogram.y.back(), *range.second);
+    std::string why;
+    EXPECT_TRUE(validate_model(m, why)) << why;
+}
+
 TEST(Analysis, ModelCarriesTheInputsMeanVarianceAndBudget) {
     Image im = test::filtered_noise(200, 4, 0.25, 0.07, test::pink_isotropic);
     Model m;
@@ -20,8 +43,10 @@ TEST(Analysis, ModelCarriesTheInputsMeanVarianceAndBudget) {
     AnalysisOptions opt;
     opt.cosines = 50;
     opt.structure = 0;
+    opt.histogram = false;  // the example's own values (with a table: its Gaussianised ones)
     ASSERT_TRUE(analyze(im, opt, m, err)) << err;
     const Channel& ch = m.channels[0];
+    EXPECT_FALSE(ch.histogram.present());
     EXPECT_NEAR(ch.mean, 0.25, 1e-5);
     EXPECT_NEAR(ch.variance, 0.07 * 0.07, 1e-6);
     double energy = 0, amp = 0;

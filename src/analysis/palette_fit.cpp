@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "analysis/palette_fit.h"
 
+#include "analysis/histogram_fit.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -24,17 +26,6 @@ void linear_rgb_to_lab(const float rgb[3], float lab[3]) {
     lab[0] = float(116.0 * fy - 16.0);
     lab[1] = float(500.0 * (fx - fy));
     lab[2] = float(200.0 * (fy - fz));
-}
-
-double normal_quantile(double p) {
-    if (p <= 0) return -std::numeric_limits<double>::infinity();
-    if (p >= 1) return std::numeric_limits<double>::infinity();
-    double lo = -40, hi = 40;  // bisection on the CDF: plain and exact enough (1e-12)
-    for (int i = 0; i < 200 && hi - lo > 1e-13; ++i) {
-        const double mid = 0.5 * (lo + hi);
-        (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
-    }
-    return 0.5 * (lo + hi);
 }
 
 namespace {
@@ -241,6 +232,7 @@ PaletteSplit split_palette(const Image& im, uint32_t colours) {
     // Per pixel, the index value of its colour and its unit-variance coordinate v along the axis.
     out.index.resize(n);
     out.variation.resize(n);
+    out.colour.resize(n);
     std::vector<std::vector<float>> per(k);
     for (size_t i = 0; i < n; ++i) {
         const uint32_t r = rank[label[i]];
@@ -251,6 +243,7 @@ PaletteSplit split_palette(const Image& im, uint32_t colours) {
         v = c.sigma > 0 ? v / c.sigma : 0.0;
         out.index[i] = p.index_value[r];
         out.variation[i] = float(v);
+        out.colour[i] = uint8_t(r);
         per[r].push_back(float(v));
     }
     for (uint32_t r = 0; r < k; ++r) {
@@ -259,6 +252,22 @@ PaletteSplit split_palette(const Image& im, uint32_t colours) {
     }
     p.threshold = index_thresholds(p, out.index);
     return out;
+}
+
+void gaussianise_coordinate(PaletteSplit& split) {
+    Palette& p = split.palette;
+    const size_t k = p.size();
+    std::vector<std::vector<float>> per(k);
+    for (size_t i = 0; i < split.colour.size(); ++i) per[split.colour[i]].push_back(split.variation[i]);
+    std::vector<std::vector<float>> gauss(k);
+    p.coordinate.assign(k, ValueTable{});
+    for (size_t r = 0; r < k; ++r) {
+        Gaussianised g = gaussianise(per[r]);
+        gauss[r] = std::move(g.values);
+        p.coordinate[r] = std::move(g.table);
+    }
+    std::vector<size_t> next(k, 0);
+    for (size_t i = 0; i < split.colour.size(); ++i) split.variation[i] = gauss[split.colour[i]][next[split.colour[i]]++];
 }
 
 }  // namespace lrp

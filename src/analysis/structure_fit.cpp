@@ -311,6 +311,15 @@ double relative_error(const Structure& st, const std::vector<float>& img, int w,
 
 }  // namespace
 
+std::vector<float> structure_reconstruction(const Structure& st, int w, int h) {
+    std::vector<float> out(size_t(w) * h);
+    tbb::parallel_for(0, h, [&](int j) {
+        for (int i = 0; i < w; ++i)
+            out[size_t(j) * w + i] = float(structure_value(st, uint32_t(w), uint32_t(h), i + 0.5, j + 0.5));
+    });
+    return out;
+}
+
 void fit_structure_blocks(const std::vector<float>& img, int w, int h, uint32_t cosines,
                           const BlockOptions& opt, Structure& out) {
     // One block per period on the shorter side, square-ish blocks on the longer one.

@@ -42,4 +42,8 @@ struct BlockOptions {
 void fit_structure_blocks(const std::vector<float>& structure, int w, int h, uint32_t cosines,
                           const BlockOptions& options, Structure& out);
 
+// The blended blocks of `st` (eq. M11) at the pixel centres of its w x h period: what the
+// structure layer shows, whose difference from the example the random phase then models.
+std::vector<float> structure_reconstruction(const Structure& st, int w, int h);
+
 }  // namespace lrp

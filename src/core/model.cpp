@@ -56,15 +56,34 @@ bool validate_random_phase(const Channel& ch, uint32_t table_size, const std::st
     return true;
 }
 
+// A value table (eq. M22), when present: 2..kMaxValueTableKnots finite knots over an increasing
+// finite domain, non-decreasing (the map keeps the order of the values), at most 1e9.
+bool validate_value_table(const ValueTable& t, const std::string& where, std::string& error) {
+    if (!t.present()) return true;
+    if (t.y.size() < 2 || t.y.size() > kMaxValueTableKnots)
+        return fail(error, where + "value table has " + std::to_string(t.y.size()) + " knots, not 2.." +
+                               std::to_string(kMaxValueTableKnots));
+    if (!std::isfinite(t.z_lo) || !std::isfinite(t.z_hi) || !(t.z_lo < t.z_hi) || t.z_lo < -kMaxValueTableZ ||
+        t.z_hi > kMaxValueTableZ)
+        return fail(error, where + "value table's domain is not an interval inside [-40, 40]");
+    for (size_t i = 0; i < t.y.size(); ++i) {
+        if (!std::isfinite(t.y[i]) || std::fabs(t.y[i]) > kMaxValue)
+            return fail(error, where + "value table holds a value that is not finite or beyond 1e9");
+        if (i > 0 && t.y[i] < t.y[i - 1]) return fail(error, where + "value table is not non-decreasing");
+    }
+    return true;
+}
+
 bool validate_palette(const Palette& p, size_t channels, std::string& error) {
     if (!p.present()) {
-        if (!p.colour.empty() || !p.variation.empty() || !p.v_max.empty() ||
+        if (!p.colour.empty() || !p.variation.empty() || !p.v_max.empty() || !p.coordinate.empty() ||
             !p.index_value.empty() || !p.threshold.empty() || !p.share.empty())
             return fail(error, "palette: has tables but no colours");
         return true;
     }
     const size_t k = p.size();
-    if (k > 16) return fail(error, "palette: " + std::to_string(k) + " colours, at most 16");
+    if (k > kMaxPaletteColours)
+        return fail(error, "palette: " + std::to_string(k) + " colours, at most " + std::to_string(kMaxPaletteColours));
     if (channels != 2) return fail(error, "palette: a colour model needs exactly 2 channels (I, v)");
     if (p.colour.size() != 3 * k || p.variation.size() != 3 * k || p.v_max.size() != k ||
         p.index_value.size() != k || p.share.size() != k || p.threshold.size() != k - 1)
@@ -87,6 +106,17 @@ bool validate_palette(const Palette& p, size_t channels, std::string& error) {
                        p.threshold[i - 1] < p.index_value[i]))
             return fail(error, "palette: threshold " + std::to_string(i - 1) +
                                    " is not between its index values");
+    }
+    if (!p.coordinate.empty()) {
+        if (p.coordinate.size() != k)
+            return fail(error, "palette: " + std::to_string(p.coordinate.size()) + " coordinate tables for " +
+                                   std::to_string(k) + " colours");
+        for (size_t i = 0; i < k; ++i) {
+            if (!p.coordinate[i].present())
+                return fail(error, "palette: coordinate table " + std::to_string(i) + " is empty");
+            if (!validate_value_table(p.coordinate[i], "palette: colour " + std::to_string(i) + ": ", error))
+                return false;
+        }
     }
     return true;
 }
@@ -204,6 +234,9 @@ bool validate_model(const Model& m, std::string& error) {
         if (!constant && ch.strata.empty() && !ch.structure.present())
             return fail(error, where + "has neither strata nor structure");
         if (!validate_random_phase(ch, m.table_size, where, error)) return false;
+        if (!validate_value_table(ch.histogram, where, error)) return false;
+        if (m.palette.present() && ch.histogram.present())
+            return fail(error, where + "a colour model's channels have no value table (its palette has them)");
         // The cost bound of docs/model-format.md: a channel's cosines, random phase and one
         // structure block together, are at most the model's J (analysis splits J between them).
         const uint64_t cosines = uint64_t(ch.amplitude.size()) + ch.structure.cosines;
@@ -213,8 +246,8 @@ bool validate_model(const Model& m, std::string& error) {
     }
     if (!validate_palette(m.palette, m.channels.size(), error)) return false;
     if (!m.turbulence.strata.empty()) {
-        if (m.turbulence.structure.present())
-            return fail(error, "turbulence: must not have a structure");
+        if (m.turbulence.structure.present() || m.turbulence.histogram.present())
+            return fail(error, "turbulence: must not have a structure or a value table");
         if (!validate_random_phase(m.turbulence, m.table_size, "turbulence: ", error))
             return false;
         if (m.turbulence.amplitude.size() > kMaxTurbulenceCosines)

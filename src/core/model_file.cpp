@@ -145,6 +145,15 @@ json encode_random_phase(const Channel& ch, size_t& offset, std::string& payload
     return c;
 }
 
+// A value table (eq. M22): {"z_lo", "z_hi", "y": table}, or null when absent.
+json encode_value_table(const ValueTable& t, size_t& offset, std::string& payload) {
+    if (!t.present()) return nullptr;
+    json j = {{"z_lo", t.z_lo}, {"z_hi", t.z_hi}};
+    j["y"] = table_ref(offset, t.y.size());
+    append_floats(payload, t.y);
+    return j;
+}
+
 json encode_structure(const Structure& st, size_t& offset, std::string& payload) {
     json j = {{"proportion", st.proportion},        {"energy", st.energy},
               {"region_fraction", st.region_fraction}, {"blocks_x", st.blocks_x},
@@ -177,6 +186,17 @@ void decode_random_phase(const json& cj, const std::string& w, const std::string
     ch.frequency = get_table(cj, "frequency", w, payload);
 }
 
+ValueTable decode_value_table(const json& j, const std::string& w, const std::string& payload) {
+    ValueTable t;
+    if (j.is_null()) return t;
+    only_keys(j, {"z_lo", "z_hi", "y"}, w);
+    t.z_lo = get_float(j, "z_lo", w);
+    t.z_hi = get_float(j, "z_hi", w);
+    t.y = get_table(j, "y", w, payload);
+    if (t.y.empty()) throw FormatError(w + "value table has no knots (use null)");
+    return t;
+}
+
 Structure decode_structure(const json& j, const std::string& where, const std::string& payload) {
     const std::string w = where + "structure: ";
     only_keys(j, {"proportion", "energy", "region_fraction", "blocks_x", "blocks_y", "cosines",
@@ -207,14 +227,23 @@ std::string encode_model(const Model& m) {
         c["mean"] = ch.mean;
         c["variance"] = ch.variance;
         c["structure"] = encode_structure(ch.structure, offset, payload);
+        // Written only when present: a model analysed with `--histogram off` keeps the bytes (and
+        // the identity) it had before value tables existed.
+        if (ch.histogram.present()) c["histogram"] = encode_value_table(ch.histogram, offset, payload);
         channels.push_back(c);
     }
     json palette = nullptr;
-    if (m.palette.present())
+    if (m.palette.present()) {
         palette = {{"colour", m.palette.colour},       {"variation", m.palette.variation},
                    {"v_min", m.palette.v_min},         {"v_max", m.palette.v_max},
                    {"index_value", m.palette.index_value}, {"threshold", m.palette.threshold},
                    {"share", m.palette.share}};
+        if (!m.palette.coordinate.empty()) {
+            json tables = json::array();
+            for (const ValueTable& t : m.palette.coordinate) tables.push_back(encode_value_table(t, offset, payload));
+            palette["coordinate"] = tables;
+        }
+    }
     json turbulence = m.turbulence.strata.empty()
                           ? json(nullptr)
                           : encode_random_phase(m.turbulence, offset, payload);
@@ -304,20 +333,22 @@ void decode_analysis(const json& h, Model& m) {
 
 Channel decode_channel(const json& cj, size_t c, const std::string& payload) {
     const std::string w = "channel " + std::to_string(c) + ": ";
-    only_keys(cj, {"name", "mean", "variance", "structure", "strata", "amplitude", "frequency"}, w);
+    only_keys(cj, {"name", "mean", "variance", "structure", "strata", "amplitude", "frequency", "histogram"}, w);
     Channel ch;
     ch.name = get_string(cj, "name", w);
     ch.mean = get_float(cj, "mean", w);
     ch.variance = get_float(cj, "variance", w);
     ch.structure = decode_structure(member(cj, "structure", w), w, payload);
     decode_random_phase(cj, w, payload, ch);
+    if (cj.contains("histogram")) ch.histogram = decode_value_table(cj["histogram"], w + "histogram: ", payload);
     return ch;
 }
 
-Palette decode_palette(const json& pj) {
+Palette decode_palette(const json& pj, const std::string& payload) {
     Palette p;
     if (pj.is_null()) return p;
-    only_keys(pj, {"colour", "variation", "v_min", "v_max", "index_value", "threshold", "share"}, "palette: ");
+    only_keys(pj, {"colour", "variation", "v_min", "v_max", "index_value", "threshold", "share", "coordinate"},
+              "palette: ");
     p.colour = get_float_array(pj, "colour", "palette: ");
     p.variation = get_float_array(pj, "variation", "palette: ");
     p.v_min = get_float_array(pj, "v_min", "palette: ");
@@ -326,6 +357,16 @@ Palette decode_palette(const json& pj) {
     p.threshold = get_float_array(pj, "threshold", "palette: ");
     p.share = get_float_array(pj, "share", "palette: ");
     if (p.v_min.empty()) throw FormatError("palette: has no colours (use null)");
+    if (pj.contains("coordinate")) {
+        const json& tables = pj["coordinate"];
+        if (!tables.is_array() || tables.size() != p.v_min.size())
+            throw FormatError("palette: \"coordinate\" is not an array of one table per colour");
+        for (size_t k = 0; k < tables.size(); ++k) {
+            const std::string w = "palette: coordinate " + std::to_string(k) + ": ";
+            if (tables[k].is_null()) throw FormatError(w + "is null");
+            p.coordinate.push_back(decode_value_table(tables[k], w, payload));
+        }
+    }
     return p;
 }
 
@@ -355,7 +396,7 @@ bool decode_model(const std::string& bytes, Model& model, std::string& error) {
         if (!chs.is_array() || chs.empty() || chs.size() > kMaxChannels)
             throw FormatError("header: \"channels\" is not an array of 1 to 4 channels");
         for (size_t c = 0; c < chs.size(); ++c) m.channels.push_back(decode_channel(chs[c], c, payload));
-        m.palette = decode_palette(member(h, "palette", "header: "));
+        m.palette = decode_palette(member(h, "palette", "header: "), payload);
         m.turbulence = decode_turbulence(member(h, "turbulence", "header: "), payload);
     } catch (const nlohmann::json::exception& e) {
         error = std::string("header is not valid JSON: ") + e.what();

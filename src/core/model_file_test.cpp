@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -237,6 +239,45 @@ TEST(ModelIo, ColourModelRoundTripsAndItsPaletteIsValidated) {
     EXPECT_NE(with([](Model& m) { m.palette.v_min[1] = m.palette.v_max[1] + 1; }).find("v_min"),
               std::string::npos);
     EXPECT_NE(with([](Model& m) { m.channels.pop_back(); }).find("2 channels"), std::string::npos);
+}
+
+// Value tables (eq. M22): round-trip in the payload, optional (a --histogram off model has none
+// and keeps its bytes), and validated: knots, domain, order, finiteness, one per palette colour.
+TEST(ModelIo, ValueTablesRoundTripAndAreValidated) {
+    Model a = example_model();
+    ASSERT_TRUE(a.channels[0].histogram.present());
+    Model b;
+    std::string err;
+    ASSERT_TRUE(decode_model(encode_model(a), b, err)) << err;
+    EXPECT_EQ(b.channels[0].histogram.y, a.channels[0].histogram.y);
+    EXPECT_EQ(b.channels[0].histogram.z_lo, a.channels[0].histogram.z_lo);
+    Model plain = a;
+    plain.channels[0].histogram = ValueTable{};
+    EXPECT_EQ(encode_model(plain).find("histogram"), std::string::npos);
+    ASSERT_TRUE(decode_model(encode_model(plain), b, err)) << err;
+    EXPECT_FALSE(b.channels[0].histogram.present());
+    auto with = [&](auto mutate) {
+        Model m = a;
+        mutate(m.channels[0].histogram);
+        return decode_error(encode_model(m));
+    };
+    EXPECT_NE(with([](ValueTable& t) { t.y[10] = t.y[9] - 1; }).find("non-decreasing"), std::string::npos);
+    EXPECT_NE(with([](ValueTable& t) { t.y.resize(1); }).find("knots"), std::string::npos);
+    EXPECT_NE(with([](ValueTable& t) { t.y.resize(5000, t.y.back()); }).find("knots"), std::string::npos);
+    EXPECT_NE(with([](ValueTable& t) { t.z_hi = t.z_lo; }).find("domain"), std::string::npos);
+    EXPECT_NE(with([](ValueTable& t) { t.z_lo = -41; }).find("domain"), std::string::npos);
+    EXPECT_NE(with([](ValueTable& t) { t.y.back() = std::numeric_limits<float>::infinity(); }).find("finite"),
+              std::string::npos);
+    EXPECT_NE(with([](ValueTable& t) { t.y.back() = 2e9f; }).find("finite"), std::string::npos);
+    Model colour;
+    ASSERT_TRUE(analyze(test::palette_texture(64, 3), AnalysisOptions{}, colour, err)) << err;
+    ASSERT_EQ(colour.palette.coordinate.size(), colour.palette.size());
+    Model m = colour;
+    m.palette.coordinate.pop_back();
+    EXPECT_NE(decode_error(encode_model(m)).find("coordinate"), std::string::npos);
+    m = colour;
+    m.channels[0].histogram = a.channels[0].histogram;
+    EXPECT_NE(decode_error(encode_model(m)).find("colour model"), std::string::npos);
 }
 
 TEST(ModelIo, FileErrorsNameThePath) {

@@ -10,6 +10,8 @@
 #include "engine/palette_kernels.h"
 #include "core/window.h"
 #include "engine/tile.h"
+#include "eval/palette_eval.h"
+#include "eval/value_table.h"
 
 namespace lrp {
 
@@ -21,6 +23,12 @@ void write_tile(const Model& model, const View& view, TileScratch& s, int tw, in
                 size_t out_stride) {
     const uint32_t nc = view_channels(model, view), colours = model.output_channels();
     const EvalPlan& plan = view.plan;
+    const CoordinateLookups coordinate = model.palette.present() ? coordinate_lookups(model, plan) : CoordinateLookups{};
+    // Eq. M22 (M23 under a footprint): each grey channel through its value table, if any.
+    ValueLookup table[kMaxChannels];
+    bool mapped[kMaxChannels] = {};
+    for (uint32_t c = 0; !model.palette.present() && c < colours; ++c)
+        if (const ValueTable* t = output_table(model, plan, c)) table[c] = value_lookup(*t), mapped[c] = true;
     for (int r = 0; r < th; ++r) {
         const size_t row = size_t(r) * stride;
         float* o = out + size_t(r) * out_stride;
@@ -31,20 +39,30 @@ void write_tile(const Model& model, const View& view, TileScratch& s, int tw, in
             for (int k = 0; k < tw; ++k)
                 s.index[k] = model.channels[0].mean + s.plane[0][row + k],
                 s.coord[k] = model.channels[1].mean + s.plane[1][row + k];
-            expected_palette_colours(model.palette, tw, s.index.data(), s.coord.data(), plan.residual_variance[0],
-                                     plan.residual_variance[1], s.red.data(), s.green.data(), s.blue.data());
+            expected_palette_colours(model.palette, coordinate, tw, s.index.data(), s.coord.data(),
+                                     plan.residual_variance[0], plan.residual_variance[1], s.red.data(),
+                                     s.green.data(), s.blue.data());
             for (int k = 0; k < tw; ++k) o[size_t(k) * nc] = s.red[k], o[size_t(k) * nc + 1] = s.green[k],
                                          o[size_t(k) * nc + 2] = s.blue[k];
         } else {
-            for (int k = 0; k < tw; ++k)
-                for (uint32_t c = 0; c < colours; ++c) o[size_t(k) * nc + c] = model.channels[c].mean + s.plane[c][row + k];
+            for (uint32_t c = 0; c < colours; ++c) {
+                const float mean = model.channels[c].mean, *plane = &s.plane[c][row];
+                if (mapped[c])
+                    for (int k = 0; k < tw; ++k) o[size_t(k) * nc + c] = table_value(table[c], mean + plane[k]);
+                else
+                    for (int k = 0; k < tw; ++k) o[size_t(k) * nc + c] = mean + plane[k];
+            }
         }
         if (!view.aovs.height && !view.aovs.gradient) continue;
-        // The height is channel 0 (grey: the value; colour: the index I).
+        // The height is channel 0 (grey: the value; colour: the index I), the gradient its
+        // analytic one, through the value table's slope where there is one (chain rule).
         for (int k = 0; k < tw; ++k) {
             float* a = o + size_t(k) * nc + colours;
-            if (view.aovs.height) *a++ = model.channels[0].mean + s.plane[0][row + k];
-            if (view.aovs.gradient) a[0] = s.plane_x[row + k], a[1] = s.plane_y[row + k];
+            const float value = model.channels[0].mean + s.plane[0][row + k];
+            float slope = 1.0f;
+            const float height = mapped[0] ? table_value(table[0], value, &slope) : value;
+            if (view.aovs.height) *a++ = height;
+            if (view.aovs.gradient) a[0] = slope * s.plane_x[row + k], a[1] = slope * s.plane_y[row + k];
         }
     }
 }

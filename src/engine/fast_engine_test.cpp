@@ -5,21 +5,31 @@
 #include <tbb/task_arena.h>
 
 #include <cmath>
+#include <ostream>
 #include <cstdio>
 #include <thread>
 #include <vector>
 
 #include <lrp/analysis.h>
+#include "eval/value_table.h"
 #include "synthetic.h"
 
 namespace lrp {
 namespace {
 
+// `histogram`: a grey model with its value table (eq. M22). The engines are compared on the
+// Gaussian values (the model without its table), and the model's output must be, bit for bit,
+// the table applied to them: the gradient through the table's slope amplifies the engines'
+// float differences by the table's curvature, which says nothing about the engines.
 struct Case {
     const char* name;
     bool colour;
     double r;
+    bool histogram = false;
 };
+// gtest prints a parameter in the test's description: its name, not its bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 
 double sigma_of(const Model& m) {
     double v = 0;
@@ -38,9 +48,13 @@ TEST_P(FastEngine, MatchesTheReferenceOnEveryLayer) {
                               : test::filtered_noise(128, 6, 0.3, 0.08, test::oriented_bandpass);
     AnalysisOptions opt;
     opt.structure = c.r;
-    Model m;
+    opt.histogram = c.histogram || c.colour;
+    Model mapped;
     std::string err;
-    ASSERT_TRUE(analyze(im, opt, m, err)) << err;
+    ASSERT_TRUE(analyze(im, opt, mapped, err)) << err;
+    Model m = mapped;
+    if (!c.colour) m.channels[0].histogram = ValueTable{};
+    ASSERT_EQ(mapped.channels[0].histogram.present(), c.histogram);
     const uint32_t colours = m.output_channels();
     const double tol = 1e-4 * sigma_of(m);
     // Point samples at 0.75 texture units per pixel, and prefiltered coarse views (MIP levels,
@@ -60,6 +74,21 @@ TEST_P(FastEngine, MatchesTheReferenceOnEveryLayer) {
                 std::vector<float> ref(size_t(w) * h * nc), fast(ref.size());
                 render_reference(m, v, 0, 0, w, h, ref.data());
                 render_fast(m, v, 0, 0, w, h, fast.data());
+                if (c.histogram) {
+                    View vm = v;
+                    vm.plan = prepare_eval(mapped, v.plan.params);
+                    std::vector<float> out(fast.size());
+                    render_fast(mapped, vm, 0, 0, w, h, out.data());
+                    const ValueLookup t = value_lookup(*output_table(mapped, vm.plan, 0));
+                    for (size_t p = 0; p < size_t(w) * h; ++p) {
+                        float slope;
+                        const float value = table_value(t, fast[p * nc], &slope);
+                        ASSERT_EQ(out[p * nc], value) << p;
+                        ASSERT_EQ(out[p * nc + 1], table_value(t, fast[p * nc + 1])) << p;
+                        ASSERT_EQ(out[p * nc + 2], slope * fast[p * nc + 2]) << p;
+                        ASSERT_EQ(out[p * nc + 3], slope * fast[p * nc + 3]) << p;
+                    }
+                }
                 double worst = 0, worst_height = 0, worst_gradient = 0, g2 = 0;
                 size_t mismatched_colours = 0;
                 for (size_t p = 0; p < size_t(w) * h; ++p) {
@@ -93,7 +122,7 @@ TEST_P(FastEngine, MatchesTheReferenceOnEveryLayer) {
 
 INSTANTIATE_TEST_SUITE_P(Models, FastEngine,
                          ::testing::Values(Case{"grey_r0", false, 0.0}, Case{"grey_r03", false, 0.3},
-                                           Case{"colour_r03", true, 0.3}),
+                                           Case{"grey_hist_r03", false, 0.3, true}, Case{"colour_r03", true, 0.3}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 TEST(FastEngineDeterminism, RegionEqualsCropAtAnyThreadCountAndTile) {

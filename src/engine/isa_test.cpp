@@ -75,34 +75,47 @@ TEST(Isa, EveryPathRendersTheSameBits) {
 }
 
 // The row kernels (engine/palette_kernels.h) equal the scalar palette functions (eval) bit for
-// bit on every path, for rows of any length and offset.
+// bit on every path, for rows of any length and offset, with the coordinate clamped (no value
+// tables) and through its value tables (eq. M22; smoothed under a footprint, M23).
 TEST(Isa, PaletteRowsEqualTheScalarTwins) {
-    AnalysisOptions opt;
-    opt.structure = 0;
-    Model m;
-    std::string err;
-    ASSERT_TRUE(analyze(test::palette_texture(96, 7), opt, m, err)) << err;
-    const Palette& p = m.palette;
-    std::mt19937 rng(8);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    const int n = 2000;
-    std::vector<float> is(n), vs(n), r(n), g(n), b(n);
-    for (int k = 0; k < n; ++k) is[k] = float(-1.5 + 3 * u(rng)), vs[k] = float(-4 + 8 * u(rng));
-    for (Isa isa : {Isa::Sse2, Isa::Avx2, Isa::Avx512}) {
-        if (!set_kernel_isa(isa, err)) continue;
-        for (auto [vi, vv] : {std::pair<float, float>{0.0f, 0.0f}, {0.07f, 0.4f}, {0.0f, 0.3f}, {0.2f, 0.0f}})
-            for (int len : {1, 5, 16, 37, n / 2}) {
-                expected_palette_colours(p, len, is.data() + len, vs.data() + len, vi, vv, r.data(), g.data(), b.data());
-                for (int k = 0; k < len; ++k) {
-                    float rgb[3];
-                    expected_palette_colour(p, is[len + k], vs[len + k], vi, vv, rgb);
-                    ASSERT_EQ(rgb[0], r[k]) << isa_name(isa);
-                    ASSERT_EQ(rgb[1], g[k]);
-                    ASSERT_EQ(rgb[2], b[k]);
+    for (bool tables : {false, true}) {
+        AnalysisOptions opt;
+        opt.structure = 0;
+        opt.histogram = tables;
+        Model m;
+        std::string err;
+        ASSERT_TRUE(analyze(test::palette_texture(96, 7), opt, m, err)) << err;
+        ASSERT_EQ(m.palette.coordinate.empty(), !tables);
+        const Palette& p = m.palette;
+        std::mt19937 rng(8);
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        const int n = 2000;
+        std::vector<float> is(n), vs(n), r(n), g(n), b(n);
+        for (int k = 0; k < n; ++k) is[k] = float(-1.5 + 3 * u(rng)), vs[k] = float(-4 + 8 * u(rng));
+        for (Isa isa : {Isa::Sse2, Isa::Avx2, Isa::Avx512}) {
+            if (!set_kernel_isa(isa, err)) continue;
+            for (auto [vi, vv] : {std::pair<float, float>{0.0f, 0.0f}, {0.07f, 0.4f}, {0.0f, 0.3f}, {0.2f, 0.0f}})
+                for (int len : {1, 5, 16, 37, n / 2}) {
+                    // The lookups a view with this residual variance on v reads.
+                    EvalPlan plan;
+                    std::vector<ValueTable> smoothed;
+                    for (const ValueTable& t : p.coordinate) smoothed.push_back(smoothed_value_table(t, vv));
+                    if (tables && vv > 0) plan.coordinate_tables = std::make_shared<std::vector<ValueTable>>(smoothed);
+                    const CoordinateLookups lookups = coordinate_lookups(m, plan);
+                    ASSERT_EQ(lookups.present, tables);
+                    expected_palette_colours(p, lookups, len, is.data() + len, vs.data() + len, vi, vv, r.data(), g.data(),
+                                             b.data());
+                    for (int k = 0; k < len; ++k) {
+                        float rgb[3];
+                        expected_palette_colour(p, lookups, is[len + k], vs[len + k], vi, vv, rgb);
+                        ASSERT_EQ(rgb[0], r[k]) << isa_name(isa) << " tables " << tables;
+                        ASSERT_EQ(rgb[1], g[k]);
+                        ASSERT_EQ(rgb[2], b[k]);
+                    }
                 }
-            }
+        }
+        set_kernel_isa(best_isa(), err);
     }
-    set_kernel_isa(best_isa(), err);
 }
 
 }  // namespace

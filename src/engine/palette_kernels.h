@@ -6,11 +6,14 @@
 
 #include <lrp/model.h>
 
+#include "eval/palette_math.h"
+
 namespace lrp {
 
 // For pixels c < n (index[c], coord[c]) into the colour planes r, g, b: the colour (eq. M16)
-// when both variances are 0, else the expected colour (eq. M18).
-void expected_palette_colours(const Palette& palette, int n, const float* index, const float* coord, float var_i,
-                              float var_v, float* r, float* g, float* b);
+// when both variances are 0, else the expected colour (eq. M18); `tables` as for
+// expected_palette_colour() (src/eval/palette_eval.h).
+void expected_palette_colours(const Palette& palette, const CoordinateLookups& tables, int n, const float* index,
+                              const float* coord, float var_i, float var_v, float* r, float* g, float* b);
 
 }  // namespace lrp

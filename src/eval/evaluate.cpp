@@ -7,6 +7,7 @@
 #include "eval/palette_eval.h"
 #include "eval/random_phase.h"
 #include "eval/structure_value.h"
+#include "eval/value_table.h"
 
 namespace lrp {
 
@@ -44,13 +45,19 @@ void evaluate(const Model& model, const EvalPlan& plan, double x, double y, floa
         const float i = evaluate_channel(model, plan, 0, x, y, height ? g : nullptr);
         const float v = evaluate_channel(model, plan, 1, x, y);
         // Prefiltered: the expected colour under the variance the footprint removed (M18).
-        expected_palette_colour(model.palette, i, v, plan.residual_variance[0], plan.residual_variance[1], out);
+        expected_palette_colour(model.palette, coordinate_lookups(model, plan), i, v, plan.residual_variance[0],
+                                plan.residual_variance[1], out);
         if (height) *height = {i, g[0], g[1]};
         return;
     }
     for (uint32_t c = 0; c < model.channels.size(); ++c) {
-        out[c] = evaluate_channel(model, plan, c, x, y, height && c == 0 ? g : nullptr);
-        if (height && c == 0) *height = {out[0], g[0], g[1]};
+        const bool with_gradient = height && c == 0;
+        const float value = evaluate_channel(model, plan, c, x, y, with_gradient ? g : nullptr);
+        const ValueTable* table = output_table(model, plan, c);
+        float slope = 1.0f;
+        // Eq. M22: the Gaussian value through the example's distribution (M23 under a footprint).
+        out[c] = table ? table_value(value_lookup(*table), value, &slope) : value;
+        if (with_gradient) *height = {out[0], slope * g[0], slope * g[1]};
     }
 }
 

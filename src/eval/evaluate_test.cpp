@@ -5,9 +5,11 @@
 #include <tbb/task_arena.h>
 
 #include <cmath>
+#include <ostream>
 
 #include <lrp/analysis.h>
 #include <lrp/evaluate.h>
+#include "eval/value_table.h"
 #include "synthetic.h"
 
 namespace lrp {
@@ -99,17 +101,27 @@ TEST(Render, RegionEqualsCropAtAnyThreadCount) {
 // Eq. M21: the analytic gradient of the height against central differences of the reference's
 // value, every layer, point-sampled and prefiltered (1, 3, 12, 40 texture units), with and
 // without turbulence, grey and colour (the index channel): relative RMS error within 1e-3.
+// `histogram`: the value goes through its value table (eq. M22). The central differences are
+// taken on models without one (grey) or where the height does not go through one (the colour
+// model's index): a table's cubic pieces have second derivatives that jump at its knots, which
+// the differences' error does not resolve at any step float rounding allows. The chain rule
+// through the table is tested exactly (GradientChain below), and the table's slope against its
+// own differences (src/eval/value_table_test.cpp).
 struct GradientCase {
     const char* name;
     bool colour;
     double r;
+    bool histogram;
 };
+// gtest prints a parameter in the test's description: its name, not its bytes.
+void PrintTo(const GradientCase& c, std::ostream* os) { *os << c.name; }
+
 class Gradient : public ::testing::TestWithParam<GradientCase> {};
 
 Model gradient_model(const GradientCase& c) {
     return test::analysed(c.colour ? test::palette_texture(96, 3)
                                    : test::filtered_noise(96, 4, 0.3, 0.08, test::oriented_bandpass),
-                          c.r);
+                          c.r, c.histogram);
 }
 
 TEST_P(Gradient, MatchesCentralDifferences) {
@@ -133,12 +145,16 @@ TEST_P(Gradient, MatchesCentralDifferences) {
                     float alone[3];
                     evaluate(m, plan, x, y, alone);
                     for (uint32_t k = 0; k < m.output_channels(); ++k) ASSERT_EQ(alone[k], out[k]);
-                    evaluate(m, plan, x + h, y, out, &xp);
-                    evaluate(m, plan, x - h, y, out, &xm);
-                    evaluate(m, plan, x, y + h, out, &yp);
-                    evaluate(m, plan, x, y - h, out, &ym);
-                    const double dx = (double(xp.height) - xm.height) / (2 * h);
-                    const double dy = (double(yp.height) - ym.height) / (2 * h);
+                    auto differences = [&](double step, double& dx, double& dy) {
+                        evaluate(m, plan, x + step, y, out, &xp);
+                        evaluate(m, plan, x - step, y, out, &xm);
+                        evaluate(m, plan, x, y + step, out, &yp);
+                        evaluate(m, plan, x, y - step, out, &ym);
+                        dx = (double(xp.height) - xm.height) / (2 * step);
+                        dy = (double(yp.height) - ym.height) / (2 * step);
+                    };
+                    double dx, dy;
+                    differences(h, dx, dy);
                     err2 += (s.dx - dx) * (s.dx - dx) + (s.dy - dy) * (s.dy - dy);
                     ref2 += double(s.dx) * s.dx + double(s.dy) * s.dy;
                 }
@@ -155,8 +171,10 @@ TEST_P(Gradient, MatchesCentralDifferences) {
             }
 }
 
-// The height of a grey model is its value; of a colour model, its index channel.
-TEST_P(Gradient, HeightIsTheValueOrTheIndex) {
+// The height of a grey model is its value (through its value table, with the chain rule); of a
+// colour model, its index channel.
+class GradientChain : public ::testing::TestWithParam<GradientCase> {};
+TEST_P(GradientChain, HeightIsTheValueOrTheIndex) {
     const GradientCase& c = GetParam();
     const Model m = gradient_model(c);
     const EvalPlan plan = prepare_eval(m, EvalParams{2});
@@ -165,7 +183,16 @@ TEST_P(Gradient, HeightIsTheValueOrTheIndex) {
         float out[3], g[2];
         HeightSample s;
         evaluate(m, plan, x, y, out, &s);
-        EXPECT_EQ(s.height, evaluate_channel(m, plan, 0, x, y, g));
+        const float value = evaluate_channel(m, plan, 0, x, y, g);
+        if (const ValueTable* t = c.colour ? nullptr : output_table(m, plan, 0)) {
+            // Eq. M22 and the chain rule: the table's value and slope at the channel's value.
+            float slope;
+            EXPECT_EQ(s.height, table_value(value_lookup(*t), value, &slope));
+            EXPECT_EQ(s.dx, slope * g[0]);
+            EXPECT_EQ(s.dy, slope * g[1]);
+            continue;
+        }
+        EXPECT_EQ(s.height, value);
         EXPECT_EQ(s.dx, g[0]);
         EXPECT_EQ(s.dy, g[1]);
         if (!c.colour) {
@@ -175,8 +202,15 @@ TEST_P(Gradient, HeightIsTheValueOrTheIndex) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, Gradient,
-                         ::testing::Values(GradientCase{"grey_r0", false, 0.0}, GradientCase{"grey_r03", false, 0.3},
-                                           GradientCase{"colour", true, 0.3}),
+                         ::testing::Values(GradientCase{"grey_r0", false, 0.0, false},
+                                           GradientCase{"grey_r03", false, 0.3, false},
+                                           GradientCase{"colour", true, 0.3, true}),
+                         [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Models, GradientChain,
+                         ::testing::Values(GradientCase{"grey_r0", false, 0.0, false},
+                                           GradientCase{"grey_hist_r0", false, 0.0, true},
+                                           GradientCase{"grey_hist_r03", false, 0.3, true},
+                                           GradientCase{"colour", true, 0.3, true}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // Eq. M20: no filter for pixels at most one texture unit wide; beyond, the variance a box of s

@@ -36,19 +36,19 @@ TEST(PaletteEval, ExpectedPaletteColourIsTheMonteCarloMean) {
                                 std::array<float, 4>{0.9f, 2.5f, 0.01f, 0.0f},
                                 std::array<float, 4>{0.0f, 0.0f, 0.0f, 0.5f}}) {
         float e[3];
-        expected_palette_colour(m.palette, i, v, vi, vv, e);
+        expected_palette_colour(m.palette, CoordinateLookups{}, i, v, vi, vv, e);
         double acc[3] = {0, 0, 0};
         const int n = 400000;
         for (int k = 0; k < n; ++k) {
             float rgb[3];
-            palette_colour(m.palette, float(i + std::sqrt(vi) * g(rng)), float(v + std::sqrt(vv) * g(rng)), rgb);
+            palette_colour(m.palette, CoordinateLookups{}, float(i + std::sqrt(vi) * g(rng)), float(v + std::sqrt(vv) * g(rng)), rgb);
             for (int c = 0; c < 3; ++c) acc[c] += rgb[c];
         }
         for (int c = 0; c < 3; ++c) EXPECT_NEAR(e[c], acc[c] / n, 2e-3) << i << " " << v << " " << c;
     }
     float a[3], b[3];
-    palette_colour(m.palette, 0.2f, 0.4f, a);
-    expected_palette_colour(m.palette, 0.2f, 0.4f, 0.0f, 0.0f, b);
+    palette_colour(m.palette, CoordinateLookups{}, 0.2f, 0.4f, a);
+    expected_palette_colour(m.palette, CoordinateLookups{}, 0.2f, 0.4f, 0.0f, 0.0f, b);
     for (int c = 0; c < 3; ++c) EXPECT_EQ(a[c], b[c]);
 }
 
@@ -79,7 +79,7 @@ TEST(PaletteEval, ExpectedPaletteColourMatchesTheDoubleClosedForm) {
             for (int j = 0; j < 3; ++j) acc[j] += share * (p.colour[3 * c + j] + e * p.variation[3 * c + j]);
         }
         float rgb[3];
-        expected_palette_colour(p, is[k], vs[k], vi, vv, rgb);
+        expected_palette_colour(p, CoordinateLookups{}, is[k], vs[k], vi, vv, rgb);
         for (int j = 0; j < 3; ++j) worst = std::max(worst, std::fabs(rgb[j] - acc[j]));
     }
     std::printf("[prefilter] expected colour, float vs double closed form: max difference %.3g\n", worst);

@@ -10,6 +10,8 @@
 
 #include <lrp/model.h>
 
+#include "eval/value_table.h"
+
 namespace lrp {
 
 // exp(-e) for e >= 0 in float, exactly 0 above e = 80 (exp(-80) = 1.8e-35: no subnormal ever
@@ -55,26 +57,49 @@ struct PaletteSpread {
 // palette's bounds sits within 1e-30 of a texel value that matters.
 constexpr float kTinyVariance = 1e-30f;
 
+// The coordinate tables of a palette as one view reads them (eqs. M22, M23): per colour, the
+// model's table, or its expectation under the view's residual variance; none (`present` false)
+// for a model without them, whose coordinate is clamped instead.
+struct CoordinateLookups {
+    bool present = false;
+    ValueLookup k[kMaxPaletteColours];
+};
+
 // Colour k of a palette of `colours`, as the expectation reads it.
 struct PaletteEntry {
     bool last;          // the brightest colour: no threshold above it
     float t, lo, hi;    // threshold t_k (unused when last), v_min_k, v_max_k
     float d[3], v[3];   // D_k, V_k
+    ValueLookup table;  // the coordinate's table, when the palette has them
 };
-inline PaletteEntry palette_entry(const Palette& p, uint32_t k, uint32_t colours) {
+inline PaletteEntry palette_entry(const Palette& p, const CoordinateLookups& tables, uint32_t k, uint32_t colours) {
     PaletteEntry e;
     e.last = k + 1 == colours;
     e.t = e.last ? 0.0f : p.threshold[k], e.lo = p.v_min[k], e.hi = p.v_max[k];
     for (int j = 0; j < 3; ++j) e.d[j] = p.colour[3 * k + j], e.v[j] = p.variation[3 * k + j];
+    if (tables.present) e.table = tables.k[k];
     return e;
+}
+
+// The coordinate colour k shows (eq. M16, or M22 with a table): table(v), else clamp(v, lo, hi).
+template <bool kTable>
+__attribute__((always_inline)) inline float palette_coordinate(const PaletteEntry& c, float v) {
+    if constexpr (kTable) {
+        return table_value(c.table, v);
+    } else {
+        const float up = v < c.lo ? c.lo : v;
+        return c.hi < up ? c.hi : up;  // std::min(std::max(v, lo), hi)
+    }
 }
 
 // Colour k's share of a texel and its expected colour (eq. M18), added to acc0..2: the index
 // I ~ N(i, s_I^2) falls in (t_(k-1), t_k] with probability P_k = Phi(t_k) - Phi(t_(k-1)) (colour k
 // shows there: palette_colour counts thresholds below I), and the coordinate v ~ N(v, s_v^2)
 // clamped to [v_min_k, v_max_k] has the mean
-//   E[clamp(v, a, b)] = a Phi(za) + b (1 - Phi(zb)) + v (Phi(zb) - Phi(za)) + s (phi(za) - phi(zb)).
+//   E[clamp(v, a, b)] = a Phi(za) + b (1 - Phi(zb)) + v (Phi(zb) - Phi(za)) + s (phi(za) - phi(zb)),
+// or with a coordinate table (kTable) the expectation that table already holds (eq. M23).
 // `below` carries Phi(t_(k-1)) from one colour to the next (0 before the first).
+template <bool kTable>
 __attribute__((always_inline)) inline void expected_colour_term(const PaletteEntry& c, const PaletteSpread& q,
                                                                 float i, float v, float& below, float& acc0,
                                                                 float& acc1, float& acc2) {
@@ -83,10 +108,15 @@ __attribute__((always_inline)) inline void expected_colour_term(const PaletteEnt
     upto = c.last ? 1.0f : upto;
     const float gain = upto - below, share = gain > 0.0f ? gain : 0.0f;
     below = upto > below ? upto : below;
-    float ca, pa, cb, pb;
-    normal_cdf_pdf((c.lo - v) * q.inv_sd_v, ca, pa);
-    normal_cdf_pdf((c.hi - v) * q.inv_sd_v, cb, pb);
-    const float e = c.lo * ca + c.hi * (1.0f - cb) + v * (cb - ca) + q.sd_v * (pa - pb);
+    float e;
+    if constexpr (kTable) {
+        e = table_value(c.table, v);
+    } else {
+        float ca, pa, cb, pb;
+        normal_cdf_pdf((c.lo - v) * q.inv_sd_v, ca, pa);
+        normal_cdf_pdf((c.hi - v) * q.inv_sd_v, cb, pb);
+        e = c.lo * ca + c.hi * (1.0f - cb) + v * (cb - ca) + q.sd_v * (pa - pb);
+    }
     acc0 = acc0 + share * (c.d[0] + e * c.v[0]);
     acc1 = acc1 + share * (c.d[1] + e * c.v[1]);
     acc2 = acc2 + share * (c.d[2] + e * c.v[2]);

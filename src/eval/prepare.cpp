@@ -6,6 +6,7 @@
 
 #include "eval/prefilter.h"
 #include "eval/structure_table.h"
+#include "eval/value_table.h"
 
 namespace lrp {
 
@@ -53,12 +54,15 @@ std::vector<EvalPlan> prepare_evals(const Model& model, const EvalParams& base,
     for (size_t f = 0; f < footprints.size(); ++f) out[f].params = base, out[f].params.footprint = footprints[f];
     if (base.layer != Layer::Noise)
         for (uint32_t c = 0; c < channels; ++c) prepare_structure(model, c, base, footprints, out);
-    // Only a palette needs the residual variance (a grey texel is linear in the channel: its
-    // filtered value already is the expectation); skipping it keeps opening a grey view cheap.
+    // Only a palette or a value table needs the residual variance (without them a texel is
+    // linear in the channel: its filtered value already is the expectation); skipping it keeps
+    // opening such a view cheap.
     const bool palette = model.palette.present();
+    bool nonlinear[kMaxChannels] = {};
+    for (uint32_t c = 0; c < channels; ++c) nonlinear[c] = palette || model.channels[c].histogram.present();
     double unfiltered[kMaxChannels] = {};
-    for (uint32_t c = 0; palette && c < channels; ++c)
-        if (model.channels[c].structure.present())
+    for (uint32_t c = 0; c < channels; ++c)
+        if (nonlinear[c] && model.channels[c].structure.present())
             unfiltered[c] = structure_variance(model, model.channels[c].structure, Footprint{});
     for (EvalPlan& p : out) {
         const Footprint fp = p.params.footprint;
@@ -70,8 +74,20 @@ std::vector<EvalPlan> prepare_evals(const Model& model, const EvalParams& base,
                 if (stratum_skipped(model, ch, ch.strata[s], fp, *kt)) p.skipped_strata[c] |= uint64_t(1) << s;
             p.entry_attenuation[c] = std::move(kt);
         }
-        for (uint32_t c = 0; palette && c < channels; ++c)
+        for (uint32_t c = 0; c < channels; ++c) {
+            if (!nonlinear[c]) continue;
             p.residual_variance[c] = float(residual_variance(model, c, p, unfiltered[c]));
+            // Eq. M23: the output is the table's expectation under what the footprint removed.
+            const ValueTable& t = model.channels[c].histogram;
+            if (t.present() && p.residual_variance[c] > 0.0f)
+                p.value_table[c] = std::make_shared<const ValueTable>(smoothed_value_table(t, p.residual_variance[c]));
+        }
+        if (palette && !model.palette.coordinate.empty() && p.residual_variance[1] > 0.0f) {
+            auto tables = std::make_shared<std::vector<ValueTable>>();
+            for (const ValueTable& t : model.palette.coordinate)
+                tables->push_back(smoothed_value_table(t, p.residual_variance[1]));
+            p.coordinate_tables = std::move(tables);
+        }
     }
     return out;
 }

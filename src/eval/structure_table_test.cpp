@@ -192,7 +192,7 @@ TEST(StructureTable, ShiftedStructureUnderCoarseFootprintsIsLeftOut) {
     // The value: the mean, then the expected palette colour under the whole variance.
     float rgb[3], expected[3];
     evaluate(m, all, 123.4, -567.8, rgb);
-    expected_palette_colour(m.palette, m.channels[0].mean, m.channels[1].mean, all.residual_variance[0],
+    expected_palette_colour(m.palette, coordinate_lookups(m, all), m.channels[0].mean, m.channels[1].mean, all.residual_variance[0],
                             all.residual_variance[1], expected);
     for (int k = 0; k < 3; ++k) EXPECT_EQ(rgb[k], expected[k]);
 }

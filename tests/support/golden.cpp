@@ -29,7 +29,8 @@ double coordinate(uint32_t index, uint32_t stream) {
 }  // namespace
 
 const std::vector<std::string>& golden_models() {
-    static const std::vector<std::string> names = {"grey_r0", "grey_r03_turbulence", "colour_r03"};
+    static const std::vector<std::string> names = {"grey_r0", "grey_r03_turbulence", "colour_r03",
+                                                   "grey_hist_r03", "colour_hist_r03"};
     return names;
 }
 

@@ -146,9 +146,10 @@ Image spot_noise(const Image& input, int n, uint32_t seed) {
     return out;
 }
 
-Model analysed(const Image& image, double r) {
+Model analysed(const Image& image, double r, bool histogram) {
     AnalysisOptions opt;
     opt.structure = r;
+    opt.histogram = histogram;
     Model m;
     std::string err;
     EXPECT_TRUE(analyze(image, opt, m, err)) << err;

@@ -36,6 +36,6 @@ Image spot_noise(const Image& input, int n, uint32_t seed);
 
 // `image` analysed with the default options but structure r (a failed analysis fails the calling
 // test and returns an empty model).
-Model analysed(const Image& image, double r);
+Model analysed(const Image& image, double r, bool histogram = true);
 
 }  // namespace lrp::test

@@ -21,6 +21,12 @@ struct AnalysisOptions {
     double structure = 0.3;    // r in [0, 1]: share of the energy whose phases are kept
     uint32_t colors = 5;       // K: dominant colours of a colour example (supplement section 2)
     bool grey = false;         // analyse a colour example's luminance only
+    // Keep the example's value distribution (eq. M22): analyse the Gaussianised example and
+    // store the table that maps the synthesised values back; false: Gaussian output.
+    bool histogram = true;
+    // Size budget of the model, KB (r < 1): the structure's blocks stop subdividing before the
+    // model would exceed it (and never go below 16 px); at r = 1 it is not applied.
+    double max_kb = 64.0;
     std::string source;        // example's file name, recorded in the model
 };
 
@@ -29,14 +35,17 @@ constexpr uint32_t kMaxCosines = kMaxModelCosines;
 constexpr uint32_t kMaxStrata = 16;
 constexpr int kMinInputSide = 16;
 constexpr uint32_t kMaxColors = 16;
+constexpr double kMaxBudgetKb = 1.0e6;
 
 // Analyses `image` (scene-linear). One channel, or RGB with R = G = B everywhere, or `grey`:
 // a luminance (Rec. 709) model with one channel. Otherwise (3 or more channels; beyond RGB
 // ignored) a colour model: a palette of at most K colours and two channels, I and v
 // (docs/method.md, section 13). Requires both sides >= 16, finite pixels and non-zero variance.
 // On success fills `model` (which then validates) and returns true, and `note` (if given)
-// receives a remark such as a reduced K; otherwise returns false with `error` set to one sentence.
+// receives a remark such as a reduced K, and `budget` (if given) the model's size against
+// options.max_kb and what the budget gave up (a structure that stopped before its error goal);
+// otherwise returns false with `error` set to one sentence.
 bool analyze(const Image& image, const AnalysisOptions& options, Model& model, std::string& error,
-             std::string* note = nullptr);
+             std::string* note = nullptr, std::string* budget = nullptr);
 
 }  // namespace lrp

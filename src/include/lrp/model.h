@@ -32,6 +32,8 @@ constexpr uint32_t kMaxTableSize = 1024;  // pre-sampled frequencies per cosine
 // ~1e5, and with this bound no sum or square of a pixel's terms overflows a float (fuzzing found
 // a valid-looking amplitude of 4e30 that made filtered colours NaN).
 constexpr float kMaxValue = 1.0e9f;
+// Colours a palette may have.
+constexpr uint32_t kMaxPaletteColours = 16;
 // Channel names are EXR channel names: 1..kMaxChannelName printable ASCII bytes, unique.
 constexpr size_t kMaxChannelName = 32;
 
@@ -65,7 +67,23 @@ struct Structure {
     size_t block_count() const { return size_t(blocks_x) * blocks_y; }
 };
 
-// One scalar channel: mean + structure + random-phase noise.
+// A monotone map from the Gaussian space a channel is synthesised in to the example's values
+// (docs/method.md, section 18, eq. M22): the value at z interpolates y (monotone cubic) at
+// y.size() knots evenly spaced on [z_lo, z_hi], and is y.front() / y.back() beyond. Empty: the
+// identity (a model analysed with `--histogram off`).
+struct ValueTable {
+    float z_lo = 0, z_hi = 0;
+    std::vector<float> y;
+
+    bool present() const { return !y.empty(); }
+};
+// Knots of the tables `analyze` makes, and the most a table may have (validate_model).
+constexpr uint32_t kValueTableKnots = 256;
+constexpr uint32_t kMaxValueTableKnots = 4096;
+// Largest |z| of a table's domain: Phi(-40) is far below any share of pixels.
+constexpr float kMaxValueTableZ = 40.0f;
+
+// One scalar channel: mean + structure + random-phase noise, mapped through `histogram`.
 struct Channel {
     std::string name;                // "Y" for luminance
     float mean = 0;                  // added to the noise: the input's mean, scene-linear
@@ -76,6 +94,9 @@ struct Channel {
     // Per cosine, `table_size` pre-sampled frequencies (fx, fy) in cycles per texture unit,
     // drawn in proportion to the PSD inside the sub-stratum: frequency[(k * table_size + m) * 2].
     std::vector<float> frequency;
+    // The example's value distribution (eq. M22): the output is histogram(mean + noise). Grey
+    // channels only; a palette's coordinate has one table per colour instead.
+    ValueTable histogram;
 };
 
 // The principal-variation colour space (supplement section 2; Vanhoey et al. 2013): K dominant
@@ -88,6 +109,9 @@ struct Palette {
     std::vector<float> index_value;   // K: I(k), the value the index channel takes for colour k
     std::vector<float> threshold;     // K - 1: colour k where threshold[k-1] < I <= threshold[k]
     std::vector<float> share;         // K: the share of the example's pixels in cluster k
+    // K tables (eq. M22): colour k shows D_k + coordinate[k](v) V_k, v synthesised Gaussian;
+    // empty: D_k + clamp(v, v_min_k, v_max_k) V_k (`--histogram off`).
+    std::vector<ValueTable> coordinate;
 
     size_t size() const { return v_min.size(); }
     bool present() const { return !v_min.empty(); }

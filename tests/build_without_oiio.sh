@@ -7,7 +7,10 @@ set -euo pipefail
 source="$1" python="$2"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-cmake -S "$source" -B "$tmp" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLRP_WITH_OIIO=OFF \
+# -O1: this checks that the layers build and their tests pass without OpenImageIO, not their
+# speed, and compiles in about half the time of -O3.
+cmake -S "$source" -B "$tmp" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g0" \
+      -DLRP_WITH_OIIO=OFF \
       -DPython3_EXECUTABLE="$python" > "$tmp/configure.log" || { cat "$tmp/configure.log"; exit 1; }
 if grep -qE "^(OIIO|OpenImageIO)[A-Za-z_]*:" "$tmp/CMakeCache.txt"; then
   echo "build_without_oiio: the configuration looked for OpenImageIO"; exit 1

@@ -155,7 +155,7 @@ TEST(PaletteModel, IndexAndCoordinateKeepTheirSpectra) {
     std::string err;
     ASSERT_TRUE(analyze(example, opt, m, err)) << err;
     PaletteSplit split = split_palette(example, 5);
-    gaussianise_coordinate(split);  // what the model's v channel describes (eq. M22)
+    gaussianise_coordinate(split, example);  // what the model's v channel describes (eq. M22)
     ASSERT_EQ(m.palette.coordinate.size(), m.palette.size());
     const int n = 2048;
     for (uint32_t c = 0; c < 2; ++c) {

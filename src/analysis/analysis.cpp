@@ -267,7 +267,7 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
     std::string note;
     if (image.channels >= 3 && !opt.grey && !is_grey(image)) {
         PaletteSplit split = split_palette(image, opt.colors);
-        if (opt.histogram) gaussianise_coordinate(split);
+        if (opt.histogram) gaussianise_coordinate(split, image);
         m.palette = std::move(split.palette);
         note = split.note;
         // Supplement section 2: J cosines for the index, J/2 for the coordinate.

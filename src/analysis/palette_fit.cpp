@@ -254,9 +254,19 @@ PaletteSplit split_palette(const Image& im, uint32_t colours) {
     return out;
 }
 
-void gaussianise_coordinate(PaletteSplit& split) {
+void gaussianise_coordinate(PaletteSplit& split, const Image& image) {
     Palette& p = split.palette;
     const size_t k = p.size();
+    // The example's range per channel: colour k shows D_k + v V_k, and v is kept where every
+    // channel of that stays in the range (a cluster's extreme v, which its pixels reached with
+    // their other components, would otherwise leave it, e.g. below 0).
+    float lo[3], hi[3];
+    for (int j = 0; j < 3; ++j) lo[j] = hi[j] = image.pixels[size_t(j)];
+    for (size_t i = 0; i < size_t(image.width) * image.height; ++i)
+        for (int j = 0; j < 3; ++j) {
+            const float x = image.pixels[i * image.channels + j];
+            lo[j] = std::min(lo[j], x), hi[j] = std::max(hi[j], x);
+        }
     std::vector<std::vector<float>> per(k);
     for (size_t i = 0; i < split.colour.size(); ++i) per[split.colour[i]].push_back(split.variation[i]);
     std::vector<std::vector<float>> gauss(k);
@@ -264,6 +274,15 @@ void gaussianise_coordinate(PaletteSplit& split) {
     for (size_t r = 0; r < k; ++r) {
         Gaussianised g = gaussianise(per[r]);
         gauss[r] = std::move(g.values);
+        double v_lo = -1e30, v_hi = 1e30;
+        for (int j = 0; j < 3; ++j) {
+            const double d = p.colour[3 * r + j], e = p.variation[3 * r + j];
+            if (e == 0) continue;
+            const double a = (lo[j] - d) / e, b = (hi[j] - d) / e;
+            v_lo = std::max(v_lo, std::min(a, b)), v_hi = std::min(v_hi, std::max(a, b));
+        }
+        if (v_lo <= v_hi)
+            for (float& y : g.table.y) y = float(std::clamp(double(y), v_lo, v_hi));
         p.coordinate[r] = std::move(g.table);
     }
     std::vector<size_t> next(k, 0);

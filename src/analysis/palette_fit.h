@@ -36,7 +36,7 @@ PaletteSplit split_palette(const Image& image, uint32_t colours);
 
 // Gaussianises the coordinate inside each colour (eq. M22): v(p) becomes Phi^-1 of its rank
 // among the pixels of its colour, and the palette gets one coordinate table per colour that
-// takes it back.
-void gaussianise_coordinate(PaletteSplit& split);
+// takes it back, its values kept where D_k + v V_k stays inside `image`'s range on every channel.
+void gaussianise_coordinate(PaletteSplit& split, const Image& image);
 
 }  // namespace lrp

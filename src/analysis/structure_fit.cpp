@@ -298,14 +298,21 @@ double mean_square(const std::vector<float>& v) {
 }
 
 double relative_error(const Structure& st, const std::vector<float>& img, int w, int h) {
-    double err = 0, ref = 0;
-    for (int j = 0; j < h; ++j)
+    // Rows in parallel, their sums added in row order: the same value at any thread count (the
+    // stop rule compares it, so the model must not depend on the scheduling).
+    std::vector<double> row_err(size_t(h), 0.0), row_ref(size_t(h), 0.0);
+    tbb::parallel_for(0, h, [&](int j) {
+        double err = 0, ref = 0;
         for (int i = 0; i < w; ++i) {
             const double v = img[size_t(j) * w + i];
             const double d = structure_value(st, uint32_t(w), uint32_t(h), i + 0.5, j + 0.5) - v;
             err += d * d;
             ref += v * v;
         }
+        row_err[size_t(j)] = err, row_ref[size_t(j)] = ref;
+    });
+    double err = 0, ref = 0;
+    for (int j = 0; j < h; ++j) err += row_err[size_t(j)], ref += row_ref[size_t(j)];
     return ref > 0 ? std::sqrt(err / ref) : 0.0;
 }
 

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "report.h"
 #include "core/atomic_file.h"
 #include "core/text.h"
 #include "io/colour_spaces.h"
@@ -58,6 +59,9 @@ void add_analyze(CLI::App& app, AnalyzeArgs& a) {
                   "the model exceeds it; the summary line says what that gave up")
         ->check(positive_at_most(kMaxBudgetKb))
         ->capture_default_str();
+    c->add_option("--report", a.report,
+                  "Also write a contact sheet (8-bit, e.g. .png): the example beside renders of its size and "
+                  "twice it, the layers, the log-PSDs and the histograms");
     c->add_option("--delta-scale", a.options.delta_scale,
                   "Multiply the window size rule by this factor (supplement fig. 9-11)")
         ->check(finite_number())
@@ -75,6 +79,10 @@ int run_analyze(const AnalyzeArgs& a) {
     // Before the (possibly long) analysis: the model must not replace the example, nor anything
     // that is not a regular file.
     if (!check_output_path(a.output, {a.input}, error)) return report_error(error);
+    if (!a.report.empty()) {
+        if (!check_output_path(a.report, {a.input}, error)) return report_error(error);
+        if (same_target(a.report, a.output)) return report_error("--report must not be the model file");
+    }
     Image image;
     ReadOptions ro;
     ro.spaces = &spaces;
@@ -89,6 +97,8 @@ int run_analyze(const AnalyzeArgs& a) {
     if (!analyze(image, opt, model, error, &note, &budget)) return report_error(a.input + ": " + error);
     if (!note.empty()) std::fprintf(stderr, "lrpnoise: note: %s: %s\n", printable(a.input).c_str(), note.c_str());
     if (!write_model(a.output, model, error)) return report_error(error);
+    if (!a.report.empty() && !write_report(a.report, image, model, spaces, error))
+        return report_error("--report: " + error);
 
     std::error_code ec;
     auto bytes = std::filesystem::file_size(a.output, ec);

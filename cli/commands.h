@@ -20,6 +20,7 @@ struct AnalyzeArgs {
     std::string in_colorspace;
     uint64_t max_pixels = kDefaultMaxExamplePixels;
     std::string histogram = "on";  // --histogram on|off (eq. M22)
+    std::string report;            // --report FILE.png: the contact sheet (cli/report.h)
 };
 void add_analyze(CLI::App& app, AnalyzeArgs& args);
 int run_analyze(const AnalyzeArgs& args);

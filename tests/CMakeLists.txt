@@ -41,7 +41,7 @@ target_link_libraries(lrp_fidelity_tests PRIVATE lrp_test_support GTest::gtest_m
 gtest_discover_tests(lrp_fidelity_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Command tests: the real executable on real files.
-foreach(suite AnalyzeErrors RenderErrors Render Colour Aov Isa Hardening Histogram)
+foreach(suite AnalyzeErrors RenderErrors Render Colour Aov Isa Hardening Histogram Report)
   add_test(NAME cli.${suite}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:lrpnoise>
                    ${PROJECT_SOURCE_DIR}/data ${suite})

@@ -254,6 +254,41 @@ class Histogram(Case):
         self.assertLessEqual(os.path.getsize(small), 24 * 1024)
 
 
+class Report(Case):
+    """analyze --report: the contact sheet (cli/report.h)."""
+
+    def test_sheet_layout_and_the_example_panel(self):
+        src = os.path.join(DATA, "textures", "rust_peeling_96.png")
+        model, sheet = self.path("r.lrp"), self.path("sheet.png")
+        r = run("analyze", src, "-o", model, "--report", sheet)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        px, spec = read_pixels(sheet)
+        self.assertEqual(spec.format, oiio.UINT8)
+        self.assertEqual(spec.nchannels, 3)
+        # 96 px panels shown at 192: rows of 3 (192, 192, 384 px), 4 (192 each) and the spectra
+        # and histograms (256 x 256, 256 x 160), 8 px apart, each under an 18 px label band.
+        self.assertEqual((spec.width, spec.height), (8 + 4 * (192 + 8), 8 + (18 + 384 + 8) + (18 + 192 + 8) +
+                                                     (18 + 256 + 8)))
+        # The first panel is the example through the display transform (sRGB: the file's own
+        # codes back), magnified twice.
+        example = read_pixels(src)[0]
+        panel = px[26:26 + 192:2, 8:8 + 192:2, :]
+        self.assertLess(float(np.abs(panel - example).max()), 2.5 / 255)
+        # The render panels differ from the example and from each other (the layers).
+        same = px[26:26 + 192, 208:208 + 192, :]
+        structure = px[26 + 384 + 8 + 18:26 + 384 + 8 + 18 + 192, 8:8 + 192, :]
+        self.assertGreater(float(np.abs(same - panel.repeat(2, 0).repeat(2, 1)).mean()), 0.02)
+        self.assertGreater(float(np.abs(same - structure).mean()), 0.02)
+
+    def test_bad_report_paths(self):
+        src = os.path.join(DATA, "brick.png")
+        out = self.path("m.lrp")
+        self.assertFails(run("analyze", src, "-o", out, "--report", out), "--report", output=out)
+        self.assertFails(run("analyze", src, "-o", out, "--report", src), "brick.png", output=out)
+        missing = os.path.join(self.dir, "no-such-dir", "s.png")
+        self.assertFails(run("analyze", src, "-o", out, "--report", missing), "no-such-dir", output=out)
+
+
 class RenderErrors(Case):
     def test_bad_sizes_and_views(self):
         model = self.model()

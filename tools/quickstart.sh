@@ -23,6 +23,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   python3 python3-numpy python3-openimageio
   clang libclang-rt-14-dev
+  fonts-dejavu-core
 )
 # The sanitizer runtimes (libasan8, libubsan1, libtsan2) come with g++ (libgcc-12-dev).
 

@@ -227,7 +227,7 @@ class Mip(Case):
         # The prefilter (eqs. M17-M20) on the Gaussian values: 30 dB at level 3.
         self.check(Models.grey_gaussian)
         # Through the value table (eq. M23) the level means hold (checked above for every level);
-        # the PSNR is printed, not asserted: 29.8 dB on brick.png, below the 30 dB asked (issue
+        # the PSNR is printed, not asserted: 29.5 dB on brick.png, below the 30 dB asked (issue
         # #13), because a texel's box average of T^-1 varies with its detail beyond what its
         # expectation under the residual variance can know.
         self.check(Models.grey, min_psnr3=None)

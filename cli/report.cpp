@@ -137,14 +137,15 @@ bool write_report(const std::string& path, const Image& example, const Model& mo
     const int k = std::max(1, (std::max(example.width, example.height) + kPanel - 1) / kPanel);
     int w, h;
     const std::vector<float> ex = downsampled(example, k, channels, w, h);
-    // A colour model renders RGB; a grey model of a colour example shows the example's luminance.
+    // The example's luminance: the spectra and histograms below, and what a grey model of a colour
+    // example is shown beside (a colour model renders RGB).
+    const size_t full = size_t(example.width) * example.height;
+    const std::vector<float> ey = luminance_of(example.pixels, full, example.channels);
     std::vector<float> ex_shown = ex;
     if (model.output_channels() == 1 && channels == 1 && example.channels >= 3) {
         int w2, h2;
         Image y(example.width, example.height, 1);
-        for (size_t i = 0; i < size_t(example.width) * example.height; ++i)
-            y.pixels[i] = luminance(example.pixels[i * example.channels], example.pixels[i * example.channels + 1],
-                                    example.pixels[i * example.channels + 2]);
+        y.pixels = ey;
         ex_shown = downsampled(y, k, 1, w2, h2);
     }
     const int oc = int(model.output_channels());
@@ -173,8 +174,6 @@ bool write_report(const std::string& path, const Image& example, const Model& mo
         for (Panel& q : rows[size_t(row)]) magnify(q, m);
     // Spectra and histograms of the luminance at full resolution (the example's own pixels, a
     // point-sampled render of 2x2 example sizes).
-    const size_t full = size_t(example.width) * example.height;
-    const std::vector<float> ey = luminance_of(example.pixels, full, example.channels);
     const int rw = 2 * example.width, rh = 2 * example.height;
     const std::vector<float> r = render(model, Layer::All, rw, rh, 1.0);
     const std::vector<float> ry = luminance_of(r, size_t(rw) * rh, oc);

@@ -93,9 +93,6 @@ bool check_input(const Image& image, const AnalysisOptions& opt, std::string& er
     return true;
 }
 
-// One scalar channel (docs/method.md, sections 3-11): mean, structure with r J cosines per
-// block, random phase with the rest. A constant channel (possible for a palette's index or
-// coordinate) keeps only its mean.
 double mean_square(const std::vector<float>& v) {
     double s = 0;
     for (float x : v) s += double(x) * x;
@@ -120,6 +117,9 @@ struct StructureBudget {
     double reached = 0, goal = 0;
 };
 
+// One scalar channel (docs/method.md, sections 3-11): mean, structure with r J cosines per
+// block, random phase with the rest. A constant channel (possible for a palette's index or
+// coordinate) keeps only its mean.
 bool analyze_channel(const std::vector<float>& values, int w, int h, const std::string& name,
                      uint32_t cosines, const AnalysisOptions& opt, int n, StructureBudget& budget,
                      const ValueTable* histogram, const std::vector<float>* original, Channel& ch,
@@ -158,9 +158,7 @@ bool analyze_channel(const std::vector<float>& values, int w, int h, const std::
         fit_structure_blocks(split.structure, w, h, j_structure, blocks, ch.structure);
         // Relative to the structure's RMS, as `info` reports the error.
         const double rms = std::sqrt(split.energy);
-        budget.goal = rms > 0 ? std::min(blocks.tolerance * blocks.reference_rms,
-                                         blocks.peak * std::pow(10.0, -blocks.min_psnr_db / 20.0)) / rms
-                              : 0.0;
+        budget.goal = rms > 0 ? blocks.goal() / rms : 0.0;
         budget.reached = ch.structure.relative_error;
         budget.limited = budget.reached > budget.goal;
         // The random phase models everything the blocks do not show: the residual of R and
@@ -171,14 +169,11 @@ bool analyze_channel(const std::vector<float>& values, int w, int h, const std::
         shown_var = mean_square(shown);
     }
     const uint32_t j_noise = cosines - j_structure;
-    double residual_var = 0;
-    for (float v : *residual) residual_var += double(v) * v;
-    residual_var /= double(residual->size());
     // The structure and the noise are independent in the output, so their variances add: the
     // noise carries what the blocks do not show, the example's variance less the blocks' (the
     // blocks' fit is not orthogonal to the rest of the example: measured on grass.png with 8 x 8
     // blocks, var(blocks) + var(residual) fell 5% short of the variance).
-    if (j_structure > 0) residual_var = std::max(var - shown_var, 0.0);
+    const double residual_var = j_structure > 0 ? std::max(var - shown_var, 0.0) : mean_square(*residual);
     if (j_noise > 0 && residual_var > 1e-9 * var) {
         RandomPhaseOptions rp;
         rp.strata = opt.strata, rp.cosines = j_noise, rp.table_size = opt.table_size;
@@ -274,7 +269,7 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
         signals.push_back({"I", std::move(split.index), opt.cosines});
         signals.push_back({"v", std::move(split.variation), std::max(1U, opt.cosines / 2)});
     } else {
-        signals.push_back({"Y", y, opt.cosines});
+        signals.push_back({"Y", std::move(y), opt.cosines});
     }
     // The size budget (--max-kb; docs/method.md, "Compact models"): what the model holds besides
     // the structure is known before any fit (the random phase's tables, the value tables, the

@@ -318,6 +318,10 @@ double relative_error(const Structure& st, const std::vector<float>& img, int w,
 
 }  // namespace
 
+double BlockOptions::goal() const {
+    return std::min(tolerance * reference_rms, peak * std::pow(10.0, -min_psnr_db / 20.0));
+}
+
 std::vector<float> structure_reconstruction(const Structure& st, int w, int h) {
     std::vector<float> out(size_t(w) * h);
     tbb::parallel_for(0, h, [&](int j) {
@@ -335,8 +339,7 @@ void fit_structure_blocks(const std::vector<float>& img, int w, int h, uint32_t 
     uint32_t by = uint32_t(std::max(1L, std::lround(double(h) / shorter)));
     out.cosines = cosines;
     const double structure_rms = std::sqrt(mean_square(img));
-    const double goal = std::min(opt.tolerance * opt.reference_rms,
-                                 opt.peak * std::pow(10.0, -opt.min_psnr_db / 20.0));
+    const double goal = opt.goal();
     for (uint32_t halvings = 0;; ++halvings) {
         Structure st = out;
         st.blocks_x = bx, st.blocks_y = by, st.halvings = halvings;

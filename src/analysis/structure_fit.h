@@ -33,6 +33,9 @@ struct BlockOptions {
     double min_psnr_db = 36.0;
     double min_side = 4.0;   // never blocks smaller than this (px)
     size_t max_terms = size_t(1) << 20;  // never more floats (4 per term) in all blocks
+
+    // The RMS error at which subdivision stops (the two bounds above).
+    double goal() const;
 };
 
 // Block subdivision (paper section 5.3, eq. M10): starting from one block per period, halve the

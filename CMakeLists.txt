@@ -17,6 +17,8 @@ option(LRP_BUILD_TESTS "Build the test suite (GoogleTest + command tests)" ON)
 option(LRP_BUILD_BENCHMARKS "Build the Google Benchmark kernels" OFF)
 option(LRP_WITH_OIIO "Build io/ and the lrpnoise CLI (needs OpenImageIO and OpenColorIO)" ON)
 option(LRP_BUILD_OIIO_PLUGIN "Build the OpenImageIO plugin lrp.imageio.so (plugins/)" ON)
+option(LRP_BUILD_OSL "Build the OSL exporter (osl/, lrpnoise export-osl); its Cycles tests need LRP_BPY_PYTHON" ON)
+set(LRP_BPY_PYTHON "" CACHE FILEPATH "A Python with the bpy wheel (Blender's Cycles, OSL) for the OSL tests; empty: <build>/bpy-venv if there")
 
 # No -ffast-math anywhere, and no implicit FMA contraction: the evaluator must be reproducible
 # bit for bit (a vector loop and its scalar remainder, and every ISA path, must round alike) and
@@ -87,6 +89,9 @@ if(LRP_SANITIZE MATCHES "thread")
                    --param=tsan-instrument-func-entry-exit=0)
     endif()
   endforeach()
+endif()
+if(LRP_BUILD_OSL)
+  add_subdirectory(osl)
 endif()
 if(LRP_WITH_OIIO)
   add_subdirectory(cli)

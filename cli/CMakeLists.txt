@@ -2,4 +2,9 @@
 add_executable(lrpnoise main.cpp common.cpp analyze_command.cpp report.cpp render_command.cpp
                info_command.cpp bench_command.cpp progress.cpp signals.cpp)
 target_link_libraries(lrpnoise PRIVATE lrp::lrp lrp_io CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+if(LRP_BUILD_OSL)
+  target_sources(lrpnoise PRIVATE export_osl_command.cpp)
+  target_link_libraries(lrpnoise PRIVATE lrp_osl)
+  target_compile_definitions(lrpnoise PRIVATE LRP_HAVE_OSL)
+endif()
 install(TARGETS lrpnoise RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

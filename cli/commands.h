@@ -50,6 +50,12 @@ int run_bench(const BenchArgs& args);
 void add_render(CLI::App& app, RenderArgs& args);
 int run_render(const RenderArgs& args);
 
+struct ExportOslArgs {
+    std::string model, output, shader_name;
+};
+void add_export_osl(CLI::App& app, ExportOslArgs& args);
+int run_export_osl(const ExportOslArgs& args);
+
 struct InfoArgs {
     std::string model;
 };

@@ -13,12 +13,15 @@ namespace {
 // The chosen subcommand; whatever a library throws (OpenEXR, OCIO, TBB, std::bad_alloc) ends as
 // the one-line error and exit status 1, never as std::terminate.
 int run(CLI::App& app, const lrp::cli::AnalyzeArgs& analyze, const lrp::cli::RenderArgs& render,
-        const lrp::cli::InfoArgs& info, const lrp::cli::BenchArgs& bench) {
+        const lrp::cli::InfoArgs& info, const lrp::cli::BenchArgs& bench, const lrp::cli::ExportOslArgs& osl) {
     try {
         if (app.got_subcommand("analyze")) return lrp::cli::run_analyze(analyze);
         if (app.got_subcommand("render")) return lrp::cli::run_render(render);
         if (app.got_subcommand("info")) return lrp::cli::run_info(info);
         if (app.got_subcommand("bench")) return lrp::cli::run_bench(bench);
+#ifdef LRP_HAVE_OSL
+        if (app.got_subcommand("export-osl")) return lrp::cli::run_export_osl(osl);
+#endif
     } catch (const std::bad_alloc&) {
         return lrp::cli::report_error("out of memory");
     } catch (const std::exception& e) {
@@ -45,6 +48,10 @@ int main(int argc, char** argv) {
     lrp::cli::add_render(app, render);
     lrp::cli::add_info(app, info);
     lrp::cli::add_bench(app, bench);
+    lrp::cli::ExportOslArgs osl;
+#ifdef LRP_HAVE_OSL
+    lrp::cli::add_export_osl(app, osl);
+#endif
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -64,5 +71,5 @@ int main(int argc, char** argv) {
         std::cerr << "lrpnoise: error: " << isa_error << "\n";
         return 2;
     }
-    return run(app, analyze, render, info, bench);
+    return run(app, analyze, render, info, bench, osl);
 }

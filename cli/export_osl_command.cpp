@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// lrpnoise export-osl MODEL.lrp -o NAME.osl: the model as one self-contained OSL shader
+// (docs/osl.md).
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.h"
+#include "core/atomic_file.h"
+#include "core/text.h"
+#include "osl_export.h"
+#include <lrp/lrp.h>
+
+namespace lrp::cli {
+
+void add_export_osl(CLI::App& app, ExportOslArgs& a) {
+    CLI::App* c = app.add_subcommand("export-osl", "Write a model as a self-contained OSL shader (docs/osl.md)");
+    c->add_option("model", a.model, "Model file (.lrp)")->required();
+    c->add_option("-o,--output", a.output, "Shader source to write (.osl)")->required();
+    c->add_option("--shader-name", a.shader_name,
+                  "Name of the shader (an OSL identifier; default: from the output's file name)");
+}
+
+int run_export_osl(const ExportOslArgs& a) {
+    std::string error;
+    if (!a.shader_name.empty() && !valid_shader_name(a.shader_name)) {
+        std::fprintf(stderr, "lrpnoise: error: --shader-name \"%s\" is not an OSL identifier (letters, digits and _, "
+                             "not a keyword, not starting with lrp_)\n", printable(a.shader_name).c_str());
+        return 2;
+    }
+    if (!check_output_path(a.output, {a.model}, error)) return report_error(error);
+    Model model;
+    if (!read_model(a.model, model, error)) return report_error(error);
+    const std::string name =
+        a.shader_name.empty() ? shader_name_from(std::filesystem::path(a.output).stem().string()) : a.shader_name;
+    OslShader shader;
+    if (!export_osl(model, name, shader, error)) return report_error(a.model + ": " + error);
+    if (!write_file_atomic(a.output, shader.source, error)) return report_error(error);
+    std::printf("%s: shader %s, %.1f KB of tables, %.1f KB of source\n", printable(a.output).c_str(), name.c_str(),
+                double(shader.table_bytes) / 1024.0, double(shader.source.size()) / 1024.0);
+    return 0;
+}
+
+}  // namespace lrp::cli

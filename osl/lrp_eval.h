@@ -1,0 +1,457 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The OSL mirror of the reference evaluator (src/eval/, docs/method.md; docs/osl.md). One of the
+// two sanctioned copies of the evaluator (the other is the GLSL one): every function here follows
+// the C++ function named in its comment, operation for operation where the result depends on it,
+// and tests/osl_test.py pins the two together in Cycles. `lrpnoise export-osl` pastes this file
+// into each exported shader, after the model's #defines and before its tables.
+//
+// OSL has no unsigned type and no double: the hashes run on signed 32-bit ints (+ and * wrap; >>
+// is arithmetic, so every right shift is masked into a logical one) and positions are floats, so
+// the texture position should stay within about 1e4 texture units of the origin for the 1e-4
+// parity the tests ask (offsets are taken from cell centres, as in the C++).
+
+#define LRP_PI 3.14159265358979323846
+#define LRP_TWO_PI 6.28318530717958647692
+// core/hash.h, as signed ints.
+#define LRP_HASH_MUL1 2146121005      // 0x7feb352d
+#define LRP_HASH_MUL2 -2073254261     // 0x846ca68b
+#define LRP_SEED_SALT 1540483477      // 0x5bd1e995
+#define LRP_CELL_ROW_MUL -1640531527  // 0x9e3779b9
+#define LRP_COSINE_MUL -2048144789    // 0x85ebca6b
+#define LRP_SHIFT_STREAM 1073741824   // 0x40000000
+#define LRP_TURBULENCE_X 16
+#define LRP_TURBULENCE_Y 17
+// eval/prefilter.h: the Gaussian pixel filter's exponent and where a response is negligible.
+#define LRP_FILTER_EXPONENT 1.64493406684822643647  // 2 pi^2 / 12
+#define LRP_NEGLIGIBLE_EXPONENT 6.90775528          // ln(1000)
+// core/window.h: the shift cross-fade's width, in cells.
+#define LRP_SHIFT_TRANSITION 0.25
+
+// ---- Hashing (core/hash.h)
+
+// x >> n as on a uint32 (n in 1..31): OSL's >> is arithmetic.
+int lrp_srl(int x, int n) { return (x >> n) & ((1 << (32 - n)) - 1); }
+
+// hash_u32: lowbias32.
+int lrp_hash(int v) {
+    int x = v;
+    x = x ^ lrp_srl(x, 16);
+    x = x * LRP_HASH_MUL1;
+    x = x ^ lrp_srl(x, 15);
+    x = x * LRP_HASH_MUL2;
+    x = x ^ lrp_srl(x, 16);
+    return x;
+}
+
+// hash_unit, hash_unit_high, hash_unit_low: exact in float.
+float lrp_unit(int h) { return float(lrp_srl(h, 8)) * (1.0 / 16777216.0); }
+float lrp_unit_high(int h) { return float(lrp_srl(h, 16)) * (1.0 / 65536.0); }
+float lrp_unit_low(int h) { return float(h & 65535) * (1.0 / 65536.0); }
+
+// cell_key_base, cell_key_from_base.
+int lrp_key_base(int seed, int stream) { return lrp_hash(lrp_hash(seed ^ LRP_SEED_SALT) + stream); }
+int lrp_key(int base, int cx, int cy) { return lrp_hash(lrp_hash(base ^ cx) + cy * LRP_CELL_ROW_MUL); }
+
+// ---- Trigonometry (eval/trig.h): the argument reduced in cycles, then a polynomial, because
+// OSL's cos is fast_cos in most builds (about 4e-7 off, and badly reduced for large arguments).
+
+// cos(2 pi a): Taylor series to degree 14 on a quarter period (error below 1e-8).
+float lrp_cos_cycles(float a) {
+    float f = a - floor(a);
+    float r = abs(f - 0.5);  // cos(2 pi f) = -cos(2 pi r)
+    float sign = -1.0;
+    if (r > 0.25) {
+        r = 0.5 - r;  // -cos(2 pi r) = cos(2 pi (1/2 - r))
+        sign = 1.0;
+    }
+    float x = LRP_TWO_PI * r, x2 = x * x;
+    float p = -1.0 / 87178291200.0;
+    p = p * x2 + 1.0 / 479001600.0;
+    p = p * x2 - 1.0 / 3628800.0;
+    p = p * x2 + 1.0 / 40320.0;
+    p = p * x2 - 1.0 / 720.0;
+    p = p * x2 + 1.0 / 24.0;
+    p = p * x2 - 0.5;
+    p = p * x2 + 1.0;
+    return sign * p;
+}
+float lrp_sin_cycles(float a) { return lrp_cos_cycles(a - 0.25); }
+
+// ---- The grid of cells (eval/grid.h, eq. M1) and the window (core/window.h, eq. M2)
+
+// grid_point: cell k and the position t in [0, 1) between the centres of cells k and k + 1.
+void lrp_grid_point(float x, float side, output int k, output float t) {
+    float u = x / side - 0.5;
+    float f = floor(u);
+    k = int(f);
+    t = u - f;
+}
+
+// window_pair and window_pair_derivative: weights sin(theta), cos(theta), theta = pi/2 cos^2(pi t/2),
+// and their derivatives with respect to t (eq. M21).
+void lrp_window_pair(float t, output float near, output float far, output float dnear, output float dfar) {
+    float c = lrp_cos_cycles(0.25 * t);
+    float q = 0.25 * c * c;  // theta in cycles
+    near = lrp_sin_cycles(q);
+    far = lrp_cos_cycles(q);
+    float dtheta = -0.25 * LRP_PI * LRP_PI * lrp_sin_cycles(0.5 * t);
+    dnear = far * dtheta;
+    dfar = -near * dtheta;
+}
+
+// shift_window_pair_derivative: the window squeezed into the transition of random shifting (M12).
+void lrp_shift_window_pair(float t, output float near, output float far, output float dnear, output float dfar) {
+    float s = (t - 0.5) * (1.0 / LRP_SHIFT_TRANSITION) + 0.5;
+    if (s <= 0.0) {
+        near = 1.0; far = 0.0; dnear = 0.0; dfar = 0.0;
+    } else if (s >= 1.0) {
+        near = 0.0; far = 1.0; dnear = 0.0; dfar = 0.0;
+    } else {
+        lrp_window_pair(s, near, far, dnear, dfar);
+        dnear *= 1.0 / LRP_SHIFT_TRANSITION;
+        dfar *= 1.0 / LRP_SHIFT_TRANSITION;
+    }
+}
+
+// wrap_period.
+float lrp_wrap(float x, float period) { return x - period * floor(x / period); }
+
+// ---- The footprint (eval/prefilter.h, eq. M17)
+
+// footprint_attenuation: exactly 1 without a footprint, exactly 0 where negligible.
+float lrp_attenuation(float fpx, float fpy, float fx, float fy) {
+    if (!(fpx > 0.0 || fpy > 0.0)) return 1.0;
+    float u = fpx * fx, v = fpy * fy;
+    float e = LRP_FILTER_EXPONENT * (u * u + v * v);
+    if (e > LRP_NEGLIGIBLE_EXPONENT) return 0.0;
+    return exp(-e);
+}
+
+// ---- Random-phase noise (eval/random_phase.cpp, eq. 1)
+
+// stratum_value: the 2 x 2 cells of stratum (delta, first, count) around (x, y). `meta` is the
+// channel's table description: table_size, table_bits; `grad` asks for the gradient (M21).
+float lrp_stratum(int seed, int stream, float x, float y, float delta, int first, int count, float amp[],
+                  float freq[], int table_size, int table_bits, float bin_width, float fpx, float fpy, int grad,
+                  output float gx, output float gy) {
+    int kx, ky;
+    float tx, ty;
+    lrp_grid_point(x, delta, kx, tx);
+    lrp_grid_point(y, delta, ky, ty);
+    float wx[2], wy[2], dwx[2], dwy[2];
+    lrp_window_pair(tx, wx[0], wx[1], dwx[0], dwx[1]);
+    lrp_window_pair(ty, wy[0], wy[1], dwy[0], dwy[1]);
+    float inv = 1.0 / delta;
+    for (int i = 0; i < 2; ++i) {
+        dwx[i] *= inv;
+        dwy[i] *= inv;
+    }
+    int base = lrp_key_base(seed, stream);
+    float sum = 0.0, sum_x = 0.0, sum_y = 0.0;
+    for (int b = 0; b < 2; ++b)
+        for (int a = 0; a < 2; ++a) {
+            int key = lrp_key(base, kx + a, ky + b);
+            float dx = (tx - float(a)) * delta, dy = (ty - float(b)) * delta;
+            float local = 0.0, local_x = 0.0, local_y = 0.0;
+            for (int j = 0; j < count; ++j) {
+                int k = first + j;
+                // cosine_draw: two hashes per cosine.
+                int h1 = lrp_hash(key + (j + 1) * LRP_COSINE_MUL);
+                int h2 = lrp_hash(h1);
+                int entry = table_bits > 0 ? lrp_srl(h1, 32 - table_bits) : 0;
+                int at = (k * table_size + entry) * 2;
+                float f0 = freq[at], f1 = freq[at + 1];
+                float h = lrp_attenuation(fpx, fpy, f0, f1);
+                if (h == 0.0) continue;
+                float fx = f0 + (lrp_unit_low(h1) - 0.5) * bin_width;
+                float fy = f1 + (lrp_unit_low(h2) - 0.5) * bin_width;
+                float arg = fx * dx + fy * dy + lrp_unit_high(h2);
+                float A = amp[k] * h;
+                local += A * lrp_cos_cycles(arg);
+                if (grad) {
+                    float slope = LRP_TWO_PI * A * lrp_sin_cycles(arg);
+                    local_x -= fx * slope;
+                    local_y -= fy * slope;
+                }
+            }
+            sum += wx[a] * wy[b] * local;
+            if (grad) {
+                sum_x += dwx[a] * wy[b] * local + wx[a] * wy[b] * local_x;
+                sum_y += wx[a] * dwy[b] * local + wx[a] * wy[b] * local_y;
+            }
+        }
+    gx = sum_x;
+    gy = sum_y;
+    return sum;
+}
+
+// random_phase_value: every stratum whose bit is not set in `skipped` (M17, M19). `strata` holds
+// per stratum (delta, first, count).
+float lrp_random_phase(int seed, int channel, float x, float y, float strata[], float amp[], float freq[],
+                       int table_size, int table_bits, float bin_width, float fpx, float fpy, int skipped,
+                       int grad, output float gx, output float gy) {
+    float sum = 0.0;
+    gx = 0.0;
+    gy = 0.0;
+    int n = arraylength(strata) / 3;
+    for (int s = 0; s < n; ++s) {
+        if ((skipped >> s) & 1) continue;
+        int count = int(strata[3 * s + 2]);
+        if (count == 0) continue;
+        float a, b;
+        sum += lrp_stratum(seed, channel * 64 + s, x, y, strata[3 * s], int(strata[3 * s + 1]), count, amp, freq,
+                           table_size, table_bits, bin_width, fpx, fpy, grad, a, b);
+        gx += a;
+        gy += b;
+    }
+    return sum;
+}
+
+// ---- The structure (eval/structure_value.cpp, eqs. M11, M12)
+
+// structure_value through the blocks: `terms` holds per block `cosines` x (fx, fy, A, phase).
+float lrp_structure_blocks(float terms[], int blocks_x, int blocks_y, int cosines, float width, float height,
+                           float x, float y, float fpx, float fpy, int grad, output float gx, output float gy) {
+    float sx = width / float(blocks_x), sy = height / float(blocks_y);
+    int kx, ky;
+    float tx, ty;
+    lrp_grid_point(lrp_wrap(x, width), sx, kx, tx);
+    lrp_grid_point(lrp_wrap(y, height), sy, ky, ty);
+    float wx[2], wy[2], dwx[2], dwy[2];
+    lrp_window_pair(tx, wx[0], wx[1], dwx[0], dwx[1]);
+    lrp_window_pair(ty, wy[0], wy[1], dwy[0], dwy[1]);
+    for (int i = 0; i < 2; ++i) {
+        dwx[i] *= 1.0 / sx;
+        dwy[i] *= 1.0 / sy;
+    }
+    float sum = 0.0, sum_x = 0.0, sum_y = 0.0;
+    for (int b = 0; b < 2; ++b)
+        for (int a = 0; a < 2; ++a) {
+            int bx = ((kx + a) % blocks_x + blocks_x) % blocks_x;
+            int by = ((ky + b) % blocks_y + blocks_y) % blocks_y;
+            int t = (by * blocks_x + bx) * cosines * 4;
+            float dx = (tx - float(a)) * sx, dy = (ty - float(b)) * sy;
+            float local = 0.0, local_x = 0.0, local_y = 0.0;
+            for (int j = 0; j < cosines; ++j, t += 4) {
+                float h = lrp_attenuation(fpx, fpy, terms[t], terms[t + 1]);
+                if (h == 0.0) continue;
+                float arg = terms[t] * dx + terms[t + 1] * dy + terms[t + 3];
+                local += terms[t + 2] * h * lrp_cos_cycles(arg);
+                if (grad) {
+                    float slope = LRP_TWO_PI * (terms[t + 2] * h) * lrp_sin_cycles(arg);
+                    local_x -= terms[t] * slope;
+                    local_y -= terms[t + 1] * slope;
+                }
+            }
+            float weight = wx[a] * wy[b];
+            sum += weight * weight * local;
+            if (grad) {
+                float wdx = dwx[a] * wy[b], wdy = wx[a] * dwy[b];
+                sum_x += 2.0 * weight * wdx * local + weight * weight * local_x;
+                sum_y += 2.0 * weight * wdy * local + weight * weight * local_y;
+            }
+        }
+    gx = sum_x;
+    gy = sum_y;
+    return sum;
+}
+
+// n_R under a footprint where the CPU reads it from a table (eq. M19): the Fourier series of the
+// period that the table samples, `count` terms (fx, fy, A, phase at (0.5, 0.5)) by increasing
+// frequency, each times its response K (eq. M17); the first whose response vanishes for the
+// smaller footprint side ends the sum (docs/osl.md).
+float lrp_structure_series(float terms[], int count, float width, float height, float x, float y, float fpx,
+                           float fpy, int grad, output float gx, output float gy) {
+    float xw = lrp_wrap(x, width) - 0.5, yw = lrp_wrap(y, height) - 0.5;
+    float least = min(fpx, fpy);
+    float sum = 0.0;
+    gx = 0.0;
+    gy = 0.0;
+    for (int j = 0; j < count; ++j) {
+        int t = 4 * j;
+        float fx = terms[t], fy = terms[t + 1];
+        if (LRP_FILTER_EXPONENT * least * least * (fx * fx + fy * fy) > LRP_NEGLIGIBLE_EXPONENT + 1e-3) break;
+        float h = lrp_attenuation(fpx, fpy, fx, fy);
+        if (h == 0.0) continue;
+        float arg = fx * xw + fy * yw + terms[t + 3];
+        float A = terms[t + 2] * h;
+        sum += A * lrp_cos_cycles(arg);
+        if (grad) {
+            float slope = LRP_TWO_PI * A * lrp_sin_cycles(arg);
+            gx -= fx * slope;
+            gy -= fy * slope;
+        }
+    }
+    return sum;
+}
+
+// n_R at (x, y) (structure_value): the series where the view reads a table, else the blocks.
+float lrp_structure_value(float terms[], int blocks_x, int blocks_y, int cosines, float series[], int series_count,
+                          int use_series, float width, float height, float x, float y, float fpx, float fpy, int grad,
+                          output float gx, output float gy) {
+    if (use_series)
+        return lrp_structure_series(series, series_count, width, height, x, y, fpx, fpy, grad, gx, gy);
+    return lrp_structure_blocks(terms, blocks_x, blocks_y, cosines, width, height, x, y, fpx, fpy, grad, gx, gy);
+}
+
+// shifted_structure_value: half-period cells, each showing the period at a random offset (M12),
+// cross-faded over LRP_SHIFT_TRANSITION of a cell.
+float lrp_structure_shifted(float terms[], int blocks_x, int blocks_y, int cosines, float series[], int series_count,
+                            int use_series, float width, float height, int seed, float x, float y, float fpx,
+                            float fpy, int grad, output float gx, output float gy) {
+    gx = 0.0;
+    gy = 0.0;
+    float cell_x = 0.5 * width, cell_y = 0.5 * height;
+    int kx, ky;
+    float tx, ty;
+    lrp_grid_point(x, cell_x, kx, tx);
+    lrp_grid_point(y, cell_y, ky, ty);
+    float wx[2], wy[2], dwx[2], dwy[2];
+    lrp_shift_window_pair(tx, wx[0], wx[1], dwx[0], dwx[1]);
+    lrp_shift_window_pair(ty, wy[0], wy[1], dwy[0], dwy[1]);
+    for (int i = 0; i < 2; ++i) {
+        dwx[i] *= 1.0 / cell_x;
+        dwy[i] *= 1.0 / cell_y;
+    }
+    // Wrapped before the offset is added: the float sum stays within two periods.
+    float xw = lrp_wrap(x, width), yw = lrp_wrap(y, height);
+    int base = lrp_key_base(seed, LRP_SHIFT_STREAM);
+    float sum = 0.0;
+    for (int b = 0; b < 2; ++b)
+        for (int a = 0; a < 2; ++a) {
+            if (wx[a] == 0.0 || wy[b] == 0.0) continue;
+            // shift_offset: uniform over the whole period.
+            int h1 = lrp_hash(lrp_key(base, kx + a, ky + b));
+            int h2 = lrp_hash(h1);
+            float ox = lrp_unit(h1) * width, oy = lrp_unit(h2) * height;
+            float g0, g1;
+            float s = lrp_structure_value(terms, blocks_x, blocks_y, cosines, series, series_count, use_series, width,
+                                          height, xw + ox, yw + oy, fpx, fpy, grad, g0, g1);
+            sum += wx[a] * wy[b] * s;
+            if (grad) {
+                gx += dwx[a] * wy[b] * s + wx[a] * wy[b] * g0;
+                gy += wx[a] * dwy[b] * s + wx[a] * wy[b] * g1;
+            }
+        }
+    return sum;
+}
+
+// ---- Value tables (eval/value_table.h, eq. M22)
+
+// knot_slope: Fritsch and Butland.
+float lrp_knot_slope(float dl, float dr) {
+    float p = dl * dr, s = dl + dr;
+    float h = 2.0 * p / (s > 0.0 ? s : 1.0);
+    return p > 0.0 ? h : 0.0;
+}
+
+// table_value: knots y[at .. at + last] at z_lo + i / inv_step, monotone cubic Hermite, flat
+// beyond the ends; `slope` receives the derivative.
+float lrp_table_value(float y[], int at, int last, float z_lo, float inv_step, float z, output float slope) {
+    float u = (z - z_lo) * inv_step;
+    float top = float(last);
+    int inside = u > 0.0 && u < top;
+    u = u > 0.0 ? u : 0.0;
+    u = u < top ? u : top;
+    int i = int(u);
+    i = i < last - 1 ? i : last - 1;
+    int below = i > 0 ? i - 1 : 0, above = i + 2 < last ? i + 2 : last;
+    float f = u - float(i), y0 = y[at + i], y1 = y[at + i + 1];
+    float d = y1 - y0, dl = y0 - y[at + below], dr = y[at + above] - y1;
+    float m0 = i > 0 ? lrp_knot_slope(dl, d) : 0.0, m1 = i + 1 < last ? lrp_knot_slope(d, dr) : 0.0;
+    float f2 = f * f, f3 = f2 * f;
+    float du = d * (6.0 * f - 6.0 * f2) + m0 * (3.0 * f2 - 4.0 * f + 1.0) + m1 * (3.0 * f2 - 2.0 * f);
+    slope = inside ? du * inv_step : 0.0;
+    return y0 + d * (3.0 * f2 - 2.0 * f3) + m0 * (f3 - 2.0 * f2 + f) + m1 * (f3 - f2);
+}
+
+// E[table(Z)], Z ~ N(z, variance) (eq. M23), and its derivative in z. `levels` holds, from level
+// `first` to `first + count - 1`, tables of the expectation at growing variances (level `first`:
+// the table itself, variance 0) as (first knot in y, last index, z_lo, 1 / step, variance); the
+// largest level at or below `variance` is read, and what remains of the variance, at most that
+// level's own, integrated by 16-point Gauss-Hermite quadrature (docs/osl.md, "Filtering"). The
+// C++ builds the expectation of the knots' linear interpolant once per view instead (eq. M23);
+// they agree within the knot spacing.
+float lrp_table_expectation(float y[], float levels[], int first, int count, float z, float variance,
+                            output float slope) {
+    int l = first;
+    for (int j = first + 1; j < first + count; ++j)
+        if (levels[5 * j + 4] <= variance) l = j;
+    int at = int(levels[5 * l]), last = int(levels[5 * l + 1]);
+    float z_lo = levels[5 * l + 2], inv_step = levels[5 * l + 3];
+    float rest = variance - levels[5 * l + 4];
+    if (!(rest > 0.0)) return lrp_table_value(y, at, last, z_lo, inv_step, z, slope);
+    // Nodes x_i > 0 and weights w_i / sqrt(pi) of the 16-point rule (symmetric about 0).
+    float node[8] = {0.27348104613815, 0.82295144914466, 1.38025853919888, 1.95178799091625,
+                     2.54620215784748, 3.17699916197996, 3.86944790486012, 4.68873893930582};
+    float weight[8] = {2.86568521238012e-01, 1.58338372750950e-01, 4.72847523540140e-02, 7.26693760118474e-03,
+                       5.25984926573909e-04, 1.53000321624873e-05, 1.30947321628682e-07, 1.49781472316183e-10};
+    float s = sqrt(2.0 * rest), sum = 0.0;
+    slope = 0.0;
+    for (int i = 0; i < 8; ++i) {
+        float da, db;
+        sum += weight[i] * (lrp_table_value(y, at, last, z_lo, inv_step, z + s * node[i], da) +
+                            lrp_table_value(y, at, last, z_lo, inv_step, z - s * node[i], db));
+        slope += weight[i] * (da + db);
+    }
+    return sum;
+}
+
+// ---- The palette (eval/palette_eval.cpp, eqs. M16, M18)
+
+// normal_cdf_pdf: Phi(z) and phi(z), Abramowitz & Stegun 7.1.26.
+void lrp_normal_cdf_pdf(float z, output float cdf, output float pdf) {
+    float g = exp(-0.5 * z * z);
+    float t = 1.0 / (1.0 + 0.3275911 * 0.70710678118654752 * abs(z));
+    float poly = t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
+    float tail = 0.5 * poly * g;
+    cdf = z >= 0.0 ? 1.0 - tail : tail;
+    pdf = 0.39894228040143268 * g;
+}
+
+// palette_colour and expected_palette_colour (eq. M18): colour k of `colours`
+// where threshold[k-1] < i <= threshold[k], at D_k + c V_k, c the coordinate's table (`tables`:
+// table k at meta[4k..4k+3] = first knot, last index, z_lo, 1 / step) or v clamped to the
+// cluster's range; under variances of the index and the coordinate, the expectation. With tables,
+// colour k's levels (lrp_table_expectation) are first[k] .. first[k + 1] - 1.
+color lrp_palette_expected(float colour[], float variation[], float vmin[], float vmax[], float threshold[],
+                           int colours, int tables, float ty[], float levels[], float first[], float i, float v,
+                           float var_i, float var_v) {
+    float slope;
+    if (!(var_i > 0.0) && !(var_v > 0.0)) {
+        int k = 0;
+        while (k < colours - 1 && i > threshold[k]) ++k;
+        float c;
+        if (tables)
+            c = lrp_table_expectation(ty, levels, int(first[k]), 1, v, 0.0, slope);
+        else
+            c = min(max(v, vmin[k]), vmax[k]);
+        return color(colour[3 * k] + c * variation[3 * k], colour[3 * k + 1] + c * variation[3 * k + 1],
+                     colour[3 * k + 2] + c * variation[3 * k + 2]);
+    }
+    float sd_i = sqrt(max(var_i, 1e-30)), sd_v = sqrt(max(var_v, 1e-30));
+    float inv_sd_i = 1.0 / sd_i, inv_sd_v = 1.0 / sd_v;
+    float below = 0.0;
+    color acc = color(0.0);
+    for (int k = 0; k < colours; ++k) {
+        int last = k == colours - 1;
+        float t = last ? 0.0 : threshold[k];
+        float upto, unused;
+        lrp_normal_cdf_pdf((t - i) * inv_sd_i, upto, unused);
+        upto = last ? 1.0 : upto;
+        float gain = upto - below, share = gain > 0.0 ? gain : 0.0;
+        below = upto > below ? upto : below;
+        float e;
+        if (tables) {
+            e = lrp_table_expectation(ty, levels, int(first[k]), int(first[k + 1]) - int(first[k]), v, var_v, slope);
+        } else {
+            float ca, pa, cb, pb;
+            lrp_normal_cdf_pdf((vmin[k] - v) * inv_sd_v, ca, pa);
+            lrp_normal_cdf_pdf((vmax[k] - v) * inv_sd_v, cb, pb);
+            e = vmin[k] * ca + vmax[k] * (1.0 - cb) + v * (cb - ca) + sd_v * (pa - pb);
+        }
+        acc += share * color(colour[3 * k] + e * variation[3 * k], colour[3 * k + 1] + e * variation[3 * k + 1],
+                             colour[3 * k + 2] + e * variation[3 * k + 2]);
+    }
+    return acc;
+}

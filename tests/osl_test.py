@@ -1,0 +1,272 @@
+# SPDX-License-Identifier: BSD-3-Clause
+"""The OSL mirror in a real host: shaders written by `lrpnoise export-osl`, compiled by Cycles'
+OSL compiler and rendered by Cycles on the CPU (Blender as a Python module, the `bpy` wheel),
+against the CLI's renders of the same models (docs/osl.md, "Tests").
+
+Run as: BPY_PYTHON osl_test.py LRPNOISE REF_DIR [--report FILE.json] [unittest args]
+(BPY_PYTHON: a Python with the bpy wheel; tools/quickstart.sh makes one under the build folder.)
+
+The scene: an orthographic camera over a plane whose object coordinates are texture pixels, an
+Emission shader fed by the exported shader's Color, its Height and Normal written to AOVs, one
+sample per pixel, the smallest pixel filter. Cycles jitters a sample inside the pixel even then,
+so the unfiltered scenes snap Vector to the pixel centre with Math nodes (which also leaves it
+without derivatives: unfiltered); the filtered ones read it as it is.
+"""
+import glob
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+import numpy as np
+
+import bpy  # noqa: E402  (Blender as a module: imports first, then its bundled site-packages)
+
+# bpy/<version>/scripts/modules/bpy/__init__.py; the bundled Python is bpy/<version>/python.
+_version_dir = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(bpy.__file__)))))
+_bundled = glob.glob(os.path.join(_version_dir, "python", "lib", "python3*", "site-packages"))
+sys.path[:0] = _bundled  # oslquery (for cycles.osl) and OpenImageIO live there
+import _cycles  # noqa: E402
+import cycles.osl  # noqa: E402
+import OpenImageIO as oiio  # noqa: E402
+
+LRPNOISE = None
+REF = None
+REPORT = {}
+REPORT_PATH = None
+
+# The golden-vector models the issue names, and what each render covers.
+MODELS = ["grey_r0", "grey_r03_turbulence", "colour_r03", "grey_hist_r03", "colour_hist_r03"]
+LAYERS = {"all": 0, "noise": 1, "structure": 2, "structure+shift": 3}
+SIZE = 96          # pixels per side of a render
+UNFILTERED_TOL = 1e-4   # of the texture's standard deviation (issue #14)
+FILTERED_TOL = 1e-2
+NORMAL_TOL = 1e-3
+
+
+def run(*args, timeout=300):
+    return subprocess.run([LRPNOISE, *map(str, args)], capture_output=True, text=True, timeout=timeout,
+                          stdin=subprocess.DEVNULL)
+
+
+def read_exr(path):
+    """{channel name: H x W float32} of an EXR, by ImageInput (no cache)."""
+    inp = oiio.ImageInput.open(path)
+    assert inp is not None, oiio.geterror()
+    spec = inp.spec()
+    pixels = np.asarray(inp.read_image(oiio.FLOAT), dtype=np.float32).reshape(spec.height, spec.width, spec.nchannels)
+    inp.close()
+    return {name: pixels[:, :, i] for i, name in enumerate(spec.channelnames)}
+
+
+class Host:
+    """A Cycles scene over SIZE x SIZE texture pixels: pixel (i, j) from the top shows Vector =
+    (i + 1/2, SIZE - j - 1/2, 0) object units (snapped), texture x = Vector.x * Scale."""
+
+    def __init__(self, work):
+        self.work = work
+
+    def render(self, shader, inputs, snap, out, output="Color"):
+        """One output of the shader (Color, Height or Normal) as H x W x 3, and Cycles' seconds."""
+        bpy.ops.wm.read_factory_settings(use_empty=True)
+        sc = bpy.context.scene
+        sc.render.engine = "CYCLES"
+        sc.cycles.device = "CPU"
+        sc.cycles.shading_system = True
+        sc.cycles.samples = 1
+        sc.cycles.use_adaptive_sampling = False
+        sc.cycles.use_denoising = False
+        sc.cycles.max_bounces = 0
+        sc.cycles.filter_width = 0.01
+        sc.render.threads_mode = "FIXED"
+        sc.render.threads = 2
+        sc.render.resolution_x = sc.render.resolution_y = SIZE
+        sc.render.resolution_percentage = 100
+        sc.render.image_settings.file_format = "OPEN_EXR"
+        sc.render.image_settings.color_depth = "32"
+        sc.render.image_settings.exr_codec = "NONE"
+        sc.view_settings.view_transform = "Standard"
+        sc.render.filepath = out
+        sc.world = bpy.data.worlds.new("w")
+        mesh = bpy.data.meshes.new("plane")
+        n = float(SIZE)
+        mesh.from_pydata([(0, 0, 0), (n, 0, 0), (n, n, 0), (0, n, 0)], [], [(0, 1, 2, 3)])
+        plane = bpy.data.objects.new("plane", mesh)
+        sc.collection.objects.link(plane)
+        cam_data = bpy.data.cameras.new("cam")
+        cam_data.type = "ORTHO"
+        cam_data.ortho_scale = n
+        cam = bpy.data.objects.new("cam", cam_data)
+        cam.location = (n / 2, n / 2, 10.0)
+        sc.collection.objects.link(cam)
+        sc.camera = cam
+        mat = bpy.data.materials.new("m")
+        mat.use_nodes = True
+        nt = mat.node_tree
+        nt.nodes.clear()
+        output_node = nt.nodes.new("ShaderNodeOutputMaterial")
+        emission = nt.nodes.new("ShaderNodeEmission")
+        coords = nt.nodes.new("ShaderNodeTexCoord")
+        script = nt.nodes.new("ShaderNodeScript")
+        script.mode = "EXTERNAL"
+        script.filepath = shader
+        messages = []
+        ok = cycles.osl.update_script_node(script, lambda kind, text: messages.append(text))
+        # A failed compile does not fail a render (it renders the unlinked default).
+        assert ok, "Cycles did not compile %s: %s" % (shader, messages)
+        vector = coords.outputs["Object"]
+        if snap:
+            split = nt.nodes.new("ShaderNodeSeparateXYZ")
+            join = nt.nodes.new("ShaderNodeCombineXYZ")
+            nt.links.new(vector, split.inputs[0])
+            for k in range(2):
+                floor = nt.nodes.new("ShaderNodeMath")
+                floor.operation = "FLOOR"
+                nt.links.new(split.outputs[k], floor.inputs[0])
+                half = nt.nodes.new("ShaderNodeMath")
+                half.operation = "ADD"
+                half.inputs[1].default_value = 0.5
+                nt.links.new(floor.outputs[0], half.inputs[0])
+                nt.links.new(half.outputs[0], join.inputs[k])
+            vector = join.outputs[0]
+        nt.links.new(vector, script.inputs["Vector"])
+        for name, value in inputs.items():
+            script.inputs[name].default_value = value
+        if output == "Normal":
+            # Through (N + 1) / 2: an emission colour need not keep negative values.
+            encode = nt.nodes.new("ShaderNodeVectorMath")
+            encode.operation = "MULTIPLY_ADD"
+            encode.inputs[1].default_value = (0.5, 0.5, 0.5)
+            encode.inputs[2].default_value = (0.5, 0.5, 0.5)
+            nt.links.new(script.outputs["Normal"], encode.inputs[0])
+            nt.links.new(encode.outputs[0], emission.inputs["Color"])
+        else:
+            nt.links.new(script.outputs[output], emission.inputs["Color"])
+        emission.inputs["Strength"].default_value = 1.0
+        nt.links.new(emission.outputs[0], output_node.inputs["Surface"])
+        plane.data.materials.append(mat)
+        start = time.time()
+        bpy.ops.render.render(write_still=True)
+        seconds = time.time() - start
+        channels = read_exr(out)
+        # Rows from the top of the image: flip, so that row j shows texture y = (j + 1/2) Scale.
+        rgb = np.stack([channels[c][::-1] for c in ("R", "G", "B")], axis=-1)
+        if output == "Normal":
+            rgb = 2.0 * rgb - 1.0
+        return rgb, seconds
+
+
+
+def cli_render(model, out, scale, layer, turbulence, filtered):
+    r = run("render", model, "-o", out, "--size", "%dx%d" % (SIZE, SIZE), "--scale", scale, "--layer", layer,
+            "--turbulence", turbulence, "--filter", "box" if filtered else "none", "--aov", "height,normal")
+    assert r.returncode == 0, r.stderr
+    ch = read_exr(out)
+    colour_names = [n for n in ("R", "G", "B") if n in ch] or ["Y"]
+    colour = np.stack([ch[n] for n in colour_names], axis=-1)
+    if colour.shape[-1] == 1:
+        colour = np.repeat(colour, 3, axis=-1)
+    return {"colour": colour, "height": ch["height"], "normal": np.stack([ch["N.X"], ch["N.Y"], ch["N.Z"]], axis=-1)}
+
+
+class OslParity(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.host = Host(cls.tmp.name)
+        cls.shaders, cls.std, cls.height_std = {}, {}, {}
+        for name in MODELS:
+            path = os.path.join(cls.tmp.name, name + ".osl")
+            r = run("export-osl", os.path.join(REF, name + ".lrp"), "-o", path)
+            assert r.returncode == 0, r.stderr
+            cls.shaders[name] = path
+            # The texture's standard deviation per channel: the unit of every tolerance.
+            ref = cli_render(os.path.join(REF, name + ".lrp"), os.path.join(cls.tmp.name, name + "_std.exr"), 1.0,
+                             "all", 0, False)
+            cls.std[name] = ref["colour"].reshape(-1, 3).std(axis=0)
+            cls.height_std[name] = max(float(ref["height"].std()), 1e-12)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+        if REPORT_PATH:
+            with open(REPORT_PATH, "w") as f:
+                json.dump(REPORT, f, indent=1, sort_keys=True)
+
+    def compare(self, name, layer, scale, turbulence, filtered, snap, with_normal=False):
+        model = os.path.join(REF, name + ".lrp")
+        tag = "%s_%s_s%g_t%g_%s" % (name, layer.replace("+", "_"), scale, turbulence, "box" if filtered else "none")
+        ref = cli_render(model, os.path.join(self.tmp.name, tag + "_cli.exr"), scale, layer, turbulence, filtered)
+        inputs = {"Scale": float(scale), "Layer": LAYERS[layer], "Turbulence": float(turbulence),
+                  "Filter": 1 if filtered else 0, "BumpStrength": 1.0}
+        out = os.path.join(self.tmp.name, tag + "_osl.exr")
+        colour, seconds = self.host.render(self.shaders[name], inputs, snap, out)
+        height = self.host.render(self.shaders[name], inputs, snap, out, "Height")[0][..., 0]
+        normal = self.host.render(self.shaders[name], inputs, snap, out, "Normal")[0] if with_normal else None
+        std = np.maximum(self.std[name], 1e-12)
+        err = np.abs(colour - ref["colour"]) / std
+        # The height in units of the texture's: a colour model's is its index channel, whose
+        # standard deviation the CLI's all-layer render gives.
+        herr = np.abs(height - ref["height"]) / self.height_std[name]
+        entry = {"max_std": float(err.max()), "rms_std": float(np.sqrt((err ** 2).mean())),
+                 "height_max_std": float(herr.max()), "cycles_s": seconds}
+        if with_normal:
+            # OSL's normal is in the plane's space, y along the texture's y; the CLI's in the
+            # image's tangent space, y up the image, against the texture's y.
+            nerr = np.abs(normal * np.array([1.0, -1.0, 1.0], dtype=np.float32) - ref["normal"])
+            entry.update(normal_max=float(nerr.max()), normal_rms=float(np.sqrt((nerr ** 2).mean())))
+        REPORT[tag] = entry
+        print("%-46s max %.2e rms %.2e std, height max %.2e%s (Cycles %.2f s)" %
+              (tag, entry["max_std"], entry["rms_std"], entry["height_max_std"],
+               ", normal max %.2e" % entry["normal_max"] if with_normal else "", seconds), file=sys.stderr)
+        return entry
+
+    def test_unfiltered_every_layer(self):
+        # Every layer of every model at 1 texture unit per pixel (turbulence on the structured
+        # grey one, as its golden vectors have it), at every pixel centre.
+        for name in MODELS:
+            for layer in LAYERS:
+                turbulence = 5.0 if name == "grey_r03_turbulence" else 0.0
+                with self.subTest(model=name, layer=layer):
+                    e = self.compare(name, layer, 1.0, turbulence, False, True)
+                    self.assertLessEqual(e["max_std"], UNFILTERED_TOL)
+                    self.assertLessEqual(e["height_max_std"], UNFILTERED_TOL)
+
+    def test_normal_follows_the_gradient(self):
+        for name in ("grey_r03_turbulence", "colour_hist_r03", "grey_hist_r03"):
+            with self.subTest(model=name):
+                e = self.compare(name, "all", 1.0, 5.0 if name == "grey_r03_turbulence" else 0.0, False, True, True)
+                self.assertLessEqual(e["normal_max"], NORMAL_TOL)
+
+    def test_filtered_by_the_footprint(self):
+        # Vector with its derivatives: the shader's footprint against `render --filter box`.
+        for name in MODELS:
+            for scale in (4.0, 16.0):
+                with self.subTest(model=name, scale=scale):
+                    e = self.compare(name, "all", scale, 0.0, True, False)
+                    self.assertLessEqual(e["max_std"], FILTERED_TOL)
+
+
+class OslShaderFile(unittest.TestCase):
+    def test_every_exported_shader_compiles(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            for name in MODELS:
+                osl = os.path.join(tmp, name + ".osl")
+                r = run("export-osl", os.path.join(REF, name + ".lrp"), "-o", osl)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                start = time.time()
+                self.assertTrue(_cycles.osl_compile(osl, os.path.join(tmp, name + ".oso")), name)
+                REPORT["compile_s_" + name] = time.time() - start
+
+
+if __name__ == "__main__":
+    args = sys.argv[1:]
+    if "--report" in args:
+        i = args.index("--report")
+        REPORT_PATH = args[i + 1]
+        del args[i:i + 2]
+    LRPNOISE, REF = args[0], args[1]
+    unittest.main(argv=[sys.argv[0]] + args[2:], verbosity=2)

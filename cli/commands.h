@@ -52,6 +52,7 @@ int run_render(const RenderArgs& args);
 
 struct ExportOslArgs {
     std::string model, output, shader_name;
+    bool named = false;  // --shader-name given (even empty)
 };
 void add_export_osl(CLI::App& app, ExportOslArgs& args);
 int run_export_osl(const ExportOslArgs& args);

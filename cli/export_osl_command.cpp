@@ -17,12 +17,13 @@ void add_export_osl(CLI::App& app, ExportOslArgs& a) {
     c->add_option("model", a.model, "Model file (.lrp)")->required();
     c->add_option("-o,--output", a.output, "Shader source to write (.osl)")->required();
     c->add_option("--shader-name", a.shader_name,
-                  "Name of the shader (an OSL identifier; default: from the output's file name)");
+                  "Name of the shader (an OSL identifier; default: from the output's file name)")
+        ->each([&a](const std::string&) { a.named = true; });
 }
 
 int run_export_osl(const ExportOslArgs& a) {
     std::string error;
-    if (!a.shader_name.empty() && !valid_shader_name(a.shader_name)) {
+    if (a.named && !valid_shader_name(a.shader_name)) {
         std::fprintf(stderr, "lrpnoise: error: --shader-name \"%s\" is not an OSL identifier (letters, digits and _, "
                              "not a keyword, not starting with lrp_)\n", printable(a.shader_name).c_str());
         return 2;
@@ -31,7 +32,7 @@ int run_export_osl(const ExportOslArgs& a) {
     Model model;
     if (!read_model(a.model, model, error)) return report_error(error);
     const std::string name =
-        a.shader_name.empty() ? shader_name_from(std::filesystem::path(a.output).stem().string()) : a.shader_name;
+        !a.named ? shader_name_from(std::filesystem::path(a.output).stem().string()) : a.shader_name;
     OslShader shader;
     if (!export_osl(model, name, shader, error)) return report_error(a.model + ": " + error);
     if (!write_file_atomic(a.output, shader.source, error)) return report_error(error);

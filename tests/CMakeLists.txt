@@ -41,7 +41,11 @@ target_link_libraries(lrp_fidelity_tests PRIVATE lrp_test_support GTest::gtest_m
 gtest_discover_tests(lrp_fidelity_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Command tests: the real executable on real files.
-foreach(suite AnalyzeErrors RenderErrors Render Colour Aov Isa Hardening Histogram Report)
+set(lrp_cli_suites AnalyzeErrors RenderErrors Render Colour Aov Isa Hardening Histogram Report)
+if(LRP_BUILD_OSL)
+  list(APPEND lrp_cli_suites ExportOsl)
+endif()
+foreach(suite ${lrp_cli_suites})
   add_test(NAME cli.${suite}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:lrpnoise>
                    ${PROJECT_SOURCE_DIR}/data ${suite})
@@ -59,3 +63,23 @@ target_link_libraries(lrp_structure_report PRIVATE lrp_test_support)
 add_executable(lrp_colour_tests colour_test.cpp)
 target_link_libraries(lrp_colour_tests PRIVATE lrp_test_support lrp_engine GTest::gtest_main)
 gtest_discover_tests(lrp_colour_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The OSL mirror in a host (tests/osl_test.py): exported shaders compiled and rendered by Blender's
+# Cycles, from the bpy wheel in a venv (tools/quickstart.sh makes <build>/bpy-venv).
+if(LRP_BUILD_OSL)
+  set(lrp_bpy "${LRP_BPY_PYTHON}")
+  if(NOT lrp_bpy AND EXISTS ${CMAKE_BINARY_DIR}/bpy-venv/bin/python)
+    set(lrp_bpy ${CMAKE_BINARY_DIR}/bpy-venv/bin/python)
+  endif()
+  if(lrp_bpy)
+    foreach(t OslShaderFile OslParity.test_unfiltered_every_layer OslParity.test_normal_follows_the_gradient
+              OslParity.test_normal_through_the_derivatives OslParity.test_filtered_by_the_footprint)
+      string(REGEX REPLACE "^.*\\.test_" "" short ${t})
+      add_test(NAME osl.${short} COMMAND ${lrp_bpy} ${CMAKE_CURRENT_SOURCE_DIR}/osl_test.py $<TARGET_FILE:lrpnoise>
+                                          ${CMAKE_CURRENT_SOURCE_DIR}/ref ${t})
+      set_tests_properties(osl.${short} PROPERTIES TIMEOUT 900 PROCESSORS 2)
+    endforeach()
+  else()
+    message(STATUS "lrpnoise: no Python with bpy (LRP_BPY_PYTHON, <build>/bpy-venv): the OSL tests in Cycles are off")
+  endif()
+endif()

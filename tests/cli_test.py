@@ -5,6 +5,7 @@ Run as: /usr/bin/python3 cli_test.py LRPNOISE DATA_DIR [unittest args]
 (Debian's python3 has numpy and the OpenImageIO bindings.)
 """
 import json
+import re
 import os
 import resource
 import signal
@@ -724,6 +725,82 @@ class Isa(Case):
         self.assertEqual(r.stderr.strip().splitlines(), ["lrpnoise: error: LRP_ISA=avx1024 is not one of avx512, "
                                                          "avx2, sse2"])
         self.assertFalse(os.path.exists(out))
+
+
+class ExportOsl(Case):
+    """`lrpnoise export-osl`: the shader's text (tests/osl_test.py renders it in Cycles)."""
+
+    REF = os.path.join(os.path.dirname(os.path.abspath(__file__)), "ref")
+
+    def test_one_self_contained_shader_per_model(self):
+        for name in ("grey_r0", "grey_r03_turbulence", "colour_r03", "grey_hist_r03", "colour_hist_r03"):
+            with self.subTest(model=name):
+                model, out = os.path.join(self.REF, name + ".lrp"), self.path(name + ".osl")
+                r = run("export-osl", model, "-o", out)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                self.assertIn("shader " + name, r.stdout)
+                with open(out) as f:
+                    text = f.read()
+                self.assertTrue(text.startswith("// SPDX-License-Identifier: BSD-3-Clause\n"))
+                self.assertIn("shader %s(" % name, text)
+                self.assertNotIn("#include", text)  # the evaluator is pasted in, not included
+                left = re.findall(r"@[A-Z]+@", text)
+                self.assertEqual(left, [], "placeholders left in the shader")
+                for param in ("point Vector = P", "float Scale = 1.0", "int Seed = 7", "int Layer = 0",
+                              "float Turbulence = 0.0", "int Filter = 1", "float BumpStrength = 1.0",
+                              "normal NormalIn = N", "output color Color", "output float Value",
+                              "output float Height", "output normal Normal", "output float Alpha"):
+                    self.assertIn(param, text)
+                self.assertIn("#define LRP_COLOUR %d" % (1 if name.startswith("colour") else 0), text)
+                # The same model gives the same shader, byte for byte.
+                os.makedirs(self.path("again"), exist_ok=True)
+                again = self.path(os.path.join("again", name + ".osl"))
+                self.assertEqual(run("export-osl", model, "-o", again).returncode, 0)
+                with open(again) as f:
+                    self.assertTrue(f.read() == text, "a second export differs")
+
+    def test_shader_names(self):
+        model = os.path.join(self.REF, "grey_r0.lrp")
+        out = self.path("9 bad-name.osl")
+        r = run("export-osl", model, "-o", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("shader lrpnoise_9_bad_name", r.stdout)
+        good = self.path("g.osl")
+        r = run("export-osl", model, "-o", good, "--shader-name", "StoneWall_2")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(good) as f:
+            self.assertIn("shader StoneWall_2(", f.read())
+        for bad in ("", "2stone", "stone wall", "float", "lrp_stone", "a-b", "x" * 65):
+            with self.subTest(name=bad):
+                r = run("export-osl", model, "-o", self.path("n.osl"), "--shader-name", bad)
+                self.assertEqual(r.returncode, 2, r.stderr)
+                self.assertFails(r, "--shader-name", output=self.path("n.osl"))
+
+    def test_bad_input(self):
+        with open(os.path.join(self.REF, "grey_r0.lrp"), "rb") as f:
+            good = f.read()
+        corrupt = self.path("corrupt.lrp")
+        with open(corrupt, "wb") as f:
+            f.write(good[:200] + bytes([good[200] ^ 1]) + good[201:])
+        out = self.path("o.osl")
+        self.assertFails(run("export-osl", self.path("missing.lrp"), "-o", out), "missing.lrp", output=out)
+        self.assertFails(run("export-osl", corrupt, "-o", out), "checksum", output=out)
+        self.assertFails(run("export-osl", os.path.join(self.REF, "grey_r0.lrp"), "-o",
+                             self.path("no/such/folder/o.osl")), "o.osl")
+        # The model itself is not an output.
+        copy = self.path("copy.lrp")
+        with open(copy, "wb") as f:
+            f.write(good)
+        r = run("export-osl", copy, "-o", copy)
+        self.assertNotEqual(r.returncode, 0)
+        with open(copy, "rb") as f:
+            self.assertEqual(f.read(), good)
+
+    def test_refuses_a_model_too_large_for_a_shader(self):
+        # --structure 1 keeps every phase: 1.5 MB of structure terms for a 512 px example.
+        model = self.model("brick.png", "--structure", "1")
+        out = self.path("big.osl")
+        self.assertFails(run("export-osl", model, "-o", out), "KB", "--max-kb", output=out)
 
 
 class Hardening(Case):

@@ -241,6 +241,13 @@ class OslParity(unittest.TestCase):
                 e = self.compare(name, "all", 1.0, 5.0 if name == "grey_r03_turbulence" else 0.0, False, True, True)
                 self.assertLessEqual(e["normal_max"], NORMAL_TOL)
 
+    def test_normal_through_the_derivatives(self):
+        # Vector with its derivatives (not snapped): the surface-gradient path of the bump.
+        for name in ("grey_r03_turbulence", "colour_hist_r03"):
+            with self.subTest(model=name):
+                e = self.compare(name, "all", 1.0, 0.0, False, False, True)
+                self.assertLessEqual(e["normal_max"], NORMAL_TOL)
+
     def test_filtered_by_the_footprint(self):
         # Vector with its derivatives: the shader's footprint against `render --filter box`.
         for name in MODELS:

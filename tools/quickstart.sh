@@ -3,7 +3,9 @@
 # Set-up, build and run on Debian 12 (bookworm).
 #   bash tools/quickstart.sh demo   install what is missing, build (Release), analyse the bundled
 #                                   example and render an EXR into out/
-#   bash tools/quickstart.sh test   install what is missing, build, run the whole test suite: the
+#   bash tools/quickstart.sh test   install what is missing (and Blender's Cycles, the bpy wheel, into
+#                                   a venv of the build folder for the OSL tests), build, run the
+#                                   whole test suite: the
 #                                   tests (ctest), the sanitizer jobs (tools/sanitize.sh all: ASan +
 #                                   UBSan and TSan builds beside the build folder) and the fuzzers
 #                                   (tools/fuzz.sh ci); each job prints its time
@@ -24,7 +26,10 @@ packages=(
   python3 python3-numpy python3-openimageio
   clang libclang-rt-14-dev
   fonts-dejavu-core
+  python3-venv libx11-6 libxrender1 libxfixes3 libxi6 libxkbcommon0 libxext6 libsm6 libice6 libgl1
 )
+# The last line: a venv, and the X and GL client libraries the bpy wheel (Blender as a Python
+# module, for the OSL tests in Cycles) loads.
 # The sanitizer runtimes (libasan8, libubsan1, libtsan2) come with g++ (libgcc-12-dev).
 
 missing=()
@@ -38,6 +43,20 @@ if ((${#missing[@]})); then
   export DEBIAN_FRONTEND=noninteractive
   "${sudo_cmd[@]}" apt-get update -qq
   "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# The OSL tests render in Cycles, from PyPI's bpy wheel (docs/osl.md): a venv of the build folder,
+# pinned, pip's cache reused; CMake registers the tests when it finds it.
+bpy_version=4.5.15
+if [ "$mode" = test ]; then
+  venv="$build/bpy-venv"
+  if ! "$venv/bin/python" -c "import bpy, sys; sys.exit(bpy.app.version_string.split()[0] != '$bpy_version')" \
+      >/dev/null 2>&1; then
+    echo "quickstart: installing bpy==$bpy_version (Blender's Cycles and OSL) into $venv"
+    mkdir -p "$build"
+    /usr/bin/python3 -m venv "$venv"
+    "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "bpy==$bpy_version"
+  fi
 fi
 
 # Debian's python3 carries numpy and OpenImageIO's bindings, which the command tests use.

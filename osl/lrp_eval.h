@@ -55,34 +55,39 @@ int lrp_key(int base, int cx, int cy) { return lrp_hash(lrp_hash(base ^ cx) + cy
 // ---- Trigonometry (eval/trig.h): the argument reduced in cycles, then a polynomial, because
 // OSL's cos is fast_cos in most builds (about 4e-7 off, and badly reduced for large arguments).
 
-// cos(2 pi a): Taylor series to degree 14 on a quarter period (error below 1e-8).
+// cos(2 pi a), branch-free: a minus its integer part (an int conversion, not floor, which OSL
+// may call out of line) is in (-1, 1), its absolute value w in [0, 1), and cos(2 pi w) =
+// -cos(2 pi (w - 1/2)), an even polynomial of degree 12 in t = w - 1/2 on [-1/2, 1/2] (least
+// squares on Chebyshev nodes, error 1.1e-8; float rounding adds a few 1e-7). The cosine is most
+// of the shader's time: the Taylor series on a quarter period with its branch cost 1.5x.
 float lrp_cos_cycles(float a) {
-    float f = a - floor(a);
-    float r = abs(f - 0.5);  // cos(2 pi f) = -cos(2 pi r)
-    float sign = -1.0;
-    if (r > 0.25) {
-        r = 0.5 - r;  // -cos(2 pi r) = cos(2 pi (1/2 - r))
-        sign = 1.0;
-    }
-    float x = LRP_TWO_PI * r, x2 = x * x;
-    float p = -1.0 / 87178291200.0;
-    p = p * x2 + 1.0 / 479001600.0;
-    p = p * x2 - 1.0 / 3628800.0;
-    p = p * x2 + 1.0 / 40320.0;
-    p = p * x2 - 1.0 / 720.0;
-    p = p * x2 + 1.0 / 24.0;
-    p = p * x2 - 0.5;
-    p = p * x2 + 1.0;
-    return sign * p;
+    float u = a - float(int(a));
+    float w = u < 0.0 ? -u : u;
+    float t = w - 0.5;
+    float s = t * t;
+    float p = 6.5286133689065426;
+    p = p * s - 25.967568453888838;
+    p = p * s + 60.16762307740003;
+    p = p * s - 85.450138612312159;
+    p = p * s + 64.939117412054173;
+    p = p * s - 19.739204498556937;
+    p = p * s + 0.99999998905634946;
+    return -p;
 }
 float lrp_sin_cycles(float a) { return lrp_cos_cycles(a - 0.25); }
+
+// floor_exact: a truncation and a correction (OSL's floor may be a call); |x| < 2^31.
+float lrp_floor(float x) {
+    float t = float(int(x));
+    return t > x ? t - 1.0 : t;
+}
 
 // ---- The grid of cells (eval/grid.h, eq. M1) and the window (core/window.h, eq. M2)
 
 // grid_point: cell k and the position t in [0, 1) between the centres of cells k and k + 1.
 void lrp_grid_point(float x, float side, output int k, output float t) {
     float u = x / side - 0.5;
-    float f = floor(u);
+    float f = lrp_floor(u);
     k = int(f);
     t = u - f;
 }
@@ -114,7 +119,7 @@ void lrp_shift_window_pair(float t, output float near, output float far, output 
 }
 
 // wrap_period.
-float lrp_wrap(float x, float period) { return x - period * floor(x / period); }
+float lrp_wrap(float x, float period) { return x - period * lrp_floor(x / period); }
 
 // ---- The footprint (eval/prefilter.h, eq. M17)
 
@@ -147,22 +152,28 @@ float lrp_stratum(int seed, int stream, float x, float y, float delta, int first
         dwy[i] *= inv;
     }
     int base = lrp_key_base(seed, stream);
+    int filtered = fpx > 0.0 || fpy > 0.0;
     float sum = 0.0, sum_x = 0.0, sum_y = 0.0;
     for (int b = 0; b < 2; ++b)
         for (int a = 0; a < 2; ++a) {
             int key = lrp_key(base, kx + a, ky + b);
             float dx = (tx - float(a)) * delta, dy = (ty - float(b)) * delta;
             float local = 0.0, local_x = 0.0, local_y = 0.0;
+            int step = key;  // key + (j + 1) LRP_COSINE_MUL, as a running sum
             for (int j = 0; j < count; ++j) {
                 int k = first + j;
                 // cosine_draw: two hashes per cosine.
-                int h1 = lrp_hash(key + (j + 1) * LRP_COSINE_MUL);
+                step += LRP_COSINE_MUL;
+                int h1 = lrp_hash(step);
                 int h2 = lrp_hash(h1);
                 int entry = table_bits > 0 ? lrp_srl(h1, 32 - table_bits) : 0;
                 int at = (k * table_size + entry) * 2;
                 float f0 = freq[at], f1 = freq[at + 1];
-                float h = lrp_attenuation(fpx, fpy, f0, f1);
-                if (h == 0.0) continue;
+                float h = 1.0;
+                if (filtered) {
+                    h = lrp_attenuation(fpx, fpy, f0, f1);
+                    if (h == 0.0) continue;
+                }
                 float fx = f0 + (lrp_unit_low(h1) - 0.5) * bin_width;
                 float fy = f1 + (lrp_unit_low(h2) - 0.5) * bin_width;
                 float arg = fx * dx + fy * dy + lrp_unit_high(h2);

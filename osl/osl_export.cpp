@@ -160,8 +160,8 @@ FourierSeries structure_series(const Model& model, const Structure& st) {
 
 // A value table and its expectations under growing variances (eq. M23), which the shader reads
 // instead of integrating the table per point: level j > 0 is smoothed_value_table() at variance
-// v_j = v_1 2^(j - 1), v_1 the squared knot spacing, until v_j exceeds `largest`, and resampled
-// at a quarter of its standard deviation where that is coarser than the table's own knots. A
+// v_j = v_1 2^(j - 1), v_1 the squared knot spacing, until v_j exceeds `largest`, with knots a
+// quarter of its standard deviation apart where that is coarser than the table's own. A
 // point under variance v reads the largest v_j <= v and integrates the rest, v - v_j <= v_j, by
 // Gauss-Hermite quadrature, which that much smoother table makes accurate (docs/osl.md).
 struct TableLevels {
@@ -176,20 +176,10 @@ void add_table_levels(TableLevels& out, const ValueTable& t, double largest) {
     add_level(out, t, 0.0f);
     const double step = (double(t.z_hi) - double(t.z_lo)) / double(t.y.size() - 1);
     for (double v = step * step; ; v *= 2.0) {
-        const ValueTable smooth = smoothed_value_table(t, v);
-        const double sd = std::sqrt(v), span = double(smooth.z_hi) - double(smooth.z_lo);
-        const size_t knots = size_t(std::ceil(span / std::max(step, 0.25 * sd))) + 1;
-        if (knots >= smooth.y.size()) {
-            add_level(out, smooth, float(v));
-        } else {
-            ValueTable coarse;
-            coarse.z_lo = smooth.z_lo, coarse.z_hi = smooth.z_hi;
-            const ValueLookup l = value_lookup(smooth);
-            for (size_t i = 0; i < knots; ++i)
-                coarse.y.push_back(table_value(l, float(double(smooth.z_lo) + span * double(i) / double(knots - 1))));
-            for (size_t i = 1; i < coarse.y.size(); ++i) coarse.y[i] = std::max(coarse.y[i], coarse.y[i - 1]);
-            add_level(out, coarse, float(v));
-        }
+        // As many knots as a quarter standard deviation apart needs, no more than the table's.
+        const double sd = std::sqrt(v), span = double(t.z_hi) - double(t.z_lo) + 12.0 * sd;
+        const double knots = std::ceil(span / std::max(step, 0.25 * sd)) + 1.0;
+        add_level(out, smoothed_value_table(t, v, uint32_t(std::min<double>(knots, kMaxValueTableKnots))), float(v));
         if (v > largest) break;
     }
 }
@@ -221,7 +211,7 @@ void write_levels(Writer& w, const Model& model) {
         const std::vector<Footprint> chunk(fps.begin() + from, fps.begin() + std::min(fps.size(), from + kChunk));
         for (const Layer layer : layers) {
             base.layer = layer;
-            const std::vector<EvalPlan> plans = prepare_evals(model, base, chunk);
+            const std::vector<EvalPlan> plans = prepare_evals(model, base, chunk, false);
             for (size_t i = 0; i < plans.size(); ++i)
                 for (uint32_t c = 0; c < channels; ++c) {
                     const size_t at = c * kOslLevels + from + i;

@@ -74,7 +74,9 @@ TEST(Gaussianise, FewDistinctValuesKeepThem) {
         ASSERT_TRUE(out.table.z_lo < out.table.z_hi);
         for (size_t k = 0; k < out.table.y.size(); ++k) {
             ASSERT_TRUE(std::isfinite(out.table.y[k]));
-            if (k) ASSERT_GE(out.table.y[k], out.table.y[k - 1]);
+            if (k) {
+                ASSERT_GE(out.table.y[k], out.table.y[k - 1]);
+            }
         }
         const ValueLookup l = value_lookup(out.table);
         for (size_t i = 0; i < v.size(); ++i) ASSERT_EQ(table_value(l, out.values[i]), v[i]) << distinct << " " << i;

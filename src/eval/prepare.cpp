@@ -48,7 +48,7 @@ void prepare_structure(const Model& model, uint32_t c, const EvalParams& base, c
 }  // namespace
 
 std::vector<EvalPlan> prepare_evals(const Model& model, const EvalParams& base,
-                                    const std::vector<Footprint>& footprints) {
+                                    const std::vector<Footprint>& footprints, bool value_tables) {
     const uint32_t channels = uint32_t(model.channels.size());
     std::vector<EvalPlan> out(footprints.size());
     for (size_t f = 0; f < footprints.size(); ++f) out[f].params = base, out[f].params.footprint = footprints[f];
@@ -79,10 +79,10 @@ std::vector<EvalPlan> prepare_evals(const Model& model, const EvalParams& base,
             p.residual_variance[c] = float(residual_variance(model, c, p, unfiltered[c]));
             // Eq. M23: the output is the table's expectation under what the footprint removed.
             const ValueTable& t = model.channels[c].histogram;
-            if (t.present() && p.residual_variance[c] > 0.0f)
+            if (value_tables && t.present() && p.residual_variance[c] > 0.0f)
                 p.value_table[c] = std::make_shared<const ValueTable>(smoothed_value_table(t, p.residual_variance[c]));
         }
-        if (palette && !model.palette.coordinate.empty() && p.residual_variance[1] > 0.0f) {
+        if (value_tables && palette && !model.palette.coordinate.empty() && p.residual_variance[1] > 0.0f) {
             auto tables = std::make_shared<std::vector<ValueTable>>();
             for (const ValueTable& t : model.palette.coordinate)
                 tables->push_back(smoothed_value_table(t, p.residual_variance[1]));

@@ -13,7 +13,7 @@ const ValueTable* output_table(const Model& model, const EvalPlan& plan, uint32_
     return t.present() ? &t : nullptr;
 }
 
-ValueTable smoothed_value_table(const ValueTable& t, double variance) {
+ValueTable smoothed_value_table(const ValueTable& t, double variance, uint32_t knots) {
     if (!t.present() || !(variance > 0.0)) return t;
     // Eq. M23. The table is f(x) = y_0 + sum_k c_k (x - z_k)_+, c_k the change of slope at knot
     // k (the slope is 0 below the first knot and above the last), and for X ~ N(z, s^2)
@@ -31,7 +31,8 @@ ValueTable smoothed_value_table(const ValueTable& t, double variance) {
     }
     // Widened domain: beyond 6 s of the ends the expectation is the end value to 1e-9.
     const double lo = double(t.z_lo) - 6.0 * s, hi = double(t.z_hi) + 6.0 * s;
-    const size_t m = size_t(std::min<double>(kMaxValueTableKnots, std::ceil((hi - lo) / step) + 1.0));
+    const size_t m = knots >= 2 ? std::min<size_t>(knots, kMaxValueTableKnots)
+                                : size_t(std::min<double>(kMaxValueTableKnots, std::ceil((hi - lo) / step) + 1.0));
     ValueTable out;
     out.z_lo = float(lo), out.z_hi = float(hi);
     out.y.resize(m);

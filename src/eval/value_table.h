@@ -61,10 +61,11 @@ __attribute__((always_inline)) inline float table_value(const ValueLookup& t, fl
 }
 
 // E[table(Z)] for Z ~ N(z, variance) as a table of z (eq. M23): the linear interpolant of the
-// knots convolved with the Gaussian, exactly (within the knot spacing of the cubic one), over the table's domain widened by 6
-// standard deviations, at knots no farther apart than the table's (at most
-// kMaxValueTableKnots). variance <= 0 returns the table itself.
-ValueTable smoothed_value_table(const ValueTable& table, double variance);
+// knots convolved with the Gaussian, exactly (within the knot spacing of the cubic one), over the
+// table's domain widened by 6 standard deviations, at knots no farther apart than the table's (at
+// most kMaxValueTableKnots), or at `knots` knots when it is not 0 (the OSL exporter's coarser
+// levels, where the expectation is smooth). variance <= 0 returns the table itself.
+ValueTable smoothed_value_table(const ValueTable& table, double variance, uint32_t knots = 0);
 
 // The table channel `channel`'s value goes through in a view: the plan's smoothed one under a
 // footprint, else the model's; null for the identity.

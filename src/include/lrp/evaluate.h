@@ -74,9 +74,11 @@ struct EvalPlan {
 
 // The one function that prepares views: `base` with each footprint of `footprints` in turn (a
 // MIP chain shares one FFT of the structure's period). `model` must validate; the plans are
-// valid for that model only.
+// valid for that model only. `value_tables` false leaves out the smoothed value tables (eq.
+// M23; EvalPlan::value_table, coordinate_tables), the costliest part for a colour model: for a
+// caller that reads the plans' variances and flags only (the OSL exporter), not for evaluation.
 std::vector<EvalPlan> prepare_evals(const Model& model, const EvalParams& base,
-                                    const std::vector<Footprint>& footprints);
+                                    const std::vector<Footprint>& footprints, bool value_tables = true);
 // prepare_evals() of one view, with params.footprint.
 EvalPlan prepare_eval(const Model& model, const EvalParams& params);
 

@@ -7,7 +7,8 @@ Each scene is an orthographic camera over a plane, one sample per pixel, an Emis
 by the texture, OSL shading on the CPU; the same set-up with Blender's Gabor Texture node (2D)
 and Noise Texture node, and with a constant colour (the cost of the rest of the render). Each is
 rendered once to compile the shader group, then the fastest of three renders is taken. It also times
-Cycles' compile of each exported shader (OSL's oslc, in-process).
+Cycles' compile of each exported shader (OSL's oslc, in-process) and the JIT of its shader group
+(the first render's time beyond the others').
 """
 import argparse
 import glob
@@ -66,8 +67,13 @@ def scene(size, threads, out):
     return nt, emission
 
 
+FIRST = []  # seconds of each first render: the shader group's JIT compile, and a render
+
+
 def timed_render(repeats=3):
+    start = time.time()
     bpy.ops.render.render(write_still=False)  # compiles and warms up
+    FIRST.append(time.time() - start)
     best = float("inf")
     for _ in range(repeats):  # the fastest of a few: the least disturbed by the rest of the machine
         start = time.time()
@@ -137,15 +143,15 @@ def main():
             nt.links.new(script.outputs["Color"], emission.inputs["Color"])
             label = "%s (%s, %s)" % (os.path.basename(model), r.stdout.split(", ")[1].strip(),
                                      "filtered" if filtered else "unfiltered")
-            rows.append((label, timed_render(), compile_s))
+            best = timed_render()
+            rows.append((label, best, "%.3f / %.2f" % (compile_s, FIRST[-1] - best)))
 
     print("\nCycles CPU, %d threads, %d x %d, 1 sample per pixel, one plane, Emission" % (a.threads, a.size, a.size))
-    print("%-62s %9s %9s %10s %10s" % ("texture", "render s", "- base s", "Mpix/s", "compile s"))
+    print("%-62s %9s %9s %10s %16s" % ("texture", "render s", "- base s", "Mpix/s", "oslc / JIT s"))
     for label, seconds, compile_s in rows:
         net = seconds - base
         mpix = a.size * a.size / net / 1e6 if net > 0 else float("inf")
-        print("%-62s %9.3f %9.3f %10.2f %10s" % (label, seconds, net, mpix,
-                                                 "" if compile_s is None else "%.3f" % compile_s))
+        print("%-62s %9.3f %9.3f %10.2f %16s" % (label, seconds, net, mpix, compile_s or ""))
 
 
 if __name__ == "__main__":

@@ -14,6 +14,7 @@
 
 #include "commands.h"
 #include "engine/isa.h"
+#include "gpu_run.h"
 #include "io/view_spec.h"
 
 namespace lrp::cli {
@@ -62,9 +63,12 @@ void add_bench(CLI::App& app, BenchArgs& a) {
     CLI::App* c = app.add_subcommand("bench", "Measure render speed (prints a JSON line last)");
     c->add_option("model", a.model, "Model file (.lrp)")->required();
     c->add_option("--size", a.size, "Frame size WxH")->capture_default_str();
-    c->add_option("--engine", a.engine, "fast or reference")
-        ->check(CLI::IsMember({"fast", "reference"}))
+    c->add_option("--engine", a.engine, "fast, reference or gpu (when built with it)")
+        ->check(CLI::IsMember(engine_names()))
         ->capture_default_str();
+    c->add_option("--gpu-device", a.gpu_device, "EGL device of --engine gpu (lrpnoise info --gpu lists them)")
+        ->check(decimal_integer())
+        ->check(CLI::Range(0, 1024));
     c->add_option("--layer", a.layer, "noise | structure | structure+shift | all")
         ->capture_default_str();
     c->add_option("--filter", a.filter, "box or none, as render's")->capture_default_str();
@@ -96,7 +100,14 @@ int run_bench(const BenchArgs& a) {
     const int threads = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
     std::vector<float> frame(size_t(w) * size_t(h) * view_channels(model, view));
     tbb::task_arena arena(threads);
+    std::unique_ptr<GpuRun> gpu;
+    if (a.engine == "gpu" && !(gpu = gpu_open(a.gpu_device, model, view, error))) return report_error(error);
+    bool failed = false;
     auto render = [&] {
+        if (gpu) {
+            failed = failed || !gpu_render(*gpu, 0, 0, int(w), int(h), frame.data(), error);
+            return;
+        }
         arena.execute([&] {
             if (a.engine == "reference")
                 render_reference(model, view, 0, 0, int(w), int(h), frame.data());
@@ -112,11 +123,12 @@ int run_bench(const BenchArgs& a) {
         render();
         ++frames;
         seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    } while (seconds < a.seconds);
+    } while (seconds < a.seconds && !failed);
+    if (failed) return report_error(error);
     const double mpix = double(w) * double(h) * frames / seconds / 1e6;
     const double terms = terms_per_pixel(model, view);
     nlohmann::json j = {{"engine", a.engine},
-                        {"isa", a.engine == "fast" ? isa_name(kernel_isa()) : "scalar"},
+                        {"isa", a.engine == "fast" ? isa_name(kernel_isa()) : gpu ? gpu->renderer.c_str() : "scalar"},
                         {"gradient", a.gradient},
                         {"threads", threads},
                         {"size", a.size},

@@ -37,6 +37,7 @@ struct RenderArgs {
     double bump_scale = 1.0;
     std::string out_colorspace, preview;
     std::string engine = "fast";
+    int gpu_device = -1;  // --gpu-device N; -1: the first usable (hardware first)
 };
 
 struct BenchArgs {
@@ -44,6 +45,7 @@ struct BenchArgs {
     bool gradient = false;
     int threads = 0;
     double seconds = 2.0;
+    int gpu_device = -1;
 };
 void add_bench(CLI::App& app, BenchArgs& args);
 int run_bench(const BenchArgs& args);
@@ -59,7 +61,13 @@ int run_export_osl(const ExportOslArgs& args);
 
 struct InfoArgs {
     std::string model;
+    bool gpu = false;  // --gpu: list the EGL devices instead
 };
+
+// The engines a build has: "fast", "reference", and "gpu" with LRP_BUILD_GLSL.
+std::vector<std::string> engine_names();
+// `lrpnoise: error:` line for an engine this build lacks, or "" if `engine` is one it has.
+std::string engine_error(const std::string& engine);
 void add_info(CLI::App& app, InfoArgs& args);
 int run_info(const InfoArgs& args);
 

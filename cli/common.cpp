@@ -46,4 +46,12 @@ CLI::Validator positive_at_most(double limit) {
         "NUMBER");
 }
 
+std::vector<std::string> engine_names() {
+#ifdef LRP_HAVE_GPU
+    return {"fast", "reference", "gpu"};
+#else
+    return {"fast", "reference"};
+#endif
+}
+
 }  // namespace lrp::cli

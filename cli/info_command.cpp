@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "gpu_run.h"
 #include "core/text.h"
 #include <lrp/lrp.h>
 
@@ -12,12 +13,23 @@ namespace lrp::cli {
 
 void add_info(CLI::App& app, InfoArgs& a) {
     CLI::App* c = app.add_subcommand("info", "Print what a model file holds");
-    c->add_option("model", a.model, "Model file (.lrp)")->required();
+    c->add_option("model", a.model, "Model file (.lrp)");
+    c->add_flag("--gpu", a.gpu, "List the EGL devices that --engine gpu can use (vendor, renderer, OpenGL version)");
 }
 
 int run_info(const InfoArgs& a) {
-    Model m;
     std::string error;
+    if (a.gpu) {
+        std::string text;
+        if (!gpu_device_lines(text, error)) return report_error(error);
+        std::printf("EGL devices:\n%s", text.c_str());
+        if (a.model.empty()) return 0;
+    }
+    if (a.model.empty()) {
+        std::fprintf(stderr, "lrpnoise: error: info: a model file is required (or --gpu)\n");
+        return 2;
+    }
+    Model m;
     if (!read_model(a.model, m, error)) return report_error(error);
     std::error_code ec;
     auto bytes = std::filesystem::file_size(a.model, ec);

@@ -14,6 +14,7 @@
 
 #include "commands.h"
 #include "core/atomic_file.h"
+#include "gpu_run.h"
 #include "io/colour_spaces.h"
 #include "io/image_output.h"
 #include "io/view_spec.h"
@@ -150,9 +151,14 @@ void add_render(CLI::App& app, RenderArgs& a) {
     c->add_option("--out-colorspace", a.out_colorspace,
                   "OCIO colourspace of the EXR's colour channels (default: the config's scene_linear)");
     c->add_option("--preview", a.preview, "Also write a display-referred 8-bit preview of the same pixels (e.g. .png)");
-    c->add_option("--engine", a.engine, "fast (SIMD + TBB, default) or reference (scalar)")
-        ->check(CLI::IsMember({"fast", "reference"}))
+    c->add_option("--engine", a.engine,
+                  "fast (SIMD + TBB, default), reference (scalar) or gpu (the GLSL mirror through headless "
+                  "EGL, when built with it)")
+        ->check(CLI::IsMember(engine_names()))
         ->capture_default_str();
+    c->add_option("--gpu-device", a.gpu_device, "EGL device of --engine gpu (lrpnoise info --gpu lists them)")
+        ->check(decimal_integer())
+        ->check(CLI::Range(0, 1024));
     c->add_option("--threads", a.threads, "Worker threads (0: all cores)")->check(decimal_integer())->check(CLI::Range(0, 1024))->capture_default_str();
 }
 
@@ -192,7 +198,8 @@ struct Outputs {
 // TBB-parallel inside a block on `threads`), streaming each block to the EXR as whole tiles; the
 // preview takes whole bands. False with `error`, or with `cancel` set.
 bool render_bands(const Model& model, const View& view, const AovRequest& aov, const RenderArgs& a, long long w,
-                  long long h, int channels, Outputs& out, const std::atomic<bool>* cancel, std::string& error) {
+                  long long h, int channels, Outputs& out, const std::atomic<bool>* cancel, GpuRun* gpu,
+                  std::string& error) {
     const int colours = int(model.output_channels());
     const int threads = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
     const int block_width = int(std::min<long long>(kBlockWidth, w));
@@ -204,12 +211,19 @@ bool render_bands(const Model& model, const View& view, const AovRequest& aov, c
         const int rows = int(std::min<long long>(kBand, h - y0));
         for (long long x0 = 0; x0 < w; x0 += block_width) {
             const int cols = int(std::min<long long>(block_width, w - x0));
-            arena.execute([&] {
-                if (a.engine == "reference")
-                    render_reference(model, view, x0, y0, cols, rows, block.data(), kTile, cancel);
-                else
-                    render_fast(model, view, x0, y0, cols, rows, block.data(), kFastTile, cancel);
-            });
+            if (gpu) {
+                if (!gpu_render(*gpu, x0, y0, cols, rows, block.data(), error)) {
+                    progress.finish();
+                    return false;
+                }
+            } else {
+                arena.execute([&] {
+                    if (a.engine == "reference")
+                        render_reference(model, view, x0, y0, cols, rows, block.data(), kTile, cancel);
+                    else
+                        render_fast(model, view, x0, y0, cols, rows, block.data(), kFastTile, cancel);
+                });
+            }
             if (cancel->load()) {
                 progress.finish();
                 return false;
@@ -268,18 +282,26 @@ int run_render(const RenderArgs& a) {
     std::vector<std::string> names;
     if (!channel_names(model, aov, names, error)) return report_error(error);
     const int w = int(request.width), h = int(request.height);
+    // The GPU opens before the output does: no device, no file.
+    std::unique_ptr<GpuRun> gpu;
+    if (a.engine == "gpu" && !(gpu = gpu_open(a.gpu_device, model, view, error))) return report_error(error);
     const OIIO::ParamValueList attrs =
-        exr_attributes(model, request, view, out.out_cs, spaces.config_path(), a.engine, aov);
+        exr_attributes(model, request, view, out.out_cs, spaces.config_path(),
+                       gpu ? "gpu (" + gpu->renderer + ")" : a.engine, aov);
     if (!out.exr.open_tiled_exr(a.output, w, h, names, kTile, attrs, error)) return report_error(error);
     out.with_preview = !a.preview.empty();
     if (out.with_preview && !out.preview.open_preview(a.preview, w, h, int(model.output_channels()), error))
         return report_error(error);
 
     const std::atomic<bool>* cancel = begin_cancellable();
-    const bool rendered = render_bands(model, view, aov, a, w, h, int(names.size()), out, cancel, error);
+    const bool rendered = render_bands(model, view, aov, a, w, h, int(names.size()), out, cancel, gpu.get(), error);
     end_cancellable();
     if (!rendered) {
-        if (!interrupted()) return report_error(error);
+        if (!interrupted()) {
+            out.exr.abandon();
+            out.preview.abandon();
+            return report_error(error);
+        }
         out.exr.abandon();
         out.preview.abandon();
         return report_error(a.output + ": interrupted; no file written") + 129;

@@ -45,6 +45,9 @@ set(lrp_cli_suites AnalyzeErrors RenderErrors Render Colour Aov Isa Hardening Hi
 if(LRP_BUILD_OSL)
   list(APPEND lrp_cli_suites ExportOsl)
 endif()
+if(LRP_BUILD_GLSL)
+  list(APPEND lrp_cli_suites Gpu)
+endif()
 foreach(suite ${lrp_cli_suites})
   add_test(NAME cli.${suite}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:lrpnoise>

@@ -803,6 +803,58 @@ class ExportOsl(Case):
         self.assertFails(run("export-osl", model, "-o", out), "KB", "--max-kb", output=out)
 
 
+class Gpu(Case):
+    """`--engine gpu` (the GLSL mirror through headless EGL; Mesa's llvmpipe where there is no GPU)."""
+
+    def test_renders_what_the_fast_engine_renders(self):
+        for image, extra in (("brick.png", ()), ("colour.png", ())):
+            with self.subTest(image=image):
+                if image == "colour.png":
+                    palette_png(self.path("colour.png"), 96)
+                    model = self.path("c.lrp")
+                    self.assertEqual(run("analyze", self.path("colour.png"), "-o", model).returncode, 0)
+                else:
+                    model = self.model(image)
+                for args in ([], ["--scale", "4", "--layer", "structure+shift"], ["--scale", "16"]):
+                    gpu, fast = self.path("gpu.exr"), self.path("fast.exr")
+                    common = ["--size", "96x64", "--origin", "-40.5,1000", "--aov", "height,gradient", *args]
+                    r = run("render", model, "-o", gpu, "--engine", "gpu", *common)
+                    self.assertEqual(r.returncode, 0, r.stderr)
+                    self.assertEqual(run("render", model, "-o", fast, *common).returncode, 0)
+                    a, spec = read_channels(gpu)
+                    b, _ = read_channels(fast)
+                    self.assertIn("gpu (", spec.getattribute("lrp:engine"))
+                    colours = [c for c in ("Y", "R", "G", "B") if c in b]
+                    sigma = max(float(b[c].std()) for c in colours)
+                    for c in colours + ["height"]:
+                        self.assertLessEqual(float(np.abs(a[c] - b[c]).max()), 1e-4 * sigma, (image, args, c))
+
+    def test_lists_devices_and_names_a_missing_one(self):
+        r = run("info", "--gpu")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertRegex(r.stdout, r"0: .*OpenGL")
+        model = self.model()
+        out = self.path("o.exr")
+        self.assertFails(run("render", model, "-o", out, "--size", "16x16", "--engine", "gpu", "--gpu-device", "99"),
+                         "--gpu-device 99", output=out)
+        self.assertFails(run("bench", model, "--engine", "gpu", "--gpu-device", "99"), "--gpu-device 99")
+        self.assertFails(run("render", model, "-o", out, "--size", "16x16", "--engine", "gpu", "--gpu-device", "-1"),
+                         "--gpu-device", output=out)
+
+    def test_no_device_is_one_line_and_no_file(self):
+        # EGL without a vendor library (glvnd finds none: no device), and EGL whose driver is
+        # missing (Mesa cannot load llvmpipe: its warnings stay off stderr).
+        model = self.model()
+        out = self.path("o.exr")
+        for env, word in ((dict(__EGL_VENDOR_LIBRARY_DIRS=self.dir), "EGL"), (dict(LIBGL_DRIVERS_PATH=self.dir), "EGL")):
+            with self.subTest(env=env):
+                r = subprocess.run([LRPNOISE, "render", model, "-o", out, "--size", "16x16", "--engine", "gpu"],
+                                   capture_output=True, text=True, env=dict(os.environ, **env),
+                                   stdin=subprocess.DEVNULL, timeout=120)
+                self.assertEqual(r.returncode, 1)
+                self.assertFails(r, word, output=out)
+
+
 class Hardening(Case):
     """What a hostile file, a careless path or a signal does (issue #12): one line and a non-zero
     exit, never an abort, never a destroyed file, bounded memory."""

@@ -27,9 +27,12 @@ packages=(
   clang libclang-rt-14-dev
   fonts-dejavu-core
   python3-venv libx11-6 libxrender1 libxfixes3 libxi6 libxkbcommon0 libxext6 libsm6 libice6 libgl1
+  libepoxy-dev libegl-dev libopengl-dev libgl1-mesa-dri glslang-tools
 )
-# The last line: a venv, and the X and GL client libraries the bpy wheel (Blender as a Python
-# module, for the OSL tests in Cycles) loads.
+# The second last line: a venv, and the X and GL client libraries the bpy wheel (Blender as a
+# Python module, for the OSL tests in Cycles) loads. The last: the GPU engine's EGL and OpenGL
+# (libepoxy opens them), Mesa's drivers (llvmpipe: OpenGL 4.5 on the CPU, where the GPU tests run
+# without a GPU) and glslangValidator.
 # The sanitizer runtimes (libasan8, libubsan1, libtsan2) come with g++ (libgcc-12-dev).
 
 missing=()

@@ -42,3 +42,14 @@ if(LRP_BUILD_TESTS)
   # The GPU is Mesa's llvmpipe where there is no other: the tests must find a device.
   gtest_discover_tests(lrp_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ENVIRONMENT "LRP_REQUIRE_GPU=1")
 endif()
+
+# The example of a program drawing with lrp.glsl (docs/glsl.md, "In your own program").
+if(LRP_WITH_OIIO)
+  add_executable(lrp_glsl_example lrp_glsl_example.cpp)
+  target_link_libraries(lrp_glsl_example PRIVATE lrp_gpu lrp_io PkgConfig::EPOXY)
+  if(LRP_BUILD_TESTS)
+    add_test(NAME glsl.example COMMAND ${CMAKE_COMMAND} -DEXAMPLE=$<TARGET_FILE:lrp_glsl_example>
+             -DMODEL=${PROJECT_SOURCE_DIR}/tests/ref/colour_hist_r03.lrp -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example.png
+             -P ${CMAKE_CURRENT_SOURCE_DIR}/example_test.cmake)
+  endif()
+endif()

@@ -144,7 +144,69 @@ bool gl_ok(std::string& error) {
 // Pixels per dispatch at most: a long dispatch can trip a driver's watchdog.
 constexpr int kDispatchSide = 256;
 
+// Opens device `index` (-1: hardware first, then software; the first that opens) into `ctx`.
+bool open_device(int index, Context& ctx, GpuDevice& device, std::string& error) {
+    std::vector<EGLDeviceEXT> devices;
+    if (!enumerate(devices, error)) return false;
+    if (index >= 0) {
+        if (size_t(index) >= devices.size())
+            return error = "--gpu-device " + std::to_string(index) + ": this machine has " +
+                           std::to_string(devices.size()) + " EGL device(s) (lrpnoise info --gpu lists them)",
+                   false;
+        device.software = device_software(devices[size_t(index)]);
+        if (!ctx.open(devices[size_t(index)], device, error)) return false;
+        device.usable = true;
+        return true;
+    }
+    std::string first_error;
+    for (int pass = 0; pass < 2; ++pass)
+        for (EGLDeviceEXT d : devices) {
+            if (device_software(d) != (pass == 1)) continue;
+            ctx.close();
+            device = GpuDevice{};
+            device.software = pass == 1;
+            std::string why;
+            if (ctx.open(d, device, why)) {
+                device.usable = true;
+                return true;
+            }
+            if (first_error.empty()) first_error = why;
+        }
+    return error = first_error.empty() ? "no EGL device opened" : first_error, false;
+}
+
 }  // namespace
+
+struct GpuContext::State {
+    Context ctx;
+    GpuDevice device;
+    ~State() { ctx.close(); }
+};
+
+GpuContext::GpuContext() = default;
+GpuContext::~GpuContext() = default;
+
+bool GpuContext::open(int index, std::string& error) {
+    auto s = std::make_unique<State>();
+    if (!open_device(index, s->ctx, s->device, error)) return false;
+    s_ = std::move(s);
+    return true;
+}
+
+const GpuDevice& GpuContext::device() const { return s_->device; }
+
+bool upload_gpu_view(const Model& model, const EvalPlan& plan, unsigned view_buffer, unsigned data_buffer,
+                     std::string& error, unsigned view_binding, unsigned data_binding) {
+    GpuBuffers b;
+    if (!pack_gpu_view(model, plan, b, error)) return false;
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, view_buffer);
+    glBufferData(GL_SHADER_STORAGE_BUFFER, sizeof b.view, &b.view, GL_STATIC_DRAW);
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, data_buffer);
+    glBufferData(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(b.data.size() * sizeof(float)), b.data.data(), GL_STATIC_DRAW);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, view_binding, view_buffer);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, data_binding, data_buffer);
+    return gl_ok(error);
+}
 
 struct GpuEngine::State {
     Context ctx;
@@ -185,40 +247,17 @@ bool GpuEngine::list_devices(std::vector<GpuDevice>& out, std::string& error) {
 }
 
 bool GpuEngine::open(int index, std::string& error) {
-    std::vector<EGLDeviceEXT> devices;
-    if (!enumerate(devices, error)) return false;
     auto s = std::make_unique<State>();
-    if (index >= 0) {
-        if (size_t(index) >= devices.size())
-            return error = "--gpu-device " + std::to_string(index) + ": this machine has " +
-                           std::to_string(devices.size()) + " EGL device(s) (lrpnoise info --gpu lists them)",
-                   false;
-        s->device.software = device_software(devices[size_t(index)]);
-        if (!s->ctx.open(devices[size_t(index)], s->device, error)) return false;
-    } else {
-        // Hardware first, then software; the first that opens.
-        std::string first_error;
-        bool opened = false;
-        for (int pass = 0; pass < 2 && !opened; ++pass)
-            for (EGLDeviceEXT d : devices) {
-                if (device_software(d) != (pass == 1)) continue;
-                s->ctx.close();
-                s->device = GpuDevice{};
-                s->device.software = pass == 1;
-                std::string why;
-                if (s->ctx.open(d, s->device, why)) {
-                    opened = true;
-                    break;
-                }
-                if (first_error.empty()) first_error = why;
-            }
-        if (!opened) return error = first_error.empty() ? "no EGL device opened" : first_error, false;
-    }
-    s->device.usable = true;
+    if (!open_device(index, s->ctx, s->device, error)) return false;
     if (!build_program(s->program, error)) return false;
     GLuint buffers[4];
     glGenBuffers(4, buffers);
     s->view = buffers[0], s->data = buffers[1], s->output = buffers[2], s->points = buffers[3];
+    // Every buffer the shader declares is bound, the points too when a render reads none.
+    const double none[2] = {0.0, 0.0};
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, s->points);
+    glBufferData(GL_SHADER_STORAGE_BUFFER, sizeof none, none, GL_STATIC_DRAW);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, s->points);
     if (!gl_ok(error)) return false;
     s_ = std::move(s);
     return true;
@@ -227,17 +266,12 @@ bool GpuEngine::open(int index, std::string& error) {
 const GpuDevice& GpuEngine::device() const { return s_->device; }
 
 bool GpuEngine::set_view(const Model& model, const View& view, std::string& error) {
-    GpuBuffers b;
-    if (!pack_gpu_view(model, view.plan, b, error)) return false;
-    glBindBuffer(GL_SHADER_STORAGE_BUFFER, s_->view);
-    glBufferData(GL_SHADER_STORAGE_BUFFER, sizeof b.view, &b.view, GL_STATIC_DRAW);
-    glBindBuffer(GL_SHADER_STORAGE_BUFFER, s_->data);
-    glBufferData(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(b.data.size() * sizeof(float)), b.data.data(), GL_STATIC_DRAW);
+    if (!upload_gpu_view(model, view.plan, s_->view, s_->data, error)) return false;
     s_->channels = view_channels(model, view);
     s_->aovs = (view.aovs.height ? 1U : 0U) | (view.aovs.gradient ? 2U : 0U);
     s_->origin[0] = view.origin_x, s_->origin[1] = view.origin_y;
     s_->scale[0] = view.scale_x, s_->scale[1] = view.scale_y;
-    return gl_ok(error);
+    return true;
 }
 
 namespace {
@@ -297,7 +331,9 @@ bool GpuEngine::evaluate_points(const std::vector<double>& xy, float* out, std::
     glBindBuffer(GL_SHADER_STORAGE_BUFFER, s.points);
     glBufferData(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(xy.size() * sizeof(double)), xy.data(), GL_STATIC_DRAW);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, s.points);
-    return dispatch(s.program, s.view, s.data, s.output, s.output_bytes, count, 1, s.channels, out, error);
+    const bool ok = dispatch(s.program, s.view, s.data, s.output, s.output_bytes, count, 1, s.channels, out, error);
+    glUniform1i(glGetUniformLocation(s.program, "lrp_points_mode"), 0);
+    return ok;
 }
 
 const char* gpu_compute_source() { return glsl_compute_source(); }

@@ -22,6 +22,30 @@ struct GpuDevice {
     std::string problem;                    // why not, when not usable
 };
 
+// A headless OpenGL 4.3 core context on an EGL device, current on the calling thread while it
+// lives (no surface: render into buffers or framebuffer objects). What GpuEngine runs on, and
+// what a host program without a context of its own can draw with (glsl/lrp_glsl_example.cpp).
+class GpuContext {
+  public:
+    GpuContext();
+    ~GpuContext();
+    GpuContext(const GpuContext&) = delete;
+    GpuContext& operator=(const GpuContext&) = delete;
+    // Device `index` of GpuEngine::list_devices() (-1: the first usable, hardware first).
+    bool open(int index, std::string& error);
+    const GpuDevice& device() const;
+
+  private:
+    struct State;
+    std::unique_ptr<State> s_;
+};
+
+// Uploads pack_gpu_view(model, plan) (glsl/gpu_pack.h) into two OpenGL buffer objects of the
+// current context and binds them to the bindings lrp.glsl reads (LRP_VIEW_BINDING 0 and
+// LRP_DATA_BINDING 1 by default): all a program that includes lrp.glsl needs before drawing.
+bool upload_gpu_view(const Model& model, const EvalPlan& plan, unsigned view_buffer, unsigned data_buffer,
+                     std::string& error, unsigned view_binding = 0, unsigned data_binding = 1);
+
 class GpuEngine {
   public:
     GpuEngine();

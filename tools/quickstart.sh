@@ -56,9 +56,11 @@ if [ "$mode" = test ]; then
   if ! "$venv/bin/python" -c "import bpy, sys; sys.exit(bpy.app.version_string.split()[0] != '$bpy_version')" \
       >/dev/null 2>&1; then
     echo "quickstart: installing bpy==$bpy_version (Blender's Cycles and OSL) into $venv"
+    t0=$SECONDS
     mkdir -p "$build"
     /usr/bin/python3 -m venv "$venv"
     "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "bpy==$bpy_version"
+    echo "quickstart: bpy install: $((SECONDS - t0)) s"
   fi
 fi
 

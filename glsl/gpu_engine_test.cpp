@@ -77,9 +77,9 @@ INSTANTIATE_TEST_SUITE_P(Models, GoldenGpu, ::testing::ValuesIn(test::golden_mod
 // Every layer of every golden model, with its turbulence, at 1, 4 and 16 texture units per
 // pixel (filtered: the footprint of eq. M20), 64 x 48 pixels away from the origin, against
 // render_reference(): values and heights within 1e-4 of the texture's standard deviation (issue
-// #15), gradients within kGradientTolerance of their RMS. Measured: values 6.5e-5 at most;
-// gradients 9e-5 without turbulence, 1.8e-4 with sigma = 5 (the turbulence's Jacobian, sigma
-// times n_T's gradient, carries n_T's float rounding into the structure's gradient 5-fold).
+// #15), gradients within kGradientTolerance of their RMS. Measured (docs/glsl.md): values 6.6e-5
+// at most; gradients 9.2e-5, except the shifted structure under turbulence read from its table
+// at 16 units per pixel, 1.7e-4 (the cause is not found yet).
 constexpr double kGradientTolerance = 1e-3;
 class GpuRenders : public ::testing::TestWithParam<std::string> {};
 

@@ -97,21 +97,16 @@ uint lrp_key(uint base, int cx, int cy) { return lrp_hash(lrp_hash(base ^ uint(c
 
 // ---- Trigonometry (eval/trig.h), in cycles
 
-// a in cycles reduced to r in [-1/2, 1/2] with cos(2 pi r) = cos(2 pi a): a minus its integer part,
-// then minus 1 beyond 1/2 (exact: both steps subtract a nearby integer).
-float lrp_reduce(float a) {
-    precise float u = a - trunc(a);
-    precise float r = u > 0.5 ? u - 1.0 : (u < -0.5 ? u + 1.0 : u);
-    return r;
-}
-
-// cos(2 pi a) and sin(2 pi a) by polynomials in the reduced r, even of degree 12 and odd of
-// degree 13 (least squares on Chebyshev nodes; errors 1.1e-8 and 1.2e-9), as the OSL mirror
-// computes them. Reducing first, exactly, keeps the argument's rounding out (sin as
-// cos(a - 1/4) would round a - 1/4: 1.5e-6 off at |a| ~ 4).
+// a in cycles: u = a minus its integer part (exact) is in (-1, 1), w = |u| in [0, 1), and with
+// t = w - 1/2 (exact for w >= 1/4; within 3e-8 below), cos(2 pi a) = -cos(2 pi t) and
+// sin(2 pi a) = -sign(u) sin(2 pi t), t in [-1/2, 1/2]: an even polynomial of degree 12 and an odd
+// one of degree 13 in t (least squares on Chebyshev nodes; errors 1.1e-8 and 1.2e-9), no branch.
+// Reducing the sine's own argument matters: sin(a) as cos(a - 1/4) would round a - 1/4 first.
 float lrp_cos_cycles(float a) {
-    float r = lrp_reduce(a);
-    precise float s = r * r;
+    precise float u = a - trunc(a);
+    float w = abs(u);
+    precise float t = w - 0.5;
+    precise float s = t * t;
     precise float p = 6.5286133689065426;
     p = p * s - 25.967568453888838;
     p = p * s + 60.16762307740003;
@@ -119,11 +114,13 @@ float lrp_cos_cycles(float a) {
     p = p * s + 64.939117412054173;
     p = p * s - 19.739204498556937;
     p = p * s + 0.99999998905634946;
-    return p;
+    return -p;
 }
 float lrp_sin_cycles(float a) {
-    float r = lrp_reduce(a);
-    precise float s = r * r;
+    precise float u = a - trunc(a);
+    float w = abs(u);
+    precise float t = w - 0.5;
+    precise float s = t * t;
     precise float p = 3.199319850782286;
     p = p * s - 14.868308506492342;
     p = p * s + 42.016071681222641;
@@ -131,7 +128,8 @@ float lrp_sin_cycles(float a) {
     p = p * s + 81.605023601514517;
     p = p * s - 41.341697037185568;
     p = p * s + 6.2831852724400239;
-    return r * p;
+    precise float v = t * p;
+    return u < 0.0 ? v : -v;
 }
 
 // ---- Grids and windows (eval/grid.h, core/window.h; eqs. M1, M2, M21)
@@ -304,26 +302,27 @@ void lrp_taps(double x, uint n, double period, bool slopes, out int index[4], ou
     u -= dn * floor(u * (1.0 / dn));
     u = u < 0.0 ? u + dn : (u >= dn ? u - dn : u);
     double fu = floor(u);
-    float t = float(u - fu), t2 = t * t, t3 = t2 * t;
-    w[0] = 0.5 * (-t3 + 2.0 * t2 - t);
-    w[1] = 0.5 * (3.0 * t3 - 5.0 * t2 + 2.0);
-    w[2] = 0.5 * (-3.0 * t3 + 4.0 * t2 + t);
-    w[3] = 0.5 * (t3 - t2);
+    precise float t = float(u - fu), t2 = t * t, t3 = t2 * t;
+    precise float w0 = 0.5 * (-t3 + 2.0 * t2 - t), w1 = 0.5 * (3.0 * t3 - 5.0 * t2 + 2.0);
+    precise float w2 = 0.5 * (-3.0 * t3 + 4.0 * t2 + t), w3 = 0.5 * (t3 - t2);
+    w[0] = w0, w[1] = w1, w[2] = w2, w[3] = w3;
     float du = float(dn / period);
-    dw[0] = slopes ? 0.5 * (-3.0 * t2 + 4.0 * t - 1.0) * du : 0.0;
-    dw[1] = slopes ? 0.5 * (9.0 * t2 - 10.0 * t) * du : 0.0;
-    dw[2] = slopes ? 0.5 * (-9.0 * t2 + 8.0 * t + 1.0) * du : 0.0;
-    dw[3] = slopes ? 0.5 * (3.0 * t2 - 2.0 * t) * du : 0.0;
+    precise float d0 = 0.5 * (-3.0 * t2 + 4.0 * t - 1.0) * du, d1 = 0.5 * (9.0 * t2 - 10.0 * t) * du;
+    precise float d2 = 0.5 * (-9.0 * t2 + 8.0 * t + 1.0) * du, d3 = 0.5 * (3.0 * t2 - 2.0 * t) * du;
+    dw[0] = slopes ? d0 : 0.0;
+    dw[1] = slopes ? d1 : 0.0;
+    dw[2] = slopes ? d2 : 0.0;
+    dw[3] = slopes ? d3 : 0.0;
     int first = int(fu) - 1;
     if (first < 0) first += int(n);
     for (int a = 0; a < 4; ++a) index[a] = first + a < int(n) ? first + a : first + a - int(n);
 }
 
 float lrp_table_sum(LrpChannel ch, int ix[4], float wx[4], int iy[4], float wy[4]) {
-    float sum = 0.0;
+    precise float sum = 0.0;
     for (int b = 0; b < 4; ++b) {
         uint row = ch.table_at + uint(iy[b]) * ch.table_nx;
-        float across = 0.0;
+        precise float across = 0.0;
         for (int a = 0; a < 4; ++a) across += wx[a] * lrp_data[row + uint(ix[a])];
         sum += wy[b] * across;
     }

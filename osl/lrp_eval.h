@@ -55,22 +55,16 @@ int lrp_key(int base, int cx, int cy) { return lrp_hash(lrp_hash(base ^ cx) + cy
 // ---- Trigonometry (eval/trig.h): the argument reduced in cycles, then a polynomial, because
 // OSL's cos is fast_cos in most builds (about 4e-7 off, and badly reduced for large arguments).
 
-// a in cycles reduced to r in [-1/2, 1/2] with cos(2 pi r) = cos(2 pi a): a minus its integer part
-// (an int conversion, not floor, which OSL may call out of line), then minus 1 beyond 1/2 (exact:
-// both steps subtract a nearby integer).
-float lrp_reduce(float a) {
-    float u = a - float(int(a));
-    return u > 0.5 ? u - 1.0 : (u < -0.5 ? u + 1.0 : u);
-}
-
-// cos(2 pi a) and sin(2 pi a) by polynomials in the reduced r, even of degree 12 and odd of degree
-// 13 (least squares on Chebyshev nodes; errors 1.1e-8 and 1.2e-9; float rounding adds a few 1e-7),
-// as the GLSL mirror computes them. Reducing first, exactly, keeps the argument's rounding out
-// (sin as cos(a - 1/4) would round a - 1/4). The cosine is most of the shader's time: the Taylor
-// series on a quarter period with a branch cost 1.5x this.
+// a in cycles: u = a minus its integer part (exact) is in (-1, 1), w = |u| in [0, 1), and with
+// t = w - 1/2 (exact for w >= 1/4; within 3e-8 below), cos(2 pi a) = -cos(2 pi t) and
+// sin(2 pi a) = -sign(u) sin(2 pi t), t in [-1/2, 1/2]: an even polynomial of degree 12 and an odd
+// one of degree 13 in t (least squares on Chebyshev nodes; errors 1.1e-8 and 1.2e-9), no branch.
+// Reducing the sine's own argument matters: sin(a) as cos(a - 1/4) would round a - 1/4 first.
 float lrp_cos_cycles(float a) {
-    float r = lrp_reduce(a);
-    float s = r * r;
+    float u = a - float(int(a));
+    float w = u < 0.0 ? -u : u;
+    float t = w - 0.5;
+    float s = t * t;
     float p = 6.5286133689065426;
     p = p * s - 25.967568453888838;
     p = p * s + 60.16762307740003;
@@ -78,11 +72,13 @@ float lrp_cos_cycles(float a) {
     p = p * s + 64.939117412054173;
     p = p * s - 19.739204498556937;
     p = p * s + 0.99999998905634946;
-    return p;
+    return -p;
 }
 float lrp_sin_cycles(float a) {
-    float r = lrp_reduce(a);
-    float s = r * r;
+    float u = a - float(int(a));
+    float w = u < 0.0 ? -u : u;
+    float t = w - 0.5;
+    float s = t * t;
     float p = 3.199319850782286;
     p = p * s - 14.868308506492342;
     p = p * s + 42.016071681222641;
@@ -90,7 +86,8 @@ float lrp_sin_cycles(float a) {
     p = p * s + 81.605023601514517;
     p = p * s - 41.341697037185568;
     p = p * s + 6.2831852724400239;
-    return r * p;
+    float v = t * p;
+    return u < 0.0 ? v : -v;
 }
 
 // floor_exact: a truncation and a correction (OSL's floor may be a call); |x| < 2^31.

@@ -12,7 +12,6 @@ sample per pixel, the smallest pixel filter. Cycles jitters a sample inside the 
 so the unfiltered scenes snap Vector to the pixel centre with Math nodes (which also leaves it
 without derivatives: unfiltered); the filtered ones read it as it is.
 """
-import glob
 import json
 import os
 import subprocess
@@ -23,14 +22,9 @@ import unittest
 
 import numpy as np
 
-import bpy  # noqa: E402  (Blender as a module: imports first, then its bundled site-packages)
-
-# bpy/<version>/scripts/modules/bpy/__init__.py; the bundled Python is bpy/<version>/python.
-_version_dir = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(bpy.__file__)))))
-_bundled = glob.glob(os.path.join(_version_dir, "python", "lib", "python3*", "site-packages"))
-sys.path[:0] = _bundled  # oslquery (for cycles.osl) and OpenImageIO live there
-import _cycles  # noqa: E402
-import cycles.osl  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "support"))
+import cycles_scene  # noqa: E402  (bpy, and the wheel's bundled site-packages on sys.path)
+from cycles_scene import _cycles  # noqa: E402
 import OpenImageIO as oiio  # noqa: E402
 
 LRPNOISE = None
@@ -71,52 +65,9 @@ class Host:
 
     def render(self, shader, inputs, snap, out, output="Color"):
         """One output of the shader (Color, Height or Normal) as H x W x 3, and Cycles' seconds."""
-        bpy.ops.wm.read_factory_settings(use_empty=True)
-        sc = bpy.context.scene
-        sc.render.engine = "CYCLES"
-        sc.cycles.device = "CPU"
-        sc.cycles.shading_system = True
-        sc.cycles.samples = 1
-        sc.cycles.use_adaptive_sampling = False
-        sc.cycles.use_denoising = False
-        sc.cycles.max_bounces = 0
-        sc.cycles.filter_width = 0.01
-        sc.render.threads_mode = "FIXED"
-        sc.render.threads = 2
-        sc.render.resolution_x = sc.render.resolution_y = SIZE
-        sc.render.resolution_percentage = 100
-        sc.render.image_settings.file_format = "OPEN_EXR"
-        sc.render.image_settings.color_depth = "32"
-        sc.render.image_settings.exr_codec = "NONE"
-        sc.view_settings.view_transform = "Standard"
-        sc.render.filepath = out
-        sc.world = bpy.data.worlds.new("w")
-        mesh = bpy.data.meshes.new("plane")
-        n = float(SIZE)
-        mesh.from_pydata([(0, 0, 0), (n, 0, 0), (n, n, 0), (0, n, 0)], [], [(0, 1, 2, 3)])
-        plane = bpy.data.objects.new("plane", mesh)
-        sc.collection.objects.link(plane)
-        cam_data = bpy.data.cameras.new("cam")
-        cam_data.type = "ORTHO"
-        cam_data.ortho_scale = n
-        cam = bpy.data.objects.new("cam", cam_data)
-        cam.location = (n / 2, n / 2, 10.0)
-        sc.collection.objects.link(cam)
-        sc.camera = cam
-        mat = bpy.data.materials.new("m")
-        mat.use_nodes = True
-        nt = mat.node_tree
-        nt.nodes.clear()
-        output_node = nt.nodes.new("ShaderNodeOutputMaterial")
-        emission = nt.nodes.new("ShaderNodeEmission")
+        nt, emission = cycles_scene.plane_scene(SIZE, SIZE, 2, out, filter_width=0.01)
         coords = nt.nodes.new("ShaderNodeTexCoord")
-        script = nt.nodes.new("ShaderNodeScript")
-        script.mode = "EXTERNAL"
-        script.filepath = shader
-        messages = []
-        ok = cycles.osl.update_script_node(script, lambda kind, text: messages.append(text))
-        # A failed compile does not fail a render (it renders the unlinked default).
-        assert ok, "Cycles did not compile %s: %s" % (shader, messages)
+        script = cycles_scene.script_node(nt, shader)
         vector = coords.outputs["Object"]
         if snap:
             split = nt.nodes.new("ShaderNodeSeparateXYZ")
@@ -145,11 +96,8 @@ class Host:
             nt.links.new(encode.outputs[0], emission.inputs["Color"])
         else:
             nt.links.new(script.outputs[output], emission.inputs["Color"])
-        emission.inputs["Strength"].default_value = 1.0
-        nt.links.new(emission.outputs[0], output_node.inputs["Surface"])
-        plane.data.materials.append(mat)
         start = time.time()
-        bpy.ops.render.render(write_still=True)
+        cycles_scene.bpy.ops.render.render(write_still=True)
         seconds = time.time() - start
         channels = read_exr(out)
         # Rows from the top of the image: flip, so that row j shows texture y = (j + 1/2) Scale.

@@ -11,18 +11,15 @@ Both use the shader's Color as the base colour of a Principled BSDF and its Norm
 analytic gradient) as the shading normal; a sun and a sky-coloured world light them.
 """
 import argparse
-import glob
 import math
 import os
 import subprocess
 import sys
 import tempfile
 
-import bpy
-
-_version_dir = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(bpy.__file__)))))
-sys.path[:0] = glob.glob(os.path.join(_version_dir, "python", "lib", "python3*", "site-packages"))
-import cycles.osl  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "support"))
+import cycles_scene  # noqa: E402  (bpy and the wheel's bundled site-packages)
+from cycles_scene import bpy  # noqa: E402
 
 
 def material(name, shader, vector_socket_of, scale, bump):
@@ -34,12 +31,7 @@ def material(name, shader, vector_socket_of, scale, bump):
     out = nt.nodes.new("ShaderNodeOutputMaterial")
     bsdf = nt.nodes.new("ShaderNodeBsdfPrincipled")
     bsdf.inputs["Roughness"].default_value = 0.6
-    script = nt.nodes.new("ShaderNodeScript")
-    script.mode = "EXTERNAL"
-    script.filepath = shader
-    messages = []
-    if not cycles.osl.update_script_node(script, lambda kind, text: messages.append(text)):
-        sys.exit("Cycles did not compile %s: %s" % (shader, messages))
+    script = cycles_scene.script_node(nt, shader)
     script.inputs["Scale"].default_value = scale
     script.inputs["BumpStrength"].default_value = bump
     nt.links.new(vector_socket_of(nt), script.inputs["Vector"])

@@ -11,60 +11,19 @@ Cycles' compile of each exported shader (OSL's oslc, in-process) and the JIT of 
 (the first render's time beyond the others').
 """
 import argparse
-import glob
 import os
 import subprocess
 import sys
 import tempfile
 import time
 
-import bpy
-
-_version_dir = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(bpy.__file__)))))
-sys.path[:0] = glob.glob(os.path.join(_version_dir, "python", "lib", "python3*", "site-packages"))
-import _cycles  # noqa: E402
-import cycles.osl  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "support"))
+import cycles_scene  # noqa: E402  (bpy and the wheel's bundled site-packages)
+from cycles_scene import _cycles, bpy  # noqa: E402
 
 
 def scene(size, threads, out):
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    sc = bpy.context.scene
-    sc.render.engine = "CYCLES"
-    sc.cycles.device = "CPU"
-    sc.cycles.shading_system = True
-    sc.cycles.samples = 1
-    sc.cycles.use_adaptive_sampling = False
-    sc.cycles.use_denoising = False
-    sc.cycles.max_bounces = 0
-    sc.render.threads_mode = "FIXED"
-    sc.render.threads = threads
-    sc.render.resolution_x = sc.render.resolution_y = size
-    sc.render.resolution_percentage = 100
-    sc.render.image_settings.file_format = "OPEN_EXR"
-    sc.render.image_settings.color_depth = "32"
-    sc.render.filepath = out
-    sc.world = bpy.data.worlds.new("w")
-    n = 256.0  # texture units across the image
-    mesh = bpy.data.meshes.new("plane")
-    mesh.from_pydata([(0, 0, 0), (n, 0, 0), (n, n, 0), (0, n, 0)], [], [(0, 1, 2, 3)])
-    plane = bpy.data.objects.new("plane", mesh)
-    sc.collection.objects.link(plane)
-    cam_data = bpy.data.cameras.new("cam")
-    cam_data.type = "ORTHO"
-    cam_data.ortho_scale = n
-    cam = bpy.data.objects.new("cam", cam_data)
-    cam.location = (n / 2, n / 2, 10.0)
-    sc.collection.objects.link(cam)
-    sc.camera = cam
-    mat = bpy.data.materials.new("m")
-    mat.use_nodes = True
-    nt = mat.node_tree
-    nt.nodes.clear()
-    output = nt.nodes.new("ShaderNodeOutputMaterial")
-    emission = nt.nodes.new("ShaderNodeEmission")
-    nt.links.new(emission.outputs[0], output.inputs["Surface"])
-    plane.data.materials.append(mat)
-    return nt, emission
+    return cycles_scene.plane_scene(size, 256, threads, out)  # 256 texture units across
 
 
 FIRST = []  # seconds of each first render: the shader group's JIT compile, and a render
@@ -133,11 +92,7 @@ def main():
         for filtered in a.filter:
             nt, emission = scene(a.size, a.threads, out)
             coords = nt.nodes.new("ShaderNodeTexCoord")
-            script = nt.nodes.new("ShaderNodeScript")
-            script.mode = "EXTERNAL"
-            script.filepath = osl
-            if not cycles.osl.update_script_node(script, lambda kind, text: None):
-                sys.exit("Cycles did not compile " + osl)
+            script = cycles_scene.script_node(nt, osl)
             script.inputs["Filter"].default_value = filtered
             nt.links.new(coords.outputs["Object"], script.inputs["Vector"])
             nt.links.new(script.outputs["Color"], emission.inputs["Color"])

@@ -117,6 +117,9 @@ FourierSeries structure_series(const Model& model, const Structure& st) {
     if (!st.present()) return out;
     const uint32_t w = model.input_width, h = model.input_height;
     const uint32_t mx = period_samples(w), my = period_samples(h);
+    // Where the CPU never reads n_R from a table (structure_table_wanted(): periods beyond
+    // kMaxPeriodSamples), the shader never reads the series either: none is made.
+    if (uint64_t(mx) * my > kMaxPeriodSamples) return out;
     const std::vector<float> period = structure_period(st, w, h, mx, my);
     std::vector<Complex> in(period.begin(), period.end()), spectrum(in.size());
     Fft2d(int(mx), int(my), false).transform(in.data(), spectrum.data());

@@ -108,12 +108,8 @@ void write_structure(Writer& w, const Channel& ch, const std::string& suffix) {
 // stops at the first one its footprint removes.
 constexpr double kFourierResidual = 1e-5;
 constexpr size_t kMaxFourierTerms = 1024;
-struct FourierSeries {
-    std::vector<float> terms;
-    double kept = 1.0;  // share of the energy the terms keep
-};
-FourierSeries structure_series(const Model& model, const Structure& st) {
-    FourierSeries out;
+std::vector<float> structure_series(const Model& model, const Structure& st) {
+    std::vector<float> out;
     if (!st.present()) return out;
     const uint32_t w = model.input_width, h = model.input_height;
     const uint32_t mx = period_samples(w), my = period_samples(h);
@@ -155,9 +151,8 @@ FourierSeries structure_series(const Model& model, const Structure& st) {
         return fa < fb;
     });
     for (const Term& t : half)
-        out.terms.insert(out.terms.end(), {float(t.sx / double(w)), float(t.sy / double(h)), float(t.amplitude),
+        out.insert(out.end(), {float(t.sx / double(w)), float(t.sy / double(h)), float(t.amplitude),
                                            float(t.phase - std::floor(t.phase))});
-    out.kept = total > 0 ? kept / total : 1.0;
     return out;
 }
 
@@ -187,11 +182,10 @@ void add_table_levels(TableLevels& out, const ValueTable& t, double largest) {
     }
 }
 
-double write_series(Writer& w, const Model& model, const Channel& ch, const std::string& suffix) {
-    const FourierSeries f = structure_series(model, ch.structure);
-    w.define("LRP_SERIES" + suffix, int(f.terms.size() / 4));
-    w.floats("lrp_series" + suffix, f.terms);
-    return f.kept;
+void write_series(Writer& w, const Model& model, const Channel& ch, const std::string& suffix) {
+    const std::vector<float> terms = structure_series(model, ch.structure);
+    w.define("LRP_SERIES" + suffix, int(terms.size() / 4));
+    w.floats("lrp_series" + suffix, terms);
 }
 
 // What prepare_evals() derives from a footprint, at each tabulated isotropic footprint: per

@@ -5,7 +5,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
+#include <numeric>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -63,8 +65,12 @@ void add_bench(CLI::App& app, BenchArgs& a) {
     CLI::App* c = app.add_subcommand("bench", "Measure render speed (prints a JSON line last)");
     c->add_option("model", a.model, "Model file (.lrp)")->required();
     c->add_option("--size", a.size, "Frame size WxH")->capture_default_str();
-    c->add_option("--engine", a.engine, "fast, reference or gpu (when built with it)")
-        ->check(CLI::IsMember(engine_names()))
+    std::vector<std::string> engines = engine_names();
+    engines.push_back("points");
+    c->add_option("--engine", a.engine,
+                  "fast, reference, gpu (when built with it), or points: the point evaluator (PointEvaluator) "
+                  "at the frame's pixel centres in a shuffled order, as a ray tracer's hits arrive")
+        ->check(CLI::IsMember(engines))
         ->capture_default_str();
     c->add_option("--gpu-device", a.gpu_device, "EGL device of --engine gpu (lrpnoise info --gpu lists them)")
         ->check(decimal_integer())
@@ -102,6 +108,25 @@ int run_bench(const BenchArgs& a) {
     tbb::task_arena arena(threads);
     std::unique_ptr<GpuRun> gpu;
     if (a.engine == "gpu" && !(gpu = gpu_open(a.gpu_device, model, view, error))) return report_error(error);
+    // --engine points: the pixel centres in a fixed shuffled order (a multiplicative permutation),
+    // each under the view's footprint, in batches of 4096 over the threads.
+    std::unique_ptr<PointEvaluator> points;
+    std::vector<double> xy;
+    std::vector<Footprint> fps;
+    std::vector<HeightSample> heights;
+    const size_t count = size_t(w) * size_t(h);
+    if (a.engine == "points") {
+        points = std::make_unique<PointEvaluator>(model, view.plan.params);
+        xy.resize(2 * count), fps.assign(count, view.plan.params.footprint);
+        if (a.gradient) heights.resize(count);
+        uint64_t step = 2654435761ULL % count;
+        while (std::gcd(step, uint64_t(count)) != 1) ++step;
+        for (size_t i = 0; i < count; ++i) {
+            const size_t p = size_t((uint64_t(i) * step) % count);
+            xy[2 * i] = pixel_to_texture(view.origin_x, view.scale_x, int64_t(p % size_t(w)));
+            xy[2 * i + 1] = pixel_to_texture(view.origin_y, view.scale_y, int64_t(p / size_t(w)));
+        }
+    }
     bool failed = false;
     auto render = [&] {
         if (gpu) {
@@ -109,7 +134,13 @@ int run_bench(const BenchArgs& a) {
             return;
         }
         arena.execute([&] {
-            if (a.engine == "reference")
+            if (points) {
+                const uint32_t nc = model.output_channels();
+                tbb::parallel_for(size_t(0), (count + 4095) / 4096, [&](size_t b) {
+                    const size_t i = b * 4096, m = std::min<size_t>(4096, count - i);
+                    points->evaluate(m, &xy[2 * i], &fps[i], &frame[i * nc], a.gradient ? &heights[i] : nullptr);
+                });
+            } else if (a.engine == "reference")
                 render_reference(model, view, 0, 0, int(w), int(h), frame.data());
             else
                 render_fast(model, view, 0, 0, int(w), int(h), frame.data(), kFastTile);
@@ -128,7 +159,7 @@ int run_bench(const BenchArgs& a) {
     const double mpix = double(w) * double(h) * frames / seconds / 1e6;
     const double terms = terms_per_pixel(model, view);
     nlohmann::json j = {{"engine", a.engine},
-                        {"isa", a.engine == "fast" ? isa_name(kernel_isa()) : gpu ? gpu->renderer.c_str() : "scalar"},
+                        {"isa", a.engine == "fast" || a.engine == "points" ? isa_name(kernel_isa()) : gpu ? gpu->renderer.c_str() : "scalar"},
                         {"gradient", a.gradient},
                         {"threads", threads},
                         {"size", a.size},

@@ -13,7 +13,8 @@ namespace {
 // The chosen subcommand; whatever a library throws (OpenEXR, OCIO, TBB, std::bad_alloc) ends as
 // the one-line error and exit status 1, never as std::terminate.
 int run(CLI::App& app, const lrp::cli::AnalyzeArgs& analyze, const lrp::cli::RenderArgs& render,
-        const lrp::cli::InfoArgs& info, const lrp::cli::BenchArgs& bench, const lrp::cli::ExportOslArgs& osl) {
+        const lrp::cli::InfoArgs& info, const lrp::cli::BenchArgs& bench, const lrp::cli::ExportOslArgs& osl,
+        const lrp::cli::TraceArgs& trace) {
     try {
         if (app.got_subcommand("analyze")) return lrp::cli::run_analyze(analyze);
         if (app.got_subcommand("render")) return lrp::cli::run_render(render);
@@ -21,6 +22,9 @@ int run(CLI::App& app, const lrp::cli::AnalyzeArgs& analyze, const lrp::cli::Ren
         if (app.got_subcommand("bench")) return lrp::cli::run_bench(bench);
 #ifdef LRP_HAVE_OSL
         if (app.got_subcommand("export-osl")) return lrp::cli::run_export_osl(osl);
+#endif
+#ifdef LRP_HAVE_TRACE
+        if (app.got_subcommand("trace")) return lrp::cli::run_trace(trace);
 #endif
     } catch (const std::bad_alloc&) {
         return lrp::cli::report_error("out of memory");
@@ -52,6 +56,10 @@ int main(int argc, char** argv) {
 #ifdef LRP_HAVE_OSL
     lrp::cli::add_export_osl(app, osl);
 #endif
+    lrp::cli::TraceArgs trace;
+#ifdef LRP_HAVE_TRACE
+    lrp::cli::add_trace(app, trace);
+#endif
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -71,5 +79,5 @@ int main(int argc, char** argv) {
         std::cerr << "lrpnoise: error: " << isa_error << "\n";
         return 2;
     }
-    return run(app, analyze, render, info, bench, osl);
+    return run(app, analyze, render, info, bench, osl, trace);
 }

@@ -29,7 +29,7 @@ lrp_layer(lrp_analysis analysis/analysis.cpp analysis/histogram_fit.cpp analysis
 target_link_libraries(lrp_analysis PUBLIC lrp_eval PRIVATE TBB::tbb)
 
 # engine: the fast engine, its SIMD kernels and the ISA dispatcher.
-lrp_layer(lrp_engine engine/fast_engine.cpp engine/isa.cpp engine/palette_kernels.cpp engine/random_phase_tile.cpp
+lrp_layer(lrp_engine engine/fast_engine.cpp engine/isa.cpp engine/palette_kernels.cpp engine/point_engine.cpp engine/random_phase_tile.cpp
           engine/structure_tile.cpp engine/tile.cpp engine/tile_kernels.cpp)
 target_link_libraries(lrp_engine PUBLIC lrp_eval PRIVATE TBB::tbb)
 # The kernels' selects (octant, fold, clamp) are if-converted only when the compiler may evaluate
@@ -69,7 +69,7 @@ if(LRP_BUILD_TESTS)
   target_link_libraries(lrp_eval_tests PRIVATE lrp_eval lrp_analysis lrp_test_synthetic GTest::gtest_main TBB::tbb)
   target_compile_definitions(lrp_eval_tests PRIVATE LRP_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/ref")
   add_executable(lrp_engine_tests engine/fast_engine_test.cpp engine/golden_fast_test.cpp engine/isa_test.cpp
-                 engine/tile_kernels_test.cpp)
+                 engine/point_engine_test.cpp engine/tile_kernels_test.cpp)
   target_link_libraries(lrp_engine_tests PRIVATE lrp_engine lrp_analysis lrp_test_synthetic GTest::gtest_main TBB::tbb)
   target_compile_definitions(lrp_engine_tests PRIVATE LRP_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/ref")
   set(lrp_layer_tests lrp_core_tests lrp_analysis_tests lrp_eval_tests lrp_engine_tests)

@@ -48,6 +48,9 @@ endif()
 if(LRP_BUILD_GLSL)
   list(APPEND lrp_cli_suites Gpu)
 endif()
+if(LRP_BUILD_TRACE)
+  list(APPEND lrp_cli_suites Trace)
+endif()
 foreach(suite ${lrp_cli_suites})
   add_test(NAME cli.${suite}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:lrpnoise>

@@ -855,6 +855,218 @@ class Gpu(Case):
                 self.assertFails(r, word, output=out)
 
 
+class Trace(Case):
+    """`lrpnoise trace`: the Embree renderer (docs/trace.md)."""
+
+    def colour_model(self):
+        out = self.path("colour.lrp")
+        r = model_cache.analysed(LRPNOISE, os.path.join(DATA, "textures/mossy_rock_96.png"), out)
+        self.assertTrue(r is None or r.returncode == 0, r and r.stderr)
+        return out
+
+    def plane(self, model, out, size, scale, *extra):
+        """The built-in plane seen straight down, orthographic, framed exactly: pixel (i, j)
+        shows texture position ((i + 0.5) s, (j + 0.5) s) with s = scale / size."""
+        r = run("trace", "--model", model, "--shape", "plane", "--projection", "orthographic",
+                "--elevation", 90, "--azimuth", 0, "--ortho-height", 2, "--size", f"{size}x{size}",
+                "--spp", 1, "--texture-scale", scale, "-o", out, *extra)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        return read_channels(out)[0]
+
+    def test_plane_albedo_equals_render(self):
+        # The front-facing plane's albedo, unfiltered, is `render` of the same texture region:
+        # within 1e-5 of the texture's standard deviation against the reference engine (clamped
+        # to [0, 1] as the albedo is); against the fast engine within the fast engine's own
+        # contract with the reference, 1e-4 (its polynomial phasors, through the value table's
+        # slope, reach 1.3e-5 on brick).
+        for model in (self.model(), self.colour_model()):
+            c = self.plane(model, self.path("plane.exr"), 64, 40, "--filter", "none", "--aov", "albedo")
+            albedo = np.stack([c["albedo.R"], c["albedo.G"], c["albedo.B"]], -1)
+            self.assertTrue((c["A"] == 1).all())
+            for engine in ("fast", "reference"):
+                r = run("render", model, "-o", self.path("ref.exr"), "--size", "64x64", "--scale", 0.625,
+                        "--filter", "none", "--engine", engine)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                ref, _ = read_pixels(self.path("ref.exr"))
+                ref = ref[:, :, :3] if ref.shape[2] >= 3 else np.repeat(ref[:, :, :1], 3, -1)
+                sigma = ref.std()
+                err = np.abs(albedo - np.clip(ref, 0, 1)).max() / sigma
+                print(f"[trace] plane albedo against render --engine {engine}: max {err:.3g} sigma", file=sys.stderr)
+                self.assertLessEqual(err, 1e-5 if engine == "reference" else 1e-4)
+                self.assertLess(((ref <= 0) | (ref >= 1)).mean(), 0.05)  # few values clamped
+
+    def test_bump_normal_follows_the_height(self):
+        # The normal AOV against central differences of the height AOV (no finite differences in
+        # the renderer: the analytic gradient), on the plane at 1/16 texture unit per pixel.
+        bump, size, scale = 0.5, 96, 6.0
+        c = self.plane(self.colour_model(), self.path("bump.exr"), size, scale, "--filter", "none", "--bump", bump,
+                       "--aov", "height,normal")
+        h = c["height"].astype(np.float64)
+        n = np.stack([c["N.X"], c["N.Y"], c["N.Z"]], -1)
+        s = scale / size
+        hx = (h[1:-1, 2:] - h[1:-1, :-2]) / (2 * s)
+        hy = (h[2:, 1:-1] - h[:-2, 1:-1]) / (2 * s)
+        # The plane's normal +Y; texture x along +X, texture y (down the image) along +Z.
+        m = np.stack([-bump * hx, np.ones_like(hx), -bump * hy], -1)
+        m /= np.linalg.norm(m, axis=-1, keepdims=True)
+        d = np.abs(m - n[1:-1, 1:-1])
+        tilt = np.degrees(np.arccos(np.clip(n[:, :, 1], -1, 1))).mean()
+        print(f"[trace] bump normal against central differences: max {d.max():.3g}, RMS "
+              f"{np.sqrt((d ** 2).mean()):.3g}, mean tilt {tilt:.1f} deg", file=sys.stderr)
+        self.assertGreater(tilt, 3.0)  # the bump is there
+        self.assertLess(d.max(), 1e-2)
+        # Without --bump the normal is the plane's.
+        c = self.plane(self.model(), self.path("flat.exr"), 32, scale, "--aov", "normal")
+        self.assertLess(np.abs(c["N.Y"] - 1).max(), 1e-6)
+
+    def test_filtering_removes_aliasing(self):
+        # The sphere with its texture 16 times denser (each pixel covers about 16 x 16 texels at
+        # the centre): 1 spp filtered by the ray differentials against 256 spp point samples,
+        # the ground truth of the pixel's average; 1 spp unfiltered for scale.
+        model = self.colour_model()
+        common = ["--size", "64x64", "--texture-scale", 16 * 2 * 96, "--aov", "albedo", "--light-angle", 0]
+
+        def albedo(out, *extra):
+            r = run("trace", "--model", model, "-o", self.path(out), *common, *extra)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            c = read_channels(self.path(out))[0]
+            return np.stack([c["albedo.R"], c["albedo.G"], c["albedo.B"]], -1), c["A"]
+
+        truth, a0 = albedo("truth.exr", "--spp", 256, "--filter", "none")
+        filtered, a1 = albedo("filtered.exr", "--spp", 1)
+        aliased, a2 = albedo("aliased.exr", "--spp", 1, "--filter", "none")
+        inside = (a0 == 1) & (a1 == 1) & (a2 == 1)
+        rms_f = np.sqrt(((filtered - truth)[inside] ** 2).mean())
+        rms_a = np.sqrt(((aliased - truth)[inside] ** 2).mean())
+        spread = truth[inside].std()
+        print(f"[trace] aliasing, RMS against 256 spp: filtered {rms_f:.4g}, unfiltered {rms_a:.4g} "
+              f"(the truth's own spread {spread:.4g}, {inside.sum()} pixels)", file=sys.stderr)
+        self.assertLess(rms_f, 0.35 * rms_a)
+
+    def test_frames_split_bit_for_bit_and_resume(self):
+        model = self.model()
+        common = ["--model", model, "--size", "40x32", "--spp", 2, "--turntable", 8, "--bump", 1,
+                  "--aov", "albedo,normal,depth,uv,height"]
+        r = run("trace", *common, "--threads", 2, "-o", self.path("full.####.exr"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        frames = sorted(f for f in os.listdir(self.dir) if f.startswith("full."))
+        self.assertEqual(frames, [f"full.{i:04d}.exr" for i in range(1, 9)])
+        first = read_pixels(self.path("full.0001.exr"))[0]
+        self.assertFalse(np.array_equal(first, read_pixels(self.path("full.0002.exr"))[0]))  # it turns
+        for threads in (1, 2):
+            r = run("trace", *common, "--threads", threads, "--frames", "3-4", "-o", self.path(f"part{threads}.##.exr"))
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertEqual(sorted(f for f in os.listdir(self.dir) if f.startswith(f"part{threads}.")),
+                             [f"part{threads}.03.exr", f"part{threads}.04.exr"])
+            for f in (3, 4):
+                a = read_pixels(self.path(f"full.{f:04d}.exr"))[0]
+                b = read_pixels(self.path(f"part{threads}.{f:02d}.exr"))[0]
+                self.assertTrue(np.array_equal(a, b), f"frame {f}, {threads} threads")
+        # --resume: complete frames are left alone, a missing and a truncated one are rendered.
+        mtimes = {f: os.stat(self.path(f)).st_mtime_ns for f in frames}
+        pixels = {f: read_pixels(self.path(f))[0] for f in frames}
+        os.remove(self.path("full.0005.exr"))
+        with open(self.path("full.0006.exr"), "r+b") as f:
+            f.truncate(100)
+        r = run("trace", *common, "--resume", "-o", self.path("full.####.exr"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for f in frames:
+            changed = os.stat(self.path(f)).st_mtime_ns != mtimes[f]
+            self.assertEqual(changed, f in ("full.0005.exr", "full.0006.exr"), f)
+        for f in ("full.0005.exr", "full.0006.exr"):
+            self.assertTrue(np.array_equal(read_pixels(self.path(f))[0], pixels[f]), f)
+        # A different render (another spp) is not "complete" for --resume.
+        before = os.stat(self.path("full.0001.exr")).st_mtime_ns
+        r = run("trace", *common[:4], "--spp", 1, *common[6:], "--resume", "--frames", 1,
+                "-o", self.path("full.####.exr"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertNotEqual(os.stat(self.path("full.0001.exr")).st_mtime_ns, before)
+
+    def test_still_with_no_mesh_file_and_its_header(self):
+        pre = self.path("still.png")
+        r = run("trace", "--model", self.colour_model(), "-o", self.path("still.exr"), "--size", "48x32",
+                "--spp", 2, "--bump", 1, "--aov", "depth,uv", "--preview", pre, "--stats")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        stats = json.loads(r.stdout.strip().splitlines()[-1])
+        self.assertEqual(stats["camera_rays"], 48 * 32 * 2)
+        self.assertGreater(stats["texture_points"], 0)
+        c, spec = read_channels(self.path("still.exr"))
+        self.assertEqual(sorted(c), sorted(["R", "G", "B", "A", "Z", "uv.U", "uv.V"]))
+        self.assertEqual(spec.tile_width, 64)
+        self.assertEqual(spec.get_string_attribute("compression"), "zip")
+        self.assertEqual(spec.get_int_attribute("lrp:frame"), 1)
+        hit = c["A"] > 0
+        self.assertGreater(hit.mean(), 0.1)
+        self.assertTrue((c["R"][~hit] == 0).all())
+        self.assertGreater(c["R"][hit].mean(), 0.01)  # lit
+        self.assertTrue(((c["uv.U"][hit] >= 0) & (c["uv.U"][hit] <= 1)).all())
+        self.assertTrue((c["Z"][hit] > 0).all())
+        self.assertTrue(os.path.exists(pre))
+
+    def test_triplanar_needs_no_uvs(self):
+        obj = self.path("cube.obj")
+        with open(obj, "w") as f:
+            f.write("v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+                    "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 4 8 7\nf 4 7 3\n"
+                    "f 1 5 8\nf 1 8 4\nf 2 3 7\nf 2 7 6\n")
+        out = self.path("cube.exr")
+        r = run("trace", "--model", self.model(), obj, "-o", out, "--size", "32x32", "--spp", 1)
+        self.assertFails(r, "has no UVs", "--mapping triplanar", output=out)
+        for mapping in ("triplanar", "object"):
+            r = run("trace", "--model", self.model(), obj, "-o", out, "--size", "32x32", "--spp", 1,
+                    "--mapping", mapping, "--bump", 1)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertGreater(read_channels(out)[0]["A"].mean(), 0.2)
+
+    def test_bad_meshes(self):
+        out = self.path("o.exr")
+        model = self.model()
+        r = run("trace", "--model", model, self.path("missing.obj"), "-o", out)
+        self.assertFails(r, "missing.obj", output=out)
+        for name, data in (("empty.obj", b""), ("noise.obj", bytes(range(256)) * 40), ("lines.obj", b"v 0 0 0\nv 1 0 0\nl 1 2\n"),
+                           ("noise.ply", b"ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n")):
+            with open(self.path(name), "wb") as f:
+                f.write(data)
+            r = run("trace", "--model", model, self.path(name), "-o", out, "--mapping", "triplanar")
+            self.assertFails(r, name, output=out)
+        # Degenerate triangles and NaN vertices: skipped and counted, the rest rendered.
+        obj = self.path("bad.obj")
+        with open(obj, "w") as f:
+            f.write("v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nv nan 0 0\nv 2 2 0\n"
+                    "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0 0\nvt 1 1\n"
+                    "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\nf 1/1 5/5 2/2\nf 1/1 3/3 6/6\nf 2/2 2/2 3/3\n")
+        r = run("trace", "--model", model, obj, "-o", out, "--size", "24x24", "--spp", 1, "--elevation", 0,
+                "--azimuth", 0)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("skipped 1 triangles with a NaN or infinite vertex and 2 degenerate", r.stderr)
+        self.assertGreater(read_channels(out)[0]["A"].mean(), 0.2)
+
+    def test_bad_arguments(self):
+        model = self.model()
+        out = self.path("o.exr")
+        cases = [
+            (["--turntable", 8, "--frames", "9-10", "-o", self.path("t.####.exr")], ["--frames", "1-8"]),
+            (["--turntable", 8, "--frames", "3-x", "-o", self.path("t.####.exr")], ["--frames"]),
+            (["--turntable", 8, "-o", out], ["####"]),
+            (["--frames", 2, "-o", out], ["--frames", "1-1"]),
+            (["--shape", "cone", "-o", out], ["--shape", "cone"]),
+            (["--mapping", "cylinder", "-o", out], ["--mapping"]),
+            (["--aov", "albedo,motion", "-o", out], ["--aov", "motion"]),
+            (["--size", "0x10", "-o", out], ["--size"]),
+            (["-o", self.path("no/such/dir/o.exr")], ["no/such/dir"]),
+            (["-o", self.dir], [self.dir]),
+            (["--out-colorspace", "nope", "-o", out], ["nope"]),
+        ]
+        for args, words in cases:
+            r = run("trace", "--model", model, "--spp", 1, "--size", "8x8", *args)
+            self.assertFails(r, *words, output=out)
+        r = run("trace", "--model", self.path("none.lrp"), "-o", out)
+        self.assertFails(r, "none.lrp", output=out)
+        r = run("trace", "--model", model, "--spp", 0, "-o", out)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertFalse(os.path.exists(out))
+
+
 class Hardening(Case):
     """What a hostile file, a careless path or a signal does (issue #12): one line and a non-zero
     exit, never an abort, never a destroyed file, bounded memory."""

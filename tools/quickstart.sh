@@ -20,7 +20,7 @@ packages=(
   cmake ninja-build g++ pkg-config git
   libopenimageio-dev openimageio-tools libopenexr-dev
   libopencolorio-dev opencolorio-tools
-  libtbb-dev libembree-dev
+  libtbb-dev libembree-dev libassimp-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libkissfft-dev zlib1g-dev
   libgtest-dev libbenchmark-dev
   python3 python3-numpy python3-openimageio

@@ -92,7 +92,7 @@ job_asan() {
   fi
   configure "$dir" address,undefined || { failed+=("asan: configure"); return; }
   if ! cmake --build "$dir" -j"$jobs" --target lrp_core_tests lrp_analysis_tests lrp_eval_tests lrp_engine_tests \
-       lrp_io_tests lrp_texture_system_tests lrp_oiio_plugin; then
+       lrp_io_tests lrp_texture_system_tests lrp_oiio_plugin lrp_trace_tests; then
     failed+=("asan: build")
     return
   fi

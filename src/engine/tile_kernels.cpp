@@ -171,22 +171,38 @@ struct PermuteLookup {
     }
 };
 
-template <bool kFiltered, bool kGradient, class Lookup>
-LRP_INLINE void stratum_row_lanes(const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out,
+// Where a lane's row is on the stratum's grid: one row for every lane (stratum_row), or one per
+// lane (stratum_points). The line's accessors ignore the lane, so its loops keep scalars.
+struct LineRows {
+    const RowLine& y;
+    LRP_INLINE int32_t k(int) const { return y.k; }
+    LRP_INLINE float t(int) const { return y.t; }
+    LRP_INLINE float w(int b, int) const { return b ? y.w_far : y.w_near; }
+    LRP_INLINE float dw(int b, int) const { return b ? y.dw_far : y.dw_near; }
+};
+struct LaneRows {
+    const RowColumns& y;
+    LRP_INLINE int32_t k(int c) const { return y.k[c]; }
+    LRP_INLINE float t(int c) const { return y.t[c]; }
+    LRP_INLINE float w(int b, int c) const { return b ? y.w_far[c] : y.w_near[c]; }
+    LRP_INLINE float dw(int b, int c) const { return b ? y.dw_far[c] : y.dw_near[c]; }
+};
+
+template <bool kFiltered, bool kGradient, class Rows, class Lookup>
+LRP_INLINE void stratum_row_lanes(const StratumRow& s, int n, const RowColumns& x, const Rows& y, float* out,
                                   float* out_x, float* out_y, const Lookup& lookup) {
     constexpr int kLanes = kAccumulateLanes;
     for (int c0 = 0; c0 < n; c0 += kLanes) {
         float sum[kLanes] = {}, sum_x[kLanes] = {}, sum_y[kLanes] = {};
         for (int b = 0; b < 2; ++b) {
-            const uint32_t row_key = cell_row_term(int32_t(uint32_t(y.k) + uint32_t(b)));
-            const float wy = b ? y.w_far : y.w_near, dwy = b ? y.dw_far : y.dw_near;
-            const float dy = (y.t - float(b)) * s.delta;
             for (int a = 0; a < 2; ++a) {
                 uint32_t key[kLanes];
-                float dx[kLanes], local[kLanes], local_x[kLanes], local_y[kLanes];
+                float dx[kLanes], dy[kLanes], local[kLanes], local_x[kLanes], local_y[kLanes];
                 for (int k = 0; k < kLanes; ++k) {
+                    const uint32_t row_key = cell_row_term(int32_t(uint32_t(y.k(c0 + k)) + uint32_t(b)));
                     key[k] = cell_key_from_base(s.key_base, int32_t(uint32_t(x.k[c0 + k]) + uint32_t(a)), row_key);
                     dx[k] = (x.t[c0 + k] - float(a)) * s.delta;
+                    dy[k] = (y.t(c0 + k) - float(b)) * s.delta;
                     local[k] = local_x[k] = local_y[k] = 0.0f;
                 }
                 for (uint32_t j = 0; j < s.count; ++j) {
@@ -208,7 +224,7 @@ LRP_INLINE void stratum_row_lanes(const StratumRow& s, int n, const RowColumns& 
                     for (int k = 0; k < kLanes; ++k) {
                         const float f = fx[k] + (jx[k] - 0.5f) * s.bin_width;
                         const float g = fy[k] + (jy[k] - 0.5f) * s.bin_width;
-                        const float arg = f * dx[k] + g * dy + phase[k];
+                        const float arg = f * dx[k] + g * dy[k] + phase[k];
                         const float a_k = kFiltered ? amp * att[k] : amp;
                         local[k] = local[k] + a_k * cos_cycles(arg);
                         if (kGradient) {
@@ -220,8 +236,10 @@ LRP_INLINE void stratum_row_lanes(const StratumRow& s, int n, const RowColumns& 
                 const float* w = a ? x.w_far : x.w_near;
                 const float* dw = a ? x.dw_far : x.dw_near;
                 for (int k = 0; k < kLanes; ++k) {
+                    const float wy = y.w(b, c0 + k);
                     sum[k] = sum[k] + w[c0 + k] * wy * local[k];
                     if (kGradient) {
+                        const float dwy = y.dw(b, c0 + k);
                         sum_x[k] = sum_x[k] + (dw[c0 + k] * wy * local[k] + w[c0 + k] * wy * local_x[k]);
                         sum_y[k] = sum_y[k] + (w[c0 + k] * dwy * local[k] + w[c0 + k] * wy * local_y[k]);
                     }
@@ -235,8 +253,8 @@ LRP_INLINE void stratum_row_lanes(const StratumRow& s, int n, const RowColumns& 
     }
 }
 
-template <bool kGradient, class Lookup>
-LRP_INLINE void stratum_row_body(const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out,
+template <bool kGradient, class Rows, class Lookup>
+LRP_INLINE void stratum_row_body(const StratumRow& s, int n, const RowColumns& x, const Rows& y, float* out,
                                  float* out_x, float* out_y, const Lookup& lookup) {
     if (s.attenuation)
         stratum_row_lanes<true, kGradient>(s, n, x, y, out, out_x, out_y, lookup);
@@ -318,22 +336,31 @@ LRP_PATHS(accumulate_path,
 
 // stratum_row: the AVX-512 path looks its table up with permutes when the stratum has a split
 // table; the lookup only moves data, so every path computes the same values.
-#define LRP_ROW_PARAMS \
-    (const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out, float* ox, float* oy)
-#define LRP_ROW_BODY(lookup)                                             \
-    if (ox)                                                              \
-        stratum_row_body<true>(s, n, x, y, out, ox, oy, lookup{s});      \
-    else                                                                 \
-        stratum_row_body<false>(s, n, x, y, out, ox, oy, lookup{s})
-LRP_TARGET_AVX512 void stratum_row_path_avx512 LRP_ROW_PARAMS {
-    if (s.split && s.table_size <= kRowTable) {
-        LRP_ROW_BODY(PermuteLookup);
-    } else {
-        LRP_ROW_BODY(LaneLoads);
+#define LRP_ROW_PATHS(name, rows_type, wrap)                                                          \
+    LRP_TARGET_AVX512 void name##_avx512(const StratumRow& s, int n, const RowColumns& x, const rows_type& y, \
+                                         float* out, float* ox, float* oy) {                              \
+        if (s.split && s.table_size <= kRowTable) {                                                       \
+            LRP_ROW_BODY(wrap, PermuteLookup);                                                            \
+        } else {                                                                                          \
+            LRP_ROW_BODY(wrap, LaneLoads);                                                                \
+        }                                                                                                 \
+    }                                                                                                     \
+    LRP_TARGET_AVX2 void name##_avx2(const StratumRow& s, int n, const RowColumns& x, const rows_type& y,     \
+                                     float* out, float* ox, float* oy) {                                  \
+        LRP_ROW_BODY(wrap, LaneLoads);                                                                    \
+    }                                                                                                     \
+    void name##_sse2(const StratumRow& s, int n, const RowColumns& x, const rows_type& y, float* out,       \
+                     float* ox, float* oy) {                                                              \
+        LRP_ROW_BODY(wrap, LaneLoads);                                                                    \
     }
-}
-LRP_TARGET_AVX2 void stratum_row_path_avx2 LRP_ROW_PARAMS { LRP_ROW_BODY(LaneLoads); }
-void stratum_row_path_sse2 LRP_ROW_PARAMS { LRP_ROW_BODY(LaneLoads); }
+#define LRP_ROW_BODY(wrap, lookup)                                          \
+    if (ox)                                                                 \
+        stratum_row_body<true>(s, n, x, wrap{y}, out, ox, oy, lookup{s});   \
+    else                                                                    \
+        stratum_row_body<false>(s, n, x, wrap{y}, out, ox, oy, lookup{s})
+// stratum_row: one row for the lanes; stratum_points: a row per lane.
+LRP_ROW_PATHS(stratum_row_path, RowLine, LineRows)
+LRP_ROW_PATHS(stratum_points_path, RowColumns, LaneRows)
 
 // The paths' tables, indexed by active_isa_index().
 struct Kernels {
@@ -342,9 +369,11 @@ struct Kernels {
     decltype(&cell_direct_path_sse2) cell_direct;
     decltype(&accumulate_path_sse2) accumulate;
     decltype(&stratum_row_path_sse2) stratum_row;
+    decltype(&stratum_points_path_sse2) stratum_points;
 };
 #define LRP_KERNELS(isa) \
-    {phasors_path_##isa, cell_factors_path_##isa, cell_direct_path_##isa, accumulate_path_##isa, stratum_row_path_##isa}
+    {phasors_path_##isa, cell_factors_path_##isa, cell_direct_path_##isa, accumulate_path_##isa, stratum_row_path_##isa, \
+     stratum_points_path_##isa}
 const Kernels kKernels[3] = {LRP_KERNELS(sse2), LRP_KERNELS(avx2), LRP_KERNELS(avx512)};
 
 const Kernels& kernels() { return kKernels[active_isa_index()]; }
@@ -381,6 +410,15 @@ void stratum_row(const StratumRow& s, int n, const RowColumns& x, const RowLine&
 void stratum_row_gradient(const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out,
                           float* out_x, float* out_y) {
     kernels().stratum_row(s, n, x, y, out, out_x, out_y);
+}
+
+void stratum_points(const StratumRow& s, int n, const RowColumns& x, const RowColumns& y, float* out) {
+    kernels().stratum_points(s, n, x, y, out, nullptr, nullptr);
+}
+
+void stratum_points_gradient(const StratumRow& s, int n, const RowColumns& x, const RowColumns& y, float* out,
+                             float* out_x, float* out_y) {
+    kernels().stratum_points(s, n, x, y, out, out_x, out_y);
 }
 
 void accumulate_terms(float* acc, int stride, int rows, int cols, int terms, const float* ar, const float* ai,

@@ -81,6 +81,13 @@ void stratum_row(const StratumRow& s, int n, const RowColumns& x, const RowLine&
 void stratum_row_gradient(const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out,
                           float* out_x, float* out_y);
 
+// The same with a row per lane (points in any order: the point evaluator, point_engine.h): lane
+// c is the point (x column c, y column c), its 2 x 2 cells and their cosines as the reference
+// evaluates them. y's arrays are read like x's.
+void stratum_points(const StratumRow& s, int n, const RowColumns& x, const RowColumns& y, float* out);
+void stratum_points_gradient(const StratumRow& s, int n, const RowColumns& x, const RowColumns& y, float* out,
+                             float* out_x, float* out_y);
+
 // Rank-J complex update of a rows x cols block of `acc` (row stride `stride`):
 //   acc[r][c] += sum_j (ar[j][c] br[j][r] - ai[j][c] bi[j][r])
 // with a* laid out [j * cols + c] and b* laid out [j * bstride + r]. 2 FMAs per term and pixel.

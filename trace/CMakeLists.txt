@@ -1,0 +1,16 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# The Embree renderer of `lrpnoise trace` (docs/trace.md): meshes through assimp (OBJ, PLY,
+# glTF 2, FBX, Collada) or built-in shapes, an Embree 3 scene, and frames shaded with the point
+# evaluator's texture.
+find_package(embree 3 CONFIG REQUIRED)
+find_package(assimp CONFIG REQUIRED)
+
+add_library(lrp_trace STATIC mesh.cpp shapes.cpp scene.cpp render.cpp)
+target_include_directories(lrp_trace PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lrp_trace PUBLIC lrp::lrp embree PRIVATE assimp::assimp TBB::tbb)
+
+if(LRP_BUILD_TESTS)
+  add_executable(lrp_trace_tests mesh_test.cpp)
+  target_link_libraries(lrp_trace_tests PRIVATE lrp_trace GTest::gtest_main)
+  gtest_discover_tests(lrp_trace_tests DISCOVERY_TIMEOUT 60)
+endif()

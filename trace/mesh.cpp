@@ -1,0 +1,293 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "trace/mesh.h"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <limits>
+#include <system_error>
+
+namespace lrp::trace {
+namespace {
+
+using Vec = std::array<double, 3>;
+
+Vec sub(const Vec& a, const Vec& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double dot(const Vec& a, const Vec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec cross(const Vec& a, const Vec& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+bool finite(const Vec& a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
+Vec at(const std::vector<float>& xyz, size_t i) { return {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]}; }
+
+// A library's message as one line: each run of blanks, newlines and control bytes becomes one
+// space, so nothing is lost (assimp's messages span lines, the useful part is often the last).
+std::string collapse(const std::string& text) {
+    std::string out;
+    for (const char c : text) {
+        if (static_cast<unsigned char>(c) > ' ' && c != '\x7f') out += c;
+        else if (!out.empty() && out.back() != ' ') out += ' ';
+    }
+    while (!out.empty() && out.back() == ' ') out.pop_back();
+    return out.empty() ? "unknown error" : out;
+}
+
+// assimp's post-processing trusts its input: JoinIdenticalVertices marks the used vertices by
+// face index with no range check (a bad PLY index writes out of bounds), and takes a NaN
+// difference for "equal", merging a NaN vertex into an unrelated one. So faces with an index out
+// of range (counted as degenerate) or a non-finite vertex are counted here and made points, left
+// out later with the file's own points; non-finite positions, normals and UVs are made finite.
+void sanitise(const aiScene* scene, Mesh& out) {
+    for (unsigned k = 0; k < scene->mNumMeshes && scene->mMeshes; ++k) {
+        aiMesh* m = scene->mMeshes[k];  // the importer's, writable: const is shallow in aiScene
+        if (!m || !m->mFaces) continue;
+        if (!m->mVertices || m->mNumVertices == 0) {
+            m->mNumFaces = 0;
+            continue;
+        }
+        std::vector<char> bad(m->mNumVertices);
+        aiVector3D finite_vertex(0, 0, 0);  // keeps the bounding box, and assimp's epsilons
+        for (unsigned i = m->mNumVertices; i-- > 0;) {
+            const aiVector3D& p = m->mVertices[i];
+            bad[i] = !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z);
+            if (!bad[i]) finite_vertex = p;
+        }
+        for (unsigned f = 0; f < m->mNumFaces; ++f) {
+            aiFace& face = m->mFaces[f];
+            bool outside = false, nonfinite = false;
+            for (unsigned c = 0; c < face.mNumIndices && face.mIndices; ++c) {
+                outside = outside || face.mIndices[c] >= m->mNumVertices;
+                nonfinite = nonfinite || (!outside && bad[face.mIndices[c]]);
+            }
+            if (!outside && !nonfinite) continue;
+            if (face.mNumIndices >= 3) ++(outside ? out.skipped_degenerate : out.skipped_nonfinite);
+            face.mNumIndices = 1, face.mIndices[0] = 0;
+            m->mPrimitiveTypes |= aiPrimitiveType_POINT;
+        }
+        for (unsigned i = 0; i < m->mNumVertices; ++i) {
+            if (bad[i]) m->mVertices[i] = finite_vertex;
+            aiVector3D* attributes[] = {m->mNormals, m->mTextureCoords[0], m->mTextureCoords[1], m->mTextureCoords[2],
+                                        m->mTextureCoords[3], m->mTextureCoords[4], m->mTextureCoords[5],
+                                        m->mTextureCoords[6], m->mTextureCoords[7]};
+            for (aiVector3D* a : attributes)
+                if (a && !(std::isfinite(a[i].x) && std::isfinite(a[i].y) && std::isfinite(a[i].z))) a[i] = aiVector3D(0, 0, 0);
+        }
+    }
+}
+
+// Faces of three or more vertices in the scene.
+size_t polygons(const aiScene* scene) {
+    size_t count = 0;
+    for (unsigned k = 0; k < scene->mNumMeshes && scene->mMeshes; ++k)
+        for (unsigned f = 0; scene->mMeshes[k] && scene->mMeshes[k]->mFaces && f < scene->mMeshes[k]->mNumFaces; ++f)
+            count += scene->mMeshes[k]->mFaces[f].mNumIndices >= 3;
+    return count;
+}
+
+bool finish(Mesh& mesh, std::string& error) {
+    const size_t n = mesh.positions.size() / 3;  // ignores the padding float of an earlier call
+    const bool has_normals = mesh.normals.size() / 3 == n;  // any other size: absent
+    const bool has_uvs = mesh.uvs.size() == 2 * n;
+    const size_t given = mesh.indices.size() / 3;  // a trailing partial triple is ignored
+
+    // Triangle checks, in double from the float input. "Zero area" is judged against the
+    // triangle's own longest edge: it is flat when its height is under 2^-24 (float's relative
+    // precision) of that edge, i.e. its vertices are on a line to within float rounding and
+    // Embree's float geometric normal would be noise. Relative to the triangle, not to the
+    // mesh's bounding box, the test is unit-free, keeps the small triangles of a large scene and
+    // does not keep slivers because some vertex is far away. Repeated vertices give exactly 0,
+    // collinear ones about 1e-16 (double rounding): both fall well under it.
+    constexpr double kFlat = 0x1p-24;
+    std::vector<uint32_t> kept;
+    kept.reserve(3 * given);
+    constexpr uint32_t kUnused = std::numeric_limits<uint32_t>::max();
+    std::vector<uint32_t> remap(n, kUnused);  // then the new index of each used vertex
+    for (size_t t = 0; t < given; ++t) {
+        const uint32_t* tri = &mesh.indices[3 * t];
+        if (tri[0] >= n || tri[1] >= n || tri[2] >= n) {  // no triangle at all
+            ++mesh.skipped_degenerate;
+            continue;
+        }
+        const Vec a = at(mesh.positions, tri[0]), b = at(mesh.positions, tri[1]), c = at(mesh.positions, tri[2]);
+        if (!finite(a) || !finite(b) || !finite(c)) {
+            ++mesh.skipped_nonfinite;
+            continue;
+        }
+        const Vec e1 = sub(b, a), e2 = sub(c, a), e3 = sub(c, b), g = cross(e1, e2);
+        const double longest2 = std::max({dot(e1, e1), dot(e2, e2), dot(e3, e3)});
+        if (dot(g, g) <= kFlat * kFlat * longest2 * longest2) {
+            ++mesh.skipped_degenerate;
+            continue;
+        }
+        kept.insert(kept.end(), tri, tri + 3);
+        remap[tri[0]] = remap[tri[1]] = remap[tri[2]] = 0;
+    }
+    if (kept.empty()) {
+        error = mesh.skipped_nonfinite + mesh.skipped_degenerate == 0 ? "no triangles"
+                           : "no usable triangle (" + std::to_string(mesh.skipped_nonfinite) + " with a non-finite vertex, " +
+                                 std::to_string(mesh.skipped_degenerate) + " degenerate)";
+        mesh.positions.clear(), mesh.normals.clear(), mesh.uvs.clear(), mesh.indices.clear();
+        mesh.vertex_count = 0;
+        return false;
+    }
+
+    // Compaction, in the vertices' order; the arrays get their padding float here.
+    size_t m = 0;
+    for (uint32_t& r : remap)
+        if (r != kUnused) r = static_cast<uint32_t>(m++);
+    std::vector<float> positions(3 * m + 1, 0.0f), normals(3 * m + 1, 0.0f), uvs(has_uvs ? 2 * m : 0);
+    for (size_t i = 0; i < n; ++i) {
+        const uint32_t j = remap[i];
+        if (j == kUnused) continue;
+        std::copy_n(&mesh.positions[3 * i], 3, &positions[3 * j]);
+        if (has_normals) std::copy_n(&mesh.normals[3 * i], 3, &normals[3 * j]);
+        for (size_t c = 0; has_uvs && c < 2; ++c)  // a NaN UV would poison every lookup: 0 instead
+            uvs[2 * j + c] = std::isfinite(mesh.uvs[2 * i + c]) ? mesh.uvs[2 * i + c] : 0.0f;
+    }
+    for (uint32_t& i : kept) i = remap[i];
+
+    // Given normals are normalised. Missing, zero or non-finite ones are the area-weighted sum of
+    // the faces' normals, or the largest face's where that sum cancels out (a two-sided sheet);
+    // every kept vertex has a face of non-zero area.
+    std::vector<char> computed(m, 1);
+    for (size_t j = 0; j < m && has_normals; ++j) {
+        const Vec v = at(normals, j);
+        computed[j] = !finite(v) || !(dot(v, v) > 0);
+    }
+    const bool any = std::find(computed.begin(), computed.end(), 1) != computed.end();
+    std::vector<Vec> sum(any ? m : 0), largest(any ? m : 0);
+    for (size_t t = 0; any && t < kept.size(); t += 3) {
+        const Vec a = at(positions, kept[t]);
+        const Vec g = cross(sub(at(positions, kept[t + 1]), a), sub(at(positions, kept[t + 2]), a));
+        for (size_t k = 0; k < 3; ++k) {
+            const uint32_t j = kept[t + k];
+            if (!computed[j]) continue;
+            for (size_t c = 0; c < 3; ++c) sum[j][c] += g[c];
+            if (dot(g, g) > dot(largest[j], largest[j])) largest[j] = g;
+        }
+    }
+    for (size_t j = 0; j < m; ++j) {
+        Vec v = at(normals, j);
+        if (computed[j]) v = dot(sum[j], sum[j]) > 1e-12 * dot(largest[j], largest[j]) ? sum[j] : largest[j];
+        const double length = std::sqrt(dot(v, v));
+        for (size_t c = 0; c < 3; ++c) normals[3 * j + c] = static_cast<float>(v[c] / length);
+    }
+
+    // Bounds of what is left.
+    for (size_t c = 0; c < 3; ++c) mesh.bounds_min[c] = mesh.bounds_max[c] = positions[c];
+    for (size_t j = 1; j < m; ++j)
+        for (size_t c = 0; c < 3; ++c) {
+            mesh.bounds_min[c] = std::min(mesh.bounds_min[c], positions[3 * j + c]);
+            mesh.bounds_max[c] = std::max(mesh.bounds_max[c], positions[3 * j + c]);
+        }
+
+    mesh.positions = std::move(positions);
+    mesh.normals = std::move(normals);
+    mesh.uvs = std::move(uvs);
+    mesh.indices = std::move(kept);
+    mesh.vertex_count = m;
+    return true;
+}
+
+}  // namespace
+
+bool finish_mesh(Mesh& mesh, std::string& error) {
+    try {
+        return finish(mesh, error);
+    } catch (const std::exception& e) {  // bad_alloc on a huge mesh
+        error = collapse(e.what());
+        return false;
+    }
+}
+
+bool load_mesh(const std::string& path, Mesh& mesh, std::string& error) {
+    const std::string name = "\"" + path + "\": ";
+    try {
+        // Our own checks first: assimp's messages for these are vague ("Unable to open file"), and
+        // a FIFO or a directory must not reach it.
+        namespace fs = std::filesystem;
+        std::error_code ec;
+        const fs::file_status status = fs::status(path, ec);
+        if (status.type() == fs::file_type::not_found) return error = name + "no such file", false;
+        if (ec) return error = name + "cannot read (" + collapse(ec.message()) + ")", false;
+        if (!fs::is_regular_file(status)) return error = name + "not a regular file", false;
+        std::FILE* file = std::fopen(path.c_str(), "rb");
+        if (!file) return error = name + "cannot read (" + collapse(std::generic_category().message(errno)) + ")", false;
+        std::fclose(file);
+        if (fs::file_size(path, ec) == 0 && !ec) return error = name + "empty file", false;
+
+        // Read, check, post-process. Triangulate, PreTransformVertices and SortByPType fail on a
+        // scene of points or lines ("all meshes are orphaned"): "no triangles" to the user. Not
+        // FindDegenerates, FindInvalidData, GenNormals, GenUVCoords: finish_mesh counts and drops
+        // bad triangles and makes the normals. JoinIdenticalVertices comes last, on its own, so
+        // that what a node transform made non-finite is sanitised first too.
+        Assimp::Importer importer;  // with no DefaultLogger, assimp logs nothing
+        const aiScene* scene = importer.ReadFile(path, 0);
+        if (!scene) {
+            const std::string why = collapse(importer.GetErrorString());
+            const std::string ext = fs::path(path).extension().string();
+            // assimp also says "no suitable reader" for a broken file of a format it knows.
+            const bool unknown = why.find("No suitable reader") != std::string::npos && !importer.IsExtensionSupported(ext);
+            return error = name + (unknown ? "not a mesh assimp reads (" : "corrupt or unsupported (") + why + ")", false;
+        }
+        if (polygons(scene) == 0) return error = name + "no triangles", false;
+        Mesh out;
+        sanitise(scene, out);
+        for (const unsigned steps : {aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_SortByPType,
+                                     unsigned(aiProcess_JoinIdenticalVertices)}) {
+            if (polygons(scene) == 0) break;  // finish_mesh says what was left out
+            scene = importer.ApplyPostProcessing(steps);
+            if (!scene) return error = name + "corrupt or unsupported (" + collapse(importer.GetErrorString()) + ")", false;
+            sanitise(scene, out);
+        }
+
+        // Merge every triangle mesh (points and lines are left out), node transforms already
+        // applied by PreTransformVertices.
+        // UVs are kept only if every mesh has a first channel; a mesh without normals gets zeros,
+        // which finish_mesh replaces by face normals.
+        bool uvs = true;
+        size_t vertices = 0;
+        for (unsigned k = 0; k < scene->mNumMeshes && scene->mMeshes; ++k) {
+            const aiMesh* m = scene->mMeshes[k];
+            if (!m || !m->mVertices || !m->mFaces || !(m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+            if (vertices + m->mNumVertices >= std::numeric_limits<uint32_t>::max())
+                return error = name + "too many vertices", false;
+            const uint32_t base = static_cast<uint32_t>(vertices);
+            uvs = uvs && m->mTextureCoords[0];
+            for (unsigned i = 0; i < m->mNumVertices; ++i) {
+                const aiVector3D& p = m->mVertices[i];
+                out.positions.insert(out.positions.end(), {p.x, p.y, p.z});
+                const aiVector3D q = m->mNormals ? m->mNormals[i] : aiVector3D(0, 0, 0);
+                out.normals.insert(out.normals.end(), {q.x, q.y, q.z});
+                if (uvs) out.uvs.insert(out.uvs.end(), {m->mTextureCoords[0][i].x, m->mTextureCoords[0][i].y});
+            }
+            for (unsigned f = 0; f < m->mNumFaces; ++f) {
+                const aiFace& face = m->mFaces[f];
+                if (face.mNumIndices != 3 || !face.mIndices) continue;
+                for (unsigned c = 0; c < 3; ++c)  // out of range stays out of range: finish_mesh counts it
+                    out.indices.push_back(face.mIndices[c] < m->mNumVertices ? base + face.mIndices[c]
+                                                                             : std::numeric_limits<uint32_t>::max());
+            }
+            vertices += m->mNumVertices;
+        }
+        if (!uvs) out.uvs.clear();
+        if (!finish_mesh(out, error)) return error = name + error, false;
+        mesh = std::move(out);
+        return true;
+    } catch (const std::exception& e) {
+        error = name + collapse(e.what());
+    } catch (...) {
+        error = name + "unknown error";
+    }
+    return false;
+}
+
+}  // namespace lrp::trace

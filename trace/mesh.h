@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Triangle meshes for `lrpnoise trace` (docs/trace.md): read from a file through assimp, or one of
+// the built-in shapes (shapes.h). What the renderer needs and nothing else: positions, unit
+// normals, optional UVs, triangles. World space is right-handed with +Y up.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lrp::trace {
+
+struct Mesh {
+    // Per vertex: xyz positions, xyz unit normals (always filled), uv pairs (empty when the mesh
+    // has none: `--mapping uv` is refused then). Positions and normals carry one extra zeroed
+    // float at the end so that Embree may read the last vertex with a 16-byte load.
+    std::vector<float> positions, normals, uvs;
+    std::vector<uint32_t> indices;  // 3 per triangle; only triangles that passed the checks below
+    size_t vertex_count = 0;
+    // Triangles left out, counted: a vertex with a NaN or infinite coordinate, or zero area.
+    uint64_t skipped_nonfinite = 0, skipped_degenerate = 0;
+    float bounds_min[3] = {0, 0, 0}, bounds_max[3] = {0, 0, 0};  // of the kept triangles' vertices
+
+    size_t triangle_count() const { return indices.size() / 3; }
+    bool has_uvs() const { return !uvs.empty(); }
+};
+
+// Reads every triangle of every mesh in an OBJ, PLY, glTF 2 (.gltf/.glb), FBX or Collada file,
+// node transforms applied. Normals the file lacks are computed (area-weighted). UVs are the
+// first UV channel, kept only if every mesh of the file has one. False with a one-line `error`
+// naming the file and what is wrong: missing or unreadable, not a mesh format assimp reads,
+// corrupt, or no usable triangle. Prints nothing.
+bool load_mesh(const std::string& path, Mesh& mesh, std::string& error);
+
+// Leaves out triangles with a non-finite vertex or zero area (counting them), drops the
+// vertices no triangle uses, computes the bounds, fills missing or non-finite normals from the
+// faces and pads the arrays (see Mesh). Used by load_mesh and the built-in shapes; false with
+// `error` if no triangle is left.
+bool finish_mesh(Mesh& mesh, std::string& error);
+
+}  // namespace lrp::trace

@@ -1,0 +1,522 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <unistd.h>
+
+#include "trace/mesh.h"
+#include "trace/shapes.h"
+
+namespace lrp::trace {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+using V = std::array<double, 3>;
+
+V sub(const V& a, const V& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double dot(const V& a, const V& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+V cross(const V& a, const V& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+V position(const Mesh& m, uint32_t i) { return {m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]}; }
+V normal(const Mesh& m, uint32_t i) { return {m.normals[3 * i], m.normals[3 * i + 1], m.normals[3 * i + 2]}; }
+V face(const Mesh& m, size_t t) {  // twice the area, along the geometric normal
+    const uint32_t* i = &m.indices[3 * t];
+    const V a = position(m, i[0]);
+    return cross(sub(position(m, i[1]), a), sub(position(m, i[2]), a));
+}
+
+double area(const Mesh& m) {
+    double sum = 0;
+    for (size_t t = 0; t < m.triangle_count(); ++t) sum += std::sqrt(dot(face(m, t), face(m, t))) / 2;
+    return sum;
+}
+double volume(const Mesh& m) {  // divergence theorem: sum of the signed tetrahedra from the origin
+    double sum = 0;
+    for (size_t t = 0; t < m.triangle_count(); ++t) sum += dot(position(m, m.indices[3 * t]), face(m, t)) / 6;
+    return sum;
+}
+
+// What every finished mesh must satisfy: sizes and padding, unit normals, valid indices, the
+// winding agreeing with the normals at every corner, UVs (if any) in [0, 1].
+void expect_well_formed(const Mesh& m) {
+    const size_t n = m.vertex_count;
+    ASSERT_GT(m.triangle_count(), 0u);
+    ASSERT_EQ(m.positions.size(), 3 * n + 1);
+    ASSERT_EQ(m.normals.size(), 3 * n + 1);
+    EXPECT_EQ(m.positions.back(), 0.0f);
+    EXPECT_EQ(m.normals.back(), 0.0f);
+    EXPECT_TRUE(m.uvs.empty() || m.uvs.size() == 2 * n);
+    for (uint32_t i = 0; i < n; ++i) EXPECT_NEAR(std::sqrt(dot(normal(m, i), normal(m, i))), 1.0, 1e-6);
+    for (uint32_t i : m.indices) ASSERT_LT(i, n);
+    size_t wrong = 0;
+    for (size_t t = 0; t < m.triangle_count(); ++t)
+        for (size_t k = 0; k < 3; ++k) wrong += dot(face(m, t), normal(m, m.indices[3 * t + k])) <= 0;
+    EXPECT_EQ(wrong, 0u) << "corners whose normal disagrees with the winding";
+    for (float uv : m.uvs) {
+        EXPECT_GE(uv, 0.0f);
+        EXPECT_LE(uv, 1.0f);
+    }
+}
+
+// Closed and consistently oriented: every edge (by position, so seams count as joined) is
+// used exactly once in each direction.
+void expect_watertight(const Mesh& m) {
+    std::map<std::pair<V, V>, int> edges;
+    for (size_t t = 0; t < m.triangle_count(); ++t)
+        for (size_t k = 0; k < 3; ++k)
+            ++edges[{position(m, m.indices[3 * t + k]), position(m, m.indices[3 * t + (k + 1) % 3])}];
+    size_t bad = 0;
+    for (const auto& [edge, count] : edges) bad += count != 1 || edges.count({edge.second, edge.first}) != 1;
+    EXPECT_EQ(bad, 0u);
+}
+
+TEST(Shapes, ParseShapeKnowsTheFourNames) {
+    Shape s = Shape::Box;
+    EXPECT_TRUE(parse_shape("sphere", s) && s == Shape::Sphere);
+    EXPECT_TRUE(parse_shape("torus", s) && s == Shape::Torus);
+    EXPECT_TRUE(parse_shape("plane", s) && s == Shape::Plane);
+    EXPECT_TRUE(parse_shape("box", s) && s == Shape::Box);
+    for (const char* bad : {"", "Sphere", "cube", "sphere ", "torus\n"}) EXPECT_FALSE(parse_shape(bad, s)) << bad;
+}
+
+TEST(Shapes, SphereHasTheAreaVolumeNormalsAndUvsOfTheUnitSphere) {
+    const Mesh m = make_shape(Shape::Sphere);
+    expect_well_formed(m);
+    expect_watertight(m);
+    EXPECT_EQ(m.skipped_degenerate + m.skipped_nonfinite, 0u);
+    EXPECT_NEAR(area(m), 4 * kPi, 4 * kPi * 1e-3);
+    EXPECT_NEAR(volume(m), 4 * kPi / 3, 4 * kPi / 3 * 1e-3);
+    for (uint32_t i = 0; i < m.vertex_count; ++i) {
+        EXPECT_NEAR(std::sqrt(dot(position(m, i), position(m, i))), 1.0, 1e-6);
+        EXPECT_GT(dot(normal(m, i), position(m, i)), 0.999);
+        const float v = m.uvs[2 * i + 1];  // v = 0 at the south pole, 1 at the north
+        EXPECT_NEAR(m.positions[3 * i + 1], -std::cos(kPi * v), 1e-6);
+    }
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_FLOAT_EQ(m.bounds_min[c], -1.0f);
+        EXPECT_FLOAT_EQ(m.bounds_max[c], 1.0f);
+    }
+    EXPECT_GE(m.triangle_count(), 256u * 128u);
+}
+
+TEST(Shapes, SphereSeamIsAtMinusZAndURunsRightSeenFromOutside) {
+    const Mesh m = make_shape(Shape::Sphere);
+    size_t seam = 0;
+    for (uint32_t i = 0; i < m.vertex_count; ++i) {
+        const float u = m.uvs[2 * i], y = m.positions[3 * i + 1];
+        if (std::abs(y) > 0.999f) continue;  // poles
+        if (u == 0.0f || u == 1.0f) {
+            ++seam;
+            EXPECT_EQ(m.positions[3 * i], 0.0f);
+            EXPECT_LT(m.positions[3 * i + 2], 0.0f);
+        }
+        if (std::abs(u - 0.25f) < 1e-6f) {  // then -X, +Z, +X
+            EXPECT_LT(m.positions[3 * i], 0.0f);
+        }
+        if (std::abs(u - 0.5f) < 1e-6f) {
+            EXPECT_GT(m.positions[3 * i + 2], 0.0f);
+        }
+        if (std::abs(u - 0.75f) < 1e-6f) {
+            EXPECT_GT(m.positions[3 * i], 0.0f);
+        }
+    }
+    EXPECT_GT(seam, 0u);
+}
+
+TEST(Shapes, TorusHasTheAreaAndVolumeOfItsRadii) {
+    const Mesh m = make_shape(Shape::Torus);
+    expect_well_formed(m);
+    expect_watertight(m);
+    const double R = 1.0, r = 0.35;
+    EXPECT_NEAR(area(m), 4 * kPi * kPi * R * r, 4 * kPi * kPi * R * r * 5e-3);
+    EXPECT_NEAR(volume(m), 2 * kPi * kPi * R * r * r, 2 * kPi * kPi * R * r * r * 5e-3);
+    for (uint32_t i = 0; i < m.vertex_count; ++i) {  // the normal points away from the tube's core
+        const V p = position(m, i);
+        const double rho = std::hypot(p[0], p[2]);
+        const V core{p[0] / rho * R, 0, p[2] / rho * R};
+        EXPECT_GT(dot(normal(m, i), sub(p, core)), 0.999 * r);
+    }
+    EXPECT_NEAR(m.bounds_max[0], R + r, 1e-4);
+    EXPECT_NEAR(m.bounds_max[1], r, 1e-4);
+}
+
+TEST(Shapes, BoxHas24VerticesAndArea24) {
+    const Mesh m = make_shape(Shape::Box);
+    expect_well_formed(m);
+    expect_watertight(m);
+    EXPECT_EQ(m.vertex_count, 24u);
+    EXPECT_EQ(m.triangle_count(), 12u);
+    EXPECT_DOUBLE_EQ(area(m), 24.0);
+    EXPECT_DOUBLE_EQ(volume(m), 8.0);
+    for (uint32_t i = 0; i < m.vertex_count; ++i) {
+        const V n = normal(m, i), p = position(m, i);
+        EXPECT_DOUBLE_EQ(dot(n, n), 1.0);
+        EXPECT_DOUBLE_EQ(dot(n, p), 1.0);  // on the face the normal names, pointing out
+        if (n[1] == 0) {  // sides: v up +Y
+            EXPECT_EQ(m.uvs[2 * i + 1], (p[1] + 1) / 2);
+        }
+    }
+}
+
+TEST(Shapes, PlaneUvsAreExactlyTheDocumentedMapping) {
+    const Mesh m = make_shape(Shape::Plane);
+    expect_well_formed(m);
+    EXPECT_DOUBLE_EQ(area(m), 4.0);
+    for (uint32_t i = 0; i < m.vertex_count; ++i) {
+        const float x = m.positions[3 * i], y = m.positions[3 * i + 1], z = m.positions[3 * i + 2];
+        EXPECT_EQ(y, 0.0f);
+        EXPECT_EQ(normal(m, i), (V{0, 1, 0}));
+        EXPECT_EQ(m.uvs[2 * i], (x + 1.0f) / 2.0f);
+        EXPECT_EQ(m.uvs[2 * i + 1], (1.0f - z) / 2.0f);
+    }
+    const float lo[3] = {-1, 0, -1}, hi[3] = {1, 0, 1};
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_EQ(m.bounds_min[c], lo[c]);
+        EXPECT_EQ(m.bounds_max[c], hi[c]);
+    }
+}
+
+TEST(Shapes, UvsAreNotMirroredSeenFromOutside) {
+    // With counter-clockwise winding seen from outside, an unmirrored mapping makes every
+    // triangle counter-clockwise in (u, v) too.
+    for (Shape s : {Shape::Sphere, Shape::Torus, Shape::Box, Shape::Plane}) {
+        const Mesh m = make_shape(s);
+        size_t wrong = 0;
+        for (size_t t = 0; t < m.triangle_count(); ++t) {
+            const uint32_t* i = &m.indices[3 * t];
+            const double du1 = m.uvs[2 * i[1]] - m.uvs[2 * i[0]], dv1 = m.uvs[2 * i[1] + 1] - m.uvs[2 * i[0] + 1];
+            const double du2 = m.uvs[2 * i[2]] - m.uvs[2 * i[0]], dv2 = m.uvs[2 * i[2] + 1] - m.uvs[2 * i[0] + 1];
+            wrong += du1 * dv2 - dv1 * du2 <= 0;
+        }
+        EXPECT_EQ(wrong, 0u) << "shape " << int(s);
+    }
+}
+
+TEST(Shapes, DetailScalesTheTessellationAndIsClamped) {
+    const size_t one = make_shape(Shape::Sphere, 1).triangle_count();
+    EXPECT_EQ(one, 2u * 256 * 127);  // quads between the rings, one triangle per segment at each cap
+    EXPECT_EQ(make_shape(Shape::Sphere, 2).triangle_count(), 2u * 512 * 255);
+    EXPECT_EQ(make_shape(Shape::Sphere, 0).triangle_count(), one);
+    EXPECT_EQ(make_shape(Shape::Sphere, -5).triangle_count(), one);
+    EXPECT_EQ(make_shape(Shape::Box, 3).triangle_count(), 12u);
+    const Mesh fine = make_shape(Shape::Plane, 3);
+    expect_well_formed(fine);
+    for (uint32_t i = 0; i < fine.vertex_count; ++i)
+        EXPECT_EQ(fine.uvs[2 * i], (fine.positions[3 * i] + 1.0f) / 2.0f);
+}
+
+// finish_mesh on hand-made input.
+Mesh triangles(std::vector<float> p, std::vector<uint32_t> i) {
+    Mesh m;
+    m.positions = std::move(p);
+    m.indices = std::move(i);
+    return m;
+}
+
+TEST(FinishMesh, CountsDropsCompactsAndPads) {
+    const float nan = std::nanf(""), inf = INFINITY;
+    Mesh m = triangles({9, 9, 9, 0, 0, 0, 1, 0, 0, 0, 1, 0, nan, 0, 0, 0, inf, 0, 2, 0, 0},
+                       {1, 2, 3, 1, 2, 4, 5, 2, 3, 1, 2, 7, 1, 1, 2, 1, 2, 6});
+    std::string error;
+    ASSERT_TRUE(finish_mesh(m, error)) << error;
+    EXPECT_EQ(m.skipped_nonfinite, 2u);   // the NaN and the infinite vertex
+    EXPECT_EQ(m.skipped_degenerate, 3u);  // index 7 out of range, a repeated and a collinear vertex
+    ASSERT_EQ(m.vertex_count, 3u);        // vertex 0 (unused) and the bad ones are gone
+    EXPECT_EQ(m.indices, (std::vector<uint32_t>{0, 1, 2}));
+    EXPECT_EQ(m.positions, (std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0, 0}));
+    EXPECT_EQ(m.normals, (std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1, 0}));
+    EXPECT_TRUE(m.uvs.empty());
+    const float lo[3] = {0, 0, 0}, hi[3] = {1, 1, 0};
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_EQ(m.bounds_min[c], lo[c]);
+        EXPECT_EQ(m.bounds_max[c], hi[c]);
+    }
+    // A second pass changes nothing.
+    const Mesh again = m;
+    ASSERT_TRUE(finish_mesh(m, error));
+    EXPECT_EQ(m.positions, again.positions);
+    EXPECT_EQ(m.normals, again.normals);
+    EXPECT_EQ(m.indices, again.indices);
+    EXPECT_EQ(m.skipped_degenerate, 3u);
+}
+
+TEST(FinishMesh, KeepsGivenNormalsNormalisedAndReplacesBadOnes) {
+    Mesh m = triangles({0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0}, {0, 1, 2, 1, 3, 2});
+    m.normals = {0, 0, 2, 0, 0, 0, std::nanf(""), 0, 0, 3, 0, 4};
+    m.uvs = {0, 0, 1, 0, 0, 1, INFINITY, 1};
+    std::string error;
+    ASSERT_TRUE(finish_mesh(m, error)) << error;
+    EXPECT_EQ(m.normals, (std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1, 0.6f, 0, 0.8f, 0}));
+    EXPECT_EQ(m.uvs, (std::vector<float>{0, 0, 1, 0, 0, 1, 0, 1}));
+    Mesh wrong = triangles({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 2, 1});  // clockwise: normal -Z
+    wrong.normals = {1, 0, 0, 1, 0, 0};  // two normals for three vertices: absent
+    wrong.uvs = {0, 0, 1};               // likewise
+    ASSERT_TRUE(finish_mesh(wrong, error)) << error;
+    EXPECT_EQ(wrong.normals, (std::vector<float>{0, 0, -1, 0, 0, -1, 0, 0, -1, 0}));
+    EXPECT_TRUE(wrong.uvs.empty());
+}
+
+TEST(FinishMesh, ZeroAreaIsRelativeToTheTriangleNotTheUnits) {
+    // Tiny and huge triangles side by side are all kept; a sliver whose height is far below
+    // float precision of its edge is not.
+    Mesh m = triangles({0, 0, 0, 1e-20f, 0, 0, 0, 1e-20f, 0, 0, 0, 0, 1e20f, 0, 0, 0, 1e20f, 0,  //
+                        0, 0, 5, 1, 0, 5, 0.5f, 1e-9f, 5},
+                       {0, 1, 2, 3, 4, 5, 6, 7, 8});
+    std::string error;
+    ASSERT_TRUE(finish_mesh(m, error)) << error;
+    EXPECT_EQ(m.triangle_count(), 2u);
+    EXPECT_EQ(m.skipped_degenerate, 1u);
+}
+
+TEST(FinishMesh, TwoSidedSheetStillGetsUnitNormals) {
+    Mesh m = triangles({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2, 0, 2, 1});
+    std::string error;
+    ASSERT_TRUE(finish_mesh(m, error)) << error;
+    for (uint32_t i = 0; i < 3; ++i) EXPECT_NEAR(std::abs(normal(m, i)[2]), 1.0, 1e-7);
+}
+
+TEST(FinishMesh, FailsWhenNoTriangleIsLeft) {
+    std::string error;
+    Mesh none = triangles({0, 0, 0}, {});
+    EXPECT_FALSE(finish_mesh(none, error));
+    EXPECT_EQ(error, "no triangles");
+    Mesh bad = triangles({0, 0, 0, 1, 0, 0}, {0, 1, 1, 0, 1, 2});
+    EXPECT_FALSE(finish_mesh(bad, error));
+    EXPECT_EQ(error, "no usable triangle (0 with a non-finite vertex, 2 degenerate)");
+    EXPECT_EQ(bad.triangle_count(), 0u);
+}
+
+// load_mesh on files written here.
+class LoadMesh : public testing::Test {
+protected:
+    std::filesystem::path dir;
+    void SetUp() override {
+        std::random_device seed;
+        dir = std::filesystem::temp_directory_path() /
+              ("lrp_mesh_test_" + std::to_string(getpid()) + "_" + std::to_string(seed()));
+        std::filesystem::create_directories(dir);
+    }
+    void TearDown() override {
+        std::error_code ec;
+        std::filesystem::remove_all(dir, ec);
+    }
+    std::string write(const std::string& name, const std::string& bytes) {
+        const std::string path = (dir / name).string();
+        std::ofstream(path, std::ios::binary) << bytes;
+        return path;
+    }
+    // load_mesh, checking that it printed nothing and that an error is one line naming the file.
+    bool load(const std::string& path, Mesh& m, std::string& error) {
+        testing::internal::CaptureStdout();
+        testing::internal::CaptureStderr();
+        const bool ok = load_mesh(path, m, error);
+        EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
+        EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+        if (!ok) {
+            EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+            EXPECT_EQ(error.find('\r'), std::string::npos) << error;
+            EXPECT_EQ(error.rfind("\"" + path + "\": ", 0), 0u) << error;
+        }
+        return ok;
+    }
+    std::string fails(const std::string& path) {
+        Mesh m;
+        std::string error;
+        EXPECT_FALSE(load(path, m, error)) << path;
+        return error;
+    }
+};
+
+TEST_F(LoadMesh, ObjQuadWithUvs) {
+    const std::string path = write("quad.obj",
+                                   "v -1 0 1\nv 1 0 1\nv 1 0 -1\nv -1 0 -1\n"
+                                   "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3 4/4\n");
+    Mesh m;
+    std::string error;
+    ASSERT_TRUE(load(path, m, error)) << error;
+    expect_well_formed(m);
+    EXPECT_EQ(m.triangle_count(), 2u);
+    EXPECT_EQ(m.vertex_count, 4u);  // JoinIdenticalVertices merged the split corners
+    ASSERT_TRUE(m.has_uvs());
+    EXPECT_DOUBLE_EQ(area(m), 4.0);
+    for (uint32_t i = 0; i < 4; ++i) {
+        EXPECT_EQ(normal(m, i), (V{0, 1, 0}));
+        EXPECT_EQ(m.uvs[2 * i], (m.positions[3 * i] + 1) / 2);
+        EXPECT_EQ(m.uvs[2 * i + 1], (1 - m.positions[3 * i + 2]) / 2);
+    }
+}
+
+TEST_F(LoadMesh, ObjDegenerateAndNanTrianglesAreCountedAndDropped) {
+    const std::string path = write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 0\nf 1 2 3\nf 1 1 2\nf 4 2 3\n");
+    Mesh m;
+    std::string error;
+    ASSERT_TRUE(load(path, m, error)) << error;
+    expect_well_formed(m);
+    EXPECT_EQ(m.triangle_count(), 1u);
+    EXPECT_EQ(m.vertex_count, 3u);
+    EXPECT_EQ(m.skipped_degenerate, 1u);
+    EXPECT_EQ(m.skipped_nonfinite, 1u);
+    EXPECT_FALSE(m.has_uvs());
+    EXPECT_EQ(m.bounds_max[0], 1.0f);
+}
+
+TEST_F(LoadMesh, ObjWithoutUvsAndWithNormals) {
+    const std::string path =
+        write("normals.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 2\nvn 0 0 2\nvn 3 0 4\nf 1//1 2//2 3//3\n");
+    Mesh m;
+    std::string error;
+    ASSERT_TRUE(load(path, m, error)) << error;
+    expect_well_formed(m);
+    EXPECT_FALSE(m.has_uvs());
+    EXPECT_DOUBLE_EQ(area(m), 0.5);
+    std::vector<V> normals;
+    for (uint32_t i = 0; i < 3; ++i) normals.push_back(normal(m, i));
+    std::sort(normals.begin(), normals.end());
+    EXPECT_EQ(normals, (std::vector<V>{{0, 0, 1}, {0, 0, 1}, {0.6f, 0, 0.8f}}));  // the file's, normalised
+}
+
+TEST_F(LoadMesh, AsciiPly) {
+    const std::string path = write("tri.ply",
+                                   "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                   "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                   "end_header\n0 0 0\n2 0 0\n0 2 0\n3 0 1 2\n");
+    Mesh m;
+    std::string error;
+    ASSERT_TRUE(load(path, m, error)) << error;
+    expect_well_formed(m);
+    EXPECT_EQ(m.triangle_count(), 1u);
+    EXPECT_DOUBLE_EQ(area(m), 2.0);
+    EXPECT_EQ(normal(m, 0), (V{0, 0, 1}));
+}
+
+std::string base64(const std::string& bytes) {
+    static const char digits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (size_t i = 0; i < bytes.size(); i += 3) {
+        uint32_t word = 0;
+        for (size_t k = 0; k < 3; ++k) word = word << 8 | (i + k < bytes.size() ? uint8_t(bytes[i + k]) : 0);
+        for (size_t k = 0; k < 4; ++k) out += i + k <= bytes.size() ? digits[word >> (18 - 6 * k) & 63] : '=';
+    }
+    return out;
+}
+
+// A glTF 2 file with one triangle (positions (0,0,0), (1,0,0), (0,1,0), TEXCOORD_0, 16-bit
+// indices) in an embedded base64 buffer, drawn by the given nodes.
+std::string gltf(const std::string& nodes) {
+    const float data[15] = {0, 0, 0, 1, 0, 0, 0, 1, 0, /* uv */ 0, 0, 1, 0, 0.25f, 0.25f};
+    const uint16_t index[3] = {0, 1, 2};
+    std::string buffer(reinterpret_cast<const char*>(data), sizeof data);
+    buffer.append(reinterpret_cast<const char*>(index), sizeof index);
+    std::string list;
+    for (long i = 0; i < std::count(nodes.begin(), nodes.end(), '{'); ++i) list += (i ? ", " : "") + std::to_string(i);
+    return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [)" + list + R"(]}], "nodes": [)" + nodes +
+           R"(],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2}]}],
+  "buffers": [{"byteLength": 66, "uri": "data:application/octet-stream;base64,)" +
+           base64(buffer) + R"("}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 24},
+                  {"buffer": 0, "byteOffset": 60, "byteLength": 6}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"},
+                {"bufferView": 2, "componentType": 5123, "count": 3, "type": "SCALAR"}]})";
+}
+
+TEST_F(LoadMesh, GltfWithEmbeddedBufferNodeTransformAndUvs) {
+    const std::string path = write("tri.gltf", gltf(R"({"mesh": 0, "translation": [0, 0, 5]})"));
+    Mesh m;
+    std::string error;
+    ASSERT_TRUE(load(path, m, error)) << error;
+    expect_well_formed(m);
+    ASSERT_EQ(m.triangle_count(), 1u);
+    ASSERT_TRUE(m.has_uvs());
+    EXPECT_EQ(m.bounds_min[2], 5.0f);
+    EXPECT_EQ(m.bounds_max[2], 5.0f);
+    EXPECT_EQ(normal(m, 0), (V{0, 0, 1}));
+    // assimp turns glTF's top-left UV origin into the bottom-left one: v' = 1 - v.
+    std::map<std::pair<float, float>, std::pair<float, float>> uv_at;
+    for (uint32_t i = 0; i < 3; ++i) uv_at[{m.positions[3 * i], m.positions[3 * i + 1]}] = {m.uvs[2 * i], m.uvs[2 * i + 1]};
+    EXPECT_EQ(uv_at[std::make_pair(0.0f, 0.0f)], std::make_pair(0.0f, 1.0f));
+    EXPECT_EQ(uv_at[std::make_pair(1.0f, 0.0f)], std::make_pair(1.0f, 1.0f));
+    EXPECT_EQ(uv_at[std::make_pair(0.0f, 1.0f)], std::make_pair(0.25f, 0.75f));
+}
+
+TEST_F(LoadMesh, GltfInstancesAreEachTransformedAndOverflowIsNonFinite) {
+    // The same mesh drawn three times: as is, scaled by 2 along X, and moved to where x = 1
+    // overflows float (1e38 * 1 + 3e38): that copy is counted, not kept.
+    const std::string path = write("instances.gltf", gltf(R"({"mesh": 0}, {"mesh": 0, "scale": [2, 1, 1]},
+        {"mesh": 0, "scale": [1e38, 1, 1], "translation": [3e38, 0, 0]})"));
+    Mesh m;
+    std::string error;
+    ASSERT_TRUE(load(path, m, error)) << error;
+    expect_well_formed(m);
+    EXPECT_EQ(m.triangle_count(), 2u);
+    EXPECT_EQ(m.skipped_nonfinite, 1u);
+    EXPECT_DOUBLE_EQ(area(m), 0.5 + 1.0);
+    EXPECT_EQ(m.bounds_max[0], 2.0f);
+}
+
+TEST_F(LoadMesh, PlyBadIndexAndNanAreCountedNotMerged) {
+    // assimp's JoinIdenticalVertices would merge the NaN vertex into another one, and index 9
+    // would write past its table: both are caught before it runs.
+    const std::string path = write("bad.ply",
+                                   "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                   "property float z\nelement face 3\nproperty list uchar int vertex_indices\n"
+                                   "end_header\n0 0 0\n1 0 0\n0 1 0\nnan 1 0\n3 0 1 2\n3 0 1 9\n3 1 3 0\n");
+    Mesh m;
+    std::string error;
+    ASSERT_TRUE(load(path, m, error)) << error;
+    expect_well_formed(m);
+    EXPECT_EQ(m.triangle_count(), 1u);
+    EXPECT_EQ(m.vertex_count, 3u);
+    EXPECT_EQ(m.skipped_degenerate, 1u);
+    EXPECT_EQ(m.skipped_nonfinite, 1u);
+    const std::string all_nan = write("nan.ply",
+                                      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                      "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                      "end_header\n0 0 0\n1 0 0\nnan 1 0\n3 0 1 2\n");
+    EXPECT_NE(fails(all_nan).find("no usable triangle (1 with a non-finite vertex, 0 degenerate)"), std::string::npos);
+}
+
+TEST_F(LoadMesh, UvsOnlyIfEveryMeshHasThem) {
+    const std::string path = write("mixed.obj",
+                                   "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\n"
+                                   "vt 0 0\nvt 1 0\nvt 0 1\no a\nf 1/1 2/2 3/3\no b\nf 4 5 6\n");
+    Mesh m;
+    std::string error;
+    ASSERT_TRUE(load(path, m, error)) << error;
+    expect_well_formed(m);
+    EXPECT_EQ(m.triangle_count(), 2u);
+    EXPECT_FALSE(m.has_uvs());
+}
+
+TEST_F(LoadMesh, ErrorsAreOneLineAndNameTheFile) {
+    EXPECT_NE(fails((dir / "missing.obj").string()).find("no such file"), std::string::npos);
+    EXPECT_NE(fails(dir.string()).find("not a regular file"), std::string::npos);
+    EXPECT_NE(fails(write("empty.obj", "")).find("empty file"), std::string::npos);
+    EXPECT_NE(fails(write("lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n")).find("no triangles"), std::string::npos);
+    EXPECT_NE(fails(write("points.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                                        "property float y\nproperty float z\nend_header\n0 0 0\n"))
+                  .find("no triangles"),
+              std::string::npos);
+    EXPECT_NE(fails(write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n")).find("no usable triangle"),
+              std::string::npos);
+    EXPECT_NE(fails(write("notes.txt", "hello\n")).find("not a mesh assimp reads"), std::string::npos);
+    fails(write("broken.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [{\"primitives\": [{"));
+    fails(write("broken.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n"));
+    std::mt19937 random(7);  // its output is the same everywhere
+    std::string noise(4096, '\0');
+    for (char& c : noise) c = char(random() & 0xff);
+    for (const char* name : {"noise.obj", "noise.ply", "noise.gltf", "noise.glb", "noise.fbx", "noise.dae"})
+        fails(write(name, noise));
+}
+
+}  // namespace
+}  // namespace lrp::trace

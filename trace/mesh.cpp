@@ -12,7 +12,9 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <system_error>
 
 namespace lrp::trace {
@@ -81,6 +83,24 @@ void sanitise(const aiScene* scene, Mesh& out) {
                 if (a && !(std::isfinite(a[i].x) && std::isfinite(a[i].y) && std::isfinite(a[i].z))) a[i] = aiVector3D(0, 0, 0);
         }
     }
+}
+
+// assimp 5.2's PLY reader loops forever on a header with no "end_header" line (a truncated
+// file), and loops and allocates as many times as an element count says: a file that starts
+// like a PLY must have that line, and no element more instances than the file has bytes.
+bool ply_header_ok(const std::string& path, uintmax_t size) {
+    std::ifstream in(path, std::ios::binary);
+    std::string line, word;
+    if (!std::getline(in, line) || line.size() < 3 || (line.compare(0, 3, "ply") != 0 && line.compare(0, 3, "PLY") != 0))
+        return true;  // not a PLY: not ours to judge
+    while (std::getline(in, line)) {
+        std::istringstream words(line);
+        uintmax_t count = 0;
+        if (!(words >> word)) continue;
+        if (word == "end_header") return true;
+        if (word == "element" && words >> word >> count && count > size) return false;
+    }
+    return false;
 }
 
 // Faces of three or more vertices in the scene.
@@ -222,7 +242,9 @@ bool load_mesh(const std::string& path, Mesh& mesh, std::string& error) {
         std::FILE* file = std::fopen(path.c_str(), "rb");
         if (!file) return error = name + "cannot read (" + collapse(std::generic_category().message(errno)) + ")", false;
         std::fclose(file);
-        if (fs::file_size(path, ec) == 0 && !ec) return error = name + "empty file", false;
+        const uintmax_t size = fs::file_size(path, ec);
+        if (size == 0 && !ec) return error = name + "empty file", false;
+        if (!ply_header_ok(path, size)) return error = name + "corrupt PLY header (no end_header, or a count past the file's end)", false;
 
         // Read, check, post-process. Triangulate, PreTransformVertices and SortByPType fail on a
         // scene of points or lines ("all meshes are orphaned"): "no triangles" to the user. Not

@@ -511,6 +511,11 @@ TEST_F(LoadMesh, ErrorsAreOneLineAndNameTheFile) {
     EXPECT_NE(fails(write("notes.txt", "hello\n")).find("not a mesh assimp reads"), std::string::npos);
     fails(write("broken.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [{\"primitives\": [{"));
     fails(write("broken.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n"));
+    // Each of these would hang assimp 5.2's PLY reader: caught before it.
+    for (const char* header : {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n",
+                               "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_heaxer\n0\n0\n0\n",
+                               "ply\nformat ascii 1.0\nelement vertex 3000000000\nproperty float x\nend_header\n0\n"})
+        EXPECT_NE(fails(write("truncated.ply", header)).find("corrupt PLY header"), std::string::npos) << header;
     std::mt19937 random(7);  // its output is the same everywhere
     std::string noise(4096, '\0');
     for (char& c : noise) c = char(random() & 0xff);

@@ -14,7 +14,10 @@
 #include "engine/tile_kernels.h"
 #include "eval/grid.h"
 #include "eval/palette_eval.h"
+#include "eval/prefilter.h"
+#include "eval/structure_table.h"
 #include "eval/structure_value.h"
+#include "eval/turbulence.h"
 #include "eval/value_table.h"
 
 namespace lrp {
@@ -41,6 +44,10 @@ struct PointPlan {
     const EvalPlan* plan = nullptr;
     std::vector<StratumRow> rows[kMaxChannels];
     std::vector<std::vector<float>> split[kMaxChannels];  // StratumRow::split, where it fits
+    // Per channel, the blocks of its structure as the points read them: attenuated under the
+    // footprint (the reference's prefiltered terms), or the model's own.
+    Structure attenuated[kMaxChannels];
+    const Structure* blocks[kMaxChannels] = {};
 };
 
 void prepare_points(const Model& model, const EvalPlan& plan, PointPlan& out) {
@@ -49,6 +56,11 @@ void prepare_points(const Model& model, const EvalPlan& plan, PointPlan& out) {
     for (uint32_t c = 0; c < model.channels.size(); ++c) {
         const Channel& ch = model.channels[c];
         const float* kt = plan.entry_attenuation[c] ? plan.entry_attenuation[c]->data() : nullptr;
+        out.blocks[c] = &ch.structure;
+        if (ch.structure.present() && plan.params.footprint.active()) {
+            attenuated_structure(ch.structure, plan.params.footprint, out.attenuated[c]);
+            out.blocks[c] = &out.attenuated[c];
+        }
         out.rows[c].resize(ch.strata.size());
         out.split[c].resize(ch.strata.size());
         for (uint32_t si = 0; si < ch.strata.size(); ++si) {
@@ -122,6 +134,153 @@ struct LaneGrid {
     alignas(64) float dxn[kLanes], dxf[kLanes], dyn[kLanes], dyf[kLanes];
 };
 
+// Reads of n_R's blocks (eq. M11) at positions of their own, kLanes at a time through
+// structure_points(); each read's value and gradient land where the caller wants them.
+class BlockReads {
+  public:
+    BlockReads(const Structure& st, uint32_t width, uint32_t height, bool gradient)
+        : st_(st), width_(width), height_(height), gradient_(gradient) {}
+    // Queues the read at (x, y) (structure_value()'s grid, in its arithmetic).
+    void add(double x, double y, float* value, float* gx, float* gy) {
+        const double sx = double(width_) / st_.blocks_x, sy = double(height_) / st_.blocks_y;
+        const GridPoint gx_point = grid_point(wrap_period(x, width_), sx), gy_point = grid_point(wrap_period(y, height_), sy);
+        const int k = n_;
+        for (int b = 0; b < 2; ++b)
+            for (int a = 0; a < 2; ++a) {
+                const int64_t bx = (int64_t(gx_point.k) + a + st_.blocks_x) % st_.blocks_x;
+                const int64_t by = (int64_t(gy_point.k) + b + st_.blocks_y) % st_.blocks_y;
+                block_[2 * b + a][k] = int32_t(by * st_.blocks_x + bx);
+            }
+        tx_[k] = gx_point.t, ty_[k] = gy_point.t;
+        for (int a = 0; a < 2; ++a)
+            dx_[a][k] = (gx_point.t - float(a)) * float(sx), dy_[a][k] = (gy_point.t - float(a)) * float(sy);
+        value_[k] = value, gx_[k] = gx, gy_[k] = gy;
+        if (++n_ == kLanes) flush();
+    }
+    void flush() {
+        if (n_ == 0) return;
+        for (int k = n_; k < kLanes; ++k) {
+            // Padding lanes read block 0 at t = 0; nobody reads their sums.
+            for (auto& b : block_) b[k] = 0;
+            tx_[k] = ty_[k] = 0;
+            for (int a = 0; a < 2; ++a) dx_[a][k] = dy_[a][k] = 0;
+        }
+        // structure_value()'s window pairs (eq. M2), vectorised; derivatives per texture unit.
+        window_pairs(kLanes, tx_, wx_[0], wx_[1], gradient_ ? dwx_[0] : nullptr, dwx_[1]);
+        window_pairs(kLanes, ty_, wy_[0], wy_[1], gradient_ ? dwy_[0] : nullptr, dwy_[1]);
+        if (gradient_) {
+            const float ix = float(1.0 / (double(width_) / st_.blocks_x)), iy = float(1.0 / (double(height_) / st_.blocks_y));
+            for (int k = 0; k < kLanes; ++k)
+                dwx_[0][k] *= ix, dwx_[1][k] *= ix, dwy_[0][k] *= iy, dwy_[1][k] *= iy;
+        }
+        StructureLanes l;
+        l.terms = st_.terms.data(), l.cosines = st_.cosines;
+        for (int q = 0; q < 4; ++q) l.block[q] = block_[q];
+        for (int a = 0; a < 2; ++a)
+            l.dx[a] = dx_[a], l.dy[a] = dy_[a], l.wx[a] = wx_[a], l.wy[a] = wy_[a], l.dwx[a] = dwx_[a],
+            l.dwy[a] = dwy_[a];
+        alignas(64) float v[kLanes], vx[kLanes], vy[kLanes];
+        structure_points(l, kLanes, v, gradient_ ? vx : nullptr, gradient_ ? vy : nullptr);
+        for (int k = 0; k < n_; ++k) {
+            *value_[k] = v[k];
+            if (gradient_) *gx_[k] = vx[k], *gy_[k] = vy[k];
+        }
+        n_ = 0;
+    }
+
+  private:
+    const Structure& st_;
+    uint32_t width_, height_;
+    bool gradient_;
+    int n_ = 0;
+    alignas(64) int32_t block_[4][kLanes];
+    alignas(64) float tx_[kLanes], ty_[kLanes];
+    alignas(64) float dx_[2][kLanes], dy_[2][kLanes], wx_[2][kLanes], wy_[2][kLanes], dwx_[2][kLanes],
+        dwy_[2][kLanes];
+    float *value_[kLanes], *gx_[kLanes], *gy_[kLanes];
+};
+
+// n_R of channel c as the layers read it (structure_layer(): turbulence, M13; shifting, M12;
+// the table under a footprint, M19) at the lanes' points, without the mean: the reference's
+// arithmetic in its order, with the blocks' cosines vectorised over the reads.
+void structure_lanes(const Model& model, const PointPlan& l, uint32_t c, int n, const double* px, const double* py,
+                     bool gradient, float* value, float* gx, float* gy) {
+    const EvalPlan& plan = *l.plan;
+    const EvalParams& p = plan.params;
+    const uint32_t w = model.input_width, h = model.input_height;
+    const StructureTable* table = plan.structure_table[c].get();
+    const bool tabled = table && table->present();
+    const bool shifted = p.layer != Layer::Structure;
+    // Per point: its turbulence's Jacobian, and per shifted copy (a, b) at [2 b + a] its
+    // weights and their derivatives (a copy of weight 0 is not read) and what it read.
+    float jac[kLanes][4];
+    float cwx[kLanes][4], cwy[kLanes][4], cdx[kLanes][4], cdy[kLanes][4];
+    bool used[kLanes][4];
+    float read[kLanes][4], read_x[kLanes][4], read_y[kLanes][4];
+    BlockReads reads(*l.blocks[c], w, h, gradient);
+    auto fetch = [&](int k, int q, double x, double y) {
+        if (!tabled) return reads.add(x, y, &read[k][q], &read_x[k][q], &read_y[k][q]);
+        float g[2];
+        read[k][q] = structure_table_value(*table, x, y, gradient ? g : nullptr);
+        if (gradient) read_x[k][q] = g[0], read_y[k][q] = g[1];
+    };
+    for (int k = 0; k < n; ++k) {
+        double tx, ty;
+        turbulence_offset(model, p.seed, p.turbulence, px[k], py[k], tx, ty, gradient ? jac[k] : nullptr);
+        const double qx = px[k] + tx, qy = py[k] + ty;
+        if (!shifted) {
+            fetch(k, 0, qx, qy);
+            continue;
+        }
+        // Eq. M12 as shifted_structure_value(): the half-period cells about the point.
+        const double cell_x = 0.5 * w, cell_y = 0.5 * h;
+        const GridPoint sgx = grid_point(qx, cell_x), sgy = grid_point(qy, cell_y);
+        float wx[2], wy[2], dwx[2] = {0, 0}, dwy[2] = {0, 0};
+        if (gradient) {
+            shift_window_pair_derivative(sgx.t, wx[0], wx[1], dwx[0], dwx[1]);
+            shift_window_pair_derivative(sgy.t, wy[0], wy[1], dwy[0], dwy[1]);
+            const float ix = float(1.0 / cell_x), iy = float(1.0 / cell_y);
+            dwx[0] *= ix, dwx[1] *= ix, dwy[0] *= iy, dwy[1] *= iy;
+        } else {
+            shift_window_pair(sgx.t, wx[0], wx[1]);
+            shift_window_pair(sgy.t, wy[0], wy[1]);
+        }
+        for (int b = 0; b < 2; ++b)
+            for (int a = 0; a < 2; ++a) {
+                const int q = 2 * b + a;
+                used[k][q] = wx[a] != 0.0f && wy[b] != 0.0f;  // a zero weight: a plateau
+                if (!used[k][q]) continue;
+                cwx[k][q] = wx[a], cwy[k][q] = wy[b], cdx[k][q] = dwx[a], cdy[k][q] = dwy[b];
+                double ox, oy;
+                shift_offset(p.seed, neighbour(sgx.k, a), neighbour(sgy.k, b), w, h, ox, oy);
+                fetch(k, q, qx + ox, qy + oy);
+            }
+    }
+    reads.flush();
+    for (int k = 0; k < n; ++k) {
+        float v = read[k][0], g0 = 0.0f, g1 = 0.0f;
+        if (gradient && !shifted) g0 = read_x[k][0], g1 = read_y[k][0];
+        if (shifted) {
+            v = 0.0f;
+            for (int q = 0; q < 4; ++q) {
+                if (!used[k][q]) continue;
+                const float s = read[k][q];
+                v += cwx[k][q] * cwy[k][q] * s;
+                if (gradient) {
+                    g0 += cdx[k][q] * cwy[k][q] * s + cwx[k][q] * cwy[k][q] * read_x[k][q];
+                    g1 += cwx[k][q] * cdy[k][q] * s + cwx[k][q] * cwy[k][q] * read_y[k][q];
+                }
+            }
+        }
+        value[k] = v;
+        if (gradient) {
+            // grad n_R(q(x)) = J_q^T (grad n_R)(q), q(x) = x + sigma n_T(x).
+            gx[k] = g0 * (1.0f + jac[k][0]) + g1 * jac[k][2];
+            gy[k] = g0 * jac[k][1] + g1 * (1.0f + jac[k][3]);
+        }
+    }
+}
+
 // Channel `c` at the lanes' points, mean included (evaluate_channel()'s sums in its order).
 void channel_lanes(const Model& model, const PointPlan& l, uint32_t c, int n, const double* px,
                    const double* py, bool gradient, float* value, float* gx, float* gy) {
@@ -137,10 +296,15 @@ void channel_lanes(const Model& model, const PointPlan& l, uint32_t c, int n, co
             for (int k = 0; k < kLanes; ++k) {
                 // Padding lanes repeat the last point; nobody reads them.
                 const int at = k < n ? k : n - 1;
-                const Neighbourhood nb = neighbourhood(px[at], py[at], delta, delta, gradient);
-                g.kx[k] = nb.gx.k, g.tx[k] = nb.gx.t, g.ky[k] = nb.gy.k, g.ty[k] = nb.gy.t;
-                g.wxn[k] = nb.wx[0], g.wxf[k] = nb.wx[1], g.wyn[k] = nb.wy[0], g.wyf[k] = nb.wy[1];
-                g.dxn[k] = nb.dwx[0], g.dxf[k] = nb.dwx[1], g.dyn[k] = nb.dwy[0], g.dyf[k] = nb.dwy[1];
+                const GridPoint gx = grid_point(px[at], delta), gy = grid_point(py[at], delta);
+                g.kx[k] = gx.k, g.tx[k] = gx.t, g.ky[k] = gy.k, g.ty[k] = gy.t;
+            }
+            // neighbourhood()'s window pairs (eq. M2), vectorised.
+            window_pairs(kLanes, g.tx, g.wxn, g.wxf, gradient ? g.dxn : nullptr, g.dxf);
+            window_pairs(kLanes, g.ty, g.wyn, g.wyf, gradient ? g.dyn : nullptr, g.dyf);
+            if (gradient) {
+                const float inv = float(1.0 / delta);
+                for (int k = 0; k < kLanes; ++k) g.dxn[k] *= inv, g.dxf[k] *= inv, g.dyn[k] *= inv, g.dyf[k] *= inv;
             }
             const RowColumns x{g.kx, g.tx, g.wxn, g.wxf, g.dxn, g.dxf};
             const RowColumns y{g.ky, g.ty, g.wyn, g.wyf, g.dyn, g.dyf};
@@ -158,13 +322,27 @@ void channel_lanes(const Model& model, const PointPlan& l, uint32_t c, int n, co
         }
     }
     const bool structure = p.layer != Layer::Noise && ch.structure.present() && !plan.structure_left_out[c];
+    float st[kLanes], sx[kLanes], sy[kLanes];
+    // Under turbulence the structure's gradient goes through the warp's Jacobian, which
+    // magnifies the float differences of two cosine implementations past the tolerance where the
+    // warp is steep (measured: 1.6e-4 of the gradient's RMS with the kernels' polynomials): the
+    // reference's own functions then, as the fast engine does per pixel.
+    const bool turbulent = p.turbulence > 0.0f && !model.turbulence.strata.empty();
+    if (structure && turbulent) {
+        for (int k = 0; k < n; ++k) {
+            float g[2];
+            st[k] = structure_layer(model, p, ch.structure, p.footprint, plan.structure_table[c].get(), px[k], py[k],
+                                    gradient ? g : nullptr);
+            if (gradient) sx[k] = g[0], sy[k] = g[1];
+        }
+    } else if (structure) {
+        structure_lanes(model, l, c, n, px, py, gradient, st, sx, sy);
+    }
     for (int k = 0; k < n; ++k) {
         float v = ch.mean + noise[k], g0 = nx[k], g1 = ny[k];
         if (structure) {
-            float sg[2];
-            v += structure_layer(model, p, ch.structure, p.footprint, plan.structure_table[c].get(), px[k], py[k],
-                                 gradient ? sg : nullptr);
-            if (gradient) g0 += sg[0], g1 += sg[1];
+            v += st[k];
+            if (gradient) g0 += sx[k], g1 += sy[k];
         }
         value[k] = v;
         if (gradient) gx[k] = g0, gy[k] = g1;

@@ -71,7 +71,8 @@ TEST_P(PointEngine, MatchesTheReferenceAtEachLevel) {
                 evaluate(m, points.plan(level), xy[2 * i], xy[2 * i + 1], ref, &rh);
                 for (uint32_t c = 0; c < nc; ++c) worst = std::max(worst, double(std::fabs(ref[c] - out[i * nc + c])));
                 worst_h = std::max(worst_h, double(std::fabs(rh.height - hs[i].height)));
-                worst_g = std::max({worst_g, double(std::fabs(rh.dx - hs[i].dx)), double(std::fabs(rh.dy - hs[i].dy))});
+                const double dg = std::max(double(std::fabs(rh.dx - hs[i].dx)), double(std::fabs(rh.dy - hs[i].dy)));
+                worst_g = std::max(worst_g, dg);
                 g2 += double(rh.dx) * rh.dx + double(rh.dy) * rh.dy;
             }
             const double g_rms = std::sqrt(g2 / (2.0 * n));

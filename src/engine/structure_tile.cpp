@@ -189,35 +189,10 @@ void tabled_tile(const StructureTable& t, bool plain, uint32_t width, uint32_t h
     });
 }
 
-// `st` with every cosine's amplitude times its attenuation under `fp` and the negligible cosines
-// dropped (each block keeps the same order; blocks are padded with zero terms to the longest).
-// Evaluated without a footprint, it gives the reference's prefiltered values term for term.
+// The blocks attenuated under `fp` once per tile (attenuated_structure(), eval/prefilter.h).
 const Structure& filtered_structure(const Structure& st, Footprint fp, TileScratch& s) {
-    Structure& f = s.filtered;
-    f.blocks_x = st.blocks_x, f.blocks_y = st.blocks_y;
-    const size_t blocks = st.block_count(), in = size_t(st.cosines) * 4;
-    // Each block's kept terms at the start of its slot of the original size...
-    f.terms.assign(blocks * in, 0.0f);
-    size_t longest = 0;
-    for (size_t b = 0; b < blocks; ++b) {
-        float* out = &f.terms[b * in];
-        size_t n = 0;
-        for (uint32_t j = 0; j < st.cosines; ++j) {
-            const float* t = &st.terms[b * in + j * 4];
-            const float h = footprint_attenuation(fp, t[0], t[1]);
-            if (h == 0.0f) continue;
-            out[4 * n] = t[0], out[4 * n + 1] = t[1], out[4 * n + 2] = t[2] * h, out[4 * n + 3] = t[3];
-            ++n;
-        }
-        longest = std::max(longest, n);
-    }
-    // ... then the slots shrunk to the longest (moving forward never overwrites a source).
-    f.cosines = uint32_t(std::max<size_t>(longest, 1));
-    const size_t kept = size_t(f.cosines) * 4;
-    if (kept < in)
-        for (size_t b = 1; b < blocks; ++b) std::copy_n(&f.terms[b * in], kept, &f.terms[b * kept]);
-    f.terms.resize(blocks * kept);
-    return f;
+    attenuated_structure(st, fp, s.filtered);
+    return s.filtered;
 }
 
 // Per pixel, with the reference's structure_layer(): from the table (M19), or under a footprint

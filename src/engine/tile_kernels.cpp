@@ -262,6 +262,68 @@ LRP_INLINE void stratum_row_body(const StratumRow& s, int n, const RowColumns& x
         stratum_row_lanes<false, kGradient>(s, n, x, y, out, out_x, out_y, lookup);
 }
 
+// theta = pi/2 cos^2(pi t / 2), near = sin(theta), far = cos(theta) (core/window.h) in cycles:
+// cos(pi t / 2) = cos_cycles(t / 4), sin(theta) = sin_cycles(c^2 / 4); theta' = -(pi^2 / 4)
+// sin(pi t) = -(pi^2 / 4) sin_cycles(t / 2). The quarters and halves are exact.
+template <bool kDerivative>
+LRP_INLINE void window_pairs_body(int n, const float* t, float* near, float* far, float* dnear, float* dfar) {
+    for (int i = 0; i < n; ++i) {
+        const float c = cos_cycles(0.25f * t[i]);
+        const float q = 0.25f * (c * c);
+        const float nw = sin_cycles(q), fw = cos_cycles(q);
+        near[i] = nw, far[i] = fw;
+        if (kDerivative) {
+            const float dtheta = -0.25f * kPi * kPi * sin_cycles(0.5f * t[i]);
+            dnear[i] = fw * dtheta, dfar[i] = -nw * dtheta;
+        }
+    }
+}
+
+template <bool kGradient>
+LRP_INLINE void structure_points_body(const StructureLanes& s, int n, float* out, float* out_x, float* out_y) {
+    constexpr int kLanes = kAccumulateLanes;
+    const size_t block_floats = size_t(s.cosines) * 4;
+    for (int c0 = 0; c0 < n; c0 += kLanes) {
+        float sum[kLanes] = {}, sum_x[kLanes] = {}, sum_y[kLanes] = {};
+        for (int b = 0; b < 2; ++b)
+            for (int a = 0; a < 2; ++a) {
+                const float* base[kLanes];
+                float local[kLanes] = {}, local_x[kLanes] = {}, local_y[kLanes] = {};
+                for (int k = 0; k < kLanes; ++k) base[k] = s.terms + size_t(s.block[2 * b + a][c0 + k]) * block_floats;
+                const float *dx = s.dx[a] + c0, *dy = s.dy[b] + c0;
+                for (uint32_t j = 0; j < s.cosines; ++j) {
+                    float fx[kLanes], fy[kLanes], amp[kLanes], ph[kLanes];
+                    for (int k = 0; k < kLanes; ++k) {
+                        const float* t = base[k] + 4 * j;
+                        fx[k] = t[0], fy[k] = t[1], amp[k] = t[2], ph[k] = t[3];
+                    }
+                    for (int k = 0; k < kLanes; ++k) {
+                        const float arg = fx[k] * dx[k] + fy[k] * dy[k] + ph[k];
+                        local[k] = local[k] + amp[k] * cos_cycles(arg);
+                        if (kGradient) {
+                            const float slope = kTwoPi * amp[k] * sin_cycles(arg);
+                            local_x[k] = local_x[k] - fx[k] * slope, local_y[k] = local_y[k] - fy[k] * slope;
+                        }
+                    }
+                }
+                for (int k = 0; k < kLanes; ++k) {
+                    const float wx = s.wx[a][c0 + k], wy = s.wy[b][c0 + k];
+                    const float weight = wx * wy;
+                    sum[k] = sum[k] + weight * weight * local[k];
+                    if (kGradient) {
+                        const float wdx = s.dwx[a][c0 + k] * wy, wdy = wx * s.dwy[b][c0 + k];
+                        sum_x[k] = sum_x[k] + (2.0f * weight * wdx * local[k] + weight * weight * local_x[k]);
+                        sum_y[k] = sum_y[k] + (2.0f * weight * wdy * local[k] + weight * weight * local_y[k]);
+                    }
+                }
+            }
+        for (int k = 0; k < kLanes; ++k) {
+            out[c0 + k] = sum[k];
+            if (kGradient) out_x[c0 + k] = sum_x[k], out_y[c0 + k] = sum_y[k];
+        }
+    }
+}
+
 // Register blocking: kRows rows x kLanes columns stay in registers across all terms; each term's
 // column phasors are loaded once for the rows, and the rows are independent FMA chains (latency
 // hidden). cols is a multiple of kLanes: callers pad the a* rows with zeros and the accumulator
@@ -334,6 +396,13 @@ LRP_PATHS(accumulate_path,
           if (acc_x) accumulate_body<true, 2>(acc, acc_x, acc_y, stride, rows, cols, terms, f);
           else accumulate_body<false, 4>(acc, acc_x, acc_y, stride, rows, cols, terms, f))
 
+LRP_PATHS(window_pairs_path, (int n, const float* t, float* near, float* far, float* dnear, float* dfar),
+          if (dnear) window_pairs_body<true>(n, t, near, far, dnear, dfar);
+          else window_pairs_body<false>(n, t, near, far, dnear, dfar))
+LRP_PATHS(structure_points_path, (const StructureLanes& s, int n, float* out, float* ox, float* oy),
+          if (ox) structure_points_body<true>(s, n, out, ox, oy);
+          else structure_points_body<false>(s, n, out, ox, oy))
+
 // stratum_row: the AVX-512 path looks its table up with permutes when the stratum has a split
 // table; the lookup only moves data, so every path computes the same values.
 #define LRP_ROW_PATHS(name, rows_type, wrap)                                                          \
@@ -370,10 +439,12 @@ struct Kernels {
     decltype(&accumulate_path_sse2) accumulate;
     decltype(&stratum_row_path_sse2) stratum_row;
     decltype(&stratum_points_path_sse2) stratum_points;
+    decltype(&structure_points_path_sse2) structure_points;
+    decltype(&window_pairs_path_sse2) window_pairs;
 };
 #define LRP_KERNELS(isa) \
     {phasors_path_##isa, cell_factors_path_##isa, cell_direct_path_##isa, accumulate_path_##isa, stratum_row_path_##isa, \
-     stratum_points_path_##isa}
+     stratum_points_path_##isa, structure_points_path_##isa, window_pairs_path_##isa}
 const Kernels kKernels[3] = {LRP_KERNELS(sse2), LRP_KERNELS(avx2), LRP_KERNELS(avx512)};
 
 const Kernels& kernels() { return kKernels[active_isa_index()]; }
@@ -419,6 +490,14 @@ void stratum_points(const StratumRow& s, int n, const RowColumns& x, const RowCo
 void stratum_points_gradient(const StratumRow& s, int n, const RowColumns& x, const RowColumns& y, float* out,
                              float* out_x, float* out_y) {
     kernels().stratum_points(s, n, x, y, out, out_x, out_y);
+}
+
+void window_pairs(int n, const float* t, float* near, float* far, float* dnear, float* dfar) {
+    kernels().window_pairs(n, t, near, far, dnear, dfar);
+}
+
+void structure_points(const StructureLanes& s, int n, float* out, float* out_x, float* out_y) {
+    kernels().structure_points(s, n, out, out_x, out_y);
 }
 
 void accumulate_terms(float* acc, int stride, int rows, int cols, int terms, const float* ar, const float* ai,

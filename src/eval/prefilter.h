@@ -55,6 +55,12 @@ bool stratum_skipped(const Model& model, const Channel& ch, const Stratum& st, F
 // True if every cosine of the structure is negligible under `fp` (never without a footprint).
 bool structure_negligible(const Structure& st, Footprint fp);
 
+// `st` with every cosine's amplitude times its attenuation under `fp` (eq. M17) and the
+// negligible cosines dropped (each block keeps its order; blocks are padded with zero terms to
+// the longest), into `out` (its storage reused). Evaluated without a footprint it gives the
+// reference's prefiltered values term for term: the engines' per-pixel and per-point structure.
+void attenuated_structure(const Structure& st, Footprint fp, Structure& out);
+
 // Variance of n_R over one period, at 1024 points of the R2 low-discrepancy sequence (no lattice
 // to resonate with the block grid), each cosine attenuated under `fp`.
 double structure_variance(const Model& model, const Structure& st, Footprint fp);

@@ -14,7 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <sstream>
+#include <string_view>
 #include <system_error>
 
 namespace lrp::trace {
@@ -47,6 +47,8 @@ std::string collapse(const std::string& text) {
 // difference for "equal", merging a NaN vertex into an unrelated one. So faces with an index out
 // of range (counted as degenerate) or a non-finite vertex are counted here and made points, left
 // out later with the file's own points; non-finite positions, normals and UVs are made finite.
+// Debian builds assimp with its assertions on: an assertion aborts the program, so what
+// assimp's steps assert on is avoided here too.
 void sanitise(const aiScene* scene, Mesh& out) {
     for (unsigned k = 0; k < scene->mNumMeshes && scene->mMeshes; ++k) {
         aiMesh* m = scene->mMeshes[k];  // the importer's, writable: const is shallow in aiScene
@@ -72,7 +74,14 @@ void sanitise(const aiScene* scene, Mesh& out) {
             if (!outside && !nonfinite) continue;
             if (face.mNumIndices >= 3) ++(outside ? out.skipped_degenerate : out.skipped_nonfinite);
             face.mNumIndices = 1, face.mIndices[0] = 0;
-            m->mPrimitiveTypes |= aiPrimitiveType_POINT;
+        }
+        // The types from the faces: Triangulate asserts (and aborts) on a POLYGON flag with no
+        // polygon, as a broken binary PLY also gives.
+        static const unsigned kinds[] = {0, aiPrimitiveType_POINT, aiPrimitiveType_LINE, aiPrimitiveType_TRIANGLE};
+        m->mPrimitiveTypes = 0;
+        for (unsigned f = 0; f < m->mNumFaces; ++f) {
+            const unsigned count = m->mFaces[f].mNumIndices;
+            m->mPrimitiveTypes |= count < 4 ? kinds[count] : unsigned(aiPrimitiveType_POLYGON);
         }
         for (unsigned i = 0; i < m->mNumVertices; ++i) {
             if (bad[i]) m->mVertices[i] = finite_vertex;
@@ -85,20 +94,43 @@ void sanitise(const aiScene* scene, Mesh& out) {
     }
 }
 
-// assimp 5.2's PLY reader loops forever on a header with no "end_header" line (a truncated
-// file), and loops and allocates as many times as an element count says: a file that starts
-// like a PLY must have that line, and no element more instances than the file has bytes.
+// assimp 5.2's PLY reader loops forever when its header loop never sees an "end_header" line (a
+// truncated file), and loops and allocates as many times as an element count says. So the
+// header of a file whose first line is "ply" is read here the way assimp's line reader does
+// (a line ends at \r \n \0 \f; one such byte is consumed; a line starting at a line end is
+// skipped up to the next \n): it must have that line, ended, and no element more instances
+// than the file has bytes. Only the first MiB is read: no real header is longer.
 bool ply_header_ok(const std::string& path, uintmax_t size) {
     std::ifstream in(path, std::ios::binary);
-    std::string line, word;
-    if (!std::getline(in, line) || line.size() < 3 || (line.compare(0, 3, "ply") != 0 && line.compare(0, 3, "PLY") != 0))
-        return true;  // not a PLY: not ours to judge
-    while (std::getline(in, line)) {
-        std::istringstream words(line);
-        uintmax_t count = 0;
-        if (!(words >> word)) continue;
-        if (word == "end_header") return true;
-        if (word == "element" && words >> word >> count && count > size) return false;
+    std::string head(size_t(std::min<uintmax_t>(size, 1u << 20)), '\0');
+    in.read(head.data(), std::streamsize(head.size()));
+    head.resize(size_t(in.gcount()));
+    const auto line_end = [](char c) { return c == '\n' || c == '\r' || c == '\0' || c == '\f'; };
+    const auto blank = [](char c) { return c == ' ' || c == '\t'; };
+    for (size_t pos = 0, number = 0; pos < head.size(); ++number) {
+        if (line_end(head[pos])) {
+            pos = head.find('\n', pos);
+            if (pos == std::string::npos || ++pos == head.size()) return false;
+        }
+        const size_t begin = pos;
+        while (pos < head.size() && !line_end(head[pos])) ++pos;
+        if (pos == head.size()) return number == 0;  // never read by assimp: no end_header
+        const std::string_view line(head.data() + begin, pos++ - begin);
+        const auto token = [&](std::string_view word) {
+            return line.substr(0, word.size()) == word && (line.size() == word.size() || blank(line[word.size()]));
+        };
+        if (number == 0 && !token("ply") && !token("PLY")) return true;  // not a PLY: not ours to judge
+        if (token("end_header")) return true;
+        const size_t at = std::min(line.find_first_not_of(" \t"), line.size());
+        if (line.substr(at, 8) == "element " || line.substr(at, 8) == "element\t") {  // "element NAME COUNT"
+            size_t i = at + 7;
+            while (i < line.size() && blank(line[i])) ++i;
+            while (i < line.size() && !blank(line[i])) ++i;
+            while (i < line.size() && blank(line[i])) ++i;
+            size_t digits = 0;  // assimp reads COUNT's leading digits
+            while (i + digits < line.size() && line[i + digits] >= '0' && line[i + digits] <= '9') ++digits;
+            if (digits > 15 || (digits && std::stoull(std::string(line.substr(i, digits))) > size)) return false;
+        }
     }
     return false;
 }

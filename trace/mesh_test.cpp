@@ -383,6 +383,27 @@ TEST_F(LoadMesh, ObjWithoutUvsAndWithNormals) {
     EXPECT_EQ(normals, (std::vector<V>{{0, 0, 1}, {0, 0, 1}, {0.6f, 0, 0.8f}}));  // the file's, normalised
 }
 
+TEST_F(LoadMesh, PlyWithOtherLineEndsAndBinary) {
+    // A header in \r\n or \r lines (both read by assimp) passes the header check.
+    std::string binary = "ply\r\nformat binary_little_endian 1.0\r\nelement vertex 3\r\nproperty float x\r\n"
+                         "property float y\r\nproperty float z\r\nelement face 1\r\n"
+                         "property list uchar int vertex_indices\r\nend_header\n";
+    const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const int32_t face[3] = {0, 1, 2};
+    binary.append(reinterpret_cast<const char*>(xyz), sizeof xyz).append(1, '\3');
+    binary.append(reinterpret_cast<const char*>(face), sizeof face);
+    const std::string cr = "ply\rformat ascii 1.0\relement vertex 3\rproperty float x\rproperty float y\r"
+                           "property float z\relement face 1\rproperty list uchar int vertex_indices\rend_header\r"
+                           "0 0 0\r1 0 0\r0 1 0\r3 0 1 2\r";
+    for (const std::string& bytes : {binary, cr}) {
+        Mesh m;
+        std::string error;
+        ASSERT_TRUE(load(write("other.ply", bytes), m, error)) << error;
+        EXPECT_EQ(m.triangle_count(), 1u);
+        EXPECT_DOUBLE_EQ(area(m), 0.5);
+    }
+}
+
 TEST_F(LoadMesh, AsciiPly) {
     const std::string path = write("tri.ply",
                                    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
@@ -463,6 +484,23 @@ TEST_F(LoadMesh, GltfInstancesAreEachTransformedAndOverflowIsNonFinite) {
     EXPECT_EQ(m.bounds_max[0], 2.0f);
 }
 
+TEST_F(LoadMesh, TruncatedBinaryPlyDoesNotAbort) {
+    // Read past its end, assimp makes polygons of garbage indices and an empty face; with the
+    // polygons left out, Triangulate would assert (abort) on the mesh's stale POLYGON flag.
+    std::string bytes = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                        "property float y\nproperty float z\nelement face 10\nproperty list uchar int vertex_indices\n"
+                        "end_header\n";
+    const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const int32_t face[3] = {0, 1, 2};
+    bytes.append(reinterpret_cast<const char*>(xyz), sizeof xyz).append(1, '\3');
+    bytes.append(reinterpret_cast<const char*>(face), sizeof face);
+    Mesh m;
+    std::string error;
+    if (load(write("truncated.ply", bytes), m, error)) {
+        EXPECT_EQ(m.triangle_count(), 1u);
+    }
+}
+
 TEST_F(LoadMesh, PlyBadIndexAndNanAreCountedNotMerged) {
     // assimp's JoinIdenticalVertices would merge the NaN vertex into another one, and index 9
     // would write past its table: both are caught before it runs.
@@ -514,7 +552,13 @@ TEST_F(LoadMesh, ErrorsAreOneLineAndNameTheFile) {
     // Each of these would hang assimp 5.2's PLY reader: caught before it.
     for (const char* header : {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n",
                                "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_heaxer\n0\n0\n0\n",
-                               "ply\nformat ascii 1.0\nelement vertex 3000000000\nproperty float x\nend_header\n0\n"})
+                               "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\v0\n0\n0\n",
+                               "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\r\fend_header\r\n0\n0\n0\n",
+                               "\nply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_hxader\n0\n0\n0\n",
+                               "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header",
+                               "ply\nformat ascii 1.0\nelement vertex 3000000000\nproperty float x\nend_header\n0\n",
+                               "ply\nformat ascii 1.0\nelement vertex 1\fcomment\felement face 99999999999999999999\n"
+                               "end_header\n0\n"})
         EXPECT_NE(fails(write("truncated.ply", header)).find("corrupt PLY header"), std::string::npos) << header;
     std::mt19937 random(7);  // its output is the same everywhere
     std::string noise(4096, '\0');

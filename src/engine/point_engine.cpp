@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The point evaluator (lrp/engine.h, docs/engine.md "Points"): batches of points in any order,
-// grouped by footprint level, 16 points to a vector. The random-phase noise (eq. 1), most of the
-// work, goes through stratum_points(): each lane draws its own 2 x 2 cells' cosines, in the
-// reference's order. The structure (M11-M13, M19), the palette (M16, M18) and the value tables
-// (M22, M23) are the reference's own functions per point.
+// grouped by footprint level, 16 points to a vector. The random-phase noise (eq. 1) goes through
+// stratum_points(): each lane draws its own 2 x 2 cells' cosines, in the reference's order. The
+// structure's blocks (M11) go through structure_points(), one lane per read, after the shifted
+// copies (M12) and turbulence (M13) are found per point; the structure table (M19), the palette
+// (M16, M18) and the value tables (M22, M23) are the reference's own functions per point.
 #include <lrp/engine.h>
 
 #include <algorithm>
@@ -143,35 +144,27 @@ class BlockReads {
     // Queues the read at (x, y) (structure_value()'s grid, in its arithmetic).
     void add(double x, double y, float* value, float* gx, float* gy) {
         const double sx = double(width_) / st_.blocks_x, sy = double(height_) / st_.blocks_y;
-        const GridPoint gx_point = grid_point(wrap_period(x, width_), sx), gy_point = grid_point(wrap_period(y, height_), sy);
+        const Neighbourhood nb = neighbourhood(wrap_period(x, width_), wrap_period(y, height_), sx, sy, gradient_);
         const int k = n_;
         for (int b = 0; b < 2; ++b)
             for (int a = 0; a < 2; ++a) {
-                const int64_t bx = (int64_t(gx_point.k) + a + st_.blocks_x) % st_.blocks_x;
-                const int64_t by = (int64_t(gy_point.k) + b + st_.blocks_y) % st_.blocks_y;
+                const int64_t bx = (int64_t(nb.gx.k) + a + st_.blocks_x) % st_.blocks_x;
+                const int64_t by = (int64_t(nb.gy.k) + b + st_.blocks_y) % st_.blocks_y;
                 block_[2 * b + a][k] = int32_t(by * st_.blocks_x + bx);
             }
-        tx_[k] = gx_point.t, ty_[k] = gy_point.t;
-        for (int a = 0; a < 2; ++a)
-            dx_[a][k] = (gx_point.t - float(a)) * float(sx), dy_[a][k] = (gy_point.t - float(a)) * float(sy);
+        for (int a = 0; a < 2; ++a) {
+            dx_[a][k] = (nb.gx.t - float(a)) * float(sx), dy_[a][k] = (nb.gy.t - float(a)) * float(sy);
+            wx_[a][k] = nb.wx[a], wy_[a][k] = nb.wy[a], dwx_[a][k] = nb.dwx[a], dwy_[a][k] = nb.dwy[a];
+        }
         value_[k] = value, gx_[k] = gx, gy_[k] = gy;
         if (++n_ == kLanes) flush();
     }
     void flush() {
         if (n_ == 0) return;
         for (int k = n_; k < kLanes; ++k) {
-            // Padding lanes read block 0 at t = 0; nobody reads their sums.
+            // Padding lanes read block 0 with zero weights.
             for (auto& b : block_) b[k] = 0;
-            tx_[k] = ty_[k] = 0;
-            for (int a = 0; a < 2; ++a) dx_[a][k] = dy_[a][k] = 0;
-        }
-        // structure_value()'s window pairs (eq. M2), vectorised; derivatives per texture unit.
-        window_pairs(kLanes, tx_, wx_[0], wx_[1], gradient_ ? dwx_[0] : nullptr, dwx_[1]);
-        window_pairs(kLanes, ty_, wy_[0], wy_[1], gradient_ ? dwy_[0] : nullptr, dwy_[1]);
-        if (gradient_) {
-            const float ix = float(1.0 / (double(width_) / st_.blocks_x)), iy = float(1.0 / (double(height_) / st_.blocks_y));
-            for (int k = 0; k < kLanes; ++k)
-                dwx_[0][k] *= ix, dwx_[1][k] *= ix, dwy_[0][k] *= iy, dwy_[1][k] *= iy;
+            for (int a = 0; a < 2; ++a) dx_[a][k] = dy_[a][k] = wx_[a][k] = wy_[a][k] = dwx_[a][k] = dwy_[a][k] = 0;
         }
         StructureLanes l;
         l.terms = st_.terms.data(), l.cosines = st_.cosines;
@@ -194,7 +187,6 @@ class BlockReads {
     bool gradient_;
     int n_ = 0;
     alignas(64) int32_t block_[4][kLanes];
-    alignas(64) float tx_[kLanes], ty_[kLanes];
     alignas(64) float dx_[2][kLanes], dy_[2][kLanes], wx_[2][kLanes], wy_[2][kLanes], dwx_[2][kLanes],
         dwy_[2][kLanes];
     float *value_[kLanes], *gx_[kLanes], *gy_[kLanes];
@@ -294,17 +286,15 @@ void channel_lanes(const Model& model, const PointPlan& l, uint32_t c, int n, co
             if ((plan.skipped_strata[c] >> si) & 1U) continue;  // negligible (M17) or unresolved (M19)
             const double delta = ch.strata[si].delta;
             for (int k = 0; k < kLanes; ++k) {
-                // Padding lanes repeat the last point; nobody reads them.
+                // Padding lanes repeat the last point; nobody reads them. The window weights are
+                // libm's, as the reference's: a polynomial one ulp off in cos(pi t / 2) moves
+                // theta by 2e-7 near pi/2 (the window is ill-conditioned there), which a value
+                // table's slope carries past 1e-5 of sigma.
                 const int at = k < n ? k : n - 1;
-                const GridPoint gx = grid_point(px[at], delta), gy = grid_point(py[at], delta);
-                g.kx[k] = gx.k, g.tx[k] = gx.t, g.ky[k] = gy.k, g.ty[k] = gy.t;
-            }
-            // neighbourhood()'s window pairs (eq. M2), vectorised.
-            window_pairs(kLanes, g.tx, g.wxn, g.wxf, gradient ? g.dxn : nullptr, g.dxf);
-            window_pairs(kLanes, g.ty, g.wyn, g.wyf, gradient ? g.dyn : nullptr, g.dyf);
-            if (gradient) {
-                const float inv = float(1.0 / delta);
-                for (int k = 0; k < kLanes; ++k) g.dxn[k] *= inv, g.dxf[k] *= inv, g.dyn[k] *= inv, g.dyf[k] *= inv;
+                const Neighbourhood nb = neighbourhood(px[at], py[at], delta, delta, gradient);
+                g.kx[k] = nb.gx.k, g.tx[k] = nb.gx.t, g.ky[k] = nb.gy.k, g.ty[k] = nb.gy.t;
+                g.wxn[k] = nb.wx[0], g.wxf[k] = nb.wx[1], g.wyn[k] = nb.wy[0], g.wyf[k] = nb.wy[1];
+                g.dxn[k] = nb.dwx[0], g.dxf[k] = nb.dwx[1], g.dyn[k] = nb.dwy[0], g.dyf[k] = nb.dwy[1];
             }
             const RowColumns x{g.kx, g.tx, g.wxn, g.wxf, g.dxn, g.dxf};
             const RowColumns y{g.ky, g.ty, g.wyn, g.wyf, g.dyn, g.dyf};
@@ -323,21 +313,7 @@ void channel_lanes(const Model& model, const PointPlan& l, uint32_t c, int n, co
     }
     const bool structure = p.layer != Layer::Noise && ch.structure.present() && !plan.structure_left_out[c];
     float st[kLanes], sx[kLanes], sy[kLanes];
-    // Under turbulence the structure's gradient goes through the warp's Jacobian, which
-    // magnifies the float differences of two cosine implementations past the tolerance where the
-    // warp is steep (measured: 1.6e-4 of the gradient's RMS with the kernels' polynomials): the
-    // reference's own functions then, as the fast engine does per pixel.
-    const bool turbulent = p.turbulence > 0.0f && !model.turbulence.strata.empty();
-    if (structure && turbulent) {
-        for (int k = 0; k < n; ++k) {
-            float g[2];
-            st[k] = structure_layer(model, p, ch.structure, p.footprint, plan.structure_table[c].get(), px[k], py[k],
-                                    gradient ? g : nullptr);
-            if (gradient) sx[k] = g[0], sy[k] = g[1];
-        }
-    } else if (structure) {
-        structure_lanes(model, l, c, n, px, py, gradient, st, sx, sy);
-    }
+    if (structure) structure_lanes(model, l, c, n, px, py, gradient, st, sx, sy);
     for (int k = 0; k < n; ++k) {
         float v = ch.mean + noise[k], g0 = nx[k], g1 = ny[k];
         if (structure) {

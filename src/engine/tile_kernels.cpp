@@ -262,21 +262,30 @@ LRP_INLINE void stratum_row_body(const StratumRow& s, int n, const RowColumns& x
         stratum_row_lanes<false, kGradient>(s, n, x, y, out, out_x, out_y, lookup);
 }
 
-// theta = pi/2 cos^2(pi t / 2), near = sin(theta), far = cos(theta) (core/window.h) in cycles:
-// cos(pi t / 2) = cos_cycles(t / 4), sin(theta) = sin_cycles(c^2 / 4); theta' = -(pi^2 / 4)
-// sin(pi t) = -(pi^2 / 4) sin_cycles(t / 2). The quarters and halves are exact.
-template <bool kDerivative>
-LRP_INLINE void window_pairs_body(int n, const float* t, float* near, float* far, float* dnear, float* dfar) {
-    for (int i = 0; i < n; ++i) {
-        const float c = cos_cycles(0.25f * t[i]);
-        const float q = 0.25f * (c * c);
-        const float nw = sin_cycles(q), fw = cos_cycles(q);
-        near[i] = nw, far[i] = fw;
-        if (kDerivative) {
-            const float dtheta = -0.25f * kPi * kPi * sin_cycles(0.5f * t[i]);
-            dnear[i] = fw * dtheta, dfar[i] = -nw * dtheta;
-        }
-    }
+// cos and sin as the reference evaluator computes them (eval/trig.h: libm of the float
+// 2 pi (a - floor(a))): the same float argument, rounded alike, then a quadrant reduction
+// (Cody-Waite, two FMAs) and Taylor polynomials on [-pi/4, pi/4] (remainder below 4e-9), so the
+// result is within about an ulp of libm's. The structure's terms are few and large: the
+// reference's own argument rounding (2e-7 radians at 1/2 cycle) is the larger part of its error,
+// and reproducing it keeps a point within 1e-5 of sigma of the reference through a value table.
+LRP_INLINE void reference_cos_sin(float a, float& co, float& si) {
+    constexpr float kHalfPiHi = 1.57079637f, kHalfPiLo = -4.37113900e-08f;
+    const float n = __builtin_nearbyintf(a);
+    const float fl = n > a ? n - 1.0f : n;
+    const float x = kTwoPi * (a - fl);
+    const float k = __builtin_nearbyintf(x * 0.636619772f);
+    const float r = std::fma(-k, kHalfPiLo, std::fma(-k, kHalfPiHi, x));
+    const float r2 = r * r;
+    const float s = std::fma(r * r2, std::fma(r2, std::fma(r2, std::fma(r2, 1.0f / 362880, -1.0f / 5040),
+                                                           1.0f / 120),
+                                              -1.0f / 6),
+                             r);
+    const float c = std::fma(r2, std::fma(r2, std::fma(r2, std::fma(r2, 1.0f / 40320, -1.0f / 720), 1.0f / 24),
+                                          -0.5f),
+                             1.0f);
+    const int q = int(k) & 3;
+    co = q == 0 ? c : q == 1 ? -s : q == 2 ? -c : s;
+    si = q == 0 ? s : q == 1 ? c : q == 2 ? -s : -c;
 }
 
 template <bool kGradient>
@@ -299,9 +308,11 @@ LRP_INLINE void structure_points_body(const StructureLanes& s, int n, float* out
                     }
                     for (int k = 0; k < kLanes; ++k) {
                         const float arg = fx[k] * dx[k] + fy[k] * dy[k] + ph[k];
-                        local[k] = local[k] + amp[k] * cos_cycles(arg);
+                        float co, si;
+                        reference_cos_sin(arg, co, si);
+                        local[k] = local[k] + amp[k] * co;
                         if (kGradient) {
-                            const float slope = kTwoPi * amp[k] * sin_cycles(arg);
+                            const float slope = kTwoPi * amp[k] * si;
                             local_x[k] = local_x[k] - fx[k] * slope, local_y[k] = local_y[k] - fy[k] * slope;
                         }
                     }
@@ -396,9 +407,6 @@ LRP_PATHS(accumulate_path,
           if (acc_x) accumulate_body<true, 2>(acc, acc_x, acc_y, stride, rows, cols, terms, f);
           else accumulate_body<false, 4>(acc, acc_x, acc_y, stride, rows, cols, terms, f))
 
-LRP_PATHS(window_pairs_path, (int n, const float* t, float* near, float* far, float* dnear, float* dfar),
-          if (dnear) window_pairs_body<true>(n, t, near, far, dnear, dfar);
-          else window_pairs_body<false>(n, t, near, far, dnear, dfar))
 LRP_PATHS(structure_points_path, (const StructureLanes& s, int n, float* out, float* ox, float* oy),
           if (ox) structure_points_body<true>(s, n, out, ox, oy);
           else structure_points_body<false>(s, n, out, ox, oy))
@@ -440,11 +448,10 @@ struct Kernels {
     decltype(&stratum_row_path_sse2) stratum_row;
     decltype(&stratum_points_path_sse2) stratum_points;
     decltype(&structure_points_path_sse2) structure_points;
-    decltype(&window_pairs_path_sse2) window_pairs;
 };
 #define LRP_KERNELS(isa) \
     {phasors_path_##isa, cell_factors_path_##isa, cell_direct_path_##isa, accumulate_path_##isa, stratum_row_path_##isa, \
-     stratum_points_path_##isa, structure_points_path_##isa, window_pairs_path_##isa}
+     stratum_points_path_##isa, structure_points_path_##isa}
 const Kernels kKernels[3] = {LRP_KERNELS(sse2), LRP_KERNELS(avx2), LRP_KERNELS(avx512)};
 
 const Kernels& kernels() { return kKernels[active_isa_index()]; }
@@ -490,10 +497,6 @@ void stratum_points(const StratumRow& s, int n, const RowColumns& x, const RowCo
 void stratum_points_gradient(const StratumRow& s, int n, const RowColumns& x, const RowColumns& y, float* out,
                              float* out_x, float* out_y) {
     kernels().stratum_points(s, n, x, y, out, out_x, out_y);
-}
-
-void window_pairs(int n, const float* t, float* near, float* far, float* dnear, float* dfar) {
-    kernels().window_pairs(n, t, near, far, dnear, dfar);
 }
 
 void structure_points(const StructureLanes& s, int n, float* out, float* out_x, float* out_y) {

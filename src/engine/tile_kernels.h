@@ -88,18 +88,14 @@ void stratum_points(const StratumRow& s, int n, const RowColumns& x, const RowCo
 void stratum_points_gradient(const StratumRow& s, int n, const RowColumns& x, const RowColumns& y, float* out,
                              float* out_x, float* out_y);
 
-// The window pair of eq. M2 (core/window.h, window_pair_derivative) for n lanes (a multiple of
-// kAccumulateLanes) with the kernels' polynomials, within 3e-7 of libm's: near[i], far[i] at
-// t[i] in [0, 1) and, if dnear is not null, their derivatives with respect to t. For points,
-// where no tile shares a column's weights: two libm calls per weight would cost as much as the
-// cosines.
-void window_pairs(int n, const float* t, float* near, float* far, float* dnear, float* dfar);
-
 // The structure's blocks (eq. M11) read per lane, each lane at its own position (the point
 // evaluator's structure reads): lane c blends its 2 x 2 blocks with the squared window,
 //   out[c] = sum_{b, a} (wx[a][c] wy[b][c])^2 sum_j A cos(2 pi (fx dx[a][c] + fy dy[b][c] + phi))
 // over the terms (fx, fy, A, phi) of block block[2 b + a][c], in the reference's order
-// (structure_value()); with out_x, the gradient (d(W^2) = 2 W dW). Terms are read lane by lane.
+// (structure_value()); with out_x, the gradient (d(W^2) = 2 W dW). Terms are read lane by lane,
+// and their cosines are the reference's to about an ulp: its float argument 2 pi (a - floor(a)),
+// rounded alike, then accurate polynomials (the structure's terms are few and large, and the
+// reference's own argument rounding would otherwise be the difference).
 struct StructureLanes {
     const float* terms = nullptr;  // per block, `cosines` x (fx, fy, amplitude, phase)
     uint32_t cosines = 0;

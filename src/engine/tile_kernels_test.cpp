@@ -12,7 +12,6 @@
 #include <lrp/engine.h>
 
 #include "core/constants.h"
-#include "core/window.h"
 
 namespace lrp {
 namespace {
@@ -132,36 +131,6 @@ TEST(TileKernels, AccumulateGradientKeepsTheValue) {
                 worst = std::max({worst, std::fabs(ex - gx[r * stride + c]), std::fabs(ey - gy[r * stride + c])});
             }
         EXPECT_LT(worst, 1e-5);
-    });
-}
-
-// window_pairs: the window pair of core/window.h (libm) within 3e-7, its derivatives within
-// 1e-6, and the same bits on every path.
-TEST(TileKernels, WindowPairsMatchTheWindow) {
-    const int n = 4096;
-    std::vector<float> t(n), a(n), b(n), da(n), db(n), first;
-    for (int i = 0; i < n; ++i) t[i] = float(i) / n + 1e-5f * float(i % 3);
-    for_each_isa([&](Isa isa) {
-        window_pairs(n, t.data(), a.data(), b.data(), da.data(), db.data());
-        double worst = 0, worst_d = 0;
-        for (int i = 0; i < n; ++i) {
-            float na, fa, nd, fd;
-            window_pair_derivative(t[i], na, fa, nd, fd);
-            worst = std::max({worst, double(std::fabs(a[i] - na)), double(std::fabs(b[i] - fa))});
-            worst_d = std::max({worst_d, double(std::fabs(da[i] - nd)), double(std::fabs(db[i] - fd))});
-        }
-        std::printf("[kernels] %s: window max error %.3g, derivative %.3g\n", isa_name(isa), worst, worst_d);
-        EXPECT_LT(worst, 3e-7);
-        EXPECT_LT(worst_d, 1e-6);
-        std::vector<float> all = a;
-        all.insert(all.end(), da.begin(), da.end());
-        if (first.empty()) first = all;
-        EXPECT_EQ(all, first) << isa_name(isa);
-        // Without derivatives: the same weights.
-        std::vector<float> a2(n), b2(n);
-        window_pairs(n, t.data(), a2.data(), b2.data(), nullptr, nullptr);
-        EXPECT_EQ(a2, a);
-        EXPECT_EQ(b2, b);
     });
 }
 

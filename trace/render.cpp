@@ -17,6 +17,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kTile = 16;
+constexpr int kChunkSamples = 4096;  // samples traced and textured together, at most (one pixel at least)
 
 // ---- Small vector algebra (double: positions and texture coordinates stay exact)
 
@@ -311,13 +312,20 @@ bool trace_frame(const Scene& scene, const PointEvaluator& texture, const TraceO
         for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty)
             for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx) {
                 if (cancel && cancel->load()) return;
-                const auto t0 = std::chrono::steady_clock::now();
                 const int x0 = tx * kTile, y0 = ty * kTile;
                 const int tw = std::min(kTile, o.width - x0), th = std::min(kTile, o.height - y0);
-                // Camera rays: the tile's samples, traced as one coherent stream.
-                samples.clear(), hits.clear();
-                for (int j = 0; j < th; ++j)
-                    for (int i = 0; i < tw; ++i) {
+                std::vector<double> acc(size_t(tw) * th * size_t(channels), 0.0);
+                std::vector<int> count(size_t(tw) * th, 0);
+                // The tile's pixels in runs of at most kChunkSamples samples (one pixel at least),
+                // so memory stays bounded at any spp; each pixel's samples stay together and in
+                // order, so the runs do not change a bit.
+                const int run = std::max(1, kChunkSamples / o.spp);
+                for (int p0 = 0; p0 < tw * th; p0 += run) {
+                    const auto t0 = std::chrono::steady_clock::now();
+                    // Camera rays: the run's samples, traced as one coherent stream.
+                    samples.clear(), hits.clear();
+                    for (int pi = p0; pi < std::min(tw * th, p0 + run); ++pi) {
+                        const int i = pi % tw, j = pi / tw;
                         const int px = x0 + i, py = y0 + j;
                         // Samples: the pixel centre at 1 spp, else the R2 sequence rotated per pixel.
                         const double rx = uniform(frame, px, py, -1, 0), ry = uniform(frame, px, py, -1, 1);
@@ -339,141 +347,144 @@ bool trace_frame(const Scene& scene, const PointEvaluator& texture, const TraceO
                             hits.push_back(h);
                         }
                     }
-                RTCIntersectContext ctx;
-                rtcInitIntersectContext(&ctx);
-                ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-                rtcIntersect1M(handle, &ctx, hits.data(), unsigned(hits.size()), sizeof(RTCRayHit));
-                // Hits: the surface (refined in double), its texture reads and their footprints.
-                xy.clear(), fps.clear(), reads.clear();
-                for (size_t k = 0; k < samples.size(); ++k) {
-                    Sample& s = samples[k];
-                    if (hits[k].hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-                    const double o3[3] = {s.ray.o.x, s.ray.o.y, s.ray.o.z}, d3[3] = {s.ray.d.x, s.ray.d.y, s.ray.d.z};
-                    s.s = scene.surface(hits[k].hit.primID, o3, d3);
-                    s.hit = true;
-                    const V3 p = v3(s.s.p), ng = v3(s.s.ng);
-                    s.depth = dot(p - cam.position, cam.forward);
-                    // pbrt-v4's differentials: the offset rays against the tangent plane at p.
-                    V3 dpdx, dpdy;
-                    const double ddx = dot(ng, s.ray.dx), ddy = dot(ng, s.ray.dy);
-                    if (std::fabs(ddx) > 1e-12 && std::fabs(ddy) > 1e-12) {
-                        dpdx = (s.ray.ox + (dot(ng, p - s.ray.ox) / ddx) * s.ray.dx) - p;
-                        dpdy = (s.ray.oy + (dot(ng, p - s.ray.oy) / ddy) * s.ray.dy) - p;
-                    }
-                    TextureRead tr[3];
-                    const int n = texture_reads(s.s, o, scale, tr);
-                    s.first_read = int(reads.size()), s.reads = n;
-                    for (int q = 0; q < n; ++q) {
-                        reads.push_back(tr[q]);
-                        xy.push_back(tr[q].x), xy.push_back(tr[q].y);
-                        Footprint f;
-                        if (o.filter) {
-                            // The pixel's parallelogram in texture space; per axis the box of its
-                            // variance (M20 then subtracts the example's own pixel).
-                            const double xdx = dot(tr[q].gx, dpdx), xdy = dot(tr[q].gx, dpdy);
-                            const double ydx = dot(tr[q].gy, dpdx), ydy = dot(tr[q].gy, dpdy);
-                            f = pixel_footprint(std::sqrt(xdx * xdx + xdy * xdy), std::sqrt(ydx * ydx + ydy * ydy));
+                    RTCIntersectContext ctx;
+                    rtcInitIntersectContext(&ctx);
+                    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+                    rtcIntersect1M(handle, &ctx, hits.data(), unsigned(hits.size()), sizeof(RTCRayHit));
+                    // Hits: the surface (refined in double), its texture reads and their footprints.
+                    xy.clear(), fps.clear(), reads.clear();
+                    for (size_t k = 0; k < samples.size(); ++k) {
+                        Sample& s = samples[k];
+                        if (hits[k].hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+                        const double o3[3] = {s.ray.o.x, s.ray.o.y, s.ray.o.z}, d3[3] = {s.ray.d.x, s.ray.d.y, s.ray.d.z};
+                        s.s = scene.surface(hits[k].hit.primID, o3, d3);
+                        s.hit = true;
+                        const V3 p = v3(s.s.p), ng = v3(s.s.ng);
+                        s.depth = dot(p - cam.position, cam.forward);
+                        // pbrt-v4's differentials: the offset rays against the tangent plane at p.
+                        V3 dpdx, dpdy;
+                        const double ddx = dot(ng, s.ray.dx), ddy = dot(ng, s.ray.dy);
+                        if (std::fabs(ddx) > 1e-12 && std::fabs(ddy) > 1e-12) {
+                            dpdx = (s.ray.ox + (dot(ng, p - s.ray.ox) / ddx) * s.ray.dx) - p;
+                            dpdy = (s.ray.oy + (dot(ng, p - s.ray.oy) / ddy) * s.ray.dy) - p;
                         }
-                        fps.push_back(f);
-                    }
-                    if (o.aov_uv) {
-                        if (o.mapping == Mapping::Uv)
-                            s.uv[0] = s.s.uv[0], s.uv[1] = s.s.uv[1];
-                        else
-                            s.uv[0] = tr[0].x / scale, s.uv[1] = -tr[0].y / scale;
-                    }
-                }
-                const auto t1 = std::chrono::steady_clock::now();
-                // The texture: every read of the tile in one batch.
-                const size_t nq = fps.size();
-                values.resize(nq * colours);
-                heights.resize(need_height ? nq : 0);
-                texture.evaluate(nq, xy.data(), fps.data(), values.data(), need_height ? heights.data() : nullptr);
-                const auto t2 = std::chrono::steady_clock::now();
-                // Shading: the texture blended, the bump, then the key light's and the
-                // environment's shadow rays.
-                shadows.clear();
-                for (size_t k = 0; k < samples.size(); ++k) {
-                    Sample& s = samples[k];
-                    if (!s.hit) continue;
-                    Rgb c;
-                    V3 grad;
-                    double height = 0;
-                    for (int q = 0; q < s.reads; ++q) {
-                        const size_t at = size_t(s.first_read + q);
-                        const TextureRead& tr = reads[at];
-                        const float* v = &values[at * colours];
-                        c = c + tr.weight * (colours == 3 ? Rgb{v[0], v[1], v[2]} : Rgb{v[0], v[0], v[0]});
-                        if (need_height) {
-                            const HeightSample& h = heights[at];
-                            height += tr.weight * h.height;
-                            // The surface gradient of the displacement bump h (texture units),
-                            // in world units: the texture's gradient through the mapping, scaled
-                            // by the world length of a texture unit (Mikkelsen's surface gradient).
-                            const double area = std::sqrt(dot(cross(tr.gx, tr.gy), cross(tr.gx, tr.gy)));
-                            if (area > 0)
-                                grad = grad + (tr.weight / std::sqrt(area)) * (double(h.dx) * tr.gx + double(h.dy) * tr.gy);
+                        TextureRead tr[3];
+                        const int n = texture_reads(s.s, o, scale, tr);
+                        s.first_read = int(reads.size()), s.reads = n;
+                        for (int q = 0; q < n; ++q) {
+                            reads.push_back(tr[q]);
+                            xy.push_back(tr[q].x), xy.push_back(tr[q].y);
+                            Footprint f;
+                            if (o.filter) {
+                                // The pixel's parallelogram in texture space; per axis the box of its
+                                // variance (M20 then subtracts the example's own pixel).
+                                const double xdx = dot(tr[q].gx, dpdx), xdy = dot(tr[q].gx, dpdy);
+                                const double ydx = dot(tr[q].gy, dpdx), ydy = dot(tr[q].gy, dpdy);
+                                f = pixel_footprint(std::sqrt(xdx * xdx + xdy * xdy), std::sqrt(ydx * ydx + ydy * ydy));
+                            }
+                            fps.push_back(f);
+                        }
+                        if (o.aov_uv) {
+                            if (o.mapping == Mapping::Uv)
+                                s.uv[0] = s.s.uv[0], s.uv[1] = s.s.uv[1];
+                            else
+                                s.uv[0] = tr[0].x / scale, s.uv[1] = -tr[0].y / scale;
                         }
                     }
-                    s.albedo = {std::clamp(c.r, 0.0, 1.0), std::clamp(c.g, 0.0, 1.0), std::clamp(c.b, 0.0, 1.0)};
-                    s.height = height;
-                    s.normal = v3(s.s.n);
-                    if (o.bump > 0) s.normal = normalize(s.normal - o.bump * grad);
-                    const V3 p = v3(s.s.p), ng = v3(s.s.ng), origin = p + eps * ng;
-                    const int px = x0 + s.pixel % tw, py = y0 + s.pixel / tw, si = int(k % size_t(o.spp));
-                    // The key light: a direction in its cone.
-                    V3 lt, lb;
-                    frame_of(cam.light, lt, lb);
-                    const double u1 = uniform(frame, px, py, si, 2), u2 = uniform(frame, px, py, si, 3);
-                    const double ct = 1.0 - u1 * (1.0 - cos_max), st = std::sqrt(std::max(0.0, 1.0 - ct * ct));
-                    const V3 wl = normalize(ct * cam.light + (st * std::cos(2 * kPi * u2)) * lt + (st * std::sin(2 * kPi * u2)) * lb);
-                    // The environment: cosine-weighted about the bumped normal.
-                    V3 nt, nb;
-                    frame_of(s.normal, nt, nb);
-                    const double u3 = uniform(frame, px, py, si, 4), u4 = uniform(frame, px, py, si, 5);
-                    const double rr = std::sqrt(u3), phi = 2 * kPi * u4;
-                    const V3 we = normalize((rr * std::cos(phi)) * nt + (rr * std::sin(phi)) * nb +
-                                            std::sqrt(std::max(0.0, 1.0 - u3)) * s.normal);
-                    for (const V3& w : {wl, we}) {
-                        RTCRay ray{};
-                        ray.org_x = float(origin.x), ray.org_y = float(origin.y), ray.org_z = float(origin.z);
-                        ray.dir_x = float(w.x), ray.dir_y = float(w.y), ray.dir_z = float(w.z);
-                        ray.tnear = 0.0f, ray.mask = ~0u;
-                        // Below the geometric surface: blocked without tracing.
-                        ray.tfar = dot(w, ng) > 0 ? INFINITY : -INFINITY;
-                        shadows.push_back(ray);
+                    const auto t1 = std::chrono::steady_clock::now();
+                    // The texture: every read of the tile in one batch.
+                    const size_t nq = fps.size();
+                    values.resize(nq * colours);
+                    heights.resize(need_height ? nq : 0);
+                    texture.evaluate(nq, xy.data(), fps.data(), values.data(), need_height ? heights.data() : nullptr);
+                    const auto t2 = std::chrono::steady_clock::now();
+                    // Shading: the texture blended, the bump, then the key light's and the
+                    // environment's shadow rays.
+                    shadows.clear();
+                    for (size_t k = 0; k < samples.size(); ++k) {
+                        Sample& s = samples[k];
+                        if (!s.hit) continue;
+                        Rgb c;
+                        V3 grad;
+                        double height = 0;
+                        for (int q = 0; q < s.reads; ++q) {
+                            const size_t at = size_t(s.first_read + q);
+                            const TextureRead& tr = reads[at];
+                            const float* v = &values[at * colours];
+                            c = c + tr.weight * (colours == 3 ? Rgb{v[0], v[1], v[2]} : Rgb{v[0], v[0], v[0]});
+                            if (need_height) {
+                                const HeightSample& h = heights[at];
+                                height += tr.weight * h.height;
+                                // The surface gradient of the displacement bump h (texture units),
+                                // in world units: the texture's gradient through the mapping, scaled
+                                // by the world length of a texture unit (Mikkelsen's surface gradient).
+                                const double area = std::sqrt(dot(cross(tr.gx, tr.gy), cross(tr.gx, tr.gy)));
+                                if (area > 0)
+                                    grad = grad + (tr.weight / std::sqrt(area)) * (double(h.dx) * tr.gx + double(h.dy) * tr.gy);
+                            }
+                        }
+                        s.albedo = {std::clamp(c.r, 0.0, 1.0), std::clamp(c.g, 0.0, 1.0), std::clamp(c.b, 0.0, 1.0)};
+                        s.height = height;
+                        s.normal = v3(s.s.n);
+                        if (o.bump > 0) s.normal = normalize(s.normal - o.bump * grad);
+                        const V3 p = v3(s.s.p), ng = v3(s.s.ng), origin = p + eps * ng;
+                        const int px = x0 + s.pixel % tw, py = y0 + s.pixel / tw, si = int(k % size_t(o.spp));
+                        // The key light: a direction in its cone.
+                        V3 lt, lb;
+                        frame_of(cam.light, lt, lb);
+                        const double u1 = uniform(frame, px, py, si, 2), u2 = uniform(frame, px, py, si, 3);
+                        const double ct = 1.0 - u1 * (1.0 - cos_max), st = std::sqrt(std::max(0.0, 1.0 - ct * ct));
+                        const V3 wl = normalize(ct * cam.light + (st * std::cos(2 * kPi * u2)) * lt + (st * std::sin(2 * kPi * u2)) * lb);
+                        // The environment: cosine-weighted about the bumped normal.
+                        V3 nt, nb;
+                        frame_of(s.normal, nt, nb);
+                        const double u3 = uniform(frame, px, py, si, 4), u4 = uniform(frame, px, py, si, 5);
+                        const double rr = std::sqrt(u3), phi = 2 * kPi * u4;
+                        const V3 we = normalize((rr * std::cos(phi)) * nt + (rr * std::sin(phi)) * nb +
+                                                std::sqrt(std::max(0.0, 1.0 - u3)) * s.normal);
+                        for (const V3& w : {wl, we}) {
+                            RTCRay ray{};
+                            ray.org_x = float(origin.x), ray.org_y = float(origin.y), ray.org_z = float(origin.z);
+                            ray.dir_x = float(w.x), ray.dir_y = float(w.y), ray.dir_z = float(w.z);
+                            ray.tnear = 0.0f, ray.mask = ~0u;
+                            // Below the geometric surface: blocked without tracing.
+                            ray.tfar = dot(w, ng) > 0 ? INFINITY : -INFINITY;
+                            shadows.push_back(ray);
+                        }
                     }
-                }
-                RTCIntersectContext sctx;
-                rtcInitIntersectContext(&sctx);
-                size_t traced = 0;
-                for (const RTCRay& ray : shadows) traced += ray.tfar > 0;
-                rtcOccluded1M(handle, &sctx, shadows.data(), unsigned(shadows.size()), sizeof(RTCRay));
-                // Accumulation, in sample order (the same sums whatever the thread).
-                std::vector<double> acc(size_t(tw) * th * size_t(channels), 0.0);
-                std::vector<int> count(size_t(tw) * th, 0);
-                size_t shadow = 0;
-                for (size_t k = 0; k < samples.size(); ++k) {
-                    const Sample& s = samples[k];
-                    if (!s.hit) continue;
-                    double* a = &acc[size_t(s.pixel) * channels];
-                    const V3 wo = normalize(-1.0 * s.ray.d);
-                    const RTCRay& sun = shadows[shadow++];
-                    const RTCRay& env = shadows[shadow++];
-                    Rgb L;
-                    const V3 wl = {sun.dir_x, sun.dir_y, sun.dir_z}, we = {env.dir_x, env.dir_y, env.dir_z};
-                    const double nl = dot(s.normal, wl);
-                    if (sun.tfar > 0 && nl > 0) L = L + (o.light_intensity * nl) * brdf(o, s.albedo, s.normal, wo, wl);
-                    if (env.tfar > 0 && dot(s.normal, we) > 0)
-                        L = L + kPi * (environment(o, we) * brdf(o, s.albedo, s.normal, wo, we));
-                    a[0] += L.r, a[1] += L.g, a[2] += L.b, a[3] += 1.0;
-                    int c = 4;
-                    if (o.aov_albedo) a[c] += s.albedo.r, a[c + 1] += s.albedo.g, a[c + 2] += s.albedo.b, c += 3;
-                    if (o.aov_normal) a[c] += s.normal.x, a[c + 1] += s.normal.y, a[c + 2] += s.normal.z, c += 3;
-                    if (o.aov_depth) a[c++] += s.depth;
-                    if (o.aov_uv) a[c] += s.uv[0], a[c + 1] += s.uv[1], c += 2;
-                    if (o.aov_height) a[c++] += s.height;
-                    ++count[size_t(s.pixel)];
+                    RTCIntersectContext sctx;
+                    rtcInitIntersectContext(&sctx);
+                    size_t traced = 0;
+                    for (const RTCRay& ray : shadows) traced += ray.tfar > 0;
+                    rtcOccluded1M(handle, &sctx, shadows.data(), unsigned(shadows.size()), sizeof(RTCRay));
+                    // Accumulation, in sample order (the same sums whatever the thread).
+                    size_t shadow = 0;
+                    for (size_t k = 0; k < samples.size(); ++k) {
+                        const Sample& s = samples[k];
+                        if (!s.hit) continue;
+                        double* a = &acc[size_t(s.pixel) * channels];
+                        const V3 wo = normalize(-1.0 * s.ray.d);
+                        const RTCRay& sun = shadows[shadow++];
+                        const RTCRay& env = shadows[shadow++];
+                        Rgb L;
+                        const V3 wl = {sun.dir_x, sun.dir_y, sun.dir_z}, we = {env.dir_x, env.dir_y, env.dir_z};
+                        const double nl = dot(s.normal, wl);
+                        if (sun.tfar > 0 && nl > 0) L = L + (o.light_intensity * nl) * brdf(o, s.albedo, s.normal, wo, wl);
+                        if (env.tfar > 0 && dot(s.normal, we) > 0)
+                            L = L + kPi * (environment(o, we) * brdf(o, s.albedo, s.normal, wo, we));
+                        a[0] += L.r, a[1] += L.g, a[2] += L.b, a[3] += 1.0;
+                        int c = 4;
+                        if (o.aov_albedo) a[c] += s.albedo.r, a[c + 1] += s.albedo.g, a[c + 2] += s.albedo.b, c += 3;
+                        if (o.aov_normal) a[c] += s.normal.x, a[c + 1] += s.normal.y, a[c + 2] += s.normal.z, c += 3;
+                        if (o.aov_depth) a[c++] += s.depth;
+                        if (o.aov_uv) a[c] += s.uv[0], a[c + 1] += s.uv[1], c += 2;
+                        if (o.aov_height) a[c++] += s.height;
+                        ++count[size_t(s.pixel)];
+                    }
+                    const auto t3 = std::chrono::steady_clock::now();
+                    texture_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t1).count();
+                    other_ns += std::chrono::duration_cast<std::chrono::nanoseconds>((t1 - t0) + (t3 - t2)).count();
+                    camera_rays += samples.size(), shadow_rays += traced, points += nq;
                 }
                 for (int j = 0; j < th; ++j)
                     for (int i = 0; i < tw; ++i) {
@@ -483,10 +494,6 @@ bool trace_frame(const Scene& scene, const PointEvaluator& texture, const TraceO
                         for (int c = 0; c < 4; ++c) out[c] = float(a[c] / o.spp);
                         for (int c = 4; c < channels; ++c) out[c] = count[pi] ? float(a[c] / count[pi]) : 0.0f;
                     }
-                const auto t3 = std::chrono::steady_clock::now();
-                texture_ns += std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t1).count();
-                other_ns += std::chrono::duration_cast<std::chrono::nanoseconds>((t1 - t0) + (t3 - t2)).count();
-                camera_rays += samples.size(), shadow_rays += traced, points += nq;
                 const int d = ++done;
                 if (progress && progress_mutex.try_lock()) {
                     progress(double(d) / (double(tiles_x) * tiles_y));

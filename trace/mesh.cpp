@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <stdexcept>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -96,7 +97,7 @@ void sanitise(const aiScene* scene, Mesh& out) {
 
 // assimp 5.2's PLY reader loops forever when its header loop never sees an "end_header" line (a
 // truncated file), and loops and allocates as many times as an element count says. So the
-// header of a file whose first line is "ply" is read here the way assimp's line reader does
+// header of a file whose first line starts with "ply" is read here the way assimp's line reader does
 // (a line ends at \r \n \0 \f; one such byte is consumed; a line starting at a line end is
 // skipped up to the next \n): it must have that line, ended, and no element more instances
 // than the file has bytes. Only the first MiB is read: no real header is longer.
@@ -119,7 +120,8 @@ bool ply_header_ok(const std::string& path, uintmax_t size) {
         const auto token = [&](std::string_view word) {
             return line.substr(0, word.size()) == word && (line.size() == word.size() || blank(line[word.size()]));
         };
-        if (number == 0 && !token("ply") && !token("PLY")) return true;  // not a PLY: not ours to judge
+        const auto lower = [&](size_t i) { return char(line[i] | 0x20); };  // assimp's magic: "ply", any case
+        if (number == 0 && !(line.size() >= 3 && lower(0) == 'p' && lower(1) == 'l' && lower(2) == 'y')) return true;
         if (token("end_header")) return true;
         const size_t at = std::min(line.find_first_not_of(" \t"), line.size());
         if (line.substr(at, 8) == "element " || line.substr(at, 8) == "element\t") {  // "element NAME COUNT"
@@ -142,6 +144,48 @@ size_t polygons(const aiScene* scene) {
         for (unsigned f = 0; scene->mMeshes[k] && scene->mMeshes[k]->mFaces && f < scene->mMeshes[k]->mNumFaces; ++f)
             count += scene->mMeshes[k]->mFaces[f].mNumIndices >= 3;
     return count;
+}
+
+// Node transforms, applied here rather than by PreTransformVertices, which keeps the winding of a
+// mirrored instance (negative determinant) where glTF, FBX and Collada mean it flipped: its
+// normals made from the faces would point inward. Positions by the node's matrix, normals by its
+// inverse transpose, every reference of a mesh an instance; UVs kept only if every mesh has a
+// first channel. A mesh without normals gets zeros, which finish_mesh replaces by face normals.
+void add_instances(const aiScene* scene, Mesh& out) {
+    bool uvs = true;
+    std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{{scene->mRootNode, aiMatrix4x4()}};
+    for (size_t visits = 0; !stack.empty(); ++visits) {
+        if (visits > (1u << 24)) throw std::length_error("too many node instances");
+        const auto [node, parent] = stack.back();
+        stack.pop_back();
+        if (!node) continue;
+        const aiMatrix4x4 t = parent * node->mTransformation;
+        const aiMatrix3x3 nt = aiMatrix3x3(t).Inverse().Transpose();
+        const bool flip = aiMatrix3x3(t).Determinant() < 0;
+        for (unsigned c = 0; c < node->mNumChildren && node->mChildren; ++c) stack.emplace_back(node->mChildren[c], t);
+        for (unsigned r = 0; r < node->mNumMeshes && node->mMeshes; ++r) {
+            const aiMesh* m = node->mMeshes[r] < scene->mNumMeshes ? scene->mMeshes[node->mMeshes[r]] : nullptr;
+            if (!m || !m->mVertices || !m->mFaces || !(m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+            const size_t base = out.positions.size() / 3;
+            if (base + m->mNumVertices >= std::numeric_limits<uint32_t>::max()) throw std::length_error("too many vertices");
+            uvs = uvs && m->mTextureCoords[0];
+            for (unsigned i = 0; i < m->mNumVertices; ++i) {
+                const aiVector3D p = t * m->mVertices[i], q = m->mNormals ? nt * m->mNormals[i] : aiVector3D(0, 0, 0);
+                out.positions.insert(out.positions.end(), {p.x, p.y, p.z});
+                out.normals.insert(out.normals.end(), {q.x, q.y, q.z});
+                if (uvs) out.uvs.insert(out.uvs.end(), {m->mTextureCoords[0][i].x, m->mTextureCoords[0][i].y});
+            }
+            for (unsigned f = 0; f < m->mNumFaces; ++f) {
+                const aiFace& face = m->mFaces[f];
+                if (face.mNumIndices != 3 || !face.mIndices) continue;  // points and lines are left out
+                for (unsigned c : {0u, flip ? 2u : 1u, flip ? 1u : 2u}) {  // out of range: finish_mesh counts it
+                    const unsigned i = face.mIndices[c];
+                    out.indices.push_back(i < m->mNumVertices ? uint32_t(base + i) : std::numeric_limits<uint32_t>::max());
+                }
+            }
+        }
+    }
+    if (!uvs) out.uvs.clear();
 }
 
 bool finish(Mesh& mesh, std::string& error) {
@@ -278,11 +322,8 @@ bool load_mesh(const std::string& path, Mesh& mesh, std::string& error) {
         if (size == 0 && !ec) return error = name + "empty file", false;
         if (!ply_header_ok(path, size)) return error = name + "corrupt PLY header (no end_header, or a count past the file's end)", false;
 
-        // Read, check, post-process. Triangulate, PreTransformVertices and SortByPType fail on a
-        // scene of points or lines ("all meshes are orphaned"): "no triangles" to the user. Not
-        // FindDegenerates, FindInvalidData, GenNormals, GenUVCoords: finish_mesh counts and drops
-        // bad triangles and makes the normals. JoinIdenticalVertices comes last, on its own, so
-        // that what a node transform made non-finite is sanitised first too.
+        // Read, sanitise, post-process. Not FindDegenerates, FindInvalidData, GenNormals,
+        // GenUVCoords: finish_mesh counts and drops bad triangles and makes the normals.
         Assimp::Importer importer;  // with no DefaultLogger, assimp logs nothing
         const aiScene* scene = importer.ReadFile(path, 0);
         if (!scene) {
@@ -295,44 +336,11 @@ bool load_mesh(const std::string& path, Mesh& mesh, std::string& error) {
         if (polygons(scene) == 0) return error = name + "no triangles", false;
         Mesh out;
         sanitise(scene, out);
-        for (const unsigned steps : {aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_SortByPType,
-                                     unsigned(aiProcess_JoinIdenticalVertices)}) {
-            if (polygons(scene) == 0) break;  // finish_mesh says what was left out
-            scene = importer.ApplyPostProcessing(steps);
+        if (polygons(scene) > 0) {  // else finish_mesh says what was left out
+            scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
             if (!scene) return error = name + "corrupt or unsupported (" + collapse(importer.GetErrorString()) + ")", false;
-            sanitise(scene, out);
+            add_instances(scene, out);
         }
-
-        // Merge every triangle mesh (points and lines are left out), node transforms already
-        // applied by PreTransformVertices.
-        // UVs are kept only if every mesh has a first channel; a mesh without normals gets zeros,
-        // which finish_mesh replaces by face normals.
-        bool uvs = true;
-        size_t vertices = 0;
-        for (unsigned k = 0; k < scene->mNumMeshes && scene->mMeshes; ++k) {
-            const aiMesh* m = scene->mMeshes[k];
-            if (!m || !m->mVertices || !m->mFaces || !(m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
-            if (vertices + m->mNumVertices >= std::numeric_limits<uint32_t>::max())
-                return error = name + "too many vertices", false;
-            const uint32_t base = static_cast<uint32_t>(vertices);
-            uvs = uvs && m->mTextureCoords[0];
-            for (unsigned i = 0; i < m->mNumVertices; ++i) {
-                const aiVector3D& p = m->mVertices[i];
-                out.positions.insert(out.positions.end(), {p.x, p.y, p.z});
-                const aiVector3D q = m->mNormals ? m->mNormals[i] : aiVector3D(0, 0, 0);
-                out.normals.insert(out.normals.end(), {q.x, q.y, q.z});
-                if (uvs) out.uvs.insert(out.uvs.end(), {m->mTextureCoords[0][i].x, m->mTextureCoords[0][i].y});
-            }
-            for (unsigned f = 0; f < m->mNumFaces; ++f) {
-                const aiFace& face = m->mFaces[f];
-                if (face.mNumIndices != 3 || !face.mIndices) continue;
-                for (unsigned c = 0; c < 3; ++c)  // out of range stays out of range: finish_mesh counts it
-                    out.indices.push_back(face.mIndices[c] < m->mNumVertices ? base + face.mIndices[c]
-                                                                             : std::numeric_limits<uint32_t>::max());
-            }
-            vertices += m->mNumVertices;
-        }
-        if (!uvs) out.uvs.clear();
         if (!finish_mesh(out, error)) return error = name + error, false;
         mesh = std::move(out);
         return true;

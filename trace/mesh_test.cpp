@@ -1,17 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
+#include "trace/mesh.h"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <random>
-#include <unistd.h>
 
-#include "trace/mesh.h"
 #include "trace/shapes.h"
 
 namespace lrp::trace {
@@ -501,6 +501,22 @@ TEST_F(LoadMesh, TruncatedBinaryPlyDoesNotAbort) {
     }
 }
 
+TEST_F(LoadMesh, GltfMirroredInstanceKeepsItsFrontFace) {
+    // A negative determinant flips the winding (glTF 2.0, 3.7.4): the mirrored triangle still
+    // faces +Z. PreTransformVertices would keep the winding, making the face (and the normals
+    // computed from it) point to -Z.
+    Mesh m;
+    std::string error;
+    ASSERT_TRUE(load(write("mirror.gltf", gltf(R"({"mesh": 0, "scale": [-1, 1, 1]})")), m, error)) << error;
+    expect_well_formed(m);
+    ASSERT_EQ(m.triangle_count(), 1u);
+    EXPECT_GT(face(m, 0)[2], 0.0);
+    EXPECT_EQ(normal(m, 0), (V{0, 0, 1}));
+    EXPECT_EQ(m.bounds_min[0], -1.0f);
+    // A mesh no node draws is not drawn.
+    EXPECT_NE(fails(write("orphan.gltf", gltf(R"({"name": "empty"})"))).find("no triangles"), std::string::npos);
+}
+
 TEST_F(LoadMesh, PlyBadIndexAndNanAreCountedNotMerged) {
     // assimp's JoinIdenticalVertices would merge the NaN vertex into another one, and index 9
     // would write past its table: both are caught before it runs.
@@ -555,6 +571,7 @@ TEST_F(LoadMesh, ErrorsAreOneLineAndNameTheFile) {
                                "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\v0\n0\n0\n",
                                "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\r\fend_header\r\n0\n0\n0\n",
                                "\nply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_hxader\n0\n0\n0\n",
+                               "pLyv\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_hxader\n0\n0\n0\n",
                                "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header",
                                "ply\nformat ascii 1.0\nelement vertex 3000000000\nproperty float x\nend_header\n0\n",
                                "ply\nformat ascii 1.0\nelement vertex 1\fcomment\felement face 99999999999999999999\n"

@@ -225,18 +225,8 @@ void structure_lanes(const Model& model, const PointPlan& l, uint32_t c, int n, 
             continue;
         }
         // Eq. M12 as shifted_structure_value(): the half-period cells about the point.
-        const double cell_x = 0.5 * w, cell_y = 0.5 * h;
-        const GridPoint sgx = grid_point(qx, cell_x), sgy = grid_point(qy, cell_y);
-        float wx[2], wy[2], dwx[2] = {0, 0}, dwy[2] = {0, 0};
-        if (gradient) {
-            shift_window_pair_derivative(sgx.t, wx[0], wx[1], dwx[0], dwx[1]);
-            shift_window_pair_derivative(sgy.t, wy[0], wy[1], dwy[0], dwy[1]);
-            const float ix = float(1.0 / cell_x), iy = float(1.0 / cell_y);
-            dwx[0] *= ix, dwx[1] *= ix, dwy[0] *= iy, dwy[1] *= iy;
-        } else {
-            shift_window_pair(sgx.t, wx[0], wx[1]);
-            shift_window_pair(sgy.t, wy[0], wy[1]);
-        }
+        const Neighbourhood sn = shift_neighbourhood(qx, qy, w, h, gradient);
+        const float *wx = sn.wx, *wy = sn.wy, *dwx = sn.dwx, *dwy = sn.dwy;
         for (int b = 0; b < 2; ++b)
             for (int a = 0; a < 2; ++a) {
                 const int q = 2 * b + a;
@@ -244,7 +234,7 @@ void structure_lanes(const Model& model, const PointPlan& l, uint32_t c, int n, 
                 if (!used[k][q]) continue;
                 cwx[k][q] = wx[a], cwy[k][q] = wy[b], cdx[k][q] = dwx[a], cdy[k][q] = dwy[b];
                 double ox, oy;
-                shift_offset(p.seed, neighbour(sgx.k, a), neighbour(sgy.k, b), w, h, ox, oy);
+                shift_offset(p.seed, neighbour(sn.gx.k, a), neighbour(sn.gy.k, b), w, h, ox, oy);
                 fetch(k, q, qx + ox, qy + oy);
             }
     }

@@ -18,15 +18,11 @@ namespace {
 
 // ---- Trigonometry in cycles
 
-// cos(2 pi p), sin(2 pi p): reduction in cycles, then octant polynomials.
-LRP_INLINE void phasor(float p, float& co, float& si) {
-    // Cycles: r in [-1/2, 1/2]; octant q = round(4 r); s in [-1/8, 1/8]; theta = 2 pi s.
-    const float r = p - __builtin_nearbyintf(p);
-    const float q = __builtin_nearbyintf(4.0f * r);
-    const float t = kTwoPi * (r - 0.25f * q);
+// cos and sin of t radians, |t| <= pi/4, turned by k quarter turns: Taylor to t^9 / t^8 (error
+// below 4e-9 before rounding), Horner steps as explicit FMAs (half the instructions, and every
+// path rounds alike).
+LRP_INLINE void quarter_phasor(float t, int k, float& co, float& si) {
     const float t2 = t * t;
-    // Taylor to t^9 / t^8 on |t| <= pi/4: error below 4e-9 before rounding. Horner steps as
-    // explicit FMAs: half the instructions, and every path rounds alike.
     const float s = t * std::fma(t2, std::fma(t2, std::fma(t2, std::fma(t2, 1.0f / 362880, -1.0f / 5040),
                                                            1.0f / 120),
                                               -1.0f / 6),
@@ -34,10 +30,18 @@ LRP_INLINE void phasor(float p, float& co, float& si) {
     const float c = std::fma(t2, std::fma(t2, std::fma(t2, std::fma(t2, 1.0f / 40320, -1.0f / 720), 1.0f / 24),
                                           -0.5f),
                              1.0f);
-    // Rotate by q quarter turns (q in -2..2).
-    const int k = int(q) & 3;
+    k &= 3;
     co = k == 0 ? c : k == 1 ? -s : k == 2 ? -c : s;
     si = k == 0 ? s : k == 1 ? c : k == 2 ? -s : -c;
+}
+
+// cos(2 pi p), sin(2 pi p): reduction in cycles, then octant polynomials.
+LRP_INLINE void phasor(float p, float& co, float& si) {
+    // Cycles: r in [-1/2, 1/2]; octant q = round(4 r); s in [-1/8, 1/8]; theta = 2 pi s.
+    const float r = p - __builtin_nearbyintf(p);
+    const float q = __builtin_nearbyintf(4.0f * r);
+    // Rotated by q quarter turns (q in -2..2).
+    quarter_phasor(kTwoPi * (r - 0.25f * q), int(q), co, si);
 }
 
 // cos(2 pi p) alone, for the kernels that need no sine: reduction in cycles, folded to
@@ -264,7 +268,7 @@ LRP_INLINE void stratum_row_body(const StratumRow& s, int n, const RowColumns& x
 
 // cos and sin as the reference evaluator computes them (eval/trig.h: libm of the float
 // 2 pi (a - floor(a))): the same float argument, rounded alike, then a quadrant reduction
-// (Cody-Waite, two FMAs) and Taylor polynomials on [-pi/4, pi/4] (remainder below 4e-9), so the
+// (Cody-Waite, two FMAs) and the quarter polynomials on [-pi/4, pi/4], so the
 // result is within about an ulp of libm's. The structure's terms are few and large: the
 // reference's own argument rounding (2e-7 radians at 1/2 cycle) is the larger part of its error,
 // and reproducing it keeps a point within 1e-5 of sigma of the reference through a value table.
@@ -274,18 +278,7 @@ LRP_INLINE void reference_cos_sin(float a, float& co, float& si) {
     const float fl = n > a ? n - 1.0f : n;
     const float x = kTwoPi * (a - fl);
     const float k = __builtin_nearbyintf(x * 0.636619772f);
-    const float r = std::fma(-k, kHalfPiLo, std::fma(-k, kHalfPiHi, x));
-    const float r2 = r * r;
-    const float s = std::fma(r * r2, std::fma(r2, std::fma(r2, std::fma(r2, 1.0f / 362880, -1.0f / 5040),
-                                                           1.0f / 120),
-                                              -1.0f / 6),
-                             r);
-    const float c = std::fma(r2, std::fma(r2, std::fma(r2, std::fma(r2, 1.0f / 40320, -1.0f / 720), 1.0f / 24),
-                                          -0.5f),
-                             1.0f);
-    const int q = int(k) & 3;
-    co = q == 0 ? c : q == 1 ? -s : q == 2 ? -c : s;
-    si = q == 0 ? s : q == 1 ? c : q == 2 ? -s : -c;
+    quarter_phasor(std::fma(-k, kHalfPiLo, std::fma(-k, kHalfPiHi, x)), int(k), co, si);
 }
 
 template <bool kGradient>

@@ -55,6 +55,21 @@ float structure_value(const Structure& st, uint32_t width, uint32_t height, doub
     return sum;
 }
 
+Neighbourhood shift_neighbourhood(double x, double y, uint32_t width, uint32_t height, bool derivatives) {
+    const double cell_x = 0.5 * width, cell_y = 0.5 * height;
+    Neighbourhood n{grid_point(x, cell_x), grid_point(y, cell_y), {0, 0}, {0, 0}, {0, 0}, {0, 0}};
+    if (!derivatives) {
+        shift_window_pair(n.gx.t, n.wx[0], n.wx[1]);
+        shift_window_pair(n.gy.t, n.wy[0], n.wy[1]);
+        return n;
+    }
+    shift_window_pair_derivative(n.gx.t, n.wx[0], n.wx[1], n.dwx[0], n.dwx[1]);
+    shift_window_pair_derivative(n.gy.t, n.wy[0], n.wy[1], n.dwy[0], n.dwy[1]);
+    const float ix = float(1.0 / cell_x), iy = float(1.0 / cell_y);
+    n.dwx[0] *= ix, n.dwx[1] *= ix, n.dwy[0] *= iy, n.dwy[1] *= iy;
+    return n;
+}
+
 void shift_offset(uint32_t seed, int32_t cx, int32_t cy, uint32_t width, uint32_t height, double& ox, double& oy) {
     const uint32_t h1 = hash_u32(cell_key(seed, kShiftStream, cx, cy)), h2 = hash_u32(h1);
     ox = 0.5 * (2.0 * hash_unit(h1)) * width;
@@ -70,25 +85,15 @@ float shifted_structure_value(const Structure& st, uint32_t width, uint32_t heig
     // frequency of n_R gets a uniform phase and copies decorrelate. Neighbouring half-cells
     // cross-fade with weights whose squares sum to 1, which keeps the variance of the copies.
     // The fade is narrow (shift_window_pair): most points see one copy.
-    const double cell_x = 0.5 * width, cell_y = 0.5 * height;
-    const GridPoint gx = grid_point(x, cell_x), gy = grid_point(y, cell_y);
-    float wx[2], wy[2], dwx[2] = {0, 0}, dwy[2] = {0, 0};
-    if (gradient) {
-        shift_window_pair_derivative(gx.t, wx[0], wx[1], dwx[0], dwx[1]);
-        shift_window_pair_derivative(gy.t, wy[0], wy[1], dwy[0], dwy[1]);
-        const float ix = float(1.0 / cell_x), iy = float(1.0 / cell_y);
-        dwx[0] *= ix, dwx[1] *= ix, dwy[0] *= iy, dwy[1] *= iy;
-    } else {
-        shift_window_pair(gx.t, wx[0], wx[1]);
-        shift_window_pair(gy.t, wy[0], wy[1]);
-    }
+    const Neighbourhood nb = shift_neighbourhood(x, y, width, height, gradient != nullptr);
+    const float *wx = nb.wx, *wy = nb.wy, *dwx = nb.dwx, *dwy = nb.dwy;
     float sum = 0.0f;
     for (int b = 0; b < 2; ++b)
         for (int a = 0; a < 2; ++a) {
             // A zero weight lies on a plateau, where its derivative is 0 too.
             if (wx[a] == 0.0f || wy[b] == 0.0f) continue;
             double ox, oy;
-            shift_offset(seed, neighbour(gx.k, a), neighbour(gy.k, b), width, height, ox, oy);
+            shift_offset(seed, neighbour(nb.gx.k, a), neighbour(nb.gy.k, b), width, height, ox, oy);
             float g[2];
             const float s = structure_value(st, width, height, x + ox, y + oy, fp, table, gradient ? g : nullptr);
             sum += wx[a] * wy[b] * s;

@@ -8,6 +8,8 @@
 
 #include <lrp/evaluate.h>
 
+#include "eval/grid.h"
+
 namespace lrp {
 
 // n_R at (x, y), without the mean: periodic with period (width, height). With a table (eq. M19),
@@ -18,6 +20,12 @@ float structure_value(const Structure& st, uint32_t width, uint32_t height, doub
 // The offset (texture units) by which half-period cell (cx, cy) of the shift grid reads n_R
 // (eq. M12): 1/2 t (width, height), t uniform in [0, 2)^2 from the cell's hash.
 void shift_offset(uint32_t seed, int32_t cx, int32_t cy, uint32_t width, uint32_t height, double& ox, double& oy);
+
+// The half-period cells of the shift grid about (x, y) and their cross-fade weights (eq. M12;
+// shift_window_pair), with derivatives per texture unit when asked: the shift grid's
+// Neighbourhood (eval/grid.h). Cell (k + a, l + b) is read with shift_offset() where its weight
+// wx[a] wy[b] is not 0.
+Neighbourhood shift_neighbourhood(double x, double y, uint32_t width, uint32_t height, bool derivatives);
 
 // n_R with random shifting (eq. M12): the period's half-cells each see n_R shifted by a hashed
 // offset, cross-faded with the power-complementary window.

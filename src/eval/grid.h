@@ -38,19 +38,26 @@ struct Neighbourhood {
     float wx[2], wy[2];
     float dwx[2], dwy[2];
 };
-inline Neighbourhood neighbourhood(double x, double y, double sx, double sy, bool derivatives = false) {
+// The same with another window pair (`pair(t, near, far)`, `pair_derivative(t, near, far, dnear,
+// dfar)`, derivatives per cell): the shift grid's cross-fade (structure_value.h).
+template <class Pair, class PairDerivative>
+inline Neighbourhood neighbourhood_with(double x, double y, double sx, double sy, bool derivatives, Pair pair,
+                                        PairDerivative pair_derivative) {
     Neighbourhood n{grid_point(x, sx), grid_point(y, sy), {0, 0}, {0, 0}, {0, 0}, {0, 0}};
     if (!derivatives) {
-        window_pair(n.gx.t, n.wx[0], n.wx[1]);
-        window_pair(n.gy.t, n.wy[0], n.wy[1]);
+        pair(n.gx.t, n.wx[0], n.wx[1]);
+        pair(n.gy.t, n.wy[0], n.wy[1]);
         return n;
     }
-    window_pair_derivative(n.gx.t, n.wx[0], n.wx[1], n.dwx[0], n.dwx[1]);
-    window_pair_derivative(n.gy.t, n.wy[0], n.wy[1], n.dwy[0], n.dwy[1]);
+    pair_derivative(n.gx.t, n.wx[0], n.wx[1], n.dwx[0], n.dwx[1]);
+    pair_derivative(n.gy.t, n.wy[0], n.wy[1], n.dwy[0], n.dwy[1]);
     // d/dx = d/dt / side.
     const float ix = float(1.0 / sx), iy = float(1.0 / sy);
     n.dwx[0] *= ix, n.dwx[1] *= ix, n.dwy[0] *= iy, n.dwy[1] *= iy;
     return n;
+}
+inline Neighbourhood neighbourhood(double x, double y, double sx, double sy, bool derivatives = false) {
+    return neighbourhood_with(x, y, sx, sy, derivatives, window_pair, window_pair_derivative);
 }
 
 // The index of cell k + a on a grid whose indices wrap at 2^32 (two's complement).

@@ -56,18 +56,8 @@ float structure_value(const Structure& st, uint32_t width, uint32_t height, doub
 }
 
 Neighbourhood shift_neighbourhood(double x, double y, uint32_t width, uint32_t height, bool derivatives) {
-    const double cell_x = 0.5 * width, cell_y = 0.5 * height;
-    Neighbourhood n{grid_point(x, cell_x), grid_point(y, cell_y), {0, 0}, {0, 0}, {0, 0}, {0, 0}};
-    if (!derivatives) {
-        shift_window_pair(n.gx.t, n.wx[0], n.wx[1]);
-        shift_window_pair(n.gy.t, n.wy[0], n.wy[1]);
-        return n;
-    }
-    shift_window_pair_derivative(n.gx.t, n.wx[0], n.wx[1], n.dwx[0], n.dwx[1]);
-    shift_window_pair_derivative(n.gy.t, n.wy[0], n.wy[1], n.dwy[0], n.dwy[1]);
-    const float ix = float(1.0 / cell_x), iy = float(1.0 / cell_y);
-    n.dwx[0] *= ix, n.dwx[1] *= ix, n.dwy[0] *= iy, n.dwy[1] *= iy;
-    return n;
+    return neighbourhood_with(x, y, 0.5 * width, 0.5 * height, derivatives, shift_window_pair,
+                              shift_window_pair_derivative);
 }
 
 void shift_offset(uint32_t seed, int32_t cx, int32_t cy, uint32_t width, uint32_t height, double& ox, double& oy) {

@@ -187,15 +187,16 @@ job_asan_cli() {
 # TBB: Debian's libtbb is not instrumented, so TSan cannot see a task handed to a TBB worker and
 # reports the code the task runs (tools/tsan.supp). By default the job runs the tests whose
 # threads are std::threads, as a host's are: the fast engine's blocks of one view on 8 threads
-# (FastEngineThreads) and the plugin under one TextureSystem shared by 8 threads; and it runs
-# them on one CPU (taskset), where TBB, which sizes its pool by the affinity mask, starts no
-# worker: the analyses these tests begin with use TBB, and would otherwise report TBB's hand-overs
-# (81 reports in FastEngineThreads alone). TSan orders accesses by synchronisation, not by time,
-# so the 8 threads are checked all the same. With LRP_TBB_TSAN_LIB, a folder holding a
-# libtbb.so.12 built with -fsanitize=thread (oneTBB's TBB_SANITIZE=thread, the version of
-# libtbb-dev), the tests run on every CPU and the TBB ones (FastEngineDeterminism: tiles on TBB's
-# workers) run too; LRP_TBB_TSAN_LIB=build builds that library here (tsan_tbb). Nothing is
-# downloaded otherwise.
+# (FastEngineThreads), the point evaluator shared by 4 threads that prepare its levels as they
+# go (PointEngine.SameBitsWhateverTheBatch) and the plugin under one TextureSystem shared by 8
+# threads; and it runs them on one CPU (taskset), where TBB, which sizes its pool by the affinity
+# mask, starts no worker: the analyses these tests begin with use TBB, and would otherwise report
+# TBB's hand-overs (81 reports in FastEngineThreads alone). TSan orders accesses by
+# synchronisation, not by time, so the threads are checked all the same. With LRP_TBB_TSAN_LIB, a
+# folder holding a libtbb.so.12 built with -fsanitize=thread (oneTBB's TBB_SANITIZE=thread, the
+# version of libtbb-dev), the tests run on every CPU and the TBB ones (FastEngineDeterminism:
+# tiles on TBB's workers) run too; LRP_TBB_TSAN_LIB=build builds that library here (tsan_tbb).
+# Nothing is downloaded otherwise.
 tsan_tbb() {  # DIR: prints the folder of an instrumented libtbb.so.12 built under DIR/_deps
   local deps="$1/_deps" version sha lib src
   version="$(dpkg-query -W -f='${Version}' libtbb-dev 2>/dev/null)"
@@ -250,7 +251,7 @@ job_tsan() {
   if [ "$tbb" = build ]; then
     tbb="$(tsan_tbb "$dir")" || { failed+=("tsan: instrumented libtbb"); return; }
   fi
-  local tests='^FastEngineThreads\.|^TextureSystem\.ThreadsSeeTheSameTexture$'
+  local tests='^FastEngineThreads\.|PointEngine\.SameBitsWhateverTheBatch|^TextureSystem\.ThreadsSeeTheSameTexture$'
   local -a pin=()
   if [ -n "$tbb" ]; then
     if ! LD_LIBRARY_PATH="$tbb" ldd "$dir/src/lrp_engine_tests" | grep -q "libtbb.so.12 => $tbb/"; then

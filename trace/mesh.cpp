@@ -17,6 +17,7 @@
 #include <limits>
 #include <string_view>
 #include <system_error>
+#include <utility>
 
 namespace lrp::trace {
 namespace {
@@ -43,48 +44,49 @@ std::string collapse(const std::string& text) {
     return out.empty() ? "unknown error" : out;
 }
 
-// assimp's post-processing trusts its input: JoinIdenticalVertices marks the used vertices by
-// face index with no range check (a bad PLY index writes out of bounds), and takes a NaN
-// difference for "equal", merging a NaN vertex into an unrelated one. So faces with an index out
-// of range (counted as degenerate) or a non-finite vertex are counted here and made points, left
-// out later with the file's own points; non-finite positions, normals and UVs are made finite.
-// Debian builds assimp with its assertions on: an assertion aborts the program, so what
-// assimp's steps assert on is avoided here too.
+// assimp's post-processing trusts its input, and Debian builds assimp with its assertions on (an
+// assertion aborts the program). JoinIdenticalVertices marks the used vertices by face index
+// with no range check, and takes a NaN difference for "equal", merging a NaN vertex into an
+// unrelated one; SortByPType indexes by a face's size - 1 (a truncated binary PLY has empty
+// faces); Triangulate asserts on a POLYGON flag with no polygon. So here: faces with an index out
+// of range (counted as degenerate) or a non-finite vertex are counted and made points (left out
+// later, with the file's own points), empty faces dropped, the primitive flags recomputed, and
+// non-finite positions, normals and UVs made finite.
 void sanitise(const aiScene* scene, Mesh& out) {
+    static const unsigned kinds[] = {0, aiPrimitiveType_POINT, aiPrimitiveType_LINE, aiPrimitiveType_TRIANGLE};
     for (unsigned k = 0; k < scene->mNumMeshes && scene->mMeshes; ++k) {
         aiMesh* m = scene->mMeshes[k];  // the importer's, writable: const is shallow in aiScene
-        if (!m || !m->mFaces) continue;
-        if (!m->mVertices || m->mNumVertices == 0) {
-            m->mNumFaces = 0;
-            continue;
-        }
+        if (!m) continue;
+        if (!m->mFaces || !m->mVertices || m->mNumVertices == 0) m->mNumFaces = 0;
         std::vector<char> bad(m->mNumVertices);
         aiVector3D finite_vertex(0, 0, 0);  // keeps the bounding box, and assimp's epsilons
-        for (unsigned i = m->mNumVertices; i-- > 0;) {
+        for (unsigned i = m->mNumFaces ? m->mNumVertices : 0; i-- > 0;) {
             const aiVector3D& p = m->mVertices[i];
             bad[i] = !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z);
             if (!bad[i]) finite_vertex = p;
         }
+        unsigned kept = 0;
+        m->mPrimitiveTypes = 0;
         for (unsigned f = 0; f < m->mNumFaces; ++f) {
             aiFace& face = m->mFaces[f];
+            if (face.mNumIndices == 0 || !face.mIndices) continue;
             bool outside = false, nonfinite = false;
-            for (unsigned c = 0; c < face.mNumIndices && face.mIndices; ++c) {
+            for (unsigned c = 0; c < face.mNumIndices; ++c) {
                 outside = outside || face.mIndices[c] >= m->mNumVertices;
                 nonfinite = nonfinite || (!outside && bad[face.mIndices[c]]);
             }
-            if (!outside && !nonfinite) continue;
-            if (face.mNumIndices >= 3) ++(outside ? out.skipped_degenerate : out.skipped_nonfinite);
-            face.mNumIndices = 1, face.mIndices[0] = 0;
+            if (outside || nonfinite) {
+                if (face.mNumIndices >= 3) ++(outside ? out.skipped_degenerate : out.skipped_nonfinite);
+                face.mNumIndices = 1, face.mIndices[0] = 0;
+            }
+            m->mPrimitiveTypes |= face.mNumIndices < 4 ? kinds[face.mNumIndices] : unsigned(aiPrimitiveType_POLYGON);
+            std::swap(face.mNumIndices, m->mFaces[kept].mNumIndices);  // the dropped ones move to the end,
+            std::swap(face.mIndices, m->mFaces[kept].mIndices);        // freed there with the array
+            ++kept;
         }
-        // The types from the faces: Triangulate asserts (and aborts) on a POLYGON flag with no
-        // polygon, as a broken binary PLY also gives.
-        static const unsigned kinds[] = {0, aiPrimitiveType_POINT, aiPrimitiveType_LINE, aiPrimitiveType_TRIANGLE};
-        m->mPrimitiveTypes = 0;
-        for (unsigned f = 0; f < m->mNumFaces; ++f) {
-            const unsigned count = m->mFaces[f].mNumIndices;
-            m->mPrimitiveTypes |= count < 4 ? kinds[count] : unsigned(aiPrimitiveType_POLYGON);
-        }
-        for (unsigned i = 0; i < m->mNumVertices; ++i) {
+        m->mNumFaces = kept;
+        if (!m->mPrimitiveTypes) m->mPrimitiveTypes = aiPrimitiveType_POINT;  // no face: SortByPType refuses type 0
+        for (unsigned i = 0; i < m->mNumVertices && m->mVertices; ++i) {
             if (bad[i]) m->mVertices[i] = finite_vertex;
             aiVector3D* attributes[] = {m->mNormals, m->mTextureCoords[0], m->mTextureCoords[1], m->mTextureCoords[2],
                                         m->mTextureCoords[3], m->mTextureCoords[4], m->mTextureCoords[5],

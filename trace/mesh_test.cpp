@@ -517,6 +517,20 @@ TEST_F(LoadMesh, GltfMirroredInstanceKeepsItsFrontFace) {
     EXPECT_NE(fails(write("orphan.gltf", gltf(R"({"name": "empty"})"))).find("no triangles"), std::string::npos);
 }
 
+TEST_F(LoadMesh, PlyEmptyFaceDoesNotCrash) {
+    // A face with no index: assimp's Triangulate asserts (aborts) on it and SortByPType reads
+    // out of bounds; sanitise drops it first.
+    const std::string path = write("empty_face.ply",
+                                   "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                   "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+                                   "end_header\n0 0 0\n1 0 0\n0 1 0\n0\n3 0 1 2\n");
+    Mesh m;
+    std::string error;
+    ASSERT_TRUE(load(path, m, error)) << error;
+    expect_well_formed(m);
+    EXPECT_EQ(m.triangle_count(), 1u);
+}
+
 TEST_F(LoadMesh, PlyBadIndexAndNanAreCountedNotMerged) {
     // assimp's JoinIdenticalVertices would merge the NaN vertex into another one, and index 9
     // would write past its table: both are caught before it runs.

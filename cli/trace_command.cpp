@@ -235,6 +235,14 @@ int run_trace(const TraceArgs& a) {
                 return report_error("--preview must not be the output file");
         }
     }
+    // The mesh first, in a child process (a crash inside assimp's readers is an error, not the
+    // end of this one), before anything here starts a thread.
+    trace::Mesh mesh;
+    if (!a.mesh.empty()) {
+        if (!trace::load_mesh_isolated(a.mesh, mesh, error)) return report_error(error);
+    } else {
+        mesh = trace::make_shape(shape);
+    }
     ColourSpaces spaces;
     if (!spaces.load(error)) return report_error(error);
     const std::string out_cs = a.out_colorspace.empty() ? spaces.scene_linear() : a.out_colorspace;
@@ -243,12 +251,6 @@ int run_trace(const TraceArgs& a) {
 
     Model model;
     if (!read_model(a.model, model, error)) return report_error(error);
-    trace::Mesh mesh;
-    if (!a.mesh.empty()) {
-        if (!trace::load_mesh(a.mesh, mesh, error)) return report_error(error);
-    } else {
-        mesh = trace::make_shape(shape);
-    }
     const std::string mesh_name = a.mesh.empty() ? "--shape " + a.shape : a.mesh;
     if (o.mapping == trace::Mapping::Uv && !mesh.has_uvs())
         return report_error("\"" + mesh_name + "\" has no UVs: use --mapping triplanar or --mapping object");

@@ -1029,6 +1029,28 @@ class Trace(Case):
                 f.write(data)
             r = run("trace", "--model", model, self.path(name), "-o", out, "--mapping", "triplanar")
             self.assertFails(r, name, output=out)
+        # A file that crashes assimp's Collada reader (a non-numeric array count): an error
+        # naming it, from the reader's child process; this process goes on.
+        dae = self.path("crash.dae")
+        with open(dae, "w") as f:
+            f.write('<?xml version="1.0"?>\n<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" '
+                    'version="1.4.1"><library_geometries><geometry id="t"><mesh><source id="p">'
+                    '<float_array id="pa" count="x">0 0 0 1 0 0 0 1 0</float_array><technique_common>'
+                    '<accessor source="#pa" count="3" stride="3"><param name="X" type="float"/>'
+                    '<param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common>'
+                    '</source><vertices id="v"><input semantic="POSITION" source="#p"/></vertices>'
+                    '<triangles count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p>'
+                    '</triangles></mesh></geometry></library_geometries><library_visual_scenes>'
+                    '<visual_scene id="s"><node id="n"><instance_geometry url="#t"/></node></visual_scene>'
+                    '</library_visual_scenes><scene><instance_visual_scene url="#s"/></scene></COLLADA>\n')
+        r = run("trace", "--model", model, dae, "-o", out, "--mapping", "triplanar", "--size", "8x8", "--spp", 1)
+        self.assertFails(r, "crash.dae", "crashed", output=out)
+        with open(dae) as f:
+            good = f.read().replace('count="x"', 'count="9"')
+        with open(dae, "w") as f:
+            f.write(good)
+        r = run("trace", "--model", model, dae, "-o", out, "--mapping", "triplanar", "--size", "8x8", "--spp", 1)
+        self.assertEqual(r.returncode, 0, r.stderr)
         # Degenerate triangles and NaN vertices: skipped and counted, the rest rendered.
         obj = self.path("bad.obj")
         with open(obj, "w") as f:

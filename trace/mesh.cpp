@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <stdexcept>
 #include <filesystem>
@@ -18,6 +19,12 @@
 #include <string_view>
 #include <system_error>
 #include <utility>
+
+#include <signal.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace lrp::trace {
 namespace {
@@ -352,6 +359,114 @@ bool load_mesh(const std::string& path, Mesh& mesh, std::string& error) {
         error = name + "unknown error";
     }
     return false;
+}
+
+// ---- The loader in a child process
+
+namespace {
+
+bool write_all(int fd, const void* data, size_t size) {
+    const char* p = static_cast<const char*>(data);
+    while (size > 0) {
+        const ssize_t n = ::write(fd, p, size);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return false;
+        p += n, size -= size_t(n);
+    }
+    return true;
+}
+
+// The child's message: a header, then the error text or the arrays.
+struct Wire {
+    uint64_t ok, error_size, vertex_count, positions, normals, uvs, indices, skipped_nonfinite, skipped_degenerate;
+    float bounds_min[3], bounds_max[3];
+};
+
+template <class T>
+bool take(const std::string& buffer, size_t& at, size_t count, std::vector<T>& out) {
+    if (count > (buffer.size() - at) / sizeof(T)) return false;
+    out.resize(count);
+    if (count) std::memcpy(out.data(), buffer.data() + at, count * sizeof(T));
+    at += count * sizeof(T);
+    return true;
+}
+
+}  // namespace
+
+bool load_mesh_isolated(const std::string& path, Mesh& mesh, std::string& error) {
+    const std::string name = "\"" + path + "\": ";
+    int fds[2];
+    if (::pipe(fds) != 0) return error = name + "cannot start the mesh reader (pipe: " + strerror(errno) + ")", false;
+    std::fflush(nullptr);  // nothing buffered is written twice
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+        ::close(fds[0]), ::close(fds[1]);
+        return error = name + "cannot start the mesh reader (fork: " + strerror(errno) + ")", false;
+    }
+    if (pid == 0) {
+        // The child: its own default signal dispositions (the parent's handlers remove the
+        // parent's temporary files), load, send, and leave without the parent's exit handlers.
+        // A crash ends the child plainly: no sanitizer's report of code that is not ours, no core.
+        for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) ::signal(sig, SIG_DFL);
+        const struct rlimit no_core = {0, 0};
+        ::setrlimit(RLIMIT_CORE, &no_core);
+        ::close(fds[0]);
+        Mesh m;
+        std::string e;
+        const bool ok = load_mesh(path, m, e);
+        Wire w{};
+        w.ok = ok, w.error_size = e.size(), w.vertex_count = m.vertex_count;
+        w.positions = m.positions.size(), w.normals = m.normals.size(), w.uvs = m.uvs.size();
+        w.indices = m.indices.size(), w.skipped_nonfinite = m.skipped_nonfinite;
+        w.skipped_degenerate = m.skipped_degenerate;
+        std::copy_n(m.bounds_min, 3, w.bounds_min), std::copy_n(m.bounds_max, 3, w.bounds_max);
+        const bool sent = write_all(fds[1], &w, sizeof w) && write_all(fds[1], e.data(), e.size()) &&
+                          write_all(fds[1], m.positions.data(), m.positions.size() * sizeof(float)) &&
+                          write_all(fds[1], m.normals.data(), m.normals.size() * sizeof(float)) &&
+                          write_all(fds[1], m.uvs.data(), m.uvs.size() * sizeof(float)) &&
+                          write_all(fds[1], m.indices.data(), m.indices.size() * sizeof(uint32_t));
+        ::_exit(sent ? 0 : 3);
+    }
+    ::close(fds[1]);
+    std::string buffer;
+    char chunk[1 << 16];
+    for (;;) {
+        const ssize_t n = ::read(fds[0], chunk, sizeof chunk);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) break;
+        buffer.append(chunk, size_t(n));
+    }
+    ::close(fds[0]);
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (WIFSIGNALED(status)) {
+        const int sig = WTERMSIG(status);
+        const char* what = sig == SIGSEGV ? "SIGSEGV" : sig == SIGABRT ? "SIGABRT" : sig == SIGBUS ? "SIGBUS"
+                           : sig == SIGFPE ? "SIGFPE" : sig == SIGKILL ? "SIGKILL" : "a signal";
+        return error = name + "the mesh reader (assimp) crashed on it (" + what + ", signal " + std::to_string(sig) +
+                       "): the file is damaged or of a kind it misreads",
+               false;
+    }
+    Wire w{};
+    size_t at = sizeof w;
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || buffer.size() < sizeof w)
+        return error = name + "the mesh reader failed on it", false;
+    std::memcpy(&w, buffer.data(), sizeof w);
+    std::string e;
+    if (w.error_size > buffer.size() - at) return error = name + "the mesh reader failed on it", false;
+    e.assign(buffer.data() + at, size_t(w.error_size));
+    at += size_t(w.error_size);
+    if (!w.ok) return error = e, false;
+    Mesh m;
+    if (!take(buffer, at, size_t(w.positions), m.positions) || !take(buffer, at, size_t(w.normals), m.normals) ||
+        !take(buffer, at, size_t(w.uvs), m.uvs) || !take(buffer, at, size_t(w.indices), m.indices) || at != buffer.size())
+        return error = name + "the mesh reader failed on it", false;
+    m.vertex_count = size_t(w.vertex_count);
+    m.skipped_nonfinite = w.skipped_nonfinite, m.skipped_degenerate = w.skipped_degenerate;
+    std::copy_n(w.bounds_min, 3, m.bounds_min), std::copy_n(w.bounds_max, 3, m.bounds_max);
+    mesh = std::move(m);
+    return true;
 }
 
 }  // namespace lrp::trace

@@ -32,6 +32,13 @@ struct Mesh {
 // corrupt, or no usable triangle. Prints nothing.
 bool load_mesh(const std::string& path, Mesh& mesh, std::string& error);
 
+// load_mesh() in a child process (fork), the mesh sent back through a pipe: a crash, an
+// assertion or an abort inside assimp's readers (5.2.5's Collada and DirectX readers segfault on
+// some damaged files; its assertions abort) becomes a one-line error naming the file and the
+// signal, and the calling process goes on. For programs of our own (the CLI), called before
+// they start threads; a host library would not fork.
+bool load_mesh_isolated(const std::string& path, Mesh& mesh, std::string& error);
+
 // Leaves out triangles with a non-finite vertex or zero area (counting them), drops the
 // vertices no triangle uses, computes the bounds, fills missing or non-finite normals from the
 // faces and pads the arrays (see Mesh). Used by load_mesh and the built-in shapes; false with

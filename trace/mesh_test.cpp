@@ -354,6 +354,46 @@ TEST_F(LoadMesh, ObjQuadWithUvs) {
     }
 }
 
+// The loader in a child process gives what the in-process one gives, errors included, and a
+// crash inside assimp (its Collada reader on a non-numeric array count) as an error.
+TEST_F(LoadMesh, IsolatedLoadIsTheSameAndSurvivesACrash) {
+    const std::string path = write("iso.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
+                                              "f 1/1 2/2 3/3\nf 4/4 2/2 3/3\nf 1/1 1/1 2/2\n");
+    Mesh a, b;
+    std::string ea, eb;
+    ASSERT_TRUE(load(path, a, ea)) << ea;
+    ASSERT_TRUE(load_mesh_isolated(path, b, eb)) << eb;
+    EXPECT_EQ(a.positions, b.positions);
+    EXPECT_EQ(a.normals, b.normals);
+    EXPECT_EQ(a.uvs, b.uvs);
+    EXPECT_EQ(a.indices, b.indices);
+    EXPECT_EQ(a.vertex_count, b.vertex_count);
+    EXPECT_EQ(a.skipped_nonfinite, b.skipped_nonfinite);
+    EXPECT_EQ(a.skipped_degenerate, b.skipped_degenerate);
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(a.bounds_max[c], b.bounds_max[c]);
+    const std::string missing = (dir / "missing.obj").string();
+    EXPECT_FALSE(load(missing, a, ea));
+    EXPECT_FALSE(load_mesh_isolated(missing, b, eb));
+    EXPECT_EQ(ea, eb);
+    const std::string dae = write(
+        "crash.dae",
+        "<?xml version=\"1.0\"?>\n<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">"
+        "<library_geometries><geometry id=\"t\"><mesh><source id=\"p\"><float_array id=\"pa\" count=\"x\">0 0 0 1 0 0 "
+        "0 1 0</float_array><technique_common><accessor source=\"#pa\" count=\"3\" stride=\"3\"><param name=\"X\" "
+        "type=\"float\"/><param name=\"Y\" type=\"float\"/><param name=\"Z\" type=\"float\"/></accessor>"
+        "</technique_common></source><vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices>"
+        "<triangles count=\"1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>0 1 2</p></triangles>"
+        "</mesh></geometry></library_geometries><library_visual_scenes><visual_scene id=\"s\"><node id=\"n\">"
+        "<instance_geometry url=\"#t\"/></node></visual_scene></library_visual_scenes><scene>"
+        "<instance_visual_scene url=\"#s\"/></scene></COLLADA>\n");
+    Mesh c;
+    std::string ec;
+    EXPECT_FALSE(load_mesh_isolated(dae, c, ec));
+    EXPECT_EQ(ec.find('\n'), std::string::npos);
+    EXPECT_EQ(ec.rfind("\"" + dae + "\": ", 0), 0u) << ec;
+    std::printf("[mesh] %s\n", ec.c_str());
+}
+
 TEST_F(LoadMesh, ObjDegenerateAndNanTrianglesAreCountedAndDropped) {
     const std::string path = write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 0\nf 1 2 3\nf 1 1 2\nf 4 2 3\n");
     Mesh m;

@@ -280,13 +280,14 @@ int run_trace(const TraceArgs& a) {
         if (a.resume && frame_complete(path, o.width, o.height, channels, f, print)) continue;
         o.frame = f;
         trace::TraceStats stats;
-        Progress progress(1000);
+        const uint64_t frame_pixels = uint64_t(o.width) * uint64_t(o.height);
+        Progress progress(frame_pixels);
         const auto t0 = std::chrono::steady_clock::now();
         const std::atomic<bool>* cancel = begin_cancellable();
         bool ok = false;
         arena.execute([&] {
             ok = trace::trace_frame(scene, texture, o, pixels, &stats, cancel,
-                                    [&](double done) { progress.update(uint64_t(done * 1000)); }, error);
+                                    [&](double done) { progress.update(uint64_t(done * double(frame_pixels))); }, error);
         });
         end_cancellable();
         progress.finish();

@@ -17,6 +17,15 @@
 namespace lrp::trace {
 namespace {
 
+// The body of a binary little-endian PLY of one triangle (3 float xyz vertices, one face of
+// uchar count and int indices) after its header.
+void append_binary_triangle(std::string& ply) {
+    const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const int32_t face[3] = {0, 1, 2};
+    ply.append(reinterpret_cast<const char*>(xyz), sizeof xyz).append(1, '\3');
+    ply.append(reinterpret_cast<const char*>(face), sizeof face);
+}
+
 constexpr double kPi = 3.14159265358979323846;
 using V = std::array<double, 3>;
 
@@ -428,10 +437,7 @@ TEST_F(LoadMesh, PlyWithOtherLineEndsAndBinary) {
     std::string binary = "ply\r\nformat binary_little_endian 1.0\r\nelement vertex 3\r\nproperty float x\r\n"
                          "property float y\r\nproperty float z\r\nelement face 1\r\n"
                          "property list uchar int vertex_indices\r\nend_header\n";
-    const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-    const int32_t face[3] = {0, 1, 2};
-    binary.append(reinterpret_cast<const char*>(xyz), sizeof xyz).append(1, '\3');
-    binary.append(reinterpret_cast<const char*>(face), sizeof face);
+    append_binary_triangle(binary);
     const std::string cr = "ply\rformat ascii 1.0\relement vertex 3\rproperty float x\rproperty float y\r"
                            "property float z\relement face 1\rproperty list uchar int vertex_indices\rend_header\r"
                            "0 0 0\r1 0 0\r0 1 0\r3 0 1 2\r";
@@ -530,10 +536,7 @@ TEST_F(LoadMesh, TruncatedBinaryPlyDoesNotAbort) {
     std::string bytes = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
                         "property float y\nproperty float z\nelement face 10\nproperty list uchar int vertex_indices\n"
                         "end_header\n";
-    const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-    const int32_t face[3] = {0, 1, 2};
-    bytes.append(reinterpret_cast<const char*>(xyz), sizeof xyz).append(1, '\3');
-    bytes.append(reinterpret_cast<const char*>(face), sizeof face);
+    append_binary_triangle(bytes);
     Mesh m;
     std::string error;
     if (load(write("truncated.ply", bytes), m, error)) {

@@ -291,6 +291,8 @@ bool trace_frame(const Scene& scene, const PointEvaluator& texture, const TraceO
     const double differential = std::max(0.125, 1.0 / std::sqrt(double(o.spp)));
     const double eps = 1e-4 * bounds.radius;
     const double cos_max = std::cos(0.5 * o.light_angle * kPi / 180);
+    V3 lt, lb;  // the key light's cone frame
+    frame_of(cam.light, lt, lb);
     const uint32_t frame = uint32_t(o.frame);
     const int tiles_x = (o.width + kTile - 1) / kTile, tiles_y = (o.height + kTile - 1) / kTile;
     std::atomic<int> done{0};
@@ -430,8 +432,6 @@ bool trace_frame(const Scene& scene, const PointEvaluator& texture, const TraceO
                         const V3 p = v3(s.s.p), ng = v3(s.s.ng), origin = p + eps * ng;
                         const int px = x0 + s.pixel % tw, py = y0 + s.pixel / tw, si = int(k % size_t(o.spp));
                         // The key light: a direction in its cone.
-                        V3 lt, lb;
-                        frame_of(cam.light, lt, lb);
                         const double u1 = uniform(frame, px, py, si, 2), u2 = uniform(frame, px, py, si, 3);
                         const double ct = 1.0 - u1 * (1.0 - cos_max), st = std::sqrt(std::max(0.0, 1.0 - ct * ct));
                         const V3 wl = normalize(ct * cam.light + (st * std::cos(2 * kPi * u2)) * lt + (st * std::sin(2 * kPi * u2)) * lb);

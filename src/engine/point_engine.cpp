@@ -11,8 +11,7 @@
 #include <cmath>
 #include <mutex>
 
-#include "core/hash.h"
-#include "engine/tile_kernels.h"
+#include "engine/tile.h"
 #include "eval/grid.h"
 #include "eval/palette_eval.h"
 #include "eval/prefilter.h"
@@ -53,7 +52,6 @@ struct PointPlan {
 
 void prepare_points(const Model& model, const EvalPlan& plan, PointPlan& out) {
     out.plan = &plan;
-    const uint32_t shift = 32U - model.table_bits();
     for (uint32_t c = 0; c < model.channels.size(); ++c) {
         const Channel& ch = model.channels[c];
         const float* kt = plan.entry_attenuation[c] ? plan.entry_attenuation[c]->data() : nullptr;
@@ -66,26 +64,7 @@ void prepare_points(const Model& model, const EvalPlan& plan, PointPlan& out) {
         out.split[c].resize(ch.strata.size());
         for (uint32_t si = 0; si < ch.strata.size(); ++si) {
             if ((plan.skipped_strata[c] >> si) & 1U) continue;
-            const Stratum& st = ch.strata[si];
-            StratumRow& row = out.rows[c][si];
-            row.key_base = cell_key_base(plan.params.seed, stratum_stream(c, si));
-            row.first = st.first, row.count = st.count;
-            row.amplitude = ch.amplitude.data(), row.frequency = ch.frequency.data();
-            row.table_size = model.table_size, row.shift = shift;
-            row.bin_width = model.bin_width(), row.delta = st.delta;
-            row.attenuation = kt;
-            if (model.table_size > kRowTable) continue;
-            // The stratum's tables as runs of kRowTable x, y and K (StratumRow::split).
-            std::vector<float>& split = out.split[c][si];
-            split.assign(size_t(st.count) * 3 * kRowTable, 0.0f);
-            for (uint32_t j = 0; j < st.count; ++j)
-                for (uint32_t e = 0; e < model.table_size; ++e) {
-                    const size_t entry = (size_t(st.first) + j) * model.table_size + e;
-                    float* o = &split[size_t(j) * 3 * kRowTable + e];
-                    o[0] = ch.frequency[2 * entry], o[kRowTable] = ch.frequency[2 * entry + 1];
-                    o[2 * kRowTable] = kt ? kt[entry] : 1.0f;
-                }
-            row.split = split.data();
+            out.rows[c][si] = stratum_row_setup(model, c, si, plan.params.seed, kt, out.split[c][si]);
         }
     }
 }
@@ -349,13 +328,31 @@ void evaluate_lanes(const Model& model, const PointPlan& l, int n, const double*
     }
 }
 
+// Points order[begin .. end) (order null: the indices themselves) of one plan, kLanes at a time.
+void evaluate_run(const Model& model, const PointPlan& l, const uint32_t* order, size_t begin, size_t end,
+                  const double* xy, float* out, HeightSample* height) {
+    const uint32_t channels = model.output_channels();
+    for (size_t b = begin; b < end; b += kLanes) {
+        const int m = int(std::min<size_t>(kLanes, end - b));
+        double px[kLanes], py[kLanes];
+        float* o[kLanes];
+        HeightSample* h[kLanes];
+        for (int k = 0; k < m; ++k) {
+            const size_t i = order ? order[b + k] : b + k;
+            px[k] = xy[2 * i], py[k] = xy[2 * i + 1];
+            o[k] = out + i * channels;
+            h[k] = height ? height + i : nullptr;
+        }
+        evaluate_lanes(model, l, m, px, py, o, h);
+    }
+}
+
 }  // namespace
 
 // ---- Batches
 
 void PointEvaluator::evaluate(size_t n, const double* xy, const Footprint* footprints, float* out,
                               HeightSample* height) const {
-    const uint32_t channels = model_.output_channels();
     // Points grouped by level (a counting sort of their indices, stable, so every group is in
     // the caller's order); a level's points then go kLanes at a time.
     std::vector<uint32_t> order(n);
@@ -369,43 +366,16 @@ void PointEvaluator::evaluate(size_t n, const double* xy, const Footprint* footp
     uint32_t start[kPointLevels];
     std::copy(count, count + kPointLevels, start);
     for (size_t i = 0; i < n; ++i) order[start[levels[i]]++] = uint32_t(i);
-    for (int lv = 0; lv < kPointLevels; ++lv) {
-        const uint32_t begin = count[lv], end = count[lv + 1];
-        if (begin == end) continue;
-        const Level& l = level(lv);
-        for (uint32_t b = begin; b < end; b += kLanes) {
-            const int m = int(std::min<uint32_t>(kLanes, end - b));
-            double px[kLanes], py[kLanes];
-            float* o[kLanes];
-            HeightSample* h[kLanes];
-            for (int k = 0; k < m; ++k) {
-                const size_t i = order[b + k];
-                px[k] = xy[2 * i], py[k] = xy[2 * i + 1];
-                o[k] = out + i * channels;
-                h[k] = height ? height + i : nullptr;
-            }
-            evaluate_lanes(model_, l.points, m, px, py, o, h);
-        }
-    }
+    for (int lv = 0; lv < kPointLevels; ++lv)
+        if (count[lv] < count[lv + 1])
+            evaluate_run(model_, level(lv).points, order.data(), count[lv], count[lv + 1], xy, out, height);
 }
 
 void evaluate_points(const Model& model, const EvalPlan& plan, size_t n, const double* xy, float* out,
                      HeightSample* height) {
     PointPlan points;
     prepare_points(model, plan, points);
-    const uint32_t channels = model.output_channels();
-    for (size_t b = 0; b < n; b += kLanes) {
-        const int m = int(std::min<size_t>(kLanes, n - b));
-        double px[kLanes], py[kLanes];
-        float* o[kLanes];
-        HeightSample* h[kLanes];
-        for (int k = 0; k < m; ++k) {
-            px[k] = xy[2 * (b + k)], py[k] = xy[2 * (b + k) + 1];
-            o[k] = out + (b + k) * channels;
-            h[k] = height ? height + b + k : nullptr;
-        }
-        evaluate_lanes(model, points, m, px, py, o, h);
-    }
+    evaluate_run(model, points, nullptr, 0, n, xy, out, height);
 }
 
 }  // namespace lrp

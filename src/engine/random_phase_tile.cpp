@@ -9,6 +9,31 @@
 
 namespace lrp {
 
+StratumRow stratum_row_setup(const Model& model, uint32_t channel, uint32_t si, uint32_t seed, const float* kt,
+                             std::vector<float>& split) {
+    const Channel& ch = model.channels[channel];
+    const Stratum& st = ch.strata[si];
+    StratumRow row;
+    row.key_base = cell_key_base(seed, stratum_stream(channel, si));
+    row.first = st.first, row.count = st.count;
+    row.amplitude = ch.amplitude.data(), row.frequency = ch.frequency.data();
+    row.table_size = model.table_size, row.shift = 32U - model.table_bits();
+    row.bin_width = model.bin_width(), row.delta = st.delta;
+    row.attenuation = kt;
+    if (model.table_size > kRowTable) return row;
+    // The stratum's tables split into runs of kRowTable x, y and K (StratumRow::split).
+    split.assign(size_t(st.count) * 3 * kRowTable, 0.0f);
+    for (uint32_t j = 0; j < st.count; ++j)
+        for (uint32_t e = 0; e < model.table_size; ++e) {
+            const size_t entry = (size_t(st.first) + j) * model.table_size + e;
+            float* out = &split[size_t(j) * 3 * kRowTable + e];
+            out[0] = ch.frequency[2 * entry], out[kRowTable] = ch.frequency[2 * entry + 1];
+            out[2 * kRowTable] = kt ? kt[entry] : 1.0f;
+        }
+    row.split = split.data();  // from the stratum's first cosine
+    return row;
+}
+
 namespace {
 
 // Cells at most this many pixels wide go through cell_direct, and cells at most kPerPixelCells
@@ -20,9 +45,8 @@ constexpr double kPerPixelCells = 2.0;
 // A stratum of cells about a pixel wide or smaller (small strata, coarse MIP levels): per cell,
 // the work would grow with the cells a pixel covers; per pixel it is 2 x 2 cells, as in the
 // reference, vectorised over the pixels of a row.
-void per_pixel_stratum(const Model& model, const Channel& ch, uint32_t channel, uint32_t si, uint32_t seed,
+void per_pixel_stratum(const Model& model, uint32_t channel, uint32_t si, uint32_t seed,
                        const float* kt, TileScratch& s, const Planes& p) {
-    const Stratum& st = ch.strata[si];
     const int tw = int(s.xs.size()), th = int(s.ys.size()), pw = padded(tw);
     const bool gradient = p.gradient();
     // The column grid padded to whole vectors (the padding repeats the last cell, weight 0).
@@ -39,25 +63,7 @@ void per_pixel_stratum(const Model& model, const Channel& ch, uint32_t channel, 
         std::copy(s.gx.dw_far.begin(), s.gx.dw_far.end(), s.dwf.begin());
         columns.dw_near = s.dwn.data(), columns.dw_far = s.dwf.data();
     }
-    StratumRow row;
-    row.key_base = cell_key_base(seed, stratum_stream(channel, si));
-    row.first = st.first, row.count = st.count;
-    row.amplitude = ch.amplitude.data(), row.frequency = ch.frequency.data();
-    row.table_size = model.table_size, row.shift = 32U - model.table_bits();
-    row.bin_width = model.bin_width(), row.delta = st.delta;
-    row.attenuation = kt;
-    if (model.table_size <= kRowTable) {
-        // The stratum's tables split into runs of kRowTable x, y and K (StratumRow::split).
-        s.split.assign(size_t(st.count) * 3 * kRowTable, 0.0f);
-        for (uint32_t j = 0; j < st.count; ++j)
-            for (uint32_t e = 0; e < model.table_size; ++e) {
-                const size_t entry = (size_t(st.first) + j) * model.table_size + e;
-                float* out = &s.split[size_t(j) * 3 * kRowTable + e];
-                out[0] = ch.frequency[2 * entry], out[kRowTable] = ch.frequency[2 * entry + 1];
-                out[2 * kRowTable] = kt ? kt[entry] : 1.0f;
-            }
-        row.split = s.split.data();  // from the stratum's first cosine
-    }
+    const StratumRow row = stratum_row_setup(model, channel, si, seed, kt, s.split);
     s.row.assign(size_t(pw), 0.0f);
     if (gradient) s.row_x.assign(size_t(pw), 0.0f), s.row_y.assign(size_t(pw), 0.0f);
     for (int r = 0; r < th; ++r) {
@@ -134,7 +140,7 @@ void random_phase_tile(const Model& model, uint32_t channel, const EvalPlan& pla
         axis_grid(s.xs, st.delta, s.gx, false, p.gradient());
         axis_grid(s.ys, st.delta, s.gy, false, p.gradient());
         if (st.delta <= kPerPixelCells * pixel)
-            per_pixel_stratum(model, ch, channel, si, plan.params.seed, kt, s, p);
+            per_pixel_stratum(model, channel, si, plan.params.seed, kt, s, p);
         else
             per_cell_stratum(model, ch, channel, si, plan.params.seed, kt, st.delta <= kDirectCellPixels * pixel, s, p);
     }

@@ -83,6 +83,13 @@ void accumulate_cell(TileScratch& s, const Planes& p, const Run& rx, const Run& 
 void accumulate_cell_direct(TileScratch& s, const Planes& p, const Run& rx, const Run& ry, int terms,
                             const float* amp, const float* fx, const float* fy, const float* ph);
 
+// The stratum_row() / stratum_points() set-up of stratum `si` of channel `channel` under `seed`
+// and the view's K table `kt` (null: none): its hash base, cosines and tables, and, where the
+// table has at most kRowTable entries, `split` filled and pointed at (StratumRow::split), so it
+// must outlive the row.
+StratumRow stratum_row_setup(const Model& model, uint32_t channel, uint32_t si, uint32_t seed, const float* kt,
+                             std::vector<float>& split);
+
 // The random-phase noise of channel `channel` over the tile (eq. 1; the strata `plan` leaves out
 // skipped), `pixel` the larger side of a pixel in texture units.
 void random_phase_tile(const Model& model, uint32_t channel, const EvalPlan& plan, double pixel, TileScratch& s,

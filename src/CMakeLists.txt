@@ -30,13 +30,13 @@ target_link_libraries(lrp_analysis PUBLIC lrp_eval PRIVATE TBB::tbb)
 
 # engine: the fast engine, its SIMD kernels and the ISA dispatcher.
 lrp_layer(lrp_engine engine/fast_engine.cpp engine/isa.cpp engine/palette_kernels.cpp engine/point_engine.cpp engine/random_phase_tile.cpp
-          engine/structure_tile.cpp engine/tile.cpp engine/tile_kernels.cpp)
+          engine/structure_tile.cpp engine/tile.cpp engine/tile_kernels.cpp engine/value_kernels.cpp)
 target_link_libraries(lrp_engine PUBLIC lrp_eval PRIVATE TBB::tbb)
 # The kernels' selects (octant, fold, clamp) are if-converted only when the compiler may evaluate
 # both sides of an FP select: with trapping math GCC 12 keeps them as branches on AVX2 and SSE2,
 # and those loops stay scalar (AVX-512 masks them either way). No value changes: rounding,
 # contraction (off) and association are untouched, and no code reads the FP exception flags.
-set_source_files_properties(engine/tile_kernels.cpp engine/palette_kernels.cpp PROPERTIES
+set_source_files_properties(engine/tile_kernels.cpp engine/palette_kernels.cpp engine/value_kernels.cpp PROPERTIES
                             COMPILE_OPTIONS -fno-trapping-math)
 
 add_library(lrp INTERFACE)

@@ -10,6 +10,7 @@
 #include "engine/palette_kernels.h"
 #include "core/window.h"
 #include "engine/tile.h"
+#include "engine/value_kernels.h"
 #include "eval/palette_eval.h"
 #include "eval/value_table.h"
 
@@ -45,23 +46,32 @@ void write_tile(const Model& model, const View& view, TileScratch& s, int tw, in
             for (int k = 0; k < tw; ++k) o[size_t(k) * nc] = s.red[k], o[size_t(k) * nc + 1] = s.green[k],
                                          o[size_t(k) * nc + 2] = s.blue[k];
         } else {
-            for (uint32_t c = 0; c < colours; ++c) {
+            // Channel 0 last, with its slope where the height's gradient needs it (s.coord), so
+            // that its row stays in s.index and s.red for the AOVs.
+            const bool slope0 = mapped[0] && view.aovs.gradient;
+            for (uint32_t c = colours; c-- > 0;) {
                 const float mean = model.channels[c].mean, *plane = &s.plane[c][row];
+                s.index.resize(size_t(tw)), s.red.resize(size_t(tw));
+                for (int k = 0; k < tw; ++k) s.index[k] = mean + plane[k];
+                if (c == 0 && slope0) s.coord.resize(size_t(tw));
                 if (mapped[c])
-                    for (int k = 0; k < tw; ++k) o[size_t(k) * nc + c] = table_value(table[c], mean + plane[k]);
-                else
-                    for (int k = 0; k < tw; ++k) o[size_t(k) * nc + c] = mean + plane[k];
+                    table_values(table[c], tw, s.index.data(), s.red.data(), c == 0 && slope0 ? s.coord.data() : nullptr);
+                const float* v = mapped[c] ? s.red.data() : s.index.data();
+                for (int k = 0; k < tw; ++k) o[size_t(k) * nc + c] = v[k];
             }
         }
         if (!view.aovs.height && !view.aovs.gradient) continue;
         // The height is channel 0 (grey: the value; colour: the index I), the gradient its
-        // analytic one, through the value table's slope where there is one (chain rule).
+        // analytic one, through the value table's slope where there is one (chain rule). A grey
+        // model's channel 0 went through its table above; a colour model's index has none.
+        const bool grey_table = !model.palette.present() && mapped[0];
+        if (model.palette.present())
+            for (int k = 0; k < tw; ++k) s.index[k] = model.channels[0].mean + s.plane[0][row + k];
+        const float* height = grey_table ? s.red.data() : s.index.data();
         for (int k = 0; k < tw; ++k) {
             float* a = o + size_t(k) * nc + colours;
-            const float value = model.channels[0].mean + s.plane[0][row + k];
-            float slope = 1.0f;
-            const float height = mapped[0] ? table_value(table[0], value, &slope) : value;
-            if (view.aovs.height) *a++ = height;
+            const float slope = grey_table ? s.coord[k] : 1.0f;
+            if (view.aovs.height) *a++ = height[k];
             if (view.aovs.gradient) a[0] = slope * s.plane_x[row + k], a[1] = slope * s.plane_y[row + k];
         }
     }

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The instruction-set dispatcher: each path this CPU has renders the same bits, and the palette
-// row kernels equal their scalar twins on each.
+// and value-table row kernels equal their scalar twins on each.
 #include <lrp/engine.h>
 
 #include <gtest/gtest.h>
@@ -12,6 +12,7 @@
 #include <lrp/analysis.h>
 
 #include "engine/palette_kernels.h"
+#include "engine/value_kernels.h"
 #include "eval/palette_eval.h"
 #include "synthetic.h"
 
@@ -113,6 +114,41 @@ TEST(Isa, PaletteRowsEqualTheScalarTwins) {
                         ASSERT_EQ(rgb[2], b[k]);
                     }
                 }
+        }
+        set_kernel_isa(best_isa(), err);
+    }
+}
+
+// The value-table row kernel (engine/value_kernels.h) equals table_value() (eval) bit for bit on
+// every path, values and slopes, for rows of any length, over the table's whole domain and
+// beyond it (the flat ends), for a grey model's table and its smoothed twin under a footprint.
+TEST(Isa, ValueTableRowsEqualTheScalarTwin) {
+    const Model m = analysed(test::filtered_noise(96, 3, 0.3, 0.08, test::oriented_bandpass), 0.0);
+    ASSERT_FALSE(m.channels[0].histogram.y.empty());
+    const ValueTable& table = m.channels[0].histogram;
+    const ValueTable smoothed = smoothed_value_table(table, 0.3);
+    std::mt19937 rng(4);
+    const int n = 3000;
+    std::vector<float> z(n), out(n), slope(n), plain(n);
+    for (const ValueTable* t : {&table, &smoothed}) {
+        const ValueLookup l = value_lookup(*t);
+        std::uniform_real_distribution<float> u(t->z_lo - 1.0f, t->z_hi + 1.0f);
+        for (float& v : z) v = u(rng);
+        z[0] = t->z_lo, z[1] = t->z_hi;  // the ends exactly
+        std::string err;
+        for (Isa isa : {Isa::Sse2, Isa::Avx2, Isa::Avx512}) {
+            if (!set_kernel_isa(isa, err)) continue;
+            for (int len : {1, 7, 16, 45, n}) {
+                table_values(l, len, z.data(), out.data(), slope.data());
+                table_values(l, len, z.data(), plain.data(), nullptr);
+                for (int k = 0; k < len; ++k) {
+                    float d = 0;
+                    const float v = table_value(l, z[k], &d);
+                    ASSERT_EQ(v, out[k]) << isa_name(isa) << " z " << z[k];
+                    ASSERT_EQ(v, plain[k]) << isa_name(isa);
+                    ASSERT_EQ(d, slope[k]) << isa_name(isa) << " z " << z[k];
+                }
+            }
         }
         set_kernel_isa(best_isa(), err);
     }

@@ -77,9 +77,11 @@ void accumulate_cell(TileScratch& s, const Planes& p, const Run& rx, const Run& 
                      const float* fx, const float* fy, const float* ph) {
     const int nc = rx.end - rx.begin, nr = ry.end - ry.begin;
     if (nc <= 0 || nr <= 0 || terms <= 0) return;
-    // Both runs padded to whole vectors with zero weights (their factors are 0, and the slack
-    // columns of the accumulator receive + 0).
-    const int pc = padded(nc), pr = padded(nr);
+    // Both runs padded with zero weights (their factors are 0): columns to whole vectors of
+    // accumulate_terms (the slack columns of the accumulator receive + 0), rows to kFactorLanes,
+    // which covers its whole row blocks.
+    static_assert(kFactorLanes % kAccumulateRows == 0, "padded rows cover whole row blocks");
+    const int pc = padded(nc), pr = (nr + kFactorLanes - 1) / kFactorLanes * kFactorLanes;
     const bool gradient = p.gradient();
     pad_run(rx, nc, pc, s.wx, s.ox, s.sx_, gradient);
     pad_run(ry, nr, pr, s.wy, s.oy, s.sy_, gradient);

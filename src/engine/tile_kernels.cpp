@@ -74,21 +74,52 @@ LRP_INLINE void phasors_body(const float* p, float* co, float* si, int n) {
 // The factors of one term over `stride` columns; kPhase: with the term's phase (without, the
 // argument is f offset alone: adding 0 would turn -0 into +0). Restrict: the outputs never alias
 // the inputs, which lets the loop vectorise without runtime alias checks.
-template <bool kSlope, bool kPhase>
-LRP_INLINE void term_factors(int stride, float f, float a, float ph, const float* __restrict weight,
-                             const float* __restrict slope, const float* __restrict offset, float* __restrict xr,
-                             float* __restrict xi, float* __restrict dr, float* __restrict di) {
-    const float spin = kTwoPi * f;  // d/dx of the phase, radians
-    for (int c = 0; c < stride; ++c) {
-        float co, si;
-        phasor(kPhase ? f * offset[c] + ph : f * offset[c], co, si);
-        const float w = a * weight[c];
-        xr[c] = w * co, xi[c] = w * si;
-        if (kSlope) {
-            // a (w' + 2 pi i f w) e^{i theta}.
-            const float ds = a * slope[c], dw = spin * w;
-            dr[c] = ds * co - dw * si, di[c] = ds * si + dw * co;
+// The factors of kTerms terms over `stride` columns, in one loop (independent phasors in flight:
+// one term's two or three vectors alone leave the FMA units waiting on the polynomials' chains);
+// kPhase: with the terms' phases (without, the argument is f offset alone: adding 0 would turn
+// -0 into +0). Restrict: the outputs never alias the inputs, which lets the loop vectorise
+// without runtime alias checks. Each term's values are those of the term alone.
+template <bool kSlope, bool kPhase, int kTerms>
+LRP_INLINE void term_factors(int stride, const float* f, const float* a, const float* ph,
+                             const float* __restrict weight, const float* __restrict slope,
+                             const float* __restrict offset, float* __restrict re, float* __restrict im,
+                             float* __restrict dre, float* __restrict dim) {
+    float spin[kTerms];  // d/dx of the phase, radians
+    for (int t = 0; t < kTerms; ++t) spin[t] = kTwoPi * f[t];
+    for (int c = 0; c < stride; ++c)
+        for (int t = 0; t < kTerms; ++t) {
+            const size_t at = size_t(t) * stride + c;
+            float co, si;
+            phasor(kPhase ? f[t] * offset[c] + ph[t] : f[t] * offset[c], co, si);
+            const float w = a[t] * weight[c];
+            re[at] = w * co, im[at] = w * si;
+            if (kSlope) {
+                // a (w' + 2 pi i f w) e^{i theta}.
+                const float ds = a[t] * slope[c], dw = spin[t] * w;
+                dre[at] = ds * co - dw * si, dim[at] = ds * si + dw * co;
+            }
         }
+}
+
+template <bool kSlope, bool kPhase>
+LRP_INLINE void cell_factors_terms(int terms, int stride, const float* amp, const float* freq, const float* phase,
+                                   const float* weight, const float* slope, const float* offset, float* re,
+                                   float* im, float* dre, float* dim) {
+    // Whole AVX2 vectors (stride is a multiple of kFactorLanes); on AVX-512 a last half vector.
+    // Terms two at a time, then the odd one.
+    int j = 0;
+    for (; j < terms; j += 2) {
+        const int n = terms - j < 2 ? 1 : 2;
+        const size_t row = size_t(j) * stride;
+        float a[2], f[2] = {freq[j], n == 2 ? freq[j + 1] : 0.0f}, ph[2] = {0.0f, 0.0f};
+        for (int t = 0; t < 2; ++t) a[t] = amp && t < n ? amp[j + t] : 1.0f;
+        if (kPhase) ph[0] = phase[j], ph[1] = n == 2 ? phase[j + 1] : 0.0f;
+        float* dr = kSlope ? dre + row : nullptr;
+        float* di = kSlope ? dim + row : nullptr;
+        if (n == 2)
+            term_factors<kSlope, kPhase, 2>(stride, f, a, ph, weight, slope, offset, re + row, im + row, dr, di);
+        else
+            term_factors<kSlope, kPhase, 1>(stride, f, a, ph, weight, slope, offset, re + row, im + row, dr, di);
     }
 }
 
@@ -96,17 +127,10 @@ template <bool kSlope>
 LRP_INLINE void cell_factors_body(int terms, int stride, const float* amp, const float* freq, const float* phase,
                                   const float* weight, const float* slope, const float* offset, float* re,
                                   float* im, float* dre, float* dim) {
-    // Whole vectors (stride is a multiple of the lane count): no scalar remainder.
-    for (int j = 0; j < terms; ++j) {
-        const size_t row = size_t(j) * stride;
-        const float a = amp ? amp[j] : 1.0f;
-        float* dr = kSlope ? dre + row : nullptr;
-        float* di = kSlope ? dim + row : nullptr;
-        if (phase)
-            term_factors<kSlope, true>(stride, freq[j], a, phase[j], weight, slope, offset, re + row, im + row, dr, di);
-        else
-            term_factors<kSlope, false>(stride, freq[j], a, 0.0f, weight, slope, offset, re + row, im + row, dr, di);
-    }
+    if (phase)
+        cell_factors_terms<kSlope, true>(terms, stride, amp, freq, phase, weight, slope, offset, re, im, dre, dim);
+    else
+        cell_factors_terms<kSlope, false>(terms, stride, amp, freq, phase, weight, slope, offset, re, im, dre, dim);
 }
 
 template <bool kGradient>
@@ -333,46 +357,54 @@ LRP_INLINE void structure_points_body(const StructureLanes& s, int n, float* out
 // hidden). cols is a multiple of kLanes: callers pad the a* rows with zeros and the accumulator
 // rows with slack. Two explicit FMAs per output, so every path rounds the same way and a pixel's
 // value does not depend on its tile, nor on whether the gradient is computed beside it.
+template <bool kGradient, int kRows, int kCols>
+LRP_INLINE void accumulate_block(float* acc, float* acc_x, float* acc_y, int stride, int r0, int nr, int c0,
+                                 int cols, int terms, const TermFactors& f) {
+    // Rows past nr start from row r0's sums (whole-row loads, no select per lane, so the block
+    // stays in registers); they are never stored.
+    float v[kRows][kCols], vx[kRows][kCols], vy[kRows][kCols];
+    for (int q = 0; q < kRows; ++q) {
+        const size_t at = size_t(r0 + (q < nr ? q : 0)) * stride + c0;
+        for (int k = 0; k < kCols; ++k) {
+            v[q][k] = acc[at + k];
+            if (kGradient) vx[q][k] = acc_x[at + k], vy[q][k] = acc_y[at + k];
+        }
+    }
+    for (int j = 0; j < terms; ++j) {
+        const size_t col = size_t(j) * cols + c0;
+        const float *xr = f.ar + col, *xi = f.ai + col;
+        const float *dxr = kGradient ? f.axr + col : nullptr, *dxi = kGradient ? f.axi + col : nullptr;
+        // The block's rows of the row factors: whole blocks are readable (the rows past `rows`
+        // pad the factors; their sums are never stored), so no row is selected here.
+        const size_t row = size_t(j) * f.bstride + size_t(r0);
+        const float *vr = f.br + row, *vi = f.bi + row;
+        const float *dvr = kGradient ? f.byr + row : nullptr, *dvi = kGradient ? f.byi + row : nullptr;
+        for (int q = 0; q < kRows; ++q)
+            for (int k = 0; k < kCols; ++k) {
+                v[q][k] = std::fma(xr[k], vr[q], std::fma(-xi[k], vi[q], v[q][k]));
+                if (kGradient) {
+                    vx[q][k] = std::fma(dxr[k], vr[q], std::fma(-dxi[k], vi[q], vx[q][k]));
+                    vy[q][k] = std::fma(xr[k], dvr[q], std::fma(-xi[k], dvi[q], vy[q][k]));
+                }
+            }
+    }
+    for (int q = 0; q < nr; ++q)
+        for (int k = 0; k < kCols; ++k) {
+            const size_t at = size_t(r0 + q) * stride + c0 + k;
+            acc[at] = v[q][k];
+            if (kGradient) acc_x[at] = vx[q][k], acc_y[at] = vy[q][k];
+        }
+}
+
+// Blocks of kRows rows x 16 columns; a pixel's sum is the same chain of FMAs whatever block it
+// falls in, so the blocking changes no bit.
 template <bool kGradient, int kRows>
 LRP_INLINE void accumulate_body(float* acc, float* acc_x, float* acc_y, int stride, int rows, int cols, int terms,
                                 const TermFactors& f) {
-    constexpr int kLanes = kAccumulateLanes;
     for (int r0 = 0; r0 < rows; r0 += kRows) {
         const int nr = rows - r0 < kRows ? rows - r0 : kRows;
-        for (int c0 = 0; c0 < cols; c0 += kLanes) {
-            float v[kRows][kLanes], vx[kRows][kLanes], vy[kRows][kLanes];
-            for (int q = 0; q < kRows; ++q)
-                for (int k = 0; k < kLanes; ++k) {
-                    const size_t at = size_t(r0 + q) * stride + c0 + k;
-                    v[q][k] = q < nr ? acc[at] : 0.0f;
-                    if (kGradient) vx[q][k] = q < nr ? acc_x[at] : 0.0f, vy[q][k] = q < nr ? acc_y[at] : 0.0f;
-                }
-            for (int j = 0; j < terms; ++j) {
-                const size_t col = size_t(j) * cols + c0;
-                const float *xr = f.ar + col, *xi = f.ai + col;
-                const float *dxr = kGradient ? f.axr + col : nullptr, *dxi = kGradient ? f.axi + col : nullptr;
-                float vr[kRows], vi[kRows], dvr[kRows], dvi[kRows];
-                for (int q = 0; q < kRows; ++q) {
-                    const size_t row = size_t(j) * f.bstride + size_t(q < nr ? r0 + q : r0);
-                    vr[q] = f.br[row], vi[q] = f.bi[row];
-                    if (kGradient) dvr[q] = f.byr[row], dvi[q] = f.byi[row];
-                }
-                for (int q = 0; q < kRows; ++q)
-                    for (int k = 0; k < kLanes; ++k) {
-                        v[q][k] = std::fma(xr[k], vr[q], std::fma(-xi[k], vi[q], v[q][k]));
-                        if (kGradient) {
-                            vx[q][k] = std::fma(dxr[k], vr[q], std::fma(-dxi[k], vi[q], vx[q][k]));
-                            vy[q][k] = std::fma(xr[k], dvr[q], std::fma(-xi[k], dvi[q], vy[q][k]));
-                        }
-                    }
-            }
-            for (int q = 0; q < nr; ++q)
-                for (int k = 0; k < kLanes; ++k) {
-                    const size_t at = size_t(r0 + q) * stride + c0 + k;
-                    acc[at] = v[q][k];
-                    if (kGradient) acc_x[at] = vx[q][k], acc_y[at] = vy[q][k];
-                }
-        }
+        for (int c0 = 0; c0 < cols; c0 += kAccumulateLanes)
+            accumulate_block<kGradient, kRows, kAccumulateLanes>(acc, acc_x, acc_y, stride, r0, nr, c0, cols, terms, f);
     }
 }
 
@@ -398,7 +430,7 @@ LRP_PATHS(cell_direct_path,
 LRP_PATHS(accumulate_path,
           (float* acc, float* acc_x, float* acc_y, int stride, int rows, int cols, int terms, const TermFactors& f),
           if (acc_x) accumulate_body<true, 2>(acc, acc_x, acc_y, stride, rows, cols, terms, f);
-          else accumulate_body<false, 4>(acc, acc_x, acc_y, stride, rows, cols, terms, f))
+          else accumulate_body<false, kAccumulateRows>(acc, acc_x, acc_y, stride, rows, cols, terms, f))
 
 LRP_PATHS(structure_points_path, (const StructureLanes& s, int n, float* out, float* ox, float* oy),
           if (ox) structure_points_body<true>(s, n, out, ox, oy);

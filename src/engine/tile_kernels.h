@@ -12,6 +12,11 @@ namespace lrp {
 
 // The lane count the kernels' callers pad to (one AVX-512 vector of floats).
 constexpr int kAccumulateLanes = 16;
+// accumulate_terms' row blocks (row factors are read a whole block at a time).
+constexpr int kAccumulateRows = 4;
+// What cell_factors' strides are multiples of (one AVX2 vector): a cell's row factors, read one
+// row at a time, are padded to it rather than to kAccumulateLanes (a run of 17 to 24 rows to 24).
+constexpr int kFactorLanes = 8;
 
 // cos(2 pi p[i]) and sin(2 pi p[i]) for n values: reduction in cycles, then octant polynomials
 // (max error 1e-7 absolute, measured in tile_kernels_test.cpp).
@@ -19,8 +24,8 @@ void phasors(const float* p, float* cos_out, float* sin_out, int n);
 
 // The separable factors of a cell's terms (docs/engine.md): for term j < terms and c < stride,
 //   re + i im [j * stride + c] = amp[j] weight[c] e^{2 pi i (freq[j] offset[c] + phase[j])}
-// (amp or phase null: 1 or 0). `stride` must be a multiple of kAccumulateLanes; padding entries
-// of `weight` must be 0, which makes their factors 0.
+// (amp or phase null: 1 or 0). `stride` must be a multiple of kFactorLanes; padding entries of
+// `weight` must be 0, which makes their factors 0.
 void cell_factors(int terms, int stride, const float* amp, const float* freq, const float* phase,
                   const float* weight, const float* offset, float* re, float* im);
 
@@ -109,7 +114,9 @@ void structure_points(const StructureLanes& s, int n, float* out, float* out_x, 
 //   acc[r][c] += sum_j (ar[j][c] br[j][r] - ai[j][c] bi[j][r])
 // with a* laid out [j * cols + c] and b* laid out [j * bstride + r]. 2 FMAs per term and pixel.
 // `cols` must be a multiple of kAccumulateLanes; padded columns must hold a* = 0, and each
-// accumulator row must have room for them (they receive + 0).
+// accumulator row must have room for them (they receive + 0). The rows of b* are read in whole
+// blocks: rows up to `rows` rounded up to a multiple of kAccumulateRows must be readable (their
+// sums are dropped).
 void accumulate_terms(float* acc, int stride, int rows, int cols, int terms, const float* ar, const float* ai,
                       const float* br, const float* bi, int bstride);
 

@@ -65,6 +65,21 @@ void BM_CellFactors(benchmark::State& state) {
 }
 BENCHMARK(BM_CellFactors)->Args({16, 9})->Args({24, 9})->Args({32, 9});
 
+// A small cell evaluated directly: `terms` terms at n pixels (items: terms * n cosines).
+void BM_CellDirect(benchmark::State& state) {
+    const int n = int(state.range(0)), terms = int(state.range(1));
+    std::vector<float> amp(terms, 0.1f), f(terms), g(terms), ph(terms), ox(n), oy(n), out(n);
+    for (int j = 0; j < terms; ++j) f[j] = 0.03f * float(j) - 0.2f, g[j] = 0.1f - 0.02f * float(j), ph[j] = 0.11f * float(j);
+    for (int p = 0; p < n; ++p) ox[p] = float(p % 8) - 3.5f, oy[p] = float(p / 8) - 3.5f;
+    for (auto _ : state) {
+        lrp::cell_direct(terms, n, amp.data(), f.data(), g.data(), ph.data(), ox.data(), oy.data(), out.data());
+        benchmark::DoNotOptimize(out.data());
+    }
+    state.SetItemsProcessed(state.iterations() * int64_t(terms) * n);
+    state.SetLabel(lrp::isa_name(lrp::kernel_isa()));
+}
+BENCHMARK(BM_CellDirect)->Args({64, 4})->Args({64, 9});
+
 void BM_RenderTile(benchmark::State& state) {
     const lrp::Image im = lrp::test::filtered_noise(256, 3, 0.3, 0.08, lrp::test::oriented_bandpass);
     lrp::AnalysisOptions opt;

@@ -93,6 +93,8 @@ void per_cell_stratum(const Model& model, const Channel& ch, uint32_t channel, u
     const int32_t kx0 = s.gx.k.front(), kx1 = s.gx.k.back() + 1;
     const int32_t ky0 = s.gy.k.front(), ky1 = s.gy.k.back() + 1;
     s.amp.resize(st.count), s.fx.resize(st.count), s.fy.resize(st.count), s.ph.resize(st.count);
+    s.draw_table.resize(st.count), s.draw_jx.resize(st.count), s.draw_jy.resize(st.count);
+    s.draw_phase.resize(st.count);
     // Column runs once per stratum, not once per cell row.
     s.column_runs.resize(size_t(kx1 - kx0 + 1));
     for (int32_t cx = kx0; cx <= kx1; ++cx) cell_run(s.gx, cx, st.delta, s.column_runs[cx - kx0]);
@@ -103,19 +105,19 @@ void per_cell_stratum(const Model& model, const Channel& ch, uint32_t channel, u
         for (int32_t cx = kx0; cx <= kx1; ++cx) {
             const Run& rx = s.column_runs[cx - kx0];
             const uint32_t key = cell_key_from_base(base, cx, row);
-            // The cell's draws, under a footprint attenuated by their entries' K (M17), the
-            // negligible ones left out (the others keep their order).
+            // The cell's draws (hashed for all its cosines at once), under a footprint attenuated
+            // by their entries' K (M17), the negligible ones left out (the others keep their order).
+            cosine_draws(key, st.count, s.draw_table.data(), s.draw_jx.data(), s.draw_jy.data(), s.draw_phase.data());
             int n = 0;
             for (uint32_t j = 0; j < st.count; ++j) {
                 const uint32_t k = st.first + j;
-                const CosineDraw d = cosine_draw(key, j);
-                const size_t entry = size_t(k) * model.table_size + (shift < 32U ? d.table >> shift : 0U);
+                const size_t entry = size_t(k) * model.table_size + (shift < 32U ? s.draw_table[j] >> shift : 0U);
                 const float h = kt ? kt[entry] : 1.0f;
                 if (h == 0.0f) continue;
                 const float* f = &ch.frequency[entry * 2];
-                s.fx[n] = f[0] + (d.jitter_x - 0.5f) * bw;
-                s.fy[n] = f[1] + (d.jitter_y - 0.5f) * bw;
-                s.ph[n] = d.phase;
+                s.fx[n] = f[0] + (s.draw_jx[j] - 0.5f) * bw;
+                s.fy[n] = f[1] + (s.draw_jy[j] - 0.5f) * bw;
+                s.ph[n] = s.draw_phase[j];
                 s.amp[n] = kt ? ch.amplitude[k] * h : ch.amplitude[k];
                 ++n;
             }

@@ -62,6 +62,8 @@ struct TileScratch {
     // One cell's padded runs and factors (and their derivatives).
     std::vector<float> wx, sx_, ox, wy, sy_, oy, ar, ai, br, bi, axr, axi, byr, byi;
     std::vector<float> amp, fx, fy, ph;  // one cell's or block's terms
+    std::vector<uint32_t> draw_table;    // one cell's draws (cosine_draws)
+    std::vector<float> draw_jx, draw_jy, draw_phase;
     // stratum_row's padded column grid and row outputs.
     std::vector<int32_t> kx;
     std::vector<float> tx, wn, wf, dwn, dwf, row, row_x, row_y;

@@ -161,6 +161,14 @@ LRP_INLINE void cell_direct_body(int terms, int n, const float* amp, const float
     }
 }
 
+LRP_INLINE void cosine_draws_body(uint32_t key, uint32_t count, uint32_t* __restrict table, float* __restrict jx,
+                                  float* __restrict jy, float* __restrict phase) {
+    for (uint32_t j = 0; j < count; ++j) {
+        const uint32_t h1 = cosine_hash(key, j), h2 = hash_u32(h1);
+        table[j] = h1, jx[j] = hash_unit_low(h1), phase[j] = hash_unit_high(h2), jy[j] = hash_unit_low(h2);
+    }
+}
+
 // Table lookups lane by lane: one load per lane.
 struct LaneLoads {
     const StratumRow& s;
@@ -422,6 +430,8 @@ LRP_PATHS(cell_factors_path,
            const float* slope, const float* offset, float* re, float* im, float* dre, float* dim),
           if (slope) cell_factors_body<true>(terms, stride, amp, freq, phase, weight, slope, offset, re, im, dre, dim);
           else cell_factors_body<false>(terms, stride, amp, freq, phase, weight, slope, offset, re, im, dre, dim))
+LRP_PATHS(cosine_draws_path, (uint32_t key, uint32_t count, uint32_t* table, float* jx, float* jy, float* phase),
+          cosine_draws_body(key, count, table, jx, jy, phase))
 LRP_PATHS(cell_direct_path,
           (int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph, const float* ox,
            const float* oy, float* out, float* out_x, float* out_y),
@@ -468,6 +478,7 @@ LRP_ROW_PATHS(stratum_points_path, RowColumns, LaneRows)
 struct Kernels {
     decltype(&phasors_path_sse2) phasors;
     decltype(&cell_factors_path_sse2) cell_factors;
+    decltype(&cosine_draws_path_sse2) cosine_draws;
     decltype(&cell_direct_path_sse2) cell_direct;
     decltype(&accumulate_path_sse2) accumulate;
     decltype(&stratum_row_path_sse2) stratum_row;
@@ -475,7 +486,7 @@ struct Kernels {
     decltype(&structure_points_path_sse2) structure_points;
 };
 #define LRP_KERNELS(isa) \
-    {phasors_path_##isa, cell_factors_path_##isa, cell_direct_path_##isa, accumulate_path_##isa, stratum_row_path_##isa, \
+    {phasors_path_##isa, cell_factors_path_##isa, cosine_draws_path_##isa, cell_direct_path_##isa, accumulate_path_##isa, stratum_row_path_##isa, \
      stratum_points_path_##isa, structure_points_path_##isa}
 const Kernels kKernels[3] = {LRP_KERNELS(sse2), LRP_KERNELS(avx2), LRP_KERNELS(avx512)};
 
@@ -494,6 +505,10 @@ void cell_factors_slope(int terms, int stride, const float* amp, const float* fr
                         const float* weight, const float* slope, const float* offset, float* re, float* im,
                         float* dre, float* dim) {
     kernels().cell_factors(terms, stride, amp, freq, phase, weight, slope, offset, re, im, dre, dim);
+}
+
+void cosine_draws(uint32_t key, uint32_t count, uint32_t* table, float* jx, float* jy, float* phase) {
+    kernels().cosine_draws(key, count, table, jx, jy, phase);
 }
 
 void cell_direct(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph,

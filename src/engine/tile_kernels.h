@@ -47,6 +47,11 @@ void cell_direct(int terms, int n, const float* amp, const float* fx, const floa
 void cell_direct_gradient(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph,
                           const float* ox, const float* oy, float* out, float* out_x, float* out_y);
 
+// The draws of cosines j < count of the cell with key `key` (core/hash.h's cosine_draw(), equal to
+// it bit for bit), vectorised over the cosines: table[j] the draw that picks the table entry,
+// jx, jy the jitters, phase the phase.
+void cosine_draws(uint32_t key, uint32_t count, uint32_t* table, float* jx, float* jy, float* phase);
+
 // One stratum of eq. (1) per pixel, for cells about a pixel wide or smaller, where a cell covers
 // too few pixels for the per-cell factors to pay: each lane is a pixel, and draws its 2 x 2
 // cells' cosines itself (hash.h, the reference's order). Vectorised over pixels: no per-cell

@@ -12,6 +12,7 @@
 #include <lrp/engine.h>
 
 #include "core/constants.h"
+#include "core/hash.h"
 
 namespace lrp {
 namespace {
@@ -26,6 +27,26 @@ void for_each_isa(Body body) {
     }
     std::string err;
     set_kernel_isa(best_isa(), err);
+}
+
+// cosine_draws: core/hash.h's cosine_draw() bit for bit, for any key and count, on every path.
+TEST(TileKernels, DrawsEqualTheScalarDraw) {
+    std::mt19937 rng(5);
+    for_each_isa([&](Isa isa) {
+        for (uint32_t count : {1U, 7U, 9U, 50U, 64U}) {
+            const uint32_t key = uint32_t(rng());
+            std::vector<uint32_t> table(count);
+            std::vector<float> jx(count), jy(count), ph(count);
+            cosine_draws(key, count, table.data(), jx.data(), jy.data(), ph.data());
+            for (uint32_t j = 0; j < count; ++j) {
+                const CosineDraw d = cosine_draw(key, j);
+                ASSERT_EQ(d.table, table[j]) << isa_name(isa);
+                ASSERT_EQ(d.jitter_x, jx[j]) << isa_name(isa);
+                ASSERT_EQ(d.jitter_y, jy[j]) << isa_name(isa);
+                ASSERT_EQ(d.phase, ph[j]) << isa_name(isa);
+            }
+        }
+    });
 }
 
 TEST(TileKernels, PhasorsMatchLibm) {

@@ -12,6 +12,16 @@
 #define LRP_TARGET_AVX512 __attribute__((target("arch=x86-64-v4")))
 #define LRP_TARGET_AVX2 __attribute__((target("arch=x86-64-v3")))
 
+// The kernels' bodies are always inlined into each path's function.
+#define LRP_INLINE __attribute__((always_inline)) inline
+
+// Defines name##_avx512, name##_avx2 and name##_sse2, each running the body under its target
+// (in an anonymous namespace of the kernel's source file).
+#define LRP_PATHS(name, params, ...)                             \
+    LRP_TARGET_AVX512 void name##_avx512 params { __VA_ARGS__; } \
+    LRP_TARGET_AVX2 void name##_avx2 params { __VA_ARGS__; }     \
+    void name##_sse2 params { __VA_ARGS__; }
+
 namespace lrp {
 
 // The path renders use now, as an index (0 SSE2, 1 AVX2, 2 AVX-512), for the kernels' tables.

@@ -7,8 +7,6 @@
 #include "engine/isa.h"
 #include "eval/palette_math.h"
 
-#define LRP_INLINE __attribute__((always_inline)) inline
-
 namespace lrp {
 
 namespace {
@@ -71,11 +69,6 @@ LRP_INLINE void expected_body(const Palette& p, const CoordinateLookups& tables,
         for (int l = 0; l < m; ++l) r[c0 + l] = acc0[l], g[c0 + l] = acc1[l], b[c0 + l] = acc2[l];
     }
 }
-
-#define LRP_PATHS(name, params, ...)                             \
-    LRP_TARGET_AVX512 void name##_avx512 params { __VA_ARGS__; } \
-    LRP_TARGET_AVX2 void name##_avx2 params { __VA_ARGS__; }     \
-    void name##_sse2 params { __VA_ARGS__; }
 
 // One path per ISA and per coordinate rule (clamp, table): the rule is the model's, the same for
 // every pixel, so it is chosen once per row and the loops over lanes stay branch-free.

@@ -10,8 +10,6 @@
 #include "core/hash.h"
 #include "engine/isa.h"
 
-#define LRP_INLINE __attribute__((always_inline)) inline
-
 namespace lrp {
 
 namespace {
@@ -417,12 +415,6 @@ LRP_INLINE void accumulate_body(float* acc, float* acc_x, float* acc_y, int stri
 }
 
 // ---- One function per path and kernel
-
-// Defines name##_avx512, name##_avx2 and name##_sse2, each running the body under its target.
-#define LRP_PATHS(name, params, ...)                             \
-    LRP_TARGET_AVX512 void name##_avx512 params { __VA_ARGS__; } \
-    LRP_TARGET_AVX2 void name##_avx2 params { __VA_ARGS__; }     \
-    void name##_sse2 params { __VA_ARGS__; }
 
 LRP_PATHS(phasors_path, (const float* p, float* co, float* si, int n), phasors_body(p, co, si, n))
 LRP_PATHS(cell_factors_path,

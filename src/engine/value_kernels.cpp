@@ -3,8 +3,6 @@
 
 #include "engine/isa.h"
 
-#define LRP_INLINE __attribute__((always_inline)) inline
-
 namespace lrp {
 
 namespace {
@@ -27,11 +25,6 @@ LRP_INLINE void table_values_body(const ValueLookup& t, int n, const float* __re
         }
     }
 }
-
-#define LRP_PATHS(name, params, ...)                             \
-    LRP_TARGET_AVX512 void name##_avx512 params { __VA_ARGS__; } \
-    LRP_TARGET_AVX2 void name##_avx2 params { __VA_ARGS__; }     \
-    void name##_sse2 params { __VA_ARGS__; }
 
 LRP_PATHS(table_values_path, (const ValueLookup& t, int n, const float* z, float* out, float* slope),
           if (slope) table_values_body<true>(t, n, z, out, slope);

@@ -410,7 +410,10 @@ bool decode_model(const std::string& bytes, Model& model, std::string& error) {
     return true;
 }
 
-bool read_model(const std::string& path, Model& model, std::string& error) {
+bool read_model(const std::string& path, Model& model, std::string& error, ReadFault* fault) {
+    ReadFault unused;
+    ReadFault& at = fault ? *fault : unused;
+    at = ReadFault::File;
     std::error_code ec;
     if (!std::filesystem::exists(path, ec))
         return error = path + ": model file does not exist", false;
@@ -421,15 +424,19 @@ bool read_model(const std::string& path, Model& model, std::string& error) {
     in.seekg(0, std::ios::end);
     std::streamoff size = in.tellg();
     if (size < 0) return error = path + ": cannot read model file (not a regular file?)", false;
-    if (size_t(size) > kMaxFileBytes)
+    if (size_t(size) > kMaxFileBytes) {
+        at = ReadFault::Contents;
         return error = path + ": file of " + std::to_string(size) +
                        " bytes is too large to be a model",
                false;
+    }
     in.seekg(0);
     std::string bytes(size_t(size), '\0');
     if (!in.read(bytes.data(), size)) return error = path + ": read error", false;
     std::string why;
+    at = ReadFault::Contents;
     if (!decode_model(bytes, model, why)) return error = path + ": " + why, false;
+    at = ReadFault::None;
     return true;
 }
 

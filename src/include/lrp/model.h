@@ -163,9 +163,15 @@ bool decode_model(const std::string& bytes, Model& model, std::string& error);
 // version stores). Two models with the same identity render the same texture.
 std::string model_identity(const Model& model);
 
-// File wrappers: errors are "PATH: what is wrong". read_model reads regular files only;
-// write_model writes then renames, so PATH holds the old file or the whole new one.
-bool read_model(const std::string& path, Model& model, std::string& error);
+// Which side of a failed read was at fault: the file (missing, not a regular file, unreadable)
+// or what it holds (too large to be a model, not a valid model). A host that maps errors to
+// kinds (the Python binding: OSError, ValueError) asks for it; the message says the same.
+enum class ReadFault { None, File, Contents };
+
+// File wrappers: errors are "PATH: what is wrong". read_model reads regular files only, and sets
+// `fault` (if given) on failure; write_model writes then renames, so PATH holds the old file or
+// the whole new one.
+bool read_model(const std::string& path, Model& model, std::string& error, ReadFault* fault = nullptr);
 bool write_model(const std::string& path, const Model& model, std::string& error);
 
 }  // namespace lrp

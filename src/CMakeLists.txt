@@ -12,8 +12,8 @@ function(lrp_layer name)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 endfunction()
 
-# core: the model and its file, hashing, the window, FFTs, atomic files.
-lrp_layer(lrp_core core/atomic_file.cpp core/fft.cpp core/model.cpp core/model_file.cpp core/text.cpp
+# core: the model, its file and its figures (info), hashing, the window, FFTs, atomic files.
+lrp_layer(lrp_core core/atomic_file.cpp core/fft.cpp core/model.cpp core/model_file.cpp core/model_info.cpp core/text.cpp
           core/window.cpp)
 target_link_libraries(lrp_core PRIVATE PkgConfig::KISSFFT nlohmann_json::nlohmann_json ZLIB::ZLIB)
 

@@ -1,0 +1,195 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "core/model_info.h"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "core/text.h"
+
+namespace lrp {
+
+namespace {
+
+using nlohmann::json;
+
+json nullable(const std::string& s) { return s.empty() ? json(nullptr) : json(s); }
+
+// Every figure derived here, once; the text below only formats them (a percentage is 100 times
+// the stored fraction, as the CLI always printed it).
+json model_info(const Model& m, const std::string& file, uint64_t bytes) {
+    json j;
+    j["file"] = nullable(file);
+    j["format_version"] = Model::kFormatVersion;
+    j["kb"] = double(bytes) / 1024.0;
+    j["source"] = nullable(m.source);
+    j["input_width"] = m.input_width;
+    j["input_height"] = m.input_height;
+    j["cosines"] = m.cosines;
+    j["strata_asked"] = m.strata_asked;
+    j["welch_block"] = m.welch_block;
+    j["table_size"] = m.table_size;
+    j["delta_scale"] = double(m.delta_scale);
+    j["seed"] = m.seed;
+    j["palette"] = nullptr;
+    if (m.palette.present()) {
+        const Palette& p = m.palette;
+        json colours = json::array();
+        for (size_t k = 0; k < p.size(); ++k)
+            colours.push_back({{"k", k},
+                               {"colour", {p.colour[3 * k], p.colour[3 * k + 1], p.colour[3 * k + 2]}},
+                               {"variation", {p.variation[3 * k], p.variation[3 * k + 1], p.variation[3 * k + 2]}},
+                               {"share", p.share[k]},
+                               {"v_min", p.v_min[k]},
+                               {"v_max", p.v_max[k]},
+                               {"index_value", p.index_value[k]}});
+        j["palette"] = {{"colours", colours},
+                        {"thresholds", p.threshold},
+                        {"coordinate_knots", p.coordinate.empty() ? json(nullptr) : json(p.coordinate.front().y.size())}};
+    }
+    json channels = json::array();
+    for (const Channel& ch : m.channels) {
+        json c = {{"name", ch.name},
+                  {"mean", ch.mean},
+                  {"variance", ch.variance},
+                  {"std", std::sqrt(double(ch.variance))},
+                  {"cosines", ch.amplitude.size()},
+                  {"histogram", nullptr},
+                  {"structure", nullptr}};
+        if (ch.histogram.present())
+            c["histogram"] = {{"knots", ch.histogram.y.size()}, {"z_lo", ch.histogram.z_lo},
+                              {"z_hi", ch.histogram.z_hi},      {"y_lo", ch.histogram.y.front()},
+                              {"y_hi", ch.histogram.y.back()}};
+        const Structure& st = ch.structure;
+        if (st.present())
+            c["structure"] = {{"proportion", st.proportion},
+                              {"region_fraction", st.region_fraction},
+                              {"energy", st.energy},
+                              {"share_percent", 100.0 * double(st.energy) / double(ch.variance)},
+                              {"blocks_x", st.blocks_x},
+                              {"blocks_y", st.blocks_y},
+                              {"block_width", double(m.input_width) / st.blocks_x},
+                              {"block_height", double(m.input_height) / st.blocks_y},
+                              {"halvings", st.halvings},
+                              {"cosines", st.cosines},
+                              {"terms", st.block_count() * st.cosines},
+                              {"kb", double(st.terms.size()) * 4.0 / 1024.0},
+                              {"relative_error", st.relative_error}};
+        json strata = json::array();
+        for (const Stratum& s : ch.strata)
+            strata.push_back({{"delta", s.delta},
+                              {"count", s.count},
+                              {"bins", s.bins},
+                              {"effective_bins", s.effective_bins},
+                              {"energy", s.energy},
+                              {"share_percent", 100.0 * double(s.energy) / double(ch.variance)}});
+        c["strata"] = strata;
+        channels.push_back(c);
+    }
+    j["channels"] = channels;
+    j["turbulence"] = nullptr;
+    if (!m.turbulence.strata.empty())
+        j["turbulence"] = {{"strata", m.turbulence.strata.size()}, {"cosines", m.turbulence.amplitude.size()}};
+    return j;
+}
+
+// printf into a string.
+__attribute__((format(printf, 2, 3))) void put(std::string& out, const char* format, ...) {
+    char line[512];
+    va_list args;
+    va_start(args, format);
+    const int n = std::vsnprintf(line, sizeof line, format, args);
+    va_end(args);
+    if (n < 0) return;
+    if (size_t(n) < sizeof line) {
+        out.append(line, size_t(n));
+        return;
+    }
+    std::string big(size_t(n) + 1, '\0');
+    va_start(args, format);
+    std::vsnprintf(big.data(), big.size(), format, args);
+    va_end(args);
+    out.append(big.data(), size_t(n));
+}
+
+double num(const json& j) { return j.get<double>(); }
+unsigned whole(const json& j) { return j.get<unsigned>(); }
+size_t count(const json& j) { return j.get<size_t>(); }
+
+}  // namespace
+
+std::string model_info_json(const Model& model, const std::string& file, uint64_t bytes) {
+    return model_info(model, file, bytes).dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string model_info_text(const Model& model, const std::string& file, uint64_t bytes) {
+    const json j = model_info(model, file, bytes);
+    std::string out;
+    const std::string source = j["source"].is_null() ? "-" : printable(j["source"].get<std::string>());
+    put(out, "%s: lrpnoise model, format version %u, %.1f KB\n", printable(file).c_str(), whole(j["format_version"]),
+        num(j["kb"]));
+    put(out, "  input          %s, %u x %u px\n", source.c_str(), whole(j["input_width"]), whole(j["input_height"]));
+    put(out, "  cosines J      %u asked, strata L %u asked\n", whole(j["cosines"]), whole(j["strata_asked"]));
+    put(out, "  Welch blocks   %u x %u (bins 1/%u cycle/px)\n", whole(j["welch_block"]), whole(j["welch_block"]),
+        whole(j["welch_block"]));
+    put(out, "  table          %u frequencies per sub-stratum, delta scale %g\n", whole(j["table_size"]),
+        num(j["delta_scale"]));
+    put(out, "  default seed   %u\n", whole(j["seed"]));
+    if (!j["palette"].is_null()) {
+        const json& p = j["palette"];
+        put(out, "  palette        %zu colours (scene-linear RGB, by luminance)\n", p["colours"].size());
+        put(out, "    %-3s %-26s %-26s %7s %15s %9s\n", "k", "D_k", "V_k", "share", "v range", "I(k)");
+        for (const json& c : p["colours"])
+            put(out, "    %-3zu %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %6.1f%% %7.2f %7.2f %9.3f\n", count(c["k"]),
+                num(c["colour"][0]), num(c["colour"][1]), num(c["colour"][2]), num(c["variation"][0]),
+                num(c["variation"][1]), num(c["variation"][2]), 100.0 * num(c["share"]), num(c["v_min"]),
+                num(c["v_max"]), num(c["index_value"]));
+        std::string t;
+        for (const json& x : p["thresholds"]) t += (t.empty() ? "" : ", ") + std::to_string(num(x));
+        put(out, "    index thresholds: %s\n", t.empty() ? "-" : t.c_str());
+        if (p["coordinate_knots"].is_null())
+            put(out, "    coordinate: clamped to [v_min, v_max] (no value tables)\n");
+        else
+            put(out, "    coordinate: one value table per colour (eq. M22), %zu knots each\n",
+                count(p["coordinate_knots"]));
+    }
+    for (const json& ch : j["channels"]) {
+        put(out, "  channel %s: mean %.6g, variance %.6g (std %.6g), %zu strata, %zu cosines\n",
+            ch["name"].get<std::string>().c_str(), num(ch["mean"]), num(ch["variance"]), num(ch["std"]),
+            ch["strata"].size(), count(ch["cosines"]));
+        if (!ch["histogram"].is_null()) {
+            const json& h = ch["histogram"];
+            put(out,
+                "    values: Gaussianised; value table of %zu knots on z in [%.3f, %.3f] back to "
+                "[%.6g, %.6g] (eq. M22)\n",
+                count(h["knots"]), num(h["z_lo"]), num(h["z_hi"]), num(h["y_lo"]), num(h["y_hi"]));
+        }
+        if (!ch["structure"].is_null()) {
+            const json& st = ch["structure"];
+            put(out, "    structure: r = %.1f%%, |R| = %.3f%% of the spectrum, energy %.6g (%.1f%%)\n",
+                100.0 * num(st["proportion"]), 100.0 * num(st["region_fraction"]), num(st["energy"]),
+                num(st["share_percent"]));
+            put(out,
+                "    structure blocks: %u x %u of %.1f x %.1f px after %u halvings, J_R = %u, %zu amplitudes "
+                "and phases, %.1f KB, relative RMS error %.4f\n",
+                whole(st["blocks_x"]), whole(st["blocks_y"]), num(st["block_width"]), num(st["block_height"]),
+                whole(st["halvings"]), whole(st["cosines"]), count(st["terms"]), num(st["kb"]),
+                num(st["relative_error"]));
+        } else {
+            put(out, "    structure: none (r = 0)\n");
+        }
+        put(out, "    %-8s %10s %6s %10s %10s %12s %8s\n", "stratum", "Delta(px)", "J_S", "bins", "eff.bins",
+            "energy", "share");
+        size_t s = 0;
+        for (const json& st : ch["strata"])
+            put(out, "    %-8zu %10.3f %6u %10u %10.1f %12.6g %7.1f%%\n", s++, num(st["delta"]), whole(st["count"]),
+                whole(st["bins"]), num(st["effective_bins"]), num(st["energy"]), num(st["share_percent"]));
+    }
+    if (!j["turbulence"].is_null())
+        put(out, "  turbulence n_T: %zu strata, %zu cosines, unit variance\n", count(j["turbulence"]["strata"]),
+            count(j["turbulence"]["cosines"]));
+    return out;
+}
+
+}  // namespace lrp

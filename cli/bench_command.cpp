@@ -17,7 +17,7 @@
 #include "commands.h"
 #include "engine/isa.h"
 #include "gpu_run.h"
-#include "io/view_spec.h"
+#include "io/render_options.h"
 
 namespace lrp::cli {
 
@@ -95,11 +95,10 @@ int run_bench(const BenchArgs& a) {
         return report_error("--size \"" + a.size + "\" is not WxH with sides in 1..16384");
     ViewRequest request;
     request.width = w, request.height = h;
-    if (!parse_layer(a.layer, request.layer))
-        return report_error("--layer \"" + a.layer + "\" is not one of noise, structure, structure+shift, all");
-    if (!parse_filter(a.filter, request.filter)) return report_error("--filter \"" + a.filter + "\" is not box or none");
-    Model model;
     std::string error;
+    if (!layer_option(a.layer, request.layer, error) || !filter_option(a.filter, request.filter, error))
+        return report_error(error);
+    Model model;
     if (!read_model(a.model, model, error)) return report_error(error);
     View view = make_view(model, request);
     view.aovs.gradient = a.gradient;

@@ -8,6 +8,7 @@
 #include <lrp/analysis.h>
 
 #include "io/image_input.h"
+#include "io/render_options.h"
 
 #include <string>
 #include <vector>
@@ -26,15 +27,8 @@ void add_analyze(CLI::App& app, AnalyzeArgs& args);
 int run_analyze(const AnalyzeArgs& args);
 
 struct RenderArgs {
-    std::string model, output, size, origin = "0,0";
-    double scale = 1.0;
-    long long seed = -1;  // -1: the model's default seed
-    int threads = 0;      // 0: all cores
-    std::string layer = "all";
-    double turbulence = 0;
-    std::string filter = "box";
-    std::vector<std::string> aovs;
-    double bump_scale = 1.0;
+    std::string model, output;
+    RenderOptions options;  // the view's options bind to its fields; its defaults are the CLI's
     std::string out_colorspace, preview;
     std::string engine = "fast";
     int gpu_device = -1;  // --gpu-device N; -1: the first usable (hardware first)

@@ -37,86 +37,17 @@ static_assert(kBlockWidth % kTile == 0, "blocks hold whole EXR tiles");
 // for looking at, and limited to this width (a 65536 x 256 band of RGB floats is 192 MiB).
 constexpr long long kMaxPreviewWidth = 65536;
 
-// The options as a view, checked: false with the one-line message naming the option.
-bool view_request(const RenderArgs& a, ViewRequest& r, std::string& error) {
+// The options as a view, checked (the output's extension first, the preview's width last):
+// false with the one-line message naming the option.
+bool render_request(const RenderArgs& a, ViewRequest& r, AovRequest& aov, std::string& error) {
     std::string ext = a.output.size() >= 4 ? a.output.substr(a.output.size() - 4) : "";
     for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
     if (ext != ".exr") return error = a.output + ": the output must be an .exr file", false;
-    if (!parse_size(a.size, r.width, r.height)) return error = "--size \"" + a.size + "\" is not WxH", false;
-    if (r.width < 1 || r.height < 1) return error = "--size " + a.size + " has a zero side", false;
-    if (!valid_side(r.width) || !valid_side(r.height))
-        return error = "--size " + a.size + " is too large (each side at most " + std::to_string(kMaxSide) + ")", false;
-    if (!parse_pair(a.origin, r.origin_x, r.origin_y))
-        return error = "--origin \"" + a.origin + "\" is not X,Y (two finite numbers)", false;
-    if (!valid_scale(a.scale) || !std::isfinite(a.scale)) return error = "--scale must be a finite number > 0", false;
-    r.scale = a.scale;
-    if (!within_reach(r)) return error = "--origin/--scale reach texture coordinates beyond 1e9", false;
-    if (!parse_layer(a.layer, r.layer))
-        return error = "--layer \"" + a.layer + "\" is not one of noise, structure, structure+shift, all", false;
-    if (!std::isfinite(a.turbulence) || !valid_turbulence(a.turbulence))
-        return error = "--turbulence must be a finite number in 0..1e6", false;
-    r.turbulence = a.turbulence;
-    if (!parse_filter(a.filter, r.filter)) return error = "--filter \"" + a.filter + "\" is not box or none", false;
-    r.seed = a.seed;
+    if (!view_request(a.options, r, error)) return false;
     if (!a.preview.empty() && r.width > kMaxPreviewWidth)
         return error = "--preview is limited to images at most " + std::to_string(kMaxPreviewWidth) + " pixels wide",
                false;
-    return true;
-}
-
-// The extra planes asked for with --aov.
-struct AovRequest {
-    bool height = false, gradient = false, normal = false;
-    double bump_scale = 1;
-};
-
-bool aov_request(const RenderArgs& a, AovRequest& aov, std::string& error) {
-    for (const std::string& name : a.aovs) {
-        if (name == "height") aov.height = true;
-        else if (name == "gradient") aov.gradient = true;
-        else if (name == "normal") aov.normal = true;
-        else return error = "--aov \"" + name + "\" is not one of height, gradient, normal", false;
-    }
-    if (!std::isfinite(a.bump_scale) || !(a.bump_scale > 0) || a.bump_scale > 1e6)
-        return error = "--bump-scale must be a finite number in (0, 1e6]", false;
-    aov.bump_scale = a.bump_scale;
-    return true;
-}
-
-// The EXR's channels: the model's, then the AOVs asked for. False when an AOV's name is also one
-// of the model's channels (a grey model's channel may be called "height").
-bool channel_names(const Model& model, const AovRequest& aov, std::vector<std::string>& names, std::string& error) {
-    names = model.output_names();
-    const size_t colours = names.size();
-    if (aov.height) names.push_back("height");
-    if (aov.gradient) names.insert(names.end(), {"gradient.X", "gradient.Y"});
-    if (aov.normal) names.insert(names.end(), {"N.X", "N.Y", "N.Z"});
-    for (size_t i = colours; i < names.size(); ++i)
-        for (size_t c = 0; c < colours; ++c)
-            if (names[c] == names[i])
-                return error = "--aov: the model has a channel named \"" + names[c] + "\" already", false;
-    return true;
-}
-
-// One band of the engine's output (colours, height?, gradient?) into the EXR's channels, the
-// normal derived from the gradient (OpenGL tangent space, +Y up the image; the texture's y runs
-// down the rows): N = normalize(-S dh/dx, S dh/dy, 1).
-void compose(const Model& model, const View& view, const AovRequest& aov, const std::vector<float>& in, size_t count,
-             int out_channels, std::vector<float>& out) {
-    const int in_channels = int(view_channels(model, view)), colours = int(model.output_channels());
-    const int gradient_at = colours + (view.aovs.height ? 1 : 0);
-    out.resize(count * size_t(out_channels));
-    for (size_t i = 0; i < count; ++i) {
-        const float* p = &in[i * in_channels];
-        float* o = &out[i * out_channels];
-        for (int c = 0; c < gradient_at; ++c) *o++ = p[c];
-        if (aov.gradient) *o++ = p[gradient_at], *o++ = p[gradient_at + 1];
-        if (aov.normal) {
-            const double nx = -aov.bump_scale * p[gradient_at], ny = aov.bump_scale * p[gradient_at + 1];
-            const double inv = 1.0 / std::sqrt(nx * nx + ny * ny + 1.0);
-            *o++ = float(nx * inv), *o++ = float(ny * inv), *o++ = float(inv);
-        }
-    }
+    return aov_request(a.options, aov, error);
 }
 
 }  // namespace
@@ -125,27 +56,27 @@ void add_render(CLI::App& app, RenderArgs& a) {
     CLI::App* c = app.add_subcommand("render", "Render a model to a tiled float EXR");
     c->add_option("model", a.model, "Model file (.lrp)")->required();
     c->add_option("-o,--output", a.output, "EXR file to write")->required();
-    c->add_option("--size", a.size, "Image size WxH in pixels (each side 1..1048576)")->required();
-    c->add_option("--origin", a.origin, "Texture position X,Y of the image's top-left corner (texture units)")
+    c->add_option("--size", a.options.size, "Image size WxH in pixels (each side 1..1048576)")->required();
+    c->add_option("--origin", a.options.origin, "Texture position X,Y of the image's top-left corner (texture units)")
         ->capture_default_str();
-    c->add_option("--scale", a.scale, "Texture units per pixel (> 0)")->check(finite_number())->capture_default_str();
-    c->add_option("--filter", a.filter,
+    c->add_option("--scale", a.options.scale, "Texture units per pixel (> 0)")->check(finite_number())->capture_default_str();
+    c->add_option("--filter", a.options.filter,
                   "box: each pixel shows the texture filtered over its footprint (anti-aliased when "
                   "--scale > 1); none: point samples")
         ->capture_default_str();
-    c->add_option("--seed", a.seed, "Seed (0..4294967295; default: the model's)")->check(decimal_integer())->check(CLI::Range(0LL, kMaxSeed));
-    c->add_option("--layer", a.layer, "noise | structure | structure+shift | all (supplement fig. 1)")
+    c->add_option("--seed", a.options.seed, "Seed (0..4294967295; default: the model's)")->check(decimal_integer())->check(CLI::Range(0LL, kMaxSeed));
+    c->add_option("--layer", a.options.layer, "noise | structure | structure+shift | all (supplement fig. 1)")
         ->capture_default_str();
-    c->add_option("--turbulence", a.turbulence,
+    c->add_option("--turbulence", a.options.turbulence,
                   "Turbulence sigma in texture units (0: off): structure read at x + sigma n_T(x)")
         ->check(finite_number())
         ->capture_default_str();
-    c->add_option("--aov", a.aovs,
+    c->add_option("--aov", a.options.aovs,
                   "Extra channels, comma-separated: height (the value, or a colour model's palette "
                   "index), gradient (gradient.X, gradient.Y: its derivatives per texture unit), normal "
                   "(N.X, N.Y, N.Z: tangent-space normal, OpenGL convention)")
         ->delimiter(',');
-    c->add_option("--bump-scale", a.bump_scale, "Height units per texture unit for --aov normal")
+    c->add_option("--bump-scale", a.options.bump_scale, "Height units per texture unit for --aov normal")
         ->check(finite_number())
         ->capture_default_str();
     c->add_option("--out-colorspace", a.out_colorspace,
@@ -159,7 +90,7 @@ void add_render(CLI::App& app, RenderArgs& a) {
     c->add_option("--gpu-device", a.gpu_device, "EGL device of --engine gpu (lrpnoise info --gpu lists them)")
         ->check(decimal_integer())
         ->check(CLI::Range(0, 1024));
-    c->add_option("--threads", a.threads, "Worker threads (0: all cores)")->check(decimal_integer())->check(CLI::Range(0, 1024))->capture_default_str();
+    c->add_option("--threads", a.options.threads, "Worker threads (0: all cores)")->check(decimal_integer())->check(CLI::Range(0, 1024))->capture_default_str();
 }
 
 namespace {
@@ -201,7 +132,7 @@ bool render_bands(const Model& model, const View& view, const AovRequest& aov, c
                   long long h, int channels, Outputs& out, const std::atomic<bool>* cancel, GpuRun* gpu,
                   std::string& error) {
     const int colours = int(model.output_channels());
-    const int threads = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
+    const int threads = a.options.threads > 0 ? a.options.threads : tbb::info::default_concurrency();
     const int block_width = int(std::min<long long>(kBlockWidth, w));
     Progress progress(uint64_t(w) * uint64_t(h));
     tbb::task_arena arena(threads);
@@ -229,7 +160,8 @@ bool render_bands(const Model& model, const View& view, const AovRequest& aov, c
                 return false;
             }
             const size_t count = size_t(cols) * size_t(rows);
-            compose(model, view, aov, block, count, channels, composed);
+            composed.resize(count * size_t(channels));
+            compose(model, view, aov, block.data(), count, channels, composed.data());
             if (out.with_preview)
                 for (size_t i = 0; i < count; ++i)
                     for (int c = 0; c < colours; ++c)
@@ -261,7 +193,7 @@ int run_render(const RenderArgs& a) {
     // Neither output may destroy the model, nor be the other output; checked first, so that a
     // folder given as the output is named as such.
     if (!check_output_path(a.output, {a.model}, error)) return report_error(error);
-    if (!view_request(a, request, error) || !aov_request(a, aov, error)) return report_error(error);
+    if (!render_request(a, request, aov, error)) return report_error(error);
     ColourSpaces spaces;
     if (!spaces.load(error)) return report_error(error);
     Outputs out;
@@ -276,9 +208,7 @@ int run_render(const RenderArgs& a) {
 
     Model model;
     if (!read_model(a.model, model, error)) return report_error(error);
-    View view = make_view(model, request);
-    view.aovs.height = aov.height;
-    view.aovs.gradient = aov.gradient || aov.normal;
+    const View view = make_render_view(model, request, aov);
     std::vector<std::string> names;
     if (!channel_names(model, aov, names, error)) return report_error(error);
     const int w = int(request.width), h = int(request.height);

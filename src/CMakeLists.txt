@@ -49,7 +49,7 @@ install(DIRECTORY include/lrp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # io: image input and output, colourspaces, the view shared by the CLI and the plugin.
 if(LRP_WITH_OIIO)
-  lrp_layer(lrp_io io/colour_spaces.cpp io/image_input.cpp io/image_output.cpp io/rest_arguments.cpp
+  lrp_layer(lrp_io io/colour_spaces.cpp io/image_input.cpp io/image_output.cpp io/render_options.cpp io/rest_arguments.cpp
             io/view_spec.cpp io/view_text.cpp)
   target_link_libraries(lrp_io PUBLIC lrp_eval PkgConfig::OIIO)
   target_compile_definitions(lrp_io PRIVATE LRP_SOURCE_OCIO_CONFIG="${PROJECT_SOURCE_DIR}/data/ocio/config.ocio")

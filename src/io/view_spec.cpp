@@ -12,11 +12,16 @@ bool within_reach(const ViewRequest& r) {
     return reach <= kMaxTextureCoordinate;
 }
 
-std::vector<View> make_views(const Model& model, const ViewRequest& r, const std::vector<PixelScale>& scales) {
+EvalParams view_params(const Model& model, const ViewRequest& r) {
     EvalParams params;
     params.seed = r.seed >= 0 ? uint32_t(r.seed) : model.seed;
     params.layer = r.layer;
     params.turbulence = float(r.turbulence + 0.0);  // -0 is 0
+    return params;
+}
+
+std::vector<View> make_views(const Model& model, const ViewRequest& r, const std::vector<PixelScale>& scales) {
+    const EvalParams params = view_params(model, r);
     std::vector<View> views(scales.size());
     std::vector<Footprint> footprints;
     for (size_t l = 0; l < scales.size(); ++l) {

@@ -38,7 +38,11 @@ inline bool valid_turbulence(double sigma) { return sigma >= 0 && sigma <= kMaxT
 // The view's texture coordinates stay within kMaxTextureCoordinate.
 bool within_reach(const ViewRequest& request);
 
-// The evaluator's view of `request` for `model`: the seed resolved, the filter's footprint
+// What `request` asks the evaluator for, the footprint aside: its seed (or the model's), layer
+// and turbulence.
+EvalParams view_params(const Model& model, const ViewRequest& request);
+
+// The evaluator's view of `request` for `model`: view_params(), the filter's footprint
 // (eq. M20) prepared.
 View make_view(const Model& model, const ViewRequest& request);
 

@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "report.h"
+#include "analysis/example_file.h"
 #include "core/atomic_file.h"
 #include "core/text.h"
 #include "io/colour_spaces.h"
@@ -72,10 +73,7 @@ void add_analyze(CLI::App& app, AnalyzeArgs& a) {
 int run_analyze(const AnalyzeArgs& a) {
     ColourSpaces spaces;
     std::string colorspace, error;
-    if (!spaces.load(error)) return report_error(error);
-    if (!a.in_colorspace.empty() && !spaces.has(a.in_colorspace))
-        return report_error("--in-colorspace \"" + a.in_colorspace + "\" is not in the OCIO config " +
-                            spaces.config_path());
+    if (!load_input_spaces(spaces, a.in_colorspace, error)) return report_error(error);
     // Before the (possibly long) analysis: the model must not replace the example, nor anything
     // that is not a regular file.
     if (!check_output_path(a.output, {a.input}, error)) return report_error(error);
@@ -91,10 +89,9 @@ int run_analyze(const AnalyzeArgs& a) {
     if (!read_example(a.input, image, colorspace, error, ro)) return report_error(error);
     AnalysisOptions opt = a.options;
     opt.histogram = a.histogram == "on";
-    opt.source = std::filesystem::path(a.input).filename().string();
     Model model;
     std::string note, budget;
-    if (!analyze(image, opt, model, error, &note, &budget)) return report_error(a.input + ": " + error);
+    if (!analyze_example_file(image, a.input, opt, model, error, &note, &budget)) return report_error(error);
     if (!note.empty()) std::fprintf(stderr, "lrpnoise: note: %s: %s\n", printable(a.input).c_str(), note.c_str());
     if (!write_model(a.output, model, error)) return report_error(error);
     if (!a.report.empty() && !write_report(a.report, image, model, spaces, error))

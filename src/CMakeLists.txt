@@ -24,7 +24,7 @@ lrp_layer(lrp_eval eval/evaluate.cpp eval/palette_eval.cpp eval/prefilter.cpp ev
 target_link_libraries(lrp_eval PUBLIC lrp_core PRIVATE TBB::tbb)
 
 # analysis: example -> model.
-lrp_layer(lrp_analysis analysis/analysis.cpp analysis/histogram_fit.cpp analysis/palette_fit.cpp analysis/random_phase_fit.cpp
+lrp_layer(lrp_analysis analysis/analysis.cpp analysis/example_file.cpp analysis/histogram_fit.cpp analysis/palette_fit.cpp analysis/random_phase_fit.cpp
           analysis/spectral_distance.cpp analysis/strata.cpp analysis/structure_fit.cpp analysis/welch.cpp)
 target_link_libraries(lrp_analysis PUBLIC lrp_eval PRIVATE TBB::tbb)
 

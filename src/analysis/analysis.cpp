@@ -72,20 +72,7 @@ bool check_input(const Image& image, const AnalysisOptions& opt, std::string& er
                                std::to_string(kMinInputSide));
     if (image.channels < 1 || image.pixels.size() != size_t(image.width) * image.height * size_t(image.channels))
         return fail(error, "image buffer does not match its size");
-    if (opt.cosines < 1 || opt.cosines > kMaxCosines)
-        return fail(error, "cosines (J) must be in 1.." + std::to_string(kMaxCosines));
-    if (opt.strata < 1 || opt.strata > kMaxStrata)
-        return fail(error, "strata (L) must be in 1.." + std::to_string(kMaxStrata));
-    if (opt.table_size < 1 || opt.table_size > 1024 || (opt.table_size & (opt.table_size - 1)))
-        return fail(error, "table size must be a power of two in 1..1024");
-    if (!(opt.delta_scale >= 0.01f && opt.delta_scale <= 100.0f))
-        return fail(error, "delta scale must be in 0.01..100");
-    if (!(opt.structure >= 0.0 && opt.structure <= 1.0))
-        return fail(error, "structure proportion r must be in [0, 1]");
-    if (!(opt.max_kb > 0.0 && opt.max_kb <= kMaxBudgetKb))
-        return fail(error, "size budget (max KB) must be in (0, 1e6]");
-    if (opt.colors < 1 || opt.colors > kMaxColors)
-        return fail(error, "colours (K) must be in 1.." + std::to_string(kMaxColors));
+    if (!check_analysis_options(opt, error)) return false;
     for (size_t i = 0; i < image.pixels.size(); ++i)
         if (!std::isfinite(image.pixels[i]))
             return fail(error, "pixel (" + std::to_string((i / image.channels) % image.width) + ", " +
@@ -227,6 +214,24 @@ Channel fit_turbulence(const std::vector<float>& y0, int w, int h, int n, double
 }
 
 }  // namespace
+
+bool check_analysis_options(const AnalysisOptions& opt, std::string& error) {
+    if (opt.cosines < 1 || opt.cosines > kMaxCosines)
+        return fail(error, "cosines (J) must be in 1.." + std::to_string(kMaxCosines));
+    if (opt.strata < 1 || opt.strata > kMaxStrata)
+        return fail(error, "strata (L) must be in 1.." + std::to_string(kMaxStrata));
+    if (opt.table_size < 1 || opt.table_size > 1024 || (opt.table_size & (opt.table_size - 1)))
+        return fail(error, "table size must be a power of two in 1..1024");
+    if (!(opt.delta_scale >= 0.01f && opt.delta_scale <= 100.0f))
+        return fail(error, "delta scale must be in 0.01..100");
+    if (!(opt.structure >= 0.0 && opt.structure <= 1.0))
+        return fail(error, "structure proportion r must be in [0, 1]");
+    if (!(opt.max_kb > 0.0 && opt.max_kb <= kMaxBudgetKb))
+        return fail(error, "size budget (max KB) must be in (0, 1e6]");
+    if (opt.colors < 1 || opt.colors > kMaxColors)
+        return fail(error, "colours (K) must be in 1.." + std::to_string(kMaxColors));
+    return true;
+}
 
 bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::string& error,
              std::string* note_out, std::string* budget_out) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include <lrp/image.h>
+#include <lrp/model.h>
 
 namespace lrp {
 
@@ -23,6 +24,12 @@ struct ReadOptions {
     std::string in_colorspace;             // empty: from the file (see read_example)
     uint64_t max_pixels = kDefaultMaxExamplePixels;
 };
+
+// Loads the colourspaces an analysis reads with, and checks that `in_colorspace` (if not empty)
+// is one of them: false with the one-line message (naming --in-colorspace for the second), and
+// `fault` (if given) File for the config's file, Contents for the name.
+bool load_input_spaces(ColourSpaces& spaces, const std::string& in_colorspace, std::string& error,
+                       ReadFault* fault = nullptr);
 
 // What the file's header says, as the conversion needs it.
 struct ExampleLayout {
@@ -46,7 +53,26 @@ bool example_channels(const ExampleLayout& layout, uint64_t max_pixels, int& cha
 // reading (libpng does) is captured into the error instead: the caller's stderr stays quiet.
 // That capture redirects the process's descriptor 2 while the file is read, so read_example is
 // for command-line programs (the plugin never calls it).
+// `fault` (if given) says on failure whether the file was at fault (missing, unreadable, not an
+// image) or what it holds (its size, its colourspace).
 bool read_example(const std::string& path, Image& image, std::string& colorspace,
-                  std::string& error, const ReadOptions& options = {});
+                  std::string& error, const ReadOptions& options = {}, ReadFault* fault = nullptr);
+
+// A host's pixels (the Python binding's numpy arrays): `width` x `height` pixels of `nchannels`
+// values of `type`, `xstride` and `ystride` bytes apart, each pixel's values contiguous.
+enum class PixelType { UInt8, UInt16, Half, Float, Double };
+struct PixelBuffer {
+    const void* data = nullptr;
+    PixelType type = PixelType::Float;
+    int width = 0, height = 0, nchannels = 0;
+    long long xstride = 0, ystride = 0;
+};
+
+// The example those pixels make, as read_example makes one from a file of that layout: the
+// same channels kept, integers converted to floats as OpenImageIO converts a file's, the
+// colourspace `options.in_colorspace`, else sRGB for integer types and linear for float ones,
+// converted to scene_linear. Errors as read_example's, without the "PATH: " prefix.
+bool example_from_pixels(const PixelBuffer& pixels, Image& image, std::string& colorspace, std::string& error,
+                         const ReadOptions& options = {});
 
 }  // namespace lrp

@@ -37,6 +37,10 @@ constexpr int kMinInputSide = 16;
 constexpr uint32_t kMaxColors = 16;
 constexpr double kMaxBudgetKb = 1.0e6;
 
+// The options alone, as analyze() checks them: false with one sentence in `error` naming the
+// first out of range. For hosts that check before reading an example (the Python binding).
+bool check_analysis_options(const AnalysisOptions& options, std::string& error);
+
 // Analyses `image` (scene-linear). One channel, or RGB with R = G = B everywhere, or `grey`:
 // a luminance (Rec. 709) model with one channel. Otherwise (3 or more channels; beyond RGB
 // ignored) a colour model: a palette of at most K colours and two channels, I and v

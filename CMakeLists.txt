@@ -59,7 +59,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
 # kissfft's CMake config needs a datatype component and a shared/static choice; pkg-config is plain.
 pkg_check_modules(KISSFFT REQUIRED IMPORTED_TARGET kissfft-float)
-find_package(Python3 COMPONENTS Interpreter)
+find_package(Python3 COMPONENTS Interpreter OPTIONAL_COMPONENTS Development.Module NumPy)
 
 if(LRP_WITH_OIIO)
   find_package(CLI11 CONFIG REQUIRED)
@@ -68,6 +68,23 @@ if(LRP_WITH_OIIO)
   pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
 else()
   set(LRP_BUILD_OIIO_PLUGIN OFF)
+endif()
+
+# The Python module (python/, docs/python.md): on by default where it can be built and loaded
+# into a plain Python: Python 3's headers, numpy, pybind11 and io/ (OpenImageIO), and no
+# sanitizer or fuzzer instrumentation (which a Python without their runtime cannot load).
+find_package(pybind11 2.6 CONFIG QUIET)
+set(lrp_python_default OFF)
+if(Python3_Development.Module_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND AND LRP_WITH_OIIO
+   AND NOT LRP_SANITIZE AND NOT LRP_BUILD_FUZZERS)
+  set(lrp_python_default ON)
+endif()
+option(LRP_BUILD_PYTHON "Build the Python module lrpnoise (python/; needs Python 3 headers, numpy, pybind11-dev)"
+       ${lrp_python_default})
+if(LRP_BUILD_PYTHON AND NOT (Python3_Development.Module_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND
+                             AND LRP_WITH_OIIO))
+  message(FATAL_ERROR "LRP_BUILD_PYTHON needs LRP_WITH_OIIO, and for ${Python3_EXECUTABLE}: its headers "
+                      "(Debian: python3-dev), numpy (python3-numpy) and pybind11 (pybind11-dev)")
 endif()
 
 if(LRP_BUILD_TESTS)
@@ -112,6 +129,9 @@ if(LRP_WITH_OIIO)
 endif()
 if(LRP_BUILD_OIIO_PLUGIN)
   add_subdirectory(plugins)
+endif()
+if(LRP_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(LRP_BUILD_TESTS)

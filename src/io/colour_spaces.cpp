@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "io/colour_spaces.h"
 
+#include <dlfcn.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -19,6 +20,13 @@ std::string shipped_ocio_config() {
     if (!ec) {
         const fs::path installed = exe.parent_path() / ".." / "share" / "lrpnoise" / "ocio" / "config.ocio";
         if (fs::exists(installed, ec)) return fs::weakly_canonical(installed, ec).string();
+    }
+    // A module loaded into another program (the Python package: lrpnoise/_lrpnoise*.so) carries
+    // the config in its own folder, lrpnoise/ocio/; the executable is the host's.
+    Dl_info self{};
+    if (dladdr(reinterpret_cast<void*>(&shipped_ocio_config), &self) && self.dli_fname) {
+        const fs::path beside = fs::path(self.dli_fname).parent_path() / "ocio" / "config.ocio";
+        if (fs::path(self.dli_fname) != exe && fs::exists(beside, ec)) return fs::weakly_canonical(beside, ec).string();
     }
     return LRP_SOURCE_OCIO_CONFIG;
 }

@@ -10,8 +10,9 @@
 
 namespace lrp {
 
-// Path of the shipped OCIO config: installed beside the executable (../share/lrpnoise/ocio) or,
-// in a build tree, in the source tree's data/ocio.
+// Path of the shipped OCIO config: installed beside the executable (../share/lrpnoise/ocio), or
+// in the folder of the module holding this code (ocio/: the installed Python package), or, in a
+// build tree, in the source tree's data/ocio.
 std::string shipped_ocio_config();
 
 class ColourSpaces {

@@ -1,0 +1,21 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# The Python package lrpnoise (docs/python.md): the compiled module lrpnoise._lrpnoise (pybind11)
+# and the pure-Python files beside it. The build tree holds a package that imports as it is
+# (<build>/python/lrpnoise/, the tests put <build>/python on PYTHONPATH); `pip install .`
+# (pyproject.toml, setup.py) builds the target lrpnoise_python and packs the same files.
+pybind11_add_module(lrpnoise_python MODULE NO_EXTRAS lrpnoise_module.cpp)
+set(lrp_python_package ${CMAKE_CURRENT_BINARY_DIR}/lrpnoise)
+set_target_properties(lrpnoise_python PROPERTIES OUTPUT_NAME _lrpnoise LIBRARY_OUTPUT_DIRECTORY ${lrp_python_package}
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(lrpnoise_python PRIVATE lrp::lrp lrp_io TBB::tbb)
+# The static libraries' symbols stay inside the module: nothing of lrp:: is exported to other
+# extensions in the same Python.
+target_link_options(lrpnoise_python PRIVATE -Wl,--exclude-libs,ALL)
+
+# The pure-Python files, copied at build time so that an edit reaches the build tree's package.
+set(lrp_python_files __init__.py __init__.pyi py.typed)
+foreach(f ${lrp_python_files})
+  add_custom_command(TARGET lrpnoise_python POST_BUILD
+                     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/lrpnoise/${f}
+                             ${lrp_python_package}/${f})
+endforeach()

@@ -19,3 +19,17 @@ foreach(f ${lrp_python_files})
                      COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/lrpnoise/${f}
                              ${lrp_python_package}/${f})
 endforeach()
+
+if(LRP_BUILD_TESTS)
+  # One ctest test per file, run by Debian's python3 (Python3_EXECUTABLE: numpy and OIIO's
+  # bindings, which read the command's EXRs). -P keeps python/ off sys.path: its lrpnoise/ is the
+  # sources, without the compiled module; the build tree's package comes from PYTHONPATH.
+  set(lrp_python_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "LRPNOISE=$<TARGET_FILE:lrpnoise>"
+                     "LRP_DATA=${PROJECT_SOURCE_DIR}/data" "LRP_TEST_CACHE=${CMAKE_BINARY_DIR}/tests/model_cache")
+  foreach(t api render threads)
+    add_test(NAME python.${t} COMMAND ${Python3_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.py)
+    set_tests_properties(python.${t} PROPERTIES TIMEOUT 300 ENVIRONMENT "${lrp_python_env}")
+  endforeach()
+  # Two renders on two Python threads against one: nothing else may share the cores meanwhile.
+  set_tests_properties(python.threads PROPERTIES RUN_SERIAL ON)
+endif()

@@ -13,7 +13,6 @@ import stat
 import struct
 import subprocess
 import sys
-import tempfile
 import time
 import unittest
 import zlib
@@ -23,6 +22,7 @@ import OpenImageIO as oiio
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "support"))
 import model_cache  # noqa: E402
+from image_files import TempDirCase, read_channels, read_pixels, write_image  # noqa: E402
 from model_edit import rewrite_model  # noqa: E402
 
 LRPNOISE = None
@@ -34,45 +34,7 @@ def run(*args, timeout=300):
                           timeout=timeout, stdin=subprocess.DEVNULL)
 
 
-def read_pixels(path):
-    # ImageInput, not ImageBuf: ImageBuf reads through OIIO's ImageCache, which may serve a file
-    # rewritten under the same name (a test's second render) from its first read.
-    inp = oiio.ImageInput.open(path)
-    assert inp is not None, path
-    spec = inp.spec()
-    px = inp.read_image(0, 0, 0, spec.nchannels, oiio.FLOAT)
-    inp.close()
-    assert px is not None and px.size > 0, path
-    return px.reshape(spec.height, spec.width, spec.nchannels), spec
-
-
-def read_channels(path):
-    """A file's channels by name (OpenEXR stores them sorted: read them by name, not by order)."""
-    px, spec = read_pixels(path)
-    return {name: px[:, :, i] for i, name in enumerate(spec.channelnames)}, spec
-
-
-def write_image(path, array, fmt="float"):
-    array = np.ascontiguousarray(array, dtype=np.float32)
-    if array.ndim == 2:
-        array = array[:, :, None]
-    h, w, c = array.shape
-    buf = oiio.ImageBuf(oiio.ImageSpec(w, h, c, fmt))
-    buf.set_pixels(oiio.ROI(0, w, 0, h, 0, 1, 0, c), array)
-    assert buf.write(path), buf.geterror()
-
-
-class Case(unittest.TestCase):
-    def setUp(self):
-        self.tmp = tempfile.TemporaryDirectory()
-        self.dir = self.tmp.name
-
-    def tearDown(self):
-        self.tmp.cleanup()
-
-    def path(self, name):
-        return os.path.join(self.dir, name)
-
+class Case(TempDirCase):
     def model(self, image="brick.png", *extra):
         """The model of a bundled example, analysed once per build (support/model_cache.py)."""
         out = self.path("m.lrp")

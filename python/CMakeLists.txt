@@ -32,4 +32,8 @@ if(LRP_BUILD_TESTS)
   endforeach()
   # Two renders on two Python threads against one: nothing else may share the cores meanwhile.
   set_tests_properties(python.threads PROPERTIES RUN_SERIAL ON)
+  # `pip install .` into a venv, offline, reusing this build tree.
+  add_test(NAME python.pip_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.sh ${PROJECT_SOURCE_DIR}
+                                           ${CMAKE_BINARY_DIR} ${Python3_EXECUTABLE})
+  set_tests_properties(python.pip_install PROPERTIES TIMEOUT 600)
 endif()

@@ -24,13 +24,15 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev libkissfft-dev zlib1g-dev
   libgtest-dev libbenchmark-dev
   python3 python3-numpy python3-openimageio
-  python3-dev pybind11-dev
+  python3-dev pybind11-dev python3-pip python3-setuptools python3-wheel
   clang libclang-rt-14-dev
   fonts-dejavu-core
   python3-venv libx11-6 libxrender1 libxfixes3 libxi6 libxkbcommon0 libxext6 libsm6 libice6 libgl1
   libepoxy-dev libegl-dev libopengl-dev libgl1-mesa-dri glslang-tools
 )
-# The sixth line: the Python module's headers and binding library (pybind11; python/).
+# The sixth line: the Python module's headers and binding library (pybind11), and what
+# `pip install --no-build-isolation --no-index .` installs and builds with (pip, setuptools, wheel;
+# python/).
 # The second last line: a venv, and the X and GL client libraries the bpy wheel (Blender as a
 # Python module, for the OSL tests in Cycles) loads. The last: the GPU engine's EGL and OpenGL
 # (libepoxy opens them), Mesa's drivers (llvmpipe: OpenGL 4.5 on the CPU, where the GPU tests run

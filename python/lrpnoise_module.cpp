@@ -133,12 +133,21 @@ struct Points {
     std::unique_ptr<PointEvaluator> evaluator;
 };
 
+// The last render's prepared view: a region of the same texture (another origin, the same scale,
+// filter, seed, layer and turbulence: tiles of a larger image) reuses its plan, which takes 1.5 ms
+// to prepare for brick.png's model (make_view), as long as 45000 pixels take on two cores.
+struct Prepared {
+    ViewRequest request;
+    View view;
+};
+
 struct PyModel {
     std::shared_ptr<const Model> model;
     std::string path;    // the file it was read from; empty when analysed
     uint64_t bytes = 0;  // that file's size, or the size of its encoding
     mutable std::mutex mutex;
     mutable std::shared_ptr<const Points> points;  // the last view's evaluator (levels prepared on use)
+    mutable std::shared_ptr<const Prepared> prepared;
 
     PyModel(Model m, std::string file, uint64_t size)
         : model(std::make_shared<const Model>(std::move(m))), path(std::move(file)), bytes(size) {}
@@ -152,6 +161,27 @@ struct PyModel {
         p->params = params, p->model = model;
         p->evaluator = std::make_unique<PointEvaluator>(*model, params);
         return points = p;
+    }
+
+    // make_render_view(), the plan from the last view when only the origin differs.
+    View view_for(const ViewRequest& request, const AovRequest& aov) const {
+        std::shared_ptr<const Prepared> last;
+        {
+            std::lock_guard<std::mutex> lock(mutex);
+            last = prepared;
+        }
+        const ViewRequest* r = last ? &last->request : nullptr;
+        if (!r || r->scale != request.scale || r->filter != request.filter || r->seed != request.seed ||
+            r->layer != request.layer || r->turbulence != request.turbulence) {
+            auto p = std::make_shared<Prepared>();
+            p->request = request, p->view = make_view(*model, request);
+            std::lock_guard<std::mutex> lock(mutex);
+            last = prepared = p;
+        }
+        View view = last->view;
+        view.origin_x = request.origin_x, view.origin_y = request.origin_y;
+        set_aov_planes(view, aov);
+        return view;
     }
 };
 
@@ -329,7 +359,11 @@ py::array_t<float> render_py(const PyModel& m, const py::object& width, const py
     std::string error;
     if (!view_request(o, request, error)) raise_value(error);
     const std::vector<std::string> names = render_channels(model, o, aov, a);
-    const View view = make_render_view(model, request, a);
+    View view;
+    {
+        py::gil_scoped_release release;
+        view = m.view_for(request, a);
+    }
     const long long w = request.width, h = request.height;
     const int channels = int(names.size()), planes = int(view_channels(model, view));
     py::array_t<float> out({py::ssize_t(h), py::ssize_t(w), py::ssize_t(channels)});

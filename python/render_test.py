@@ -75,6 +75,12 @@ class Render(Case):
         region = model.render(40, 90, origin=(8000, 200), aov="normal", filter="none", seed=3, threads=1)
         self.assertTrue(np.array_equal(bits(full[200:290, 8000:8040]), bits(region)))
         self.assertTrue(np.array_equal(bits(model.render(64, 48, seed=3)), bits(full[:48, :64, :1])))
+        # The region above reused the full render's prepared view (only the origin differed); a
+        # model that never rendered prepares its own and gets the same bits.
+        path = self.path("m.lrp")
+        model.write(path)
+        cold = lrpnoise.Model.read(path).render(40, 90, origin=(8000, 200), aov="normal", filter="none", seed=3)
+        self.assertTrue(np.array_equal(bits(cold), bits(region)))
         # The seed matters; None is the model's.
         self.assertTrue(np.array_equal(bits(model.render(32, 32, seed=None)), bits(model.render(32, 32, seed=0))))
         self.assertGreater(float(np.abs(model.render(32, 32, seed=1) - model.render(32, 32)).mean()),

@@ -63,10 +63,14 @@ bool aov_request(const RenderOptions& o, AovRequest& aov, std::string& error) {
     return true;
 }
 
-View make_render_view(const Model& model, const ViewRequest& request, const AovRequest& aov) {
-    View view = make_view(model, request);
+void set_aov_planes(View& view, const AovRequest& aov) {
     view.aovs.height = aov.height;
     view.aovs.gradient = aov.gradient || aov.normal;
+}
+
+View make_render_view(const Model& model, const ViewRequest& request, const AovRequest& aov) {
+    View view = make_view(model, request);
+    set_aov_planes(view, aov);
     return view;
 }
 

@@ -53,8 +53,9 @@ bool view_request(const RenderOptions& options, ViewRequest& request, std::strin
 // The AOVs of `options` and the normal's bump scale, checked.
 bool aov_request(const RenderOptions& options, AovRequest& aov, std::string& error);
 
-// The evaluator's view of `request` with the planes `aov` needs (the normal is made from the
-// gradient).
+// The planes `aov` needs of the engine (the normal is made from the gradient), set in `view`.
+void set_aov_planes(View& view, const AovRequest& aov);
+// The evaluator's view of `request` with those planes.
 View make_render_view(const Model& model, const ViewRequest& request, const AovRequest& aov);
 
 // The image's channels: the model's, then the AOVs asked for. False when an AOV's name is also

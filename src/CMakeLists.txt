@@ -12,8 +12,8 @@ function(lrp_layer name)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 endfunction()
 
-# core: the model and its file, hashing, the window, FFTs, atomic files.
-lrp_layer(lrp_core core/atomic_file.cpp core/fft.cpp core/model.cpp core/model_file.cpp core/text.cpp
+# core: the model, its file and its figures (info), hashing, the window, FFTs, atomic files.
+lrp_layer(lrp_core core/atomic_file.cpp core/fft.cpp core/model.cpp core/model_file.cpp core/model_info.cpp core/text.cpp
           core/window.cpp)
 target_link_libraries(lrp_core PRIVATE PkgConfig::KISSFFT nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
@@ -24,7 +24,7 @@ lrp_layer(lrp_eval eval/evaluate.cpp eval/palette_eval.cpp eval/prefilter.cpp ev
 target_link_libraries(lrp_eval PUBLIC lrp_core PRIVATE TBB::tbb)
 
 # analysis: example -> model.
-lrp_layer(lrp_analysis analysis/analysis.cpp analysis/histogram_fit.cpp analysis/palette_fit.cpp analysis/random_phase_fit.cpp
+lrp_layer(lrp_analysis analysis/analysis.cpp analysis/example_file.cpp analysis/histogram_fit.cpp analysis/palette_fit.cpp analysis/random_phase_fit.cpp
           analysis/spectral_distance.cpp analysis/strata.cpp analysis/structure_fit.cpp analysis/welch.cpp)
 target_link_libraries(lrp_analysis PUBLIC lrp_eval PRIVATE TBB::tbb)
 
@@ -49,7 +49,7 @@ install(DIRECTORY include/lrp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # io: image input and output, colourspaces, the view shared by the CLI and the plugin.
 if(LRP_WITH_OIIO)
-  lrp_layer(lrp_io io/colour_spaces.cpp io/image_input.cpp io/image_output.cpp io/rest_arguments.cpp
+  lrp_layer(lrp_io io/colour_spaces.cpp io/image_input.cpp io/image_output.cpp io/render_options.cpp io/rest_arguments.cpp
             io/view_spec.cpp io/view_text.cpp)
   target_link_libraries(lrp_io PUBLIC lrp_eval PkgConfig::OIIO)
   target_compile_definitions(lrp_io PRIVATE LRP_SOURCE_OCIO_CONFIG="${PROJECT_SOURCE_DIR}/data/ocio/config.ocio")

@@ -69,9 +69,6 @@ LRP_INLINE void phasors_body(const float* p, float* co, float* si, int n) {
     for (int i = 0; i < n; ++i) phasor(p[i], co[i], si[i]);
 }
 
-// The factors of one term over `stride` columns; kPhase: with the term's phase (without, the
-// argument is f offset alone: adding 0 would turn -0 into +0). Restrict: the outputs never alias
-// the inputs, which lets the loop vectorise without runtime alias checks.
 // The factors of kTerms terms over `stride` columns, in one loop (independent phasors in flight:
 // one term's two or three vectors alone leave the FMA units waiting on the polynomials' chains);
 // kPhase: with the terms' phases (without, the argument is f offset alone: adding 0 would turn
@@ -363,11 +360,12 @@ LRP_INLINE void structure_points_body(const StructureLanes& s, int n, float* out
 // hidden). cols is a multiple of kLanes: callers pad the a* rows with zeros and the accumulator
 // rows with slack. Two explicit FMAs per output, so every path rounds the same way and a pixel's
 // value does not depend on its tile, nor on whether the gradient is computed beside it.
-template <bool kGradient, int kRows, int kCols>
+template <bool kGradient, int kRows>
 LRP_INLINE void accumulate_block(float* acc, float* acc_x, float* acc_y, int stride, int r0, int nr, int c0,
                                  int cols, int terms, const TermFactors& f) {
     // Rows past nr start from row r0's sums (whole-row loads, no select per lane, so the block
     // stays in registers); they are never stored.
+    constexpr int kCols = kAccumulateLanes;
     float v[kRows][kCols], vx[kRows][kCols], vy[kRows][kCols];
     for (int q = 0; q < kRows; ++q) {
         const size_t at = size_t(r0 + (q < nr ? q : 0)) * stride + c0;
@@ -410,7 +408,7 @@ LRP_INLINE void accumulate_body(float* acc, float* acc_x, float* acc_y, int stri
     for (int r0 = 0; r0 < rows; r0 += kRows) {
         const int nr = rows - r0 < kRows ? rows - r0 : kRows;
         for (int c0 = 0; c0 < cols; c0 += kAccumulateLanes)
-            accumulate_block<kGradient, kRows, kAccumulateLanes>(acc, acc_x, acc_y, stride, r0, nr, c0, cols, terms, f);
+            accumulate_block<kGradient, kRows>(acc, acc_x, acc_y, stride, r0, nr, c0, cols, terms, f);
     }
 }
 

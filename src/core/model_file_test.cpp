@@ -138,7 +138,7 @@ TEST(ModelIo, ChannelNamesAreExrNames) {
     good.channels[1].name = "Z";
     std::string err;
     ASSERT_TRUE(validate_model(good, err)) << err;
-    for (const std::string bad : {std::string(1, '\0'), std::string("a\nb"), std::string("two words"), std::string(),
+    for (const std::string& bad : {std::string(1, '\0'), std::string("a\nb"), std::string("two words"), std::string(),
                                   std::string(33, 'x'), std::string("\x7f"), std::string("caf\xc3\xa9")}) {
         Model m = good;
         m.channels[0].name = bad;

@@ -31,10 +31,19 @@ void add_analyze(CLI::App& app, AnalyzeArgs& a) {
     c->add_option("--seed", a.options.seed, "Default render seed stored in the model (0..4294967295)")
         ->check(decimal_integer())
         ->capture_default_str();
-    c->add_option("--structure", a.options.structure,
-                  "r: share of the energy whose phases are kept (0..1; paper: 0.30-0.35)")
-        ->check(finite_number())
-        ->check(CLI::Range(0.0, 1.0))
+    c->add_option("--structure", a.structure,
+                  "r: share of the energy whose phases are kept, 0..1 (paper: 0.30-0.35), or auto: chosen "
+                  "for the example by rendering candidates and comparing their texture statistics with it")
+        ->check(CLI::Validator(
+            [](std::string& v) -> std::string {
+                if (v == "auto") return {};
+                char* end = nullptr;
+                const double r = std::strtod(v.c_str(), &end);
+                if (v.empty() || *end || !std::isfinite(r) || r < 0.0 || r > 1.0)
+                    return "must be auto or a number in [0, 1]";
+                return {};
+            },
+            "auto|R"))
         ->capture_default_str();
     c->add_option("--colors", a.options.colors,
                   "K: dominant colours of a colour example (supplement section 2)")
@@ -56,8 +65,8 @@ void add_analyze(CLI::App& app, AnalyzeArgs& a) {
         ->check(CLI::IsMember({"on", "off"}))
         ->capture_default_str();
     c->add_option("--max-kb", a.options.max_kb,
-                  "Size budget of the model in KB (r < 1): the structure's blocks stop subdividing before "
-                  "the model exceeds it; the summary line says what that gave up")
+                  "Size budget of the model in KB: the structure's raster is made coarser (its finest detail "
+                  "left to the random phase) until the model fits; the summary line says what that gave up")
         ->check(positive_at_most(kMaxBudgetKb))
         ->capture_default_str();
     c->add_option("--report", a.report,
@@ -89,6 +98,7 @@ int run_analyze(const AnalyzeArgs& a) {
     if (!read_example(a.input, image, colorspace, error, ro)) return report_error(error);
     AnalysisOptions opt = a.options;
     opt.histogram = a.histogram == "on";
+    opt.structure = a.structure == "auto" ? kStructureAuto : std::strtod(a.structure.c_str(), nullptr);
     Model model;
     std::string note, budget;
     if (!analyze_example_file(image, a.input, opt, model, error, &note, &budget)) return report_error(error);
@@ -98,19 +108,25 @@ int run_analyze(const AnalyzeArgs& a) {
         return report_error("--report: " + error);
 
     std::error_code ec;
-    auto bytes = std::filesystem::file_size(a.output, ec);
+    const auto bytes = std::filesystem::file_size(a.output, ec);
+    const auto example_bytes = std::filesystem::file_size(a.input, ec);
     const Channel& ch = model.channels[0];
     const Structure& st = ch.structure;
-    std::printf("%s: %dx%d %s -> %s (%.1f KB): J = %u, %zu strata, Welch blocks %u, variance "
-                "%.6g, structure r = %.0f%% |R| = %.3f%% (%ux%u blocks of J_R = %u)%s%s; %s\n",
-                printable(a.input).c_str(), image.width, image.height, colorspace.c_str(), printable(a.output).c_str(),
-                double(bytes) / 1024.0, model.cosines, ch.strata.size(), model.welch_block,
-                double(ch.variance), 100.0 * st.proportion, 100.0 * st.region_fraction,
-                st.blocks_x, st.blocks_y, st.cosines,
-                model.palette.present()
-                    ? (", " + std::to_string(model.palette.size()) + " colours").c_str()
-                    : ", grey",
-                opt.histogram ? ", histogram kept" : ", Gaussian values", budget.c_str());
+    char structure[160];
+    if (st.present())
+        std::snprintf(structure, sizeof structure, "structure r = %.0f%% |R| = %.3f%% (raster %ux%u)",
+                      100.0 * st.proportion, 100.0 * st.region_fraction, st.samples_x, st.samples_y);
+    else
+        std::snprintf(structure, sizeof structure, "no structure (r = 0)");
+    std::printf("%s (%.1f KB): %dx%d %s -> %s (%.1f KB): J = %u, %zu strata, Welch blocks %u, variance %.6g, "
+                "%s%s%s; %s; %s\n",
+                printable(a.input).c_str(), ec ? 0.0 : double(example_bytes) / 1024.0, image.width, image.height,
+                colorspace.c_str(), printable(a.output).c_str(), double(bytes) / 1024.0, model.cosines,
+                ch.strata.size(), model.welch_block, double(ch.variance), structure,
+                model.palette.present() ? (", " + std::to_string(model.palette.size()) + " colours").c_str()
+                                        : ", grey",
+                opt.histogram ? ", histogram kept" : ", Gaussian values", budget.c_str(),
+                printable(model.choice).c_str());
     return 0;
 }
 

@@ -22,6 +22,7 @@ struct AnalyzeArgs {
     uint64_t max_pixels = kDefaultMaxExamplePixels;
     std::string histogram = "on";  // --histogram on|off (eq. M22)
     std::string report;            // --report FILE.png: the contact sheet (cli/report.h)
+    std::string structure = "auto";  // --structure auto|R
 };
 void add_analyze(CLI::App& app, AnalyzeArgs& args);
 int run_analyze(const AnalyzeArgs& args);

@@ -187,9 +187,31 @@ bool write_report(const std::string& path, const Image& example, const Model& mo
     rows[2].push_back(psd_panel(pe, n, top, "log PSD, example"));
     rows[2].push_back(psd_panel(pr, n, top, "log PSD, render"));
     rows[2].push_back(histogram_panel(ey, ry));
+    // 8 x 8 example sides at half the texel scale (filtered, eq. M20), another seed: where a seam,
+    // a period or a repeated copy would show.
+    rows.emplace_back();
+    {
+        View v;
+        v.scale_x = v.scale_y = 2.0 * k;
+        v.plan = prepare_eval(model, EvalParams{model.seed + 1, Layer::All, 0.0f, pixel_footprint(2.0 * k, 2.0 * k)});
+        std::vector<float> wide(size_t(4 * w) * 4 * h * model.output_channels());
+        render_fast(model, v, 0, 0, 4 * w, 4 * h, wide.data());
+        if (!display_panel(wide, 4 * w, 4 * h, oc, spaces, "8 x 8 example sides, at half scale (another seed)", p,
+                           error))
+            return false;
+        rows[3].push_back(p);
+    }
+    // What --structure auto chose and why, in lines of at most 110 characters, above the panels.
+    std::vector<std::string> notes;
+    for (std::string rest = model.choice.empty() ? "" : "chosen: " + model.choice; !rest.empty();) {
+        size_t cut = rest.size() <= 110 ? rest.size() : rest.rfind(' ', 110);
+        if (cut == std::string::npos || cut == 0) cut = std::min<size_t>(110, rest.size());
+        notes.push_back(rest.substr(0, cut));
+        rest = rest.substr(cut == rest.size() ? cut : cut + 1);
+    }
 
-    // The sheet: rows of panels under their labels.
-    int sheet_w = kGap, sheet_h = kGap;
+    // The sheet: the notes, then rows of panels under their labels.
+    int sheet_w = kGap, sheet_h = kGap + int(notes.size()) * kLabel;
     for (const auto& row : rows) {
         int rw_sum = kGap, rh_max = 0;
         for (const Panel& q : row) rw_sum += q.w + kGap, rh_max = std::max(rh_max, q.h);
@@ -202,6 +224,11 @@ bool write_report(const std::string& path, const Image& example, const Model& mo
     const std::string font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
     const bool labels = std::filesystem::exists(font);
     int y = kGap;
+    for (const std::string& line : notes) {
+        const float white[3] = {0.9f, 0.9f, 0.9f};
+        if (labels) OIIO::ImageBufAlgo::render_text(sheet, kGap, y + kLabel - 5, line, 13, font, white);
+        y += kLabel;
+    }
     for (const auto& row : rows) {
         int x = kGap, rh_max = 0;
         for (const Panel& q : row) {

@@ -49,7 +49,7 @@ if(LRP_WITH_OIIO)
   target_link_libraries(lrp_glsl_example PRIVATE lrp_gpu lrp_io PkgConfig::EPOXY)
   if(LRP_BUILD_TESTS)
     add_test(NAME glsl.example COMMAND ${CMAKE_COMMAND} -DEXAMPLE=$<TARGET_FILE:lrp_glsl_example>
-             -DMODEL=${PROJECT_SOURCE_DIR}/tests/ref/colour_hist_r03.lrp -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example.png
+             -DMODEL=${PROJECT_SOURCE_DIR}/tests/ref/colour_hist_auto.lrp -DOUT=${CMAKE_CURRENT_BINARY_DIR}/example.png
              -P ${CMAKE_CURRENT_SOURCE_DIR}/example_test.cmake)
   endif()
 endif()

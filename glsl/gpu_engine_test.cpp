@@ -143,7 +143,7 @@ TEST(GpuEngine, BlocksAndRunsGiveTheSameBits) {
     LRP_NEED_GPU();
     Model m;
     std::string error;
-    ASSERT_TRUE(read_model(std::string(LRP_GOLDEN_DIR) + "/colour_hist_r03.lrp", m, error)) << error;
+    ASSERT_TRUE(read_model(std::string(LRP_GOLDEN_DIR) + "/colour_hist_auto.lrp", m, error)) << error;
     View v;
     v.origin_x = -300.5, v.origin_y = 77.0;
     v.scale_x = v.scale_y = 2.0;

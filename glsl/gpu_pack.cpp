@@ -2,6 +2,7 @@
 #include "gpu_pack.h"
 
 #include "eval/structure_table.h"
+#include "eval/structure_value.h"
 #include "eval/value_table.h"
 
 namespace lrp {
@@ -58,6 +59,14 @@ bool pack_gpu_view(const Model& model, const EvalPlan& plan, GpuBuffers& out, st
     v.sigma = p.turbulence;
     v.fp_x = p.footprint.x, v.fp_y = p.footprint.y;
     v.width = model.input_width, v.height = model.input_height;
+    const ShiftFrame f = shift_frame(model, p.footprint);
+    v.shift_rank = f.rank;
+    v.shift_inverse_fade_x = f.inverse_fade_x, v.shift_inverse_fade_y = f.inverse_fade_y;
+    v.shift_cell_x = f.cell_x, v.shift_cell_y = f.cell_y, v.shift_origin_x = f.origin_x, v.shift_origin_y = f.origin_y;
+    v.shift_shear = f.shear, v.shift_share_step = f.share_step, v.shift_share_count = f.share_count;
+    v.shift_lo_x = f.lo_x, v.shift_span_x = f.span_x, v.shift_lo_y = f.lo_y, v.shift_span_y = f.span_y;
+    for (int i = 0; i < 2; ++i) v.shift_a[i] = f.a[i], v.shift_b[i] = f.b[i];
+    for (int i = 0; i < 4; ++i) v.shift_inverse[i] = f.inverse[i];
     for (uint32_t c = 0; c < v.channels; ++c) {
         const Channel& ch = model.channels[c];
         GpuChannel& g = v.channel[c];
@@ -67,14 +76,11 @@ bool pack_gpu_view(const Model& model, const EvalPlan& plan, GpuBuffers& out, st
         g.residual = plan.residual_variance[c];
         const Structure& st = ch.structure;
         if (st.present() && !plan.structure_left_out[c]) {
-            g.blocks_x = st.blocks_x, g.blocks_y = st.blocks_y, g.cosines = st.cosines;
-            g.terms_at = append(data, st.terms);
+            const RasterRef r = structure_raster(st, model.input_width, model.input_height, plan.structure_table[c].get());
             g.structure = 1;
-            if (const StructureTable* t = plan.structure_table[c].get(); t && t->present()) {
-                g.structure = 2;
-                g.table_at = append(data, t->values);
-                g.table_nx = t->nx, g.table_ny = t->ny;
-            }
+            g.table_at = uint32_t(data.size());
+            data.insert(data.end(), r.values, r.values + size_t(r.nx) * r.ny);
+            g.table_nx = r.nx, g.table_ny = r.ny;
         }
         if (!colour)
             if (const ValueTable* t = output_table(model, plan, c))

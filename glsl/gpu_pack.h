@@ -18,24 +18,29 @@ namespace lrp {
 struct GpuChannel {
     uint32_t strata = 0, strata_at = 0, amplitude_at = 0, frequency_at = 0, attenuation_at = 0;
     uint32_t skipped_lo = 0, skipped_hi = 0;
-    uint32_t structure = 0;  // 0 none or left out, 1 blocks, 2 the view's filtered table (eq. M19)
-    uint32_t terms_at = 0, blocks_x = 1, blocks_y = 1, cosines = 0;
+    uint32_t structure = 0;  // 0 none or left out, 1 the raster (the view's filtered table, eq. M19)
     uint32_t table_at = 0, table_nx = 0, table_ny = 0;
     uint32_t value_at = 0, value_last = 0;
     float value_z_lo = 0, value_inv_step = 0, mean = 0, residual = 0;
-    float pad[3] = {0, 0, 0};
+    float pad[7] = {0, 0, 0, 0, 0, 0, 0};
 };
 static_assert(sizeof(GpuChannel) == 96, "GpuChannel must match LrpChannel in lrp.glsl");
 
 // The header (LrpView in lrp.glsl).
 struct GpuView {
     uint32_t channels = 0, outputs = 0, colours = 0, table_size = 0, table_bits = 0, seed = 0, layer = 0;
-    uint32_t turbulence = 0, palette_at = 0, coordinate_tables = 0, pad0 = 0, pad1 = 0;
+    uint32_t turbulence = 0, palette_at = 0, coordinate_tables = 0, shift_rank = 0, shift_share_count = 1;
     float bin_width = 0, sigma = 0, fp_x = 0, fp_y = 0;
     double width = 0, height = 0;
+    float shift_inverse_fade_x = 1, shift_inverse_fade_y = 1;
+    // The shift grid (ShiftFrame, eval/structure_value.h).
+    double shift_cell_x = 0, shift_cell_y = 0, shift_origin_x = 0, shift_origin_y = 0, shift_shear = 0,
+           shift_share_step = 0;
+    double shift_lo_x = 0, shift_span_x = -1, shift_lo_y = 0, shift_span_y = -1;
+    double shift_a[2] = {}, shift_b[2] = {}, shift_inverse[4] = {};
     GpuChannel channel[5];  // the model's channels, and [4] the turbulence's n_T
 };
-static_assert(sizeof(GpuView) == 80 + 5 * 96, "GpuView must match LrpView in lrp.glsl");
+static_assert(sizeof(GpuView) == 232 + 5 * 96, "GpuView must match LrpView in lrp.glsl");
 
 struct GpuBuffers {
     GpuView view;

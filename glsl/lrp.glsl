@@ -33,12 +33,8 @@ struct LrpChannel {
     uint attenuation_at;  // per cosine and table entry, K under the view's footprint (eq. M17); 0: none
     uint skipped_lo;      // strata left out under the footprint (bits 0-31, 32-63)
     uint skipped_hi;
-    uint structure;       // 0 none (or left out, eq. M19), 1 blocks, 2 the view's filtered table
-    uint terms_at;        // blocks: blocks_x x blocks_y x cosines x (fx, fy, A, phase)
-    uint blocks_x;
-    uint blocks_y;
-    uint cosines;
-    uint table_at;        // table: nx x ny samples over one period
+    uint structure;       // 0 none (or left out, eq. M19), 1 the raster at table_at
+    uint table_at;        // the model's raster, or the view's filtered table: nx x ny samples over one period
     uint table_nx;
     uint table_ny;
     uint value_at;        // the value table the output goes through (eq. M22/M23); 0: none
@@ -47,7 +43,7 @@ struct LrpChannel {
     float value_inv_step;
     float mean;
     float residual;       // the variance the footprint removes (eq. M18)
-    float pad0, pad1, pad2;
+    float pad0, pad1, pad2, pad3, pad4, pad5, pad6;
 };
 
 layout(std430, binding = LRP_VIEW_BINDING) readonly buffer LrpView {
@@ -61,13 +57,22 @@ layout(std430, binding = LRP_VIEW_BINDING) readonly buffer LrpView {
     uint lrp_turbulence;    // 1: lrp_channel[4] is n_T
     uint lrp_palette_at;    // K x 3 colours, K x 3 variations, K v_min, K v_max, K thresholds, K x 4 tables
     uint lrp_coordinate_tables;  // 1: the palette's coordinate goes through its tables
-    uint lrp_view_pad0, lrp_view_pad1;
+    uint lrp_shift_rank;    // the shift grid's lattice rank (eq. M12): 0 or 2
+    uint lrp_shift_share_count;  // a row's random share of a cell: this many steps
     float lrp_bin_width;
     float lrp_sigma;        // turbulence
     float lrp_fp_x;         // the footprint (eq. M17); 0, 0: none
     float lrp_fp_y;
     double lrp_width;       // the period of n_R: the example's size
     double lrp_height;
+    // The shift grid (eval/structure_value.h ShiftFrame): the fades' reciprocals, the cells, the
+    // rows' origin, shear and share step, the read-centre ranges, the lattice vectors and the
+    // inverse of their matrix.
+    float lrp_shift_inverse_fade_x, lrp_shift_inverse_fade_y;
+    double lrp_shift_cell_x, lrp_shift_cell_y, lrp_shift_origin_x, lrp_shift_origin_y, lrp_shift_shear, lrp_shift_share_step;
+    double lrp_shift_lo_x, lrp_shift_span_x, lrp_shift_lo_y, lrp_shift_span_y;
+    double lrp_shift_ax, lrp_shift_ay, lrp_shift_bx, lrp_shift_by;
+    double lrp_shift_i0, lrp_shift_i1, lrp_shift_i2, lrp_shift_i3;
     LrpChannel lrp_channel[5];  // 0 .. channels - 1, and 4: the turbulence's n_T
 };
 
@@ -95,7 +100,7 @@ float lrp_unit_low(uint h) { return float(h & 0xffffu) * (1.0 / 65536.0); }
 uint lrp_key_base(uint seed, uint stream) { return lrp_hash(lrp_hash(seed ^ 0x5bd1e995u) + stream); }
 uint lrp_key(uint base, int cx, int cy) { return lrp_hash(lrp_hash(base ^ uint(cx)) + uint(cy) * 0x9e3779b9u); }
 
-// ---- Trigonometry (eval/trig.h), in cycles
+// ---- Trigonometry (core/trig.h), in cycles
 
 // a in cycles: u = a minus its integer part (exact) is in (-1, 1), w = |u| in [0, 1), and with
 // t = w - 1/2 (exact for w >= 1/4; within 3e-8 below), cos(2 pi a) = -cos(2 pi t) and
@@ -154,16 +159,16 @@ void lrp_window_pair(float t, out float near, out float far, out float dnear, ou
 }
 
 // shift_window_pair_derivative (M12).
-void lrp_shift_window_pair(float t, out float near, out float far, out float dnear, out float dfar) {
-    precise float s = (t - 0.5) * 4.0 + 0.5;
+void lrp_shift_window_pair(float t, float inverse, out float near, out float far, out float dnear, out float dfar) {
+    precise float s = (t - 0.5) * inverse + 0.5;
     if (s <= 0.0) {
         near = 1.0; far = 0.0; dnear = 0.0; dfar = 0.0;
     } else if (s >= 1.0) {
         near = 0.0; far = 1.0; dnear = 0.0; dfar = 0.0;
     } else {
         lrp_window_pair(s, near, far, dnear, dfar);
-        dnear *= 4.0;
-        dfar *= 4.0;
+        dnear *= inverse;
+        dfar *= inverse;
     }
 }
 
@@ -241,60 +246,6 @@ float lrp_random_phase(uint c, uint stream_channel, double x, double y, bool gra
 
 // ---- The structure (eval/structure_value.cpp, eval/structure_table.cpp; eqs. M11, M12, M19)
 
-float lrp_attenuation(float fx, float fy) {
-    if (!(lrp_fp_x > 0.0 || lrp_fp_y > 0.0)) return 1.0;
-    precise float u = lrp_fp_x * fx, v = lrp_fp_y * fy;
-    precise float e = 1.64493406684822643647 * (u * u + v * v);
-    return e > 6.90775528 ? 0.0 : exp(-e);
-}
-
-float lrp_structure_blocks(uint c, double x, double y, bool grad, out vec2 g) {
-    LrpChannel ch = lrp_channel[c];
-    double sx = lrp_width / double(ch.blocks_x), sy = lrp_height / double(ch.blocks_y);
-    int kx, ky;
-    float tx, ty;
-    lrp_grid_point(lrp_wrap(x, lrp_width), sx, kx, tx);
-    lrp_grid_point(lrp_wrap(y, lrp_height), sy, ky, ty);
-    float wx[2], wy[2], dwx[2], dwy[2];
-    lrp_window_pair(tx, wx[0], wx[1], dwx[0], dwx[1]);
-    lrp_window_pair(ty, wy[0], wy[1], dwy[0], dwy[1]);
-    float ix = float(1.0 / sx), iy = float(1.0 / sy);
-    for (int i = 0; i < 2; ++i) {
-        dwx[i] *= ix;
-        dwy[i] *= iy;
-    }
-    float sum = 0.0, sum_x = 0.0, sum_y = 0.0;
-    for (int b = 0; b < 2; ++b)
-        for (int a = 0; a < 2; ++a) {
-            int bx = (kx + a + int(ch.blocks_x)) % int(ch.blocks_x), by = (ky + b + int(ch.blocks_y)) % int(ch.blocks_y);
-            uint t = ch.terms_at + (uint(by) * ch.blocks_x + uint(bx)) * ch.cosines * 4u;
-            precise float dx = (tx - float(a)) * float(sx), dy = (ty - float(b)) * float(sy);
-            float local = 0.0, local_x = 0.0, local_y = 0.0;
-            for (uint j = 0u; j < ch.cosines; ++j, t += 4u) {
-                float fx = lrp_data[t], fy = lrp_data[t + 1u];
-                float h = lrp_attenuation(fx, fy);
-                if (h == 0.0) continue;
-                precise float arg = fx * dx + fy * dy + lrp_data[t + 3u];
-                precise float amp = lrp_data[t + 2u] * h;
-                local += amp * lrp_cos_cycles(arg);
-                if (grad) {
-                    precise float slope = LRP_TWO_PI * amp * lrp_sin_cycles(arg);
-                    local_x -= fx * slope;
-                    local_y -= fy * slope;
-                }
-            }
-            float weight = wx[a] * wy[b];
-            sum += weight * weight * local;
-            if (grad) {
-                float wdx = dwx[a] * wy[b], wdy = wx[a] * dwy[b];
-                sum_x += 2.0 * weight * wdx * local + weight * weight * local_x;
-                sum_y += 2.0 * weight * wdy * local + weight * weight * local_y;
-            }
-        }
-    g = vec2(sum_x, sum_y);
-    return sum;
-}
-
 // table_taps (Catmull-Rom): the 4 samples around x of a periodic axis of n samples.
 void lrp_taps(double x, uint n, double period, bool slopes, out int index[4], out float w[4], out float dw[4]) {
     double dn = double(n);
@@ -331,7 +282,6 @@ float lrp_table_sum(LrpChannel ch, int ix[4], float wx[4], int iy[4], float wy[4
 
 float lrp_structure_value(uint c, double x, double y, bool grad, out vec2 g) {
     LrpChannel ch = lrp_channel[c];
-    if (ch.structure != 2u) return lrp_structure_blocks(c, x, y, grad, g);
     int ix[4], iy[4];
     float wx[4], wy[4], dwx[4], dwy[4];
     lrp_taps(x, ch.table_nx, lrp_width, grad, ix, wx, dwx);
@@ -340,33 +290,91 @@ float lrp_structure_value(uint c, double x, double y, bool grad, out vec2 g) {
     return lrp_table_sum(ch, ix, wx, iy, wy);
 }
 
+// shift_row_offset, shift_displacement (eq. M12): a row's stagger; a cell's read centre in the
+// example, snapped to the lattice (of the nearest point and its neighbours, the one least out of
+// range, then nearest the drawn centre), then to whole texels. Every compared value is a
+// multiple of 2^-8 texel, exact in float as in double.
+double lrp_round_half_up(double v) { return floor(v + 0.5); }
+double lrp_shift_row_offset(int row) {
+    uint k = lrp_hash(lrp_key(lrp_key_base(lrp_seed, 0x40000001u), 0, row)) >> 20u;
+    double sheared = lrp_shift_shear * double(row);
+    sheared -= lrp_shift_cell_x * floor(sheared / lrp_shift_cell_x);
+    if (sheared < 0.0) sheared += lrp_shift_cell_x;
+    else if (sheared >= lrp_shift_cell_x) sheared -= lrp_shift_cell_x;
+    return lrp_shift_origin_x + sheared + lrp_shift_share_step * double((k * lrp_shift_share_count) >> 12u);
+}
+double lrp_outside(double o, double lo, double span) {
+    return span < 0.0 ? 0.0 : max(0.0, lo - o) + max(0.0, o - (lo + span));
+}
+double lrp_read_centre(uint h, double lo, double span, double period) {
+    uint k = h >> 21u;
+    return span >= 0.0 ? lo + double((uint(span) * k) >> 11u) : double((uint(period) * k) >> 11u);
+}
+void lrp_shift_displacement(int col, int row, double stagger, out double dx, out double dy) {
+    uint h1 = lrp_hash(lrp_key(lrp_key_base(lrp_seed, 0x40000000u), col, row)), h2 = lrp_hash(h1);
+    double ox = lrp_read_centre(h1, lrp_shift_lo_x, lrp_shift_span_x, lrp_width);
+    double oy = lrp_read_centre(h2, lrp_shift_lo_y, lrp_shift_span_y, lrp_height);
+    double cx = (double(col) + 0.5) * lrp_shift_cell_x + stagger, cy = lrp_shift_origin_y + (double(row) + 0.5) * lrp_shift_cell_y;
+    dx = ox - cx;
+    dy = oy - cy;
+    if (lrp_shift_rank > 0u) {
+        double p = lrp_round_half_up(lrp_shift_i0 * dx + lrp_shift_i1 * dy);
+        double q = lrp_round_half_up(lrp_shift_i2 * dx + lrp_shift_i3 * dy);
+        const int steps_i[9] = int[9](0, 1, -1, 0, 0, 1, -1, 1, -1);
+        const int steps_j[9] = int[9](0, 0, 0, 1, -1, 1, -1, -1, 1);
+        double best_out = 0.0, best_gap = 0.0, bx = 0.0, by = 0.0;
+        for (int s = 0; s < 9; ++s) {
+            double i = p + double(steps_i[s]), j = q + double(steps_j[s]);
+            double tx = i * lrp_shift_ax + j * lrp_shift_bx, ty = i * lrp_shift_ay + j * lrp_shift_by;
+            double e = lrp_outside(cx + tx, lrp_shift_lo_x, lrp_shift_span_x) +
+                       lrp_outside(cy + ty, lrp_shift_lo_y, lrp_shift_span_y);
+            double gap = max(abs(tx - dx), abs(ty - dy));
+            if (s == 0 || e < best_out || (e == best_out && gap < best_gap)) {
+                best_out = e;
+                best_gap = gap;
+                bx = tx;
+                by = ty;
+            }
+        }
+        dx = bx;
+        dy = by;
+    }
+    dx = lrp_round_half_up(dx);
+    dy = lrp_round_half_up(dy);
+}
+
+// shifted_structure_value: rows of cells, each row staggered, each cell showing the raster
+// displaced into the example (M12), cross-faded over the grid's fade bands.
 float lrp_structure_shifted(uint c, double x, double y, bool grad, out vec2 g) {
     g = vec2(0.0);
-    double cell_x = 0.5 * lrp_width, cell_y = 0.5 * lrp_height;
-    int kx, ky;
-    float tx, ty;
-    lrp_grid_point(x, cell_x, kx, tx);
-    lrp_grid_point(y, cell_y, ky, ty);
-    float wx[2], wy[2], dwx[2], dwy[2];
-    lrp_shift_window_pair(tx, wx[0], wx[1], dwx[0], dwx[1]);
-    lrp_shift_window_pair(ty, wy[0], wy[1], dwy[0], dwy[1]);
-    float ix = float(1.0 / cell_x), iy = float(1.0 / cell_y);
-    for (int i = 0; i < 2; ++i) {
-        dwx[i] *= ix;
-        dwy[i] *= iy;
-    }
-    uint base = lrp_key_base(lrp_seed, 0x40000000u);
+    int row;
+    float ty;
+    lrp_grid_point(y - lrp_shift_origin_y, lrp_shift_cell_y, row, ty);
+    float per_y = float(1.0 / lrp_shift_cell_y), per_x = float(1.0 / lrp_shift_cell_x);
+    float wy[2], dwy[2];
+    lrp_shift_window_pair(ty, lrp_shift_inverse_fade_y, wy[0], wy[1], dwy[0], dwy[1]);
     float sum = 0.0;
-    for (int b = 0; b < 2; ++b)
+    for (int b = 0; b < 2; ++b) {
+        if (wy[b] == 0.0) continue;
+        float dy_b = dwy[b] * per_y;
+        int r = row + b;
+        double stagger = lrp_shift_row_offset(r);
+        int col;
+        float tx;
+        lrp_grid_point(x - stagger, lrp_shift_cell_x, col, tx);
+        float wx[2], dwx[2];
+        lrp_shift_window_pair(tx, lrp_shift_inverse_fade_x, wx[0], wx[1], dwx[0], dwx[1]);
         for (int a = 0; a < 2; ++a) {
-            if (wx[a] == 0.0 || wy[b] == 0.0) continue;
-            uint h1 = lrp_hash(lrp_key(base, kx + a, ky + b)), h2 = lrp_hash(h1);
-            double ox = double(lrp_unit(h1)) * lrp_width, oy = double(lrp_unit(h2)) * lrp_height;
+            if (wx[a] == 0.0) continue;
+            double dx, dy;
+            lrp_shift_displacement(col + a, r, stagger, dx, dy);
             vec2 gs;
-            float s = lrp_structure_value(c, x + ox, y + oy, grad, gs);
-            sum += wx[a] * wy[b] * s;
-            if (grad) g += vec2(dwx[a] * wy[b] * s, wx[a] * dwy[b] * s) + wx[a] * wy[b] * gs;
+            float s = lrp_structure_value(c, x + dx, y + dy, grad, gs);
+            float weight = wx[a] * wy[b];
+            sum += weight * s;
+            if (grad) g += vec2(dwx[a] * per_x * wy[b] * s, wx[a] * dy_b * s) + weight * gs;
         }
+    }
     return sum;
 }
 

@@ -19,13 +19,12 @@
 #define LRP_CELL_ROW_MUL -1640531527  // 0x9e3779b9
 #define LRP_COSINE_MUL -2048144789    // 0x85ebca6b
 #define LRP_SHIFT_STREAM 1073741824   // 0x40000000
+#define LRP_STAGGER_STREAM 1073741825  // 0x40000001
 #define LRP_TURBULENCE_X 16
 #define LRP_TURBULENCE_Y 17
 // eval/prefilter.h: the Gaussian pixel filter's exponent and where a response is negligible.
 #define LRP_FILTER_EXPONENT 1.64493406684822643647  // 2 pi^2 / 12
 #define LRP_NEGLIGIBLE_EXPONENT 6.90775528          // ln(1000)
-// core/window.h: the shift cross-fade's width, in cells.
-#define LRP_SHIFT_TRANSITION 0.25
 
 // ---- Hashing (core/hash.h)
 
@@ -52,7 +51,7 @@ float lrp_unit_low(int h) { return float(h & 65535) * (1.0 / 65536.0); }
 int lrp_key_base(int seed, int stream) { return lrp_hash(lrp_hash(seed ^ LRP_SEED_SALT) + stream); }
 int lrp_key(int base, int cx, int cy) { return lrp_hash(lrp_hash(base ^ cx) + cy * LRP_CELL_ROW_MUL); }
 
-// ---- Trigonometry (eval/trig.h): the argument reduced in cycles, then a polynomial, because
+// ---- Trigonometry (core/trig.h): the argument reduced in cycles, then a polynomial, because
 // OSL's cos is fast_cos in most builds (about 4e-7 off, and badly reduced for large arguments).
 
 // a in cycles: u = a minus its integer part (exact) is in (-1, 1), w = |u| in [0, 1), and with
@@ -118,17 +117,19 @@ void lrp_window_pair(float t, output float near, output float far, output float 
     dfar = -near * dtheta;
 }
 
-// shift_window_pair_derivative: the window squeezed into the transition of random shifting (M12).
-void lrp_shift_window_pair(float t, output float near, output float far, output float dnear, output float dfar) {
-    float s = (t - 0.5) * (1.0 / LRP_SHIFT_TRANSITION) + 0.5;
+// shift_window_pair_derivative: the window squeezed into the fade band of random shifting (M12),
+// `inverse` = 1 / the band's share of a cell.
+void lrp_shift_window_pair(float t, float inverse, output float near, output float far, output float dnear,
+                           output float dfar) {
+    float s = (t - 0.5) * inverse + 0.5;
     if (s <= 0.0) {
         near = 1.0; far = 0.0; dnear = 0.0; dfar = 0.0;
     } else if (s >= 1.0) {
         near = 0.0; far = 1.0; dnear = 0.0; dfar = 0.0;
     } else {
         lrp_window_pair(s, near, far, dnear, dfar);
-        dnear *= 1.0 / LRP_SHIFT_TRANSITION;
-        dfar *= 1.0 / LRP_SHIFT_TRANSITION;
+        dnear *= inverse;
+        dfar *= inverse;
     }
 }
 
@@ -232,132 +233,171 @@ float lrp_random_phase(int seed, int channel, float x, float y, float strata[], 
     return sum;
 }
 
-// ---- The structure (eval/structure_value.cpp, eqs. M11, M12)
+// ---- The structure (eval/structure_table.cpp, eval/structure_value.cpp; eqs. M11, M12, M19)
 
-// structure_value through the blocks: `terms` holds per block `cosines` x (fx, fy, A, phase).
-float lrp_structure_blocks(float terms[], int blocks_x, int blocks_y, int cosines, float width, float height,
-                           float x, float y, float fpx, float fpy, int grad, output float gx, output float gy) {
-    float sx = width / float(blocks_x), sy = height / float(blocks_y);
-    int kx, ky;
-    float tx, ty;
-    lrp_grid_point(lrp_wrap(x, width), sx, kx, tx);
-    lrp_grid_point(lrp_wrap(y, height), sy, ky, ty);
-    float wx[2], wy[2], dwx[2], dwy[2];
-    lrp_window_pair(tx, wx[0], wx[1], dwx[0], dwx[1]);
-    lrp_window_pair(ty, wy[0], wy[1], dwy[0], dwy[1]);
-    for (int i = 0; i < 2; ++i) {
-        dwx[i] *= 1.0 / sx;
-        dwy[i] *= 1.0 / sy;
-    }
-    float sum = 0.0, sum_x = 0.0, sum_y = 0.0;
-    for (int b = 0; b < 2; ++b)
-        for (int a = 0; a < 2; ++a) {
-            int bx = ((kx + a) % blocks_x + blocks_x) % blocks_x;
-            int by = ((ky + b) % blocks_y + blocks_y) % blocks_y;
-            int t = (by * blocks_x + bx) * cosines * 4;
-            float dx = (tx - float(a)) * sx, dy = (ty - float(b)) * sy;
-            float local = 0.0, local_x = 0.0, local_y = 0.0;
-            for (int j = 0; j < cosines; ++j, t += 4) {
-                float h = lrp_attenuation(fpx, fpy, terms[t], terms[t + 1]);
-                if (h == 0.0) continue;
-                float arg = terms[t] * dx + terms[t + 1] * dy + terms[t + 3];
-                local += terms[t + 2] * h * lrp_cos_cycles(arg);
-                if (grad) {
-                    float slope = LRP_TWO_PI * (terms[t + 2] * h) * lrp_sin_cycles(arg);
-                    local_x -= terms[t] * slope;
-                    local_y -= terms[t + 1] * slope;
-                }
-            }
-            float weight = wx[a] * wy[b];
-            sum += weight * weight * local;
-            if (grad) {
-                float wdx = dwx[a] * wy[b], wdy = wx[a] * dwy[b];
-                sum_x += 2.0 * weight * wdx * local + weight * weight * local_x;
-                sum_y += 2.0 * weight * wdy * local + weight * weight * local_y;
-            }
-        }
-    gx = sum_x;
-    gy = sum_y;
-    return sum;
+// table_taps: the 4 samples around x of a periodic axis of n samples over `period`, their
+// Catmull-Rom weights and, with grad, the weights' slopes per texture unit.
+void lrp_taps(float x, int n, float period, int grad, output int index[4], output float w[4], output float dw[4]) {
+    float dn = float(n);
+    float u = (x - 0.5) * (dn / period);
+    u -= dn * lrp_floor(u * (1.0 / dn));
+    u = u < 0.0 ? u + dn : (u >= dn ? u - dn : u);
+    float fu = lrp_floor(u);
+    float t = u - fu, t2 = t * t, t3 = t2 * t;
+    w[0] = 0.5 * (-t3 + 2.0 * t2 - t);
+    w[1] = 0.5 * (3.0 * t3 - 5.0 * t2 + 2.0);
+    w[2] = 0.5 * (-3.0 * t3 + 4.0 * t2 + t);
+    w[3] = 0.5 * (t3 - t2);
+    float du = dn / period;
+    dw[0] = grad ? 0.5 * (-3.0 * t2 + 4.0 * t - 1.0) * du : 0.0;
+    dw[1] = grad ? 0.5 * (9.0 * t2 - 10.0 * t) * du : 0.0;
+    dw[2] = grad ? 0.5 * (-9.0 * t2 + 8.0 * t + 1.0) * du : 0.0;
+    dw[3] = grad ? 0.5 * (3.0 * t2 - 2.0 * t) * du : 0.0;
+    int first = int(fu) - 1;
+    if (first < 0) first += n;
+    for (int a = 0; a < 4; ++a) index[a] = first + a < n ? first + a : first + a - n;
 }
 
-// n_R under a footprint where the CPU reads it from a table (eq. M19): the Fourier series of the
-// period that the table samples, `count` terms (fx, fy, A, phase at (0.5, 0.5)) by increasing
-// frequency, each times its response K (eq. M17); the first whose response vanishes for the
-// smaller footprint side ends the sum (docs/osl.md).
-float lrp_structure_series(float terms[], int count, float width, float height, float x, float y, float fpx,
-                           float fpy, int grad, output float gx, output float gy) {
-    float xw = lrp_wrap(x, width) - 0.5, yw = lrp_wrap(y, height) - 0.5;
-    float least = min(fpx, fpy);
+// table_sum: sum_b wy[b] sum_a wx[a] sample(ix[a], iy[b]) of the raster at `at` (nx per row).
+float lrp_raster_sum(float data[], int at, int nx, int ix[4], float wx[4], int iy[4], float wy[4]) {
     float sum = 0.0;
-    gx = 0.0;
-    gy = 0.0;
-    for (int j = 0; j < count; ++j) {
-        int t = 4 * j;
-        float fx = terms[t], fy = terms[t + 1];
-        if (LRP_FILTER_EXPONENT * least * least * (fx * fx + fy * fy) > LRP_NEGLIGIBLE_EXPONENT + 1e-3) break;
-        float h = lrp_attenuation(fpx, fpy, fx, fy);
-        if (h == 0.0) continue;
-        float arg = fx * xw + fy * yw + terms[t + 3];
-        float A = terms[t + 2] * h;
-        sum += A * lrp_cos_cycles(arg);
-        if (grad) {
-            float slope = LRP_TWO_PI * A * lrp_sin_cycles(arg);
-            gx -= fx * slope;
-            gy -= fy * slope;
-        }
+    for (int b = 0; b < 4; ++b) {
+        int row = at + iy[b] * nx;
+        float across = 0.0;
+        for (int a = 0; a < 4; ++a) across += wx[a] * data[row + ix[a]];
+        sum += wy[b] * across;
     }
     return sum;
 }
 
-// n_R at (x, y) (structure_value): the series where the view reads a table, else the blocks.
-float lrp_structure_value(float terms[], int blocks_x, int blocks_y, int cosines, float series[], int series_count,
-                          int use_series, float width, float height, float x, float y, float fpx, float fpy, int grad,
+// structure_table_value: one raster of nx x ny samples at `at`, at (x, y), and its gradient.
+float lrp_raster_value(float data[], int at, int nx, int ny, float x, float y, int grad, output float gx,
+                       output float gy) {
+    int ix[4], iy[4];
+    float wx[4], wy[4], dwx[4], dwy[4];
+    lrp_taps(x, nx, LRP_WIDTH, grad, ix, wx, dwx);
+    lrp_taps(y, ny, LRP_HEIGHT, grad, iy, wy, dwy);
+    gx = grad ? lrp_raster_sum(data, at, nx, ix, dwx, iy, wy) : 0.0;
+    gy = grad ? lrp_raster_sum(data, at, nx, ix, wx, iy, dwy) : 0.0;
+    return lrp_raster_sum(data, at, nx, ix, wx, iy, wy);
+}
+
+// structure_value: the raster (level 0) or, under a footprint, the filtered tables the exporter
+// made where the CPU makes one per view (eq. M19): level k >= 1 at the footprint of a pixel of
+// scale 2^k (eq. M20), `meta` 3 per level (first sample, nx, ny); a footprint between two levels
+// reads both and blends them in the log of its pixel's scale (docs/osl.md).
+float lrp_structure_value(float data[], float meta[], int levels, float fpx, float fpy, float x, float y, int grad,
                           output float gx, output float gy) {
-    if (use_series)
-        return lrp_structure_series(series, series_count, width, height, x, y, fpx, fpy, grad, gx, gy);
-    return lrp_structure_blocks(terms, blocks_x, blocks_y, cosines, width, height, x, y, fpx, fpy, grad, gx, gy);
+    float w = max(fpx, fpy);
+    float p = w > 0.0 ? min(0.5 * log2(1.0 + w * w), float(levels - 1)) : 0.0;
+    int k = int(lrp_floor(p));
+    float t = p - float(k);
+    float v = lrp_raster_value(data, int(meta[3 * k]), int(meta[3 * k + 1]), int(meta[3 * k + 2]), x, y, grad, gx, gy);
+    if (t > 0.0 && k + 1 < levels) {
+        int k1 = k + 1;
+        float hx, hy;
+        float v1 = lrp_raster_value(data, int(meta[3 * k1]), int(meta[3 * k1 + 1]), int(meta[3 * k1 + 2]), x, y, grad,
+                                    hx, hy);
+        v += t * (v1 - v);
+        gx += t * (hx - gx);
+        gy += t * (hy - gy);
+    }
+    return v;
 }
 
-// shifted_structure_value: half-period cells, each showing the period at a random offset (M12),
-// cross-faded over LRP_SHIFT_TRANSITION of a cell.
-float lrp_structure_shifted(float terms[], int blocks_x, int blocks_y, int cosines, float series[], int series_count,
-                            int use_series, float width, float height, int seed, float x, float y, float fpx,
-                            float fpy, int grad, output float gx, output float gy) {
+// shift_row_offset, shift_displacement (eq. M12): a row's stagger; a cell's read centre in the
+// example, snapped to the lattice (of the nearest point and its neighbours, the one least out of
+// range, then nearest the drawn centre), then to whole texels. The shift frame is LRP_SHIFT_*,
+// #defined by the exporter; every compared value is a multiple of 2^-8 texel, exact in float
+// while positions stay under 2^15 texels.
+float lrp_round_half_up(float v) { return lrp_floor(v + 0.5); }
+float lrp_shift_row_offset(int seed, int row) {
+    int k = (lrp_hash(lrp_key(lrp_key_base(seed, LRP_STAGGER_STREAM), 0, row)) >> 20) & 4095;
+    float sheared = LRP_SHIFT_SHEAR * float(row);
+    sheared -= LRP_SHIFT_CELL_X * lrp_floor(sheared / LRP_SHIFT_CELL_X);
+    if (sheared < 0.0) sheared += LRP_SHIFT_CELL_X;
+    else if (sheared >= LRP_SHIFT_CELL_X) sheared -= LRP_SHIFT_CELL_X;
+    return LRP_SHIFT_ORIGIN_X + sheared + LRP_SHIFT_SHARE_STEP * float((k * LRP_SHIFT_SHARE_COUNT) >> 12);
+}
+float lrp_outside(float o, float lo, float span) {
+    return span < 0.0 ? 0.0 : max(0.0, lo - o) + max(0.0, o - (lo + span));
+}
+float lrp_read_centre(int h, float lo, float span, float period) {
+    int k = (h >> 21) & 2047;
+    return span >= 0.0 ? lo + float((int(span) * k) >> 11) : float((int(period) * k) >> 11);
+}
+void lrp_shift_displacement(int seed, int col, int row, float stagger, output float dx, output float dy) {
+    int h1 = lrp_hash(lrp_key(lrp_key_base(seed, LRP_SHIFT_STREAM), col, row));
+    int h2 = lrp_hash(h1);
+    float ox = lrp_read_centre(h1, LRP_SHIFT_LO_X, LRP_SHIFT_SPAN_X, LRP_WIDTH);
+    float oy = lrp_read_centre(h2, LRP_SHIFT_LO_Y, LRP_SHIFT_SPAN_Y, LRP_HEIGHT);
+    float cx = (float(col) + 0.5) * LRP_SHIFT_CELL_X + stagger, cy = LRP_SHIFT_ORIGIN_Y + (float(row) + 0.5) * LRP_SHIFT_CELL_Y;
+    dx = ox - cx;
+    dy = oy - cy;
+#if LRP_SHIFT_RANK > 0
+    float p = lrp_round_half_up(LRP_SHIFT_I0 * dx + LRP_SHIFT_I1 * dy);
+    float q = lrp_round_half_up(LRP_SHIFT_I2 * dx + LRP_SHIFT_I3 * dy);
+    int steps_i[9] = {0, 1, -1, 0, 0, 1, -1, 1, -1};
+    int steps_j[9] = {0, 0, 0, 1, -1, 1, -1, -1, 1};
+    float best_out = 0.0, best_gap = 0.0, bx = 0.0, by = 0.0;
+    for (int s = 0; s < 9; ++s) {
+        float i = p + float(steps_i[s]), j = q + float(steps_j[s]);
+        float tx = i * LRP_SHIFT_AX + j * LRP_SHIFT_BX, ty = i * LRP_SHIFT_AY + j * LRP_SHIFT_BY;
+        float e = lrp_outside(cx + tx, LRP_SHIFT_LO_X, LRP_SHIFT_SPAN_X) + lrp_outside(cy + ty, LRP_SHIFT_LO_Y, LRP_SHIFT_SPAN_Y);
+        float gap = max(abs(tx - dx), abs(ty - dy));
+        if (s == 0 || e < best_out || (e == best_out && gap < best_gap)) {
+            best_out = e;
+            best_gap = gap;
+            bx = tx;
+            by = ty;
+        }
+    }
+    dx = bx;
+    dy = by;
+#endif
+    dx = lrp_round_half_up(dx);
+    dy = lrp_round_half_up(dy);
+}
+
+// shifted_structure_value: rows of cells, each row staggered, each cell showing the structure
+// displaced into the example (M12), cross-faded over the grid's fade bands.
+float lrp_structure_shifted(float data[], float meta[], int levels, int seed, float fpx, float fpy, float x, float y,
+                            int grad, output float gx, output float gy) {
     gx = 0.0;
     gy = 0.0;
-    float cell_x = 0.5 * width, cell_y = 0.5 * height;
-    int kx, ky;
-    float tx, ty;
-    lrp_grid_point(x, cell_x, kx, tx);
-    lrp_grid_point(y, cell_y, ky, ty);
-    float wx[2], wy[2], dwx[2], dwy[2];
-    lrp_shift_window_pair(tx, wx[0], wx[1], dwx[0], dwx[1]);
-    lrp_shift_window_pair(ty, wy[0], wy[1], dwy[0], dwy[1]);
-    for (int i = 0; i < 2; ++i) {
-        dwx[i] *= 1.0 / cell_x;
-        dwy[i] *= 1.0 / cell_y;
-    }
-    // Wrapped before the offset is added: the float sum stays within two periods.
-    float xw = lrp_wrap(x, width), yw = lrp_wrap(y, height);
-    int base = lrp_key_base(seed, LRP_SHIFT_STREAM);
+    int row;
+    float ty;
+    lrp_grid_point(y - LRP_SHIFT_ORIGIN_Y, LRP_SHIFT_CELL_Y, row, ty);
+    float per_x = 1.0 / LRP_SHIFT_CELL_X, per_y = 1.0 / LRP_SHIFT_CELL_Y;
+    // shift_frame(): each fade at least the footprint's width.
+    float inverse_x = 1.0 / min(1.0, max(LRP_SHIFT_FADE_X, fpx / LRP_SHIFT_CELL_X));
+    float inverse_y = 1.0 / min(1.0, max(LRP_SHIFT_FADE_Y, fpy / LRP_SHIFT_CELL_Y));
+    float wy[2], dwy[2];
+    lrp_shift_window_pair(ty, inverse_y, wy[0], wy[1], dwy[0], dwy[1]);
     float sum = 0.0;
-    for (int b = 0; b < 2; ++b)
+    for (int b = 0; b < 2; ++b) {
+        if (wy[b] == 0.0) continue;
+        int r = row + b;
+        float stagger = lrp_shift_row_offset(seed, r);
+        int col;
+        float tx;
+        lrp_grid_point(x - stagger, LRP_SHIFT_CELL_X, col, tx);
+        float wx[2], dwx[2];
+        lrp_shift_window_pair(tx, inverse_x, wx[0], wx[1], dwx[0], dwx[1]);
         for (int a = 0; a < 2; ++a) {
-            if (wx[a] == 0.0 || wy[b] == 0.0) continue;
-            // shift_offset: uniform over the whole period.
-            int h1 = lrp_hash(lrp_key(base, kx + a, ky + b));
-            int h2 = lrp_hash(h1);
-            float ox = lrp_unit(h1) * width, oy = lrp_unit(h2) * height;
+            if (wx[a] == 0.0) continue;
+            float dx, dy;
+            lrp_shift_displacement(seed, col + a, r, stagger, dx, dy);
             float g0, g1;
-            float s = lrp_structure_value(terms, blocks_x, blocks_y, cosines, series, series_count, use_series, width,
-                                          height, xw + ox, yw + oy, fpx, fpy, grad, g0, g1);
-            sum += wx[a] * wy[b] * s;
+            float s = lrp_structure_value(data, meta, levels, fpx, fpy, x + dx, y + dy, grad, g0, g1);
+            float weight = wx[a] * wy[b];
+            sum += weight * s;
             if (grad) {
-                gx += dwx[a] * wy[b] * s + wx[a] * wy[b] * g0;
-                gy += wx[a] * dwy[b] * s + wx[a] * wy[b] * g1;
+                gx += dwx[a] * per_x * wy[b] * s + weight * g0;
+                gy += wx[a] * dwy[b] * per_y * s + weight * g1;
             }
         }
+    }
     return sum;
 }
 

@@ -11,9 +11,9 @@
 #include <lrp/evaluate.h>
 
 #include "core/constants.h"
-#include "core/fft.h"
 #include "core/text.h"
 #include "eval/structure_table.h"
+#include "eval/structure_value.h"
 #include "eval/value_table.h"
 #include "osl_sources.h"
 
@@ -90,70 +90,58 @@ void write_channel(Writer& w, const Channel& ch, const std::string& suffix) {
     w.floats("lrp_freq" + suffix, ch.frequency);
 }
 
-void write_structure(Writer& w, const Channel& ch, const std::string& suffix) {
+// The structure as the shader reads it (docs/osl.md): level 0 the model's raster, level k >= 1
+// the filtered table the CPU makes for the footprint of a pixel of scale 2^k (eq. M20,
+// make_structure_tables()), up to a footprint of 8 example sides, one array of samples and 3
+// floats per level (first sample, nx, ny).
+void write_structure(Writer& w, const Model& model, const Channel& ch, const std::string& suffix) {
     const Structure& st = ch.structure;
     w.define("LRP_STRUCTURE" + suffix, st.present() ? 1 : 0);
-    w.define("LRP_BLOCKS_X" + suffix, int(st.present() ? st.blocks_x : 1));
-    w.define("LRP_BLOCKS_Y" + suffix, int(st.present() ? st.blocks_y : 1));
-    w.define("LRP_COSINES" + suffix, int(st.cosines));
     w.define_float("LRP_MEAN" + suffix, ch.mean);
-    w.floats("lrp_terms" + suffix, st.present() ? st.terms : std::vector<float>{});
+    std::vector<float> samples, meta;
+    if (st.present()) {
+        samples = st.samples;
+        meta = {0.0f, float(st.samples_x), float(st.samples_y)};
+        std::vector<Footprint> fps;
+        for (int k = 1; k < 24; ++k) {
+            const Footprint fp = pixel_footprint(std::exp2(k), std::exp2(k));
+            fps.push_back(fp);
+            if (std::max(fp.x, fp.y) >= 8.0f * float(std::max(model.input_width, model.input_height))) break;
+        }
+        const std::vector<StructureTable> tables =
+            make_structure_tables(st, model.input_width, model.input_height, fps, std::vector<bool>(fps.size(), true));
+        for (const StructureTable& t : tables) {
+            meta.insert(meta.end(), {float(samples.size()), float(t.nx), float(t.ny)});
+            samples.insert(samples.end(), t.values.begin(), t.values.end());
+        }
+    }
+    w.define("LRP_RASTER_LEVELS" + suffix, int(meta.size() / 3));
+    w.floats("lrp_raster" + suffix, samples);
+    w.floats("lrp_raster_levels" + suffix, meta);
 }
 
-
-// The structure as the Fourier series of its period (what make_structure_tables() filters, eq.
-// M19): the Hermitian half of the spectrum of structure_period(), the strongest terms until all
-// but kFourierResidual of the energy is kept (at most kMaxFourierTerms), as cosines (fx, fy, A,
-// phase in cycles at texture position (0.5, 0.5)), by increasing frequency, so that the shader
-// stops at the first one its footprint removes.
-constexpr double kFourierResidual = 1e-5;
-constexpr size_t kMaxFourierTerms = 1024;
-std::vector<float> structure_series(const Model& model, const Structure& st) {
-    std::vector<float> out;
-    if (!st.present()) return out;
-    const uint32_t w = model.input_width, h = model.input_height;
-    const uint32_t mx = period_samples(w), my = period_samples(h);
-    // Where the CPU never reads n_R from a table (structure_table_wanted(): periods beyond
-    // kMaxPeriodSamples), the shader never reads the series either: none is made.
-    if (uint64_t(mx) * my > kMaxPeriodSamples) return out;
-    const std::vector<float> period = structure_period(st, w, h, mx, my);
-    std::vector<Complex> in(period.begin(), period.end()), spectrum(in.size());
-    Fft2d(int(mx), int(my), false).transform(in.data(), spectrum.data());
-    struct Term {
-        int sx, sy;
-        double amplitude, phase, energy;
-    };
-    std::vector<Term> half;
-    double total = 0;
-    const double scale = 1.0 / (double(mx) * my);
-    for (uint32_t ky = 0; ky < my; ++ky)
-        for (uint32_t kx = 0; kx < mx; ++kx) {
-            // One bin of each conjugate pair (the DC and Nyquist bins are their own), at the
-            // signed frequency make_structure_tables() gives it.
-            const uint32_t cx = (mx - kx) % mx, cy = (my - ky) % my;
-            if (ky > cy || (ky == cy && kx > cx)) continue;
-            const bool self = kx == cx && ky == cy;
-            const int sx = int(kx) <= int(mx) / 2 ? int(kx) : int(kx) - int(mx);
-            const int sy = int(ky) <= int(my) / 2 ? int(ky) : int(ky) - int(my);
-            const std::complex<double> c = std::complex<double>(spectrum[size_t(ky) * mx + kx]) * scale;
-            const double a = (self ? 1.0 : 2.0) * std::abs(c);
-            const double e = self ? std::norm(c) : 2.0 * std::norm(c);
-            total += e;
-            half.push_back({sx, sy, a, std::arg(c) / kTwoPiD, e});
-        }
-    std::sort(half.begin(), half.end(), [](const Term& a, const Term& b) { return a.energy > b.energy; });
-    double kept = 0;
-    size_t n = 0;
-    while (n < half.size() && n < kMaxFourierTerms && kept < (1.0 - kFourierResidual) * total) kept += half[n++].energy;
-    half.resize(n);
-    std::sort(half.begin(), half.end(), [w, h](const Term& a, const Term& b) {
-        const double fa = std::hypot(a.sx / double(w), a.sy / double(h)), fb = std::hypot(b.sx / double(w), b.sy / double(h));
-        return fa < fb;
-    });
-    for (const Term& t : half)
-        out.insert(out.end(), {float(t.sx / double(w)), float(t.sy / double(h)), float(t.amplitude),
-                                           float(t.phase - std::floor(t.phase))});
-    return out;
+// The shift grid (shift_frame(), eq. M12) as #defines.
+void write_shift(Writer& w, const Model& model) {
+    const ShiftFrame f = shift_frame(model);
+    w.define_float("LRP_SHIFT_CELL_X", float(f.present() ? f.cell_x : 1.0));
+    w.define_float("LRP_SHIFT_CELL_Y", float(f.present() ? f.cell_y : 1.0));
+    w.define_float("LRP_SHIFT_ORIGIN_X", float(f.origin_x));
+    w.define_float("LRP_SHIFT_ORIGIN_Y", float(f.origin_y));
+    w.define_float("LRP_SHIFT_SHEAR", float(f.shear));
+    w.define_float("LRP_SHIFT_SHARE_STEP", float(f.share_step));
+    w.define("LRP_SHIFT_SHARE_COUNT", int(f.share_count));
+    w.define_float("LRP_SHIFT_FADE_X", f.fade_x);
+    w.define_float("LRP_SHIFT_FADE_Y", f.fade_y);
+    w.define_float("LRP_SHIFT_LO_X", float(f.lo_x));
+    w.define_float("LRP_SHIFT_SPAN_X", float(f.span_x));
+    w.define_float("LRP_SHIFT_LO_Y", float(f.lo_y));
+    w.define_float("LRP_SHIFT_SPAN_Y", float(f.span_y));
+    w.define("LRP_SHIFT_RANK", int(f.rank));
+    w.define_float("LRP_SHIFT_AX", float(f.a[0]));
+    w.define_float("LRP_SHIFT_AY", float(f.a[1]));
+    w.define_float("LRP_SHIFT_BX", float(f.b[0]));
+    w.define_float("LRP_SHIFT_BY", float(f.b[1]));
+    for (int i = 0; i < 4; ++i) w.define_float("LRP_SHIFT_I" + std::to_string(i), float(f.inverse[i]));
 }
 
 // A value table and its expectations under growing variances (eq. M23), which the shader reads
@@ -182,12 +170,6 @@ void add_table_levels(TableLevels& out, const ValueTable& t, double largest) {
     }
 }
 
-void write_series(Writer& w, const Model& model, const Channel& ch, const std::string& suffix) {
-    const std::vector<float> terms = structure_series(model, ch.structure);
-    w.define("LRP_SERIES" + suffix, int(terms.size() / 4));
-    w.floats("lrp_series" + suffix, terms);
-}
-
 // What prepare_evals() derives from a footprint, at each tabulated isotropic footprint: per
 // channel the residual variance of the noise, of the structure and of the shifted structure
 // (eq. M18), and the flags (strata skipped, structure left out; eqs. M17, M19).
@@ -199,16 +181,22 @@ void write_levels(Writer& w, const Model& model) {
         fps.push_back({s, s});
     }
     std::vector<float> noise(channels * kOslLevels), structure(channels * kOslLevels), shifted(channels * kOslLevels);
+    // The value table's offset under the footprint (EvalPlan::value_offset), of the layers with
+    // structure.
+    std::vector<float> offset_structure(channels * kOslLevels), offset_shifted(channels * kOslLevels),
+        offset_all(channels * kOslLevels);
+    const bool grey_table = !model.palette.present() && model.channels[0].histogram.present();
     std::vector<int32_t> flags(channels * kOslLevels, 0);
     EvalParams base;
-    const Layer layers[3] = {Layer::Noise, Layer::Structure, Layer::StructureShift};
+    const Layer layers[4] = {Layer::Noise, Layer::Structure, Layer::StructureShift, Layer::All};
     // A few footprints at a time: each prepared plan may hold a structure table of megabytes.
     constexpr size_t kChunk = 8;
     for (size_t from = 0; from < fps.size(); from += kChunk) {
         const std::vector<Footprint> chunk(fps.begin() + from, fps.begin() + std::min(fps.size(), from + kChunk));
         for (const Layer layer : layers) {
             base.layer = layer;
-            const std::vector<EvalPlan> plans = prepare_evals(model, base, chunk, false);
+            if (layer == Layer::All && !grey_table) continue;  // only its offset is of use
+            const std::vector<EvalPlan> plans = prepare_evals(model, base, chunk, grey_table && layer != Layer::Noise);
             for (size_t i = 0; i < plans.size(); ++i)
                 for (uint32_t c = 0; c < channels; ++c) {
                     const size_t at = c * kOslLevels + from + i;
@@ -218,12 +206,14 @@ void write_levels(Writer& w, const Model& model) {
                         flags[at] |= int32_t(p.skipped_strata[c] & 0xffffU);
                     } else if (layer == Layer::Structure) {
                         structure[at] = p.residual_variance[c];
+                        offset_structure[at] = p.value_offset[c];
                         if (p.structure_left_out[c]) flags[at] |= 1 << 17;
-                        if (p.structure_table[c]) flags[at] |= 1 << 19;
+                    } else if (layer == Layer::All) {
+                        offset_all[at] = p.value_offset[c];
                     } else {
                         shifted[at] = p.residual_variance[c];
+                        offset_shifted[at] = p.value_offset[c];
                         if (p.structure_left_out[c]) flags[at] |= 1 << 16;
-                        if (p.structure_table[c]) flags[at] |= 1 << 18;
                     }
                 }
         }
@@ -234,6 +224,9 @@ void write_levels(Writer& w, const Model& model) {
     w.floats("lrp_level_noise", noise);
     w.floats("lrp_level_structure", structure);
     w.floats("lrp_level_shifted", shifted);
+    w.floats("lrp_level_offset_structure", offset_structure);
+    w.floats("lrp_level_offset_shifted", offset_shifted);
+    w.floats("lrp_level_offset_all", offset_all);
     w.ints("lrp_level_flags", flags);
 }
 
@@ -284,9 +277,9 @@ bool export_osl(const Model& model, const std::string& name, OslShader& shader, 
     for (size_t c = 0; c < model.channels.size(); ++c) {
         const std::string suffix = std::to_string(c);
         write_channel(w, model.channels[c], suffix);
-        write_structure(w, model.channels[c], suffix);
-        write_series(w, model, model.channels[c], suffix);
+        write_structure(w, model, model.channels[c], suffix);
     }
+    write_shift(w, model);
     const bool turbulence = !model.turbulence.strata.empty();
     w.define("LRP_TURBULENCE", turbulence ? 1 : 0);
     if (turbulence) {

@@ -34,6 +34,14 @@ def info_text(info):
            "  Welch blocks   %d x %d (bins 1/%d cycle/px)" % ((info["welch_block"],) * 3),
            "  table          %d frequencies per sub-stratum, delta scale %g" % (info["table_size"], info["delta_scale"]),
            "  default seed   %d" % info["seed"]]
+    if info["choice"]:
+        out.append("  chosen         %s" % info["choice"])
+    g = info["shift"]
+    if g:
+        stagger = (" + a random multiple of %.2f px" % g["quantum"]) if g["quantum"] > 0 else " + a random share of the cell"
+        lattice = ", ".join("(%.2f, %.2f)" % tuple(v) for v in g["lattice"]) or "none"
+        out.append("  shift cells    %.1f x %.1f px from (%.2f, %.2f), rows staggered by %.2f px a row%s, fades %.3g x %.3g "
+                   "of a cell; lattice %s" % (*g["cell"], *g["origin"], g["shear"], stagger, *g["fade"], lattice))
     p = info["palette"]
     if p:
         out.append("  palette        %d colours (scene-linear RGB, by luminance)" % len(p["colours"]))
@@ -55,10 +63,9 @@ def info_text(info):
         if st:
             out.append("    structure: r = %.1f%%, |R| = %.3f%% of the spectrum, energy %.6g (%.1f%%)" % (
                 100.0 * st["proportion"], 100.0 * st["region_fraction"], st["energy"], st["share_percent"]))
-            out.append("    structure blocks: %d x %d of %.1f x %.1f px after %d halvings, J_R = %d, %d amplitudes and "
-                       "phases, %.1f KB, relative RMS error %.4f" % (
-                           st["blocks_x"], st["blocks_y"], st["block_width"], st["block_height"], st["halvings"],
-                           st["cosines"], st["terms"], st["kb"], st["relative_error"]))
+            out.append("    structure raster: %d x %d samples (every %.3g px), 8-bit codes of %d levels, relative RMS error "
+                       "%.4f" % (st["samples_x"], st["samples_y"], st["sample_spacing"], st["levels"],
+                                 st["relative_error"]))
         else:
             out.append("    structure: none (r = 0)")
         out.append("    %-8s %10s %6s %10s %10s %12s %8s" % ("stratum", "Delta(px)", "J_S", "bins", "eff.bins",
@@ -196,6 +203,8 @@ class Errors(Case):
                 (dict(structure=-0.1), "structure proportion r must be in [0, 1]"),
                 (dict(structure=1.5), "structure proportion r must be in [0, 1]"),
                 (dict(structure=float("nan")), "structure proportion r must be in [0, 1]"),
+                (dict(structure="half"), 'structure must be "auto" or a number in [0, 1]'),
+                (dict(structure="0.3"), 'structure must be "auto" or a number in [0, 1]'),
                 (dict(colors=0), "colours (K) must be in 1..16"), (dict(colors=17), "colours (K) must be in 1..16"),
                 (dict(max_kb=0), "size budget (max KB) must be in (0, 1e6]"),
                 (dict(max_kb=-5), "size budget (max KB) must be in (0, 1e6]"),
@@ -209,7 +218,7 @@ class Errors(Case):
         self.assertRaisesMessage(ValueError, self.cli_error("analyze", grey, "-o", self.path("o.lrp"), "--in-colorspace",
                                                             "NoSuchSpace"),
                                  lrpnoise.analyze, grey, in_colorspace="NoSuchSpace")
-        for kwargs in (dict(cosines="50"), dict(cosines=5.0), dict(cosines=True), dict(structure="0.3"),
+        for kwargs in (dict(cosines="50"), dict(cosines=5.0), dict(cosines=True), dict(structure=None),
                        dict(histogram="off"), dict(histogram=1), dict(grey=1), dict(in_colorspace=3), dict(seed=None)):
             with self.subTest(kwargs=kwargs):
                 self.assertRaises(TypeError, lrpnoise.analyze, grey, **kwargs)

@@ -196,7 +196,14 @@ std::unique_ptr<PyModel> analyze_py(const py::object& source, const py::object& 
     AnalysisOptions opt;
     opt.cosines = u32_arg(cosines, "cosines");
     opt.strata = u32_arg(strata, "strata");
-    opt.structure = float_arg(structure, "structure");
+    // "auto" (the default) or r.
+    if (py::isinstance<py::str>(structure)) {
+        if (structure.cast<std::string>() != "auto") raise_value("structure must be \"auto\" or a number in [0, 1]");
+        opt.structure = kStructureAuto;
+    } else {
+        opt.structure = float_arg(structure, "structure");
+        if (!(opt.structure >= 0.0 && opt.structure <= 1.0)) raise_value("structure proportion r must be in [0, 1]");
+    }
     opt.colors = u32_arg(colors, "colors");
     opt.grey = grey;
     opt.histogram = histogram;
@@ -591,11 +598,11 @@ turbulence or thread count. The GIL is released while it evaluates.)doc")
         .def("__repr__", &repr_py);
 
     m.def("analyze", &analyze_py, py::arg("image"), py::kw_only(), py::arg("cosines") = 50, py::arg("strata") = 4,
-          py::arg("structure") = 0.3, py::arg("colors") = 5, py::arg("grey").noconvert() = false,
+          py::arg("structure") = "auto", py::arg("colors") = 5, py::arg("grey").noconvert() = false,
           py::arg("in_colorspace") = py::none(), py::arg("seed") = 0, py::arg("histogram").noconvert() = true,
-          py::arg("max_kb") = 64.0, R"doc(
-analyze(image, *, cosines=50, strata=4, structure=0.3, colors=5, grey=False,
-        in_colorspace=None, seed=0, histogram=True, max_kb=64) -> Model
+          py::arg("max_kb") = 256.0, R"doc(
+analyze(image, *, cosines=50, strata=4, structure="auto", colors=5, grey=False,
+        in_colorspace=None, seed=0, histogram=True, max_kb=256) -> Model
 
 Analyses an example texture into a model, as `lrpnoise analyze` does.
 
@@ -605,13 +612,16 @@ Analyses an example texture into a model, as `lrpnoise analyze` does.
                  model (alpha and the rest ignored)
   cosines        J, cosines per local noise (1..1024)
   strata         L, number of strata (1..16)
-  structure      r, share of the energy whose phases are kept (0..1)
+  structure      r, share of the energy whose phases are kept (0..1), or "auto": chosen for
+                 the example by rendering candidates and comparing their texture statistics
+                 with it (Model.info()["choice"] says what and why)
   colors         K, dominant colours of a colour example (1..16)
   grey           analyse a colour example's luminance only
   in_colorspace  OCIO colourspace of the input (default: the file's metadata, else by type)
   seed           the default render seed stored in the model (0..4294967295)
   histogram      keep the example's value distribution (False: Gaussian values)
-  max_kb         the model's size budget in KB for structure < 1
+  max_kb         the model's size budget in KB: the structure's raster is made coarser (its
+                 finest detail left to the random phase) until the model fits
 
 The GIL is released while it analyses. A reduced K is said by a UserWarning. Raises OSError
 for a missing or unreadable file (or a broken $OCIO), ValueError for bad options, an

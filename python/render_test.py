@@ -33,9 +33,11 @@ def pixel_centres(width, height, origin, scale):
 
 
 def relative_error(a, b):
-    """max |a - b| per channel over the channel's standard deviation (the render's), the largest."""
+    """max |a - b| per channel over the channel's standard deviation (the render's), the largest;
+    over 1 where a channel is flat (a layer the model does not have: the noise at r = 1)."""
     a, b = a.reshape(-1, a.shape[-1]), b.reshape(-1, b.shape[-1])
-    return float(np.max(np.abs(a - b).max(axis=0) / b.std(axis=0)))
+    std = b.std(axis=0)
+    return float(np.max(np.abs(a - b).max(axis=0) / np.where(std > 0, std, 1.0)))
 
 
 class Render(Case):

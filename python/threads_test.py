@@ -47,7 +47,8 @@ def timed_pair(call):
 class ReleasesTheGil(Case):
     @classmethod
     def setUpClass(cls):
-        cls.model = lrpnoise.analyze(example("fabric_quilted_grey_96.png"))
+        # With its random phase: a render long enough (0.1 s) to time against threads starting.
+        cls.model = lrpnoise.analyze(example("fabric_quilted_grey_96.png"), structure=0.3)
 
     def setUp(self):
         super().setUp()

@@ -25,13 +25,15 @@ target_link_libraries(lrp_eval PUBLIC lrp_core PRIVATE TBB::tbb)
 
 # analysis: example -> model.
 lrp_layer(lrp_analysis analysis/analysis.cpp analysis/example_file.cpp analysis/histogram_fit.cpp analysis/palette_fit.cpp analysis/random_phase_fit.cpp
-          analysis/spectral_distance.cpp analysis/strata.cpp analysis/structure_fit.cpp analysis/welch.cpp)
-target_link_libraries(lrp_analysis PUBLIC lrp_eval PRIVATE TBB::tbb)
+          analysis/shift_fit.cpp analysis/spectral_distance.cpp analysis/strata.cpp analysis/structure_fit.cpp
+          analysis/texture_statistics.cpp analysis/welch.cpp)
 
 # engine: the fast engine, its SIMD kernels and the ISA dispatcher.
 lrp_layer(lrp_engine engine/fast_engine.cpp engine/isa.cpp engine/palette_kernels.cpp engine/point_engine.cpp engine/random_phase_tile.cpp
           engine/structure_tile.cpp engine/tile.cpp engine/tile_kernels.cpp engine/value_kernels.cpp)
 target_link_libraries(lrp_engine PUBLIC lrp_eval PRIVATE TBB::tbb)
+# analysis renders its candidate models with the fast engine (`--structure auto`).
+target_link_libraries(lrp_analysis PUBLIC lrp_eval PRIVATE lrp_engine TBB::tbb)
 # The kernels' selects (octant, fold, clamp) are if-converted only when the compiler may evaluate
 # both sides of an FP select: with trapping math GCC 12 keeps them as branches on AVX2 and SSE2,
 # and those loops stay scalar (AVX-512 masks them either way). No value changes: rounding,

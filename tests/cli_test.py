@@ -204,13 +204,19 @@ class Histogram(Case):
         self.assertGreater(np.mean((px == 0.0) | (px == 1.0)), 0.5)
 
     def test_budget_is_kept_and_reported(self):
-        # grass.png at r = 0.3 made 253 KB before the budget.
+        # grass.png (512^2, a 213 KB PNG): its structure raster of the example's size deflates to
+        # about 230 KB.
         out = self.path("g.lrp")
-        r = run("analyze", os.path.join(DATA, "grass.png"), "-o", out)
+        r = run("analyze", os.path.join(DATA, "grass.png"), "-o", out, "--structure", "0.95")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertLessEqual(os.path.getsize(out), 256 * 1024)
+        self.assertIn("of the 256 KB budget", r.stdout)
+        self.assertIn("grass.png (212.8 KB)", r.stdout)  # beside the example's own size
+        out = self.path("g64.lrp")
+        r = run("analyze", os.path.join(DATA, "grass.png"), "-o", out, "--structure", "0.95", "--max-kb", "64")
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertLessEqual(os.path.getsize(out), 64 * 1024)
-        self.assertIn("of the 64 KB budget", r.stdout)
-        self.assertIn("stopped at", r.stdout)  # what the budget gave up
+        self.assertIn("of the 64 KB budget: structure raster every", r.stdout)  # what the budget gave up
         small = self.path("s.lrp")
         r = run("analyze", os.path.join(DATA, "grass.png"), "-o", small, "--max-kb", "24")
         self.assertEqual(r.returncode, 0, r.stderr)
@@ -228,20 +234,28 @@ class Report(Case):
         px, spec = read_pixels(sheet)
         self.assertEqual(spec.format, oiio.UINT8)
         self.assertEqual(spec.nchannels, 3)
-        # 96 px panels shown at 192: rows of 3 (192, 192, 384 px), 4 (192 each) and the spectra
-        # and histograms (256 x 256, 256 x 160), 8 px apart, each under an 18 px label band.
-        self.assertEqual((spec.width, spec.height), (8 + 4 * (192 + 8), 8 + (18 + 384 + 8) + (18 + 192 + 8) +
-                                                     (18 + 256 + 8)))
+        # 96 px panels shown at 192: rows of 3 (192, 192, 384 px), 4 (192 each), the spectra and
+        # histograms (256 x 256, 256 x 160) and 8 x 8 example sides at half scale (384 x 384), 8 px
+        # apart, each under an 18 px label band; above them, what auto chose in 18 px lines.
+        rows = 8 + (18 + 384 + 8) + (18 + 192 + 8) + (18 + 256 + 8) + (18 + 384 + 8)
+        self.assertEqual(spec.width, 8 + 4 * (192 + 8))
+        notes, extra = divmod(spec.height - rows, 18)
+        self.assertEqual(extra, 0)
+        self.assertIn(notes, (1, 2, 3))
+        top = 8 + 18 * notes + 18
         # The first panel is the example through the display transform (sRGB: the file's own
         # codes back), magnified twice.
         example = read_pixels(src)[0]
-        panel = px[26:26 + 192:2, 8:8 + 192:2, :]
+        panel = px[top:top + 192:2, 8:8 + 192:2, :]
         self.assertLess(float(np.abs(panel - example).max()), 2.5 / 255)
         # The render panels differ from the example and from each other (the layers).
-        same = px[26:26 + 192, 208:208 + 192, :]
-        structure = px[26 + 384 + 8 + 18:26 + 384 + 8 + 18 + 192, 8:8 + 192, :]
+        same = px[top:top + 192, 208:208 + 192, :]
+        structure = px[top + 384 + 8 + 18:top + 384 + 8 + 18 + 192, 8:8 + 192, :]
         self.assertGreater(float(np.abs(same - panel.repeat(2, 0).repeat(2, 1)).mean()), 0.02)
         self.assertGreater(float(np.abs(same - structure).mean()), 0.02)
+        # The wide panel shows texture, as much of it as the render panel.
+        wide = px[rows - 8 - 384 + 18 * notes:rows - 8 + 18 * notes, 8:8 + 384, :]
+        self.assertGreater(float(wide.std()), 0.5 * float(same.std()))
 
     def test_bad_report_paths(self):
         src = os.path.join(DATA, "brick.png")
@@ -476,8 +490,8 @@ class Render(Case):
     def test_info_reports_structure(self):
         model = self.model("brick.png", "--structure", "0.3")
         out = run("info", model).stdout
-        for word in ("structure: r = 30.0%", "|R| =", "structure blocks:", "halvings",
-                     "KB", "turbulence n_T"):
+        for word in ("structure: r = 30.0%", "|R| =", "structure raster: 512 x 512 samples", "chosen         r = 0.3 as asked",
+                     "shift cells", "KB", "turbulence n_T"):
             self.assertIn(word, out)
 
     def test_engines_agree_and_bench_reports_json(self):
@@ -554,13 +568,13 @@ class Render(Case):
         self.assertEqual(run("analyze", os.path.join(DATA, "brick.png"), "-o", m2).returncode, 0)
         with open(m2, "rb") as f:
             self.assertEqual(f.read(), bytes1)
-        self.assertLess(len(bytes1), 64 * 1024)
+        self.assertLess(len(bytes1), 256 * 1024)  # the default budget
         info = run("info", m1)
         self.assertEqual(info.returncode, 0, info.stderr)
         for word in ("512 x 512", "brick.png", "50 asked", "Delta", "energy", "stratum"):
             self.assertIn(word, info.stdout)
-        self.assertEqual(len([l for l in info.stdout.splitlines()
-                              if l.strip()[:1].isdigit()]), 4)  # 4 strata rows
+        strata = int(re.search(r"channel Y: .*, (\d+) strata", info.stdout).group(1))
+        self.assertEqual(len([l for l in info.stdout.splitlines() if l.strip()[:1].isdigit()]), strata)  # a row each
 
     def test_srgb_input_is_linearised(self):
         # An 8-bit sRGB ramp analysed gives the mean of the decoded (linear) values.
@@ -577,11 +591,17 @@ class Render(Case):
         self.assertAlmostEqual(mean, linear.mean(), places=3)
 
 
+# The Aov tests' view: pixel centres between the structure raster's samples (a render from a whole
+# origin at scale 1 reads it at its samples, where Catmull-Rom's second derivative jumps and a
+# central difference across the sample measures that, not the gradient).
+AOV_ORIGIN = (10.25, 20.35)
+
+
 def central_differences(model, path, args, channel, h=0.01):
     """d/dx and d/dy of one channel of a render, by central differences of renders moved by h."""
     def at(dx, dy):
         out = path + "%g_%g.exr" % (dx, dy)
-        r = run("render", model, "-o", out, "--origin", "%r,%r" % (10.0 + dx, 20.0 + dy), *args)
+        r = run("render", model, "-o", out, "--origin", "%r,%r" % (AOV_ORIGIN[0] + dx, AOV_ORIGIN[1] + dy), *args)
         assert r.returncode == 0, r.stderr
         return read_channels(out)[0][channel].astype(np.float64)
     return (at(h, 0) - at(-h, 0)) / (2 * h), (at(0, h) - at(0, -h)) / (2 * h)
@@ -591,7 +611,7 @@ class Aov(Case):
     def check(self, model, colours, step=0.01):
         out = self.path("aov.exr")
         args = ["--size", "80x60", "--aov", "height,gradient,normal", "--bump-scale", "7"]
-        r = run("render", model, "-o", out, "--origin", "10,20", *args)
+        r = run("render", model, "-o", out, "--origin", "%r,%r" % AOV_ORIGIN, *args)
         self.assertEqual(r.returncode, 0, r.stderr)
         ch, spec = read_channels(out)
         self.assertEqual(sorted(ch), sorted(colours + ["height", "gradient.X", "gradient.Y", "N.X", "N.Y", "N.Z"]))
@@ -613,7 +633,7 @@ class Aov(Case):
         np.testing.assert_allclose(n[:, :, 1] / n[:, :, 2], 7 * gy, rtol=1e-4, atol=1e-6)
         # Colour conversion leaves the AOVs as they are (they are data).
         srgb = self.path("srgb.exr")
-        self.assertEqual(run("render", model, "-o", srgb, "--origin", "10,20", "--out-colorspace", "sRGB",
+        self.assertEqual(run("render", model, "-o", srgb, "--origin", "%r,%r" % AOV_ORIGIN, "--out-colorspace", "sRGB",
                              *args).returncode, 0)
         q, _ = read_channels(srgb)
         for name in ch:
@@ -695,7 +715,7 @@ class ExportOsl(Case):
     REF = os.path.join(os.path.dirname(os.path.abspath(__file__)), "ref")
 
     def test_one_self_contained_shader_per_model(self):
-        for name in ("grey_r0", "grey_r03_turbulence", "colour_r03", "grey_hist_r03", "colour_hist_r03"):
+        for name in ("grey_r0", "grey_r03_turbulence", "colour_r03", "grey_hist_auto", "colour_hist_auto", "lattice_r1"):
             with self.subTest(model=name):
                 model, out = os.path.join(self.REF, name + ".lrp"), self.path(name + ".osl")
                 r = run("export-osl", model, "-o", out)
@@ -713,7 +733,8 @@ class ExportOsl(Case):
                               "normal NormalIn = N", "output color Color", "output float Value",
                               "output float Height", "output normal Normal", "output float Alpha"):
                     self.assertIn(param, text)
-                self.assertIn("#define LRP_COLOUR %d" % (1 if name.startswith("colour") else 0), text)
+                colour = name.startswith("colour") or name == "lattice_r1"
+                self.assertIn("#define LRP_COLOUR %d" % (1 if colour else 0), text)
                 # The same model gives the same shader, byte for byte.
                 os.makedirs(self.path("again"), exist_ok=True)
                 again = self.path(os.path.join("again", name + ".osl"))

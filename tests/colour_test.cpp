@@ -178,7 +178,7 @@ TEST(PaletteModel, IndexAndCoordinateKeepTheirSpectra) {
             log_spectral_distance_db(p_in, welch_psd(ideal.pixels.data(), n, n, wo));
         std::printf("[colour] channel %s (J = %zu): LSD %.3f dB, ideal %.3f dB\n",
                     m.channels[c].name.c_str(),
-                    m.channels[c].amplitude.size() + m.channels[c].structure.cosines, lsd,
+                    m.channels[c].amplitude.size(), lsd,
                     lsd_ideal);
         EXPECT_LE(lsd, lsd_ideal + 1.0);
     }

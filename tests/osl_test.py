@@ -10,7 +10,9 @@ The scene: an orthographic camera over a plane whose object coordinates are text
 Emission shader fed by the exported shader's Color, its Height and Normal written to AOVs, one
 sample per pixel, the smallest pixel filter. Cycles jitters a sample inside the pixel even then,
 so the unfiltered scenes snap Vector to the pixel centre with Math nodes (which also leaves it
-without derivatives: unfiltered); the filtered ones read it as it is.
+without derivatives: unfiltered); the filtered ones move it to the pixel centre with a fixture
+shader that keeps its derivatives (tests/support/pixel_centre.osl), since a structured texture's
+filtered value can change by a percent of its deviation over Cycles' jitter at scale 16.
 """
 import json
 import os
@@ -33,12 +35,13 @@ REPORT = {}
 REPORT_PATH = None
 
 # The golden-vector models the issue names, and what each render covers.
-MODELS = ["grey_r0", "grey_r03_turbulence", "colour_r03", "grey_hist_r03", "colour_hist_r03"]
+MODELS = ["grey_r0", "grey_r03_turbulence", "colour_r03", "grey_hist_auto", "colour_hist_auto", "lattice_r1"]
 LAYERS = {"all": 0, "noise": 1, "structure": 2, "structure+shift": 3}
 SIZE = 96          # pixels per side of a render
 UNFILTERED_TOL = 1e-4   # of the texture's standard deviation (issue #14)
 FILTERED_TOL = 1e-2
 NORMAL_TOL = 1e-3
+PIXEL_CENTRE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "support", "pixel_centre.osl")
 
 
 def run(*args, timeout=300):
@@ -64,12 +67,18 @@ class Host:
         self.work = work
 
     def render(self, shader, inputs, snap, out, output="Color"):
-        """One output of the shader (Color, Height or Normal) as H x W x 3, and Cycles' seconds."""
+        """One output of the shader (Color, Height or Normal) as H x W x 3, and Cycles' seconds.
+        snap: True, Vector at the pixel centre without derivatives; "centre", at the pixel centre
+        with its derivatives; False, where Cycles' sample falls."""
         nt, emission = cycles_scene.plane_scene(SIZE, SIZE, 2, out, filter_width=0.01)
         coords = nt.nodes.new("ShaderNodeTexCoord")
         script = cycles_scene.script_node(nt, shader)
         vector = coords.outputs["Object"]
-        if snap:
+        if snap == "centre":
+            centre = cycles_scene.script_node(nt, PIXEL_CENTRE)
+            nt.links.new(vector, centre.inputs["In"])
+            vector = centre.outputs["Out"]
+        elif snap:
             split = nt.nodes.new("ShaderNodeSeparateXYZ")
             join = nt.nodes.new("ShaderNodeCombineXYZ")
             nt.links.new(vector, split.inputs[0])
@@ -184,24 +193,25 @@ class OslParity(unittest.TestCase):
                     self.assertLessEqual(e["height_max_std"], UNFILTERED_TOL)
 
     def test_normal_follows_the_gradient(self):
-        for name in ("grey_r03_turbulence", "colour_hist_r03", "grey_hist_r03"):
+        for name in ("grey_r03_turbulence", "colour_hist_auto", "grey_hist_auto", "lattice_r1"):
             with self.subTest(model=name):
                 e = self.compare(name, "all", 1.0, 5.0 if name == "grey_r03_turbulence" else 0.0, False, True, True)
                 self.assertLessEqual(e["normal_max"], NORMAL_TOL)
 
     def test_normal_through_the_derivatives(self):
         # Vector with its derivatives (not snapped): the surface-gradient path of the bump.
-        for name in ("grey_r03_turbulence", "colour_hist_r03"):
+        for name in ("grey_r03_turbulence", "colour_hist_auto", "lattice_r1"):
             with self.subTest(model=name):
                 e = self.compare(name, "all", 1.0, 0.0, False, False, True)
                 self.assertLessEqual(e["normal_max"], NORMAL_TOL)
 
     def test_filtered_by_the_footprint(self):
-        # Vector with its derivatives: the shader's footprint against `render --filter box`.
+        # Vector at the pixel centre with its derivatives: the shader's footprint against
+        # `render --filter box`.
         for name in MODELS:
             for scale in (4.0, 16.0):
                 with self.subTest(model=name, scale=scale):
-                    e = self.compare(name, "all", scale, 0.0, True, False)
+                    e = self.compare(name, "all", scale, 0.0, True, "centre")
                     self.assertLessEqual(e["max_std"], FILTERED_TOL)
 
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // lrp_structure_report: the r sweep of the supplement's fig. 8 / fig. 12 for example images:
-// |R|, block grid, PSNR of n_R against the input, model size, analysis time.
+// |R|, raster, PSNR of n_R against the input, model size, analysis time.
 //   lrp_structure_report [--cosines J] [--crop N] IMAGE...
 #include <chrono>
 #include <cstdio>
@@ -23,8 +23,8 @@ int main(int argc, char** argv) {
         else if (a == "--crop" && i + 1 < argc) crop = std::atoi(argv[++i]);
         else images.push_back(a);
     }
-    std::printf("%-12s %5s %4s %9s %8s %6s %9s %9s %8s\n", "image", "size", "r", "|R|(%)",
-                "blocks", "J_R", "PSNR(dB)", "model KB", "time s");
+    std::printf("%-12s %5s %4s %9s %9s %6s %9s %9s %8s\n", "image", "size", "r", "|R|(%)",
+                "raster", "levels", "PSNR(dB)", "model KB", "time s");
     for (const std::string& path : images) {
         lrp::Image im;
         if (!lrp::test::load_example(path, im)) return 1;
@@ -53,9 +53,9 @@ int main(int argc, char** argv) {
                 m, lrp::EvalParams{0, lrp::Layer::Structure}, im.width, im.height);
             double psnr = lrp::test::best_psnr_db(y, out, im.width, im.height, 2);
             std::string name = path.substr(path.find_last_of('/') + 1);
-            std::printf("%-12s %5d %4.1f %9.3f %4ux%-3u %6u %9.2f %9.1f %8.2f\n", name.c_str(),
-                        im.width, r, 100.0 * st.region_fraction, st.blocks_x, st.blocks_y,
-                        st.cosines, psnr, double(lrp::encode_model(m).size()) / 1024.0, secs);
+            std::printf("%-12s %5d %4.1f %9.3f %4ux%-4u %6zu %9.2f %9.1f %8.2f\n", name.c_str(),
+                        im.width, r, 100.0 * st.region_fraction, st.samples_x, st.samples_y,
+                        st.levels.size(), psnr, double(lrp::encode_model(m).size()) / 1024.0, secs);
             std::fflush(stdout);
         }
     }

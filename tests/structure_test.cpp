@@ -3,6 +3,7 @@
 // periodic until shifted, and turbulence keeps the texture's orientation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <ostream>
 #include <cstdio>
@@ -14,6 +15,8 @@
 #include "metrics.h"
 #include <lrp/model.h>
 #include "analysis/spectral_distance.h"
+#include "core/window.h"
+#include "eval/structure_value.h"
 #include "synthetic.h"
 
 namespace lrp {
@@ -54,8 +57,7 @@ class StructurePsnr : public ::testing::TestWithParam<Texture> {};
 // PSNR of n_R (layer "structure", one period at the best-matching position) against the input
 // rises with r and reaches 35 dB at r = 1 (supplement fig. 8).
 TEST_P(StructurePsnr, RisesWithRAndReproducesTheInputAtR1) {
-    // 256 x 256 crops of the bundled 512^2 photographs: the same content, a quarter of the fits
-    // (r = 1 fits 8 px blocks of J_R = 50 over the whole example).
+    // 256 x 256 crops of the bundled 512^2 photographs: the same content, a quarter of the work.
     const Image full = GetParam().make();
     ASSERT_GT(full.width, 0);
     const Image input = full.width > 256 ? crop(full, 0, 0, 256, 256) : full;
@@ -68,11 +70,10 @@ TEST_P(StructurePsnr, RisesWithRAndReproducesTheInputAtR1) {
             test::render_channel0(m, EvalParams{0, Layer::Structure}, input.width, input.height);
         int dx = 0, dy = 0;
         const double psnr = test::best_psnr_db(y, out, input.width, input.height, 2, &dx, &dy);
-        std::printf("[structure] %-8s r=%.1f |R|=%.3f%% blocks %ux%u J_R=%u error %.3f PSNR %.2f dB "
+        std::printf("[structure] %-8s r=%.1f |R|=%.3f%% raster %ux%u (%zu levels) error %.3f PSNR %.2f dB "
                     "at (%d,%d) model %.1f KB\n",
-                    GetParam().name, r, 100.0 * st.region_fraction, st.blocks_x, st.blocks_y,
-                    st.cosines, double(st.relative_error), psnr, dx, dy,
-                    double(encode_model(m).size()) / 1024.0);
+                    GetParam().name, r, 100.0 * st.region_fraction, st.samples_x, st.samples_y, st.levels.size(),
+                    double(st.relative_error), psnr, dx, dy, double(encode_model(m).size()) / 1024.0);
         EXPECT_GE(psnr, previous) << "r = " << r;  // equal when R does not grow
         if (r == 0.1) first = psnr;
         previous = psnr;
@@ -118,6 +119,60 @@ TEST_P(Periodicity, ShiftingBreaksTheRepetition) {
     EXPECT_NEAR(image_variance(shifted.data(), shifted.size()) /
                     image_variance(plain.data(), plain.size()),
                 1.0, 0.15);
+}
+
+// Issue #26: random shifting at r = 1 is made of crisp copies of the example. A 156 px example
+// (a crop of brick.png) rendered over 312 x 312 px: every shift cell whose interior (the cell less
+// its fade bands) lies inside the render matches the example at some whole-texel offset at
+// >= 35 dB. (The structure of cosine blocks it replaced read its 4 px blocks between their
+// samples at the cells' offsets and came out as a maze of stripes.)
+TEST(ShiftedStructure, IsMadeOfCrispCopiesOfTheExample) {
+    const Image input = crop(brick(), 100, 60, 156, 156);
+    const Model m = analyse(input, 1.0);
+    ASSERT_TRUE(m.shift.present());
+    const int n = 312;
+    const std::vector<float> out = test::render_channel0(m, EvalParams{9, Layer::StructureShift}, n, n);
+    const std::vector<float> y = test::channel0(input);
+    const double cell = m.shift.cell_x, fade = 0.5 * double(m.shift.fade_x) * cell;
+    ASSERT_EQ(m.shift.cell_x, m.shift.cell_y);  // no lattice in this crop: square cells
+    const auto range = std::minmax_element(y.begin(), y.end());
+    const double peak = double(*range.second) - double(*range.first);
+    double worst = 1e9;
+    int cells = 0;
+    const ShiftFrame f = shift_frame(m);
+    for (int row = 0; (row + 1) * cell <= n; ++row) {
+        // The row's stagger, as the shift grid draws it.
+        const double stagger = shift_row_offset(f, 9, row);
+        for (int col = -1; (col + 1) * cell + stagger <= n; ++col) {
+            const int x0 = int(std::ceil(col * cell + stagger + fade)), x1 = int((col + 1) * cell + stagger - fade);
+            const int y0 = int(std::ceil(row * cell + fade)), y1 = int((row + 1) * cell - fade);
+            if (x0 < 0 || x1 > n || x1 - x0 < 8 || y1 - y0 < 8) continue;
+            // The best whole-texel offset into the example, within 2 texels of the cell's
+            // displacement (pixel (i, j) reads the example at (i + 1/2, j + 1/2) + d).
+            double dx, dy;
+            shift_displacement(f, 9, col, row, stagger, dx, dy);
+            double best = 0;
+            for (int ey = -2; ey <= 2; ++ey)
+                for (int ex = -2; ex <= 2; ++ex) {
+                    const int ox = x0 + int(dx) + ex, oy = y0 + int(dy) + ey;
+                    if (ox < 0 || oy < 0 || ox + (x1 - x0) > input.width || oy + (y1 - y0) > input.height) continue;
+                    double se = 0;
+                    for (int j = y0; j < y1; ++j)
+                        for (int i = x0; i < x1; ++i) {
+                            const double d = out[size_t(j) * n + i] - y[size_t(oy + j - y0) * input.width + ox + i - x0];
+                            se += d * d;
+                        }
+                    const double mse = se / double((x1 - x0) * (y1 - y0));
+                    best = std::max(best, 10.0 * std::log10(peak * peak / std::max(mse, 1e-20)));
+                }
+            worst = std::min(worst, best);
+            ++cells;
+        }
+    }
+    std::printf("[shift] %d cell interiors of %.0f px cells, worst PSNR against the example %.1f dB\n", cells, cell,
+                worst);
+    EXPECT_GE(cells, 4);
+    EXPECT_GE(worst, 35.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Textures, Periodicity,

@@ -13,7 +13,7 @@ import sys
 ALLOWED = {
     "core": {"core"},
     "eval": {"core", "eval"},
-    "analysis": {"core", "eval", "analysis"},
+    "analysis": {"core", "eval", "engine", "analysis"},
     "engine": {"core", "eval", "engine"},
     "io": {"core", "eval", "io"},
 }

@@ -72,13 +72,13 @@ def analyze(
     *,
     cosines: int = 50,
     strata: int = 4,
-    structure: float = 0.3,
+    structure: float | str = "auto",
     colors: int = 5,
     grey: bool = False,
     in_colorspace: Optional[str] = None,
     seed: int = 0,
     histogram: bool = True,
-    max_kb: float = 64.0,
+    max_kb: float = 256.0,
 ) -> Model: ...
 def pixel_footprint(scale_x: float, scale_y: Optional[float] = None) -> Tuple[float, float]: ...
 def ocio_config() -> str: ...

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // analyze(): the by-example pipeline of the supplement's section 3, channel by channel.
 #include <lrp/analysis.h>
+#include <lrp/engine.h>
+#include <lrp/evaluate.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,8 +11,12 @@
 #include "analysis/histogram_fit.h"
 #include "analysis/palette_fit.h"
 #include "analysis/random_phase_fit.h"
+#include "analysis/shift_fit.h"
 #include "analysis/structure_fit.h"
+#include "analysis/texture_statistics.h"
 #include "core/constants.h"
+#include "eval/prefilter.h"
+#include "eval/structure_value.h"
 
 namespace lrp {
 
@@ -20,8 +26,8 @@ namespace {
 // spectrum (a third), with 3 strata of 4 cosines.
 constexpr double kTurbulenceParts = 3.0;
 constexpr uint32_t kTurbulenceStrata = 3, kTurbulenceCosines = 12;
-// The smallest structure block a budgeted analysis makes (r < 1), px.
-constexpr double kMinBudgetBlockSide = 16.0;
+// The share of a channel's variance below which its residual gets no random phase.
+constexpr double kNegligibleResidual = 1e-3;
 
 bool fail(std::string& error, std::string msg) {
     error = std::move(msg);
@@ -80,104 +86,97 @@ bool check_input(const Image& image, const AnalysisOptions& opt, std::string& er
     return true;
 }
 
+// %g of v to `digits` significant digits.
+std::string format_number(double v, int digits) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.*g", digits, v);
+    return text;
+}
+
 double mean_square(const std::vector<float>& v) {
     double s = 0;
     for (float x : v) s += double(x) * x;
     return v.empty() ? 0.0 : s / double(v.size());
 }
 
-// J_R of a channel of `cosines` (supplement section 3): r J, at least 1 and at most J - 1 for
-// 0 < r < 1, J at r = 1; 0 for r = 0 or a J of 1 at 0 < r < 1 (which analyze() refuses).
-uint32_t structure_cosines(double r, uint32_t cosines) {
-    if (r >= 1.0) return cosines;
-    if (!(r > 0.0) || cosines < 2) return 0;
-    return uint32_t(std::clamp<long>(std::lround(r * cosines), 1L, long(cosines) - 1));
-}
-
-// What a channel's structure may cost and what it reached (docs/method.md, section 11,
-// "Compact models"): at most `max_floats` floats of terms, blocks no smaller than `min_side`.
-struct StructureBudget {
-    size_t max_floats = size_t(1) << 20;
-    double min_side = 4.0;
-    // Out: the structure stopped before its error goal, at this relative error and goal.
-    bool limited = false;
-    double reached = 0, goal = 0;
+// An example's signals as the channels synthesise them (docs/method.md, sections 13, 18):
+// luminance (Gaussianised, with its value table) or the palette's index and coordinate.
+struct Signal {
+    std::string name;
+    std::vector<float> values;    // what the channel models
+    std::vector<float> original;  // a Gaussianised grey channel's values before (eq. M24), else empty
+    ValueTable histogram;         // its table back (eq. M22), or none
+    uint32_t cosines = 0;
 };
 
-// One scalar channel (docs/method.md, sections 3-11): mean, structure with r J cosines per
-// block, random phase with the rest. A constant channel (possible for a palette's index or
-// coordinate) keeps only its mean.
-bool analyze_channel(const std::vector<float>& values, int w, int h, const std::string& name,
-                     uint32_t cosines, const AnalysisOptions& opt, int n, StructureBudget& budget,
-                     const ValueTable* histogram, const std::vector<float>* original, Channel& ch,
-                     std::string& error) {
-    ch.name = name;
+// What the analysis needs of the example whatever r is.
+struct Prepared {
+    int w = 0, h = 0, n = 0;
+    Model base;                   // the model's fields that do not depend on r
+    std::vector<Signal> signals;
+    std::vector<float> y0;        // the mean-free luminance: the turbulence's, the lattice's
+    double variance = 0;          // of the luminance
+    std::string note;
+};
+
+// One scalar channel (docs/method.md, sections 3-11) with the structure of proportion r as a
+// raster of samples_x x samples_y, the random phase modelling the rest with the channel's J
+// cosines. A constant channel (possible for a palette's index or coordinate) keeps only its mean.
+bool analyze_channel(const Prepared& p, const Signal& sig, double r, uint32_t samples_x, uint32_t samples_y,
+                     const ShiftFrame& shift, const AnalysisOptions& opt, Channel& ch, std::string& error) {
+    const int w = p.w, h = p.h, n = p.n;
+    ch.name = sig.name;
     double mean, var;
-    mean_variance(values, mean, var);
+    mean_variance(sig.values, mean, var);
     ch.mean = float(mean);
     ch.variance = float(var);
     if (!(var > 1e-12 * std::max(1.0, mean * mean))) {
         ch.variance = 0;
         return true;
     }
-    std::vector<float> y0(values.size());  // the mean-free channel
-    for (size_t i = 0; i < values.size(); ++i) y0[i] = float(values[i] - mean);
-
-    // Budget (supplement section 3): J_R = r J for the structure, the rest for random phase.
-    const double r = opt.structure;
-    if (r > 0.0 && r < 1.0 && cosines < 2) return error = "0 < r < 1 needs at least 2 cosines per channel", false;
-    const uint32_t j_structure = structure_cosines(r, cosines);
-    // What the random phase models: the channel less its structure.
-    const std::vector<float>* residual = &y0;
-    StructureSplit split;
+    std::vector<float> y0(sig.values.size());  // the mean-free channel
+    for (size_t i = 0; i < sig.values.size(); ++i) y0[i] = float(sig.values[i] - mean);
+    // What the random phase models: the channel less what the structure shows (the residual of
+    // R, and what a raster coarser than the example misses of R), so no energy is lost.
+    std::vector<float> residual = y0;
     double shown_var = 0;
-    if (j_structure > 0) {
-        split = split_structure(y0, w, h, r);
+    if (r > 0.0) {
+        StructureSplit split = split_structure(y0, w, h, r);
         ch.structure.proportion = float(r);
-        ch.structure.energy = float(split.energy);
         ch.structure.region_fraction = float(split.region_fraction);
-        BlockOptions blocks;
-        blocks.reference_rms = std::sqrt(var);
-        const auto range = std::minmax_element(values.begin(), values.end());
-        blocks.peak = double(*range.second) - double(*range.first);
-        blocks.max_terms = budget.max_floats;
-        blocks.min_side = budget.min_side;
-        fit_structure_blocks(split.structure, w, h, j_structure, blocks, ch.structure);
-        // Relative to the structure's RMS, as `info` reports the error.
-        const double rms = std::sqrt(split.energy);
-        budget.goal = rms > 0 ? blocks.goal() / rms : 0.0;
-        budget.reached = ch.structure.relative_error;
-        budget.limited = budget.reached > budget.goal;
-        // The random phase models everything the blocks do not show: the residual of R and
-        // what the blocks missed of R (a budgeted structure's error), so no energy is lost.
+        make_structure_raster(split.structure, w, h, samples_x, samples_y, ch.structure);
         const std::vector<float> shown = structure_reconstruction(ch.structure, w, h);
-        for (size_t i = 0; i < y0.size(); ++i) split.residual[i] = y0[i] - shown[i];
-        residual = &split.residual;
-        shown_var = mean_square(shown);
+        for (size_t i = 0; i < y0.size(); ++i) residual[i] = y0[i] - shown[i];
+        shown_var = shifted_variance(ch.structure, shift, opt.seed, nullptr, 4, 65536);
     }
-    const uint32_t j_noise = cosines - j_structure;
     // The structure and the noise are independent in the output, so their variances add: the
-    // noise carries what the blocks do not show, the example's variance less the blocks' (the
-    // blocks' fit is not orthogonal to the rest of the example: measured on grass.png with 8 x 8
-    // blocks, var(blocks) + var(residual) fell 5% short of the variance).
-    const double residual_var = j_structure > 0 ? std::max(var - shown_var, 0.0) : mean_square(*residual);
-    if (j_noise > 0 && residual_var > 1e-9 * var) {
+    // noise carries what the shifted structure does not show (measured: copies read inside the
+    // example correlate at scales near the cell, and a power-complementary fade of correlated
+    // copies adds variance), at most the residual's own (where the copies show less than the
+    // structure, they show the statistics of the part of the example they read: docs/method.md,
+    // section 12). A residual under kNegligibleResidual of the variance (a raster of the
+    // example's size at r = 1 leaves only its quantisation, 60 dB down) is not worth J cosines a
+    // pixel.
+    const double own = mean_square(residual);
+    const double residual_var = r > 0.0 ? std::clamp(var - shown_var, 0.0, own) : own;
+    if (own > kNegligibleResidual * var && residual_var > kNegligibleResidual * var) {
+        if (sig.cosines < 1) return error = "the random phase needs at least 1 cosine per channel", false;
         RandomPhaseOptions rp;
-        rp.strata = opt.strata, rp.cosines = j_noise, rp.table_size = opt.table_size;
+        rp.strata = opt.strata, rp.cosines = sig.cosines, rp.table_size = opt.table_size;
         rp.delta_scale = opt.delta_scale;
-        std::vector<double> psd = example_psd(*residual, w, h, n, residual_var);
-        if (histogram && original) {
+        std::vector<double> psd = example_psd(residual, w, h, n, residual_var);
+        if (sig.histogram.present() && !sig.original.empty()) {
             // Eq. M24: the PSD the Gaussian field needs for table(G) to have the example's.
             double om, ov;
-            mean_variance(*original, om, ov);
-            std::vector<float> o0(original->size());
-            for (size_t i = 0; i < o0.size(); ++i) o0[i] = float((*original)[i] - om);
+            mean_variance(sig.original, om, ov);
+            std::vector<float> o0(sig.original.size());
+            for (size_t i = 0; i < o0.size(); ++i) o0[i] = float(sig.original[i] - om);
             const std::vector<double> factor =
-                spectrum_correction(*histogram, example_psd(o0, w, h, n, ov), example_psd(y0, w, h, n, var), n);
+                spectrum_correction(sig.histogram, example_psd(o0, w, h, n, ov), example_psd(y0, w, h, n, var), n);
             double before = 0, after = 0;
             for (size_t i = 0; i < psd.size(); ++i) before += psd[i], psd[i] *= factor[i], after += psd[i];
             if (after > 0)
-                for (double& p : psd) p *= before / after;
+                for (double& v : psd) v *= before / after;
         }
         fit_random_phase(sorted_bins(psd, n), n, rp, ch);
     }
@@ -213,6 +212,106 @@ Channel fit_turbulence(const std::vector<float>& y0, int w, int h, int n, double
     return t;
 }
 
+// The model of proportion r: each channel with a raster of the example's size divided by
+// `divisor` (rounded up, at least kMinStructureSide samples), the turbulence and the shift grid
+// when there is a structure.
+bool build_model(const Prepared& p, double r, uint32_t divisor, const AnalysisOptions& opt, Model& out,
+                 std::string& shift_why, std::string& error) {
+    Model m = p.base;
+    const uint32_t sx = std::max(kMinStructureSide, uint32_t((p.w + divisor - 1) / divisor));
+    const uint32_t sy = std::max(kMinStructureSide, uint32_t((p.h + divisor - 1) / divisor));
+    // The shift grid first (from the luminance; the channels' noise measures the shifted
+    // structure against it).
+    const double spacing = std::max(double(p.w) / sx, double(p.h) / sy);
+    ShiftFit shift;
+    if (r > 0.0) shift = fit_shift(p.y0, p.w, p.h, spacing);
+    const ShiftFrame frame = shift_frame(shift.grid, uint32_t(p.w), uint32_t(p.h), spacing);
+    for (const Signal& sig : p.signals) {
+        Channel ch;
+        if (!analyze_channel(p, sig, r, sx, sy, frame, opt, ch, error)) return false;
+        ch.histogram = sig.histogram;
+        m.channels.push_back(std::move(ch));
+    }
+    // Turbulence only moves n_R, and shifting only shifts it: a model without structure carries
+    // neither.
+    const bool any_structure =
+        std::any_of(m.channels.begin(), m.channels.end(), [](const Channel& c) { return c.structure.present(); });
+    if (any_structure) {
+        if (p.variance > 0) m.turbulence = fit_turbulence(p.y0, p.w, p.h, p.n, p.variance, opt);
+        m.shift = shift.grid;
+        shift_why = shift.why;
+    }
+    if (!validate_model(m, error)) return fail(error, "analysis made an invalid model: " + error);
+    out = std::move(m);
+    return true;
+}
+
+// build_model() within the size budget (--max-kb; docs/method.md, section 11, "Size"): the
+// raster of the example's size, else coarser ones (every 2, 3, ... texels), the random phase
+// modelling the detail they miss, until the model fits or the raster reaches its smallest.
+// `gave_up` says what the budget cost.
+bool build_budgeted(const Prepared& p, double r, const AnalysisOptions& opt, Model& out, std::string& shift_why,
+                    std::string& gave_up, std::string& error) {
+    const double limit = opt.max_kb * 1024.0;
+    gave_up.clear();
+    for (uint32_t divisor = 1;; ++divisor) {
+        if (!build_model(p, r, divisor, opt, out, shift_why, error)) return false;
+        const Structure& st = out.channels.front().structure;
+        const bool smallest = !st.present() || (st.samples_x <= kMinStructureSide && st.samples_y <= kMinStructureSide);
+        if (double(encode_model(out).size()) <= limit || smallest) {
+            if (st.present() && divisor > 1) {
+                char text[160];
+                std::snprintf(text, sizeof text, "structure raster every %u px (%ux%u samples), relative error %.3f",
+                              divisor, st.samples_x, st.samples_y, double(st.relative_error));
+                gave_up = text;
+            }
+            return true;
+        }
+    }
+}
+
+// The example as the texture statistics see it (texture_statistics.h): its display-referred
+// luminance, each channel through the sRGB curve as an 8-bit image would store it, then Rec. 709
+// weights (the statistics normalise the result).
+std::vector<float> display_luminance(const float* pixels, size_t count, int channels) {
+    auto encode = [](float v) {
+        v = std::clamp(v, 0.0f, 1.0f);
+        return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+    };
+    std::vector<float> out(count);
+    for (size_t i = 0; i < count; ++i) {
+        const float* q = pixels + i * size_t(channels);
+        out[i] = channels >= 3 ? luminance(encode(q[0]), encode(q[1]), encode(q[2])) : encode(q[0]);
+    }
+    return out;
+}
+
+// The candidates of `--structure auto` (docs/method.md, section 20) and the tolerance of the choice:
+// the smallest r whose render's distance to the example is within kAutoTolerance of what
+// structure gains over r = 0 from the best (at least kAutoFloor): as random as the example
+// allows.
+constexpr double kAutoCandidates[] = {0.0, 0.5, 0.8, 0.9, 0.95, 1.0};
+constexpr double kAutoTolerance = 0.1, kAutoFloor = 0.005;
+
+// Side of the candidates' renders: 2 example sides, within [128, 256] px.
+int candidate_side(int w, int h) { return std::clamp(2 * std::max(w, h), 128, 256); }
+
+double candidate_distance(const Model& model, const TextureStatistics& example, const std::vector<double>& scales,
+                          uint32_t seed) {
+    const int side = candidate_side(int(model.input_width), int(model.input_height));
+    View view;
+    EvalParams params;
+    params.seed = seed;
+    view.plan = prepare_eval(model, params);
+    const uint32_t channels = view_channels(model, view);
+    std::vector<float> pixels(size_t(side) * side * channels);
+    // The fast engine: the same texture as the reference (within 1e-4 of sigma), the same bits on
+    // every instruction-set path and thread count, so the choice is the same on every machine.
+    render_fast(model, view, 0, 0, side, side, pixels.data());
+    const std::vector<float> grey = display_luminance(pixels.data(), size_t(side) * side, int(channels));
+    return statistics_distance(example, texture_statistics(grey, side, side, scales));
+}
+
 }  // namespace
 
 bool check_analysis_options(const AnalysisOptions& opt, std::string& error) {
@@ -224,8 +323,8 @@ bool check_analysis_options(const AnalysisOptions& opt, std::string& error) {
         return fail(error, "table size must be a power of two in 1..1024");
     if (!(opt.delta_scale >= 0.01f && opt.delta_scale <= 100.0f))
         return fail(error, "delta scale must be in 0.01..100");
-    if (!(opt.structure >= 0.0 && opt.structure <= 1.0))
-        return fail(error, "structure proportion r must be in [0, 1]");
+    if (!(opt.structure == kStructureAuto || (opt.structure >= 0.0 && opt.structure <= 1.0)))
+        return fail(error, "structure proportion r must be in [0, 1] (or auto)");
     if (!(opt.max_kb > 0.0 && opt.max_kb <= kMaxBudgetKb))
         return fail(error, "size budget (max KB) must be in (0, 1e6]");
     if (opt.colors < 1 || opt.colors > kMaxColors)
@@ -236,20 +335,22 @@ bool check_analysis_options(const AnalysisOptions& opt, std::string& error) {
 bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::string& error,
              std::string* note_out, std::string* budget_out) {
     if (!check_input(image, opt, error)) return false;
-    const int w = image.width, h = image.height;
+    Prepared p;
+    p.w = image.width, p.h = image.height;
     std::vector<float> y = luminance_of(image);
     double mean, var;
     mean_variance(y, mean, var);
     if (!(largest_variance(image, var) > 1e-12 * std::max(1.0, mean * mean)))
         return fail(error, "image is constant (zero energy): nothing to synthesise");
-    std::vector<float> y0(y.size());  // the mean-free luminance, for the turbulence
-    for (size_t i = 0; i < y.size(); ++i) y0[i] = float(y[i] - mean);
+    p.variance = var;
+    p.y0.resize(y.size());
+    for (size_t i = 0; i < y.size(); ++i) p.y0[i] = float(y[i] - mean);
 
-    const int n = analysis_block_size(w, h);
-    Model m;
-    m.input_width = uint32_t(w);
-    m.input_height = uint32_t(h);
-    m.welch_block = uint32_t(n);
+    p.n = analysis_block_size(p.w, p.h);
+    Model& m = p.base;
+    m.input_width = uint32_t(p.w);
+    m.input_height = uint32_t(p.h);
+    m.welch_block = uint32_t(p.n);
     m.table_size = opt.table_size;
     m.cosines = opt.cosines;
     m.strata_asked = opt.strata;
@@ -258,91 +359,67 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
     m.source = opt.source;
 
     // The channels to synthesise: luminance, or the palette's index and coordinate (section 13).
-    struct Signal {
-        std::string name;
-        std::vector<float> values;
-        uint32_t cosines;
-    };
-    std::vector<Signal> signals;
-    std::string note;
     if (image.channels >= 3 && !opt.grey && !is_grey(image)) {
         PaletteSplit split = split_palette(image, opt.colors);
         if (opt.histogram) gaussianise_coordinate(split, image);
         m.palette = std::move(split.palette);
-        note = split.note;
+        p.note = split.note;
         // Supplement section 2: J cosines for the index, J/2 for the coordinate.
-        signals.push_back({"I", std::move(split.index), opt.cosines});
-        signals.push_back({"v", std::move(split.variation), std::max(1U, opt.cosines / 2)});
+        p.signals.push_back({"I", std::move(split.index), {}, {}, opt.cosines});
+        p.signals.push_back({"v", std::move(split.variation), {}, {}, std::max(1U, opt.cosines / 2)});
     } else {
-        signals.push_back({"Y", std::move(y), opt.cosines});
+        Signal s{"Y", std::move(y), {}, {}, opt.cosines};
+        if (opt.histogram) {
+            // Eq. M22: a grey channel is analysed Gaussianised and keeps the table back.
+            Gaussianised g = gaussianise(s.values);
+            s.original = std::move(s.values);
+            s.values = std::move(g.values);
+            s.histogram = std::move(g.table);
+        }
+        p.signals.push_back(std::move(s));
     }
-    // The size budget (--max-kb; docs/method.md, "Compact models"): what the model holds besides
-    // the structure is known before any fit (the random phase's tables, the value tables, the
-    // turbulence, the header); the structure channels share the rest in proportion to their J_R.
-    // At r = 1 the structure reproduces the example, and the budget does not apply.
-    const double r = opt.structure;
-    const bool budgeted = r < 1.0;
-    std::vector<StructureBudget> budgets(signals.size());
-    if (budgeted && r > 0.0) {
-        const double per_cosine = 1.0 + 2.0 * opt.table_size;  // an amplitude and M frequencies
-        double fixed = 4096.0 + 24.0;  // the JSON header, measured at most ~3 KB, and the prologue
-        uint64_t structure_cosine_sum = 0;
-        for (const Signal& sig : signals) {
-            const uint32_t jr = structure_cosines(r, sig.cosines);
-            fixed += 4.0 * (per_cosine * (sig.cosines - jr) + (opt.histogram ? kValueTableKnots : 0));
-            structure_cosine_sum += jr;
+
+    std::string shift_why, gave_up;
+    double r = opt.structure;
+    if (opt.structure != kStructureAuto) {
+        if (!build_budgeted(p, r, opt, model, shift_why, gave_up, error)) return false;
+        model.choice = "r = " + format_number(r, 3) + " as asked" + (shift_why.empty() ? "" : "; " + shift_why);
+    } else {
+        // `--structure auto` (docs/method.md, section 20): each candidate's model rendered and
+        // measured against the example by texture statistics; the smallest r within the
+        // tolerance of the best.
+        const std::vector<double> scales = statistics_scales(p.w, p.h);
+        const TextureStatistics example =
+            texture_statistics(display_luminance(image.pixels.data(), size_t(p.w) * p.h, image.channels), p.w, p.h,
+                               scales);
+        constexpr size_t kCandidates = sizeof kAutoCandidates / sizeof kAutoCandidates[0];
+        std::vector<Model> models(kCandidates);
+        std::vector<std::string> whys(kCandidates), gave(kCandidates);
+        double distance[kCandidates];
+        for (size_t c = 0; c < kCandidates; ++c) {
+            if (!build_budgeted(p, kAutoCandidates[c], opt, models[c], whys[c], gave[c], error)) return false;
+            distance[c] = candidate_distance(models[c], example, scales, opt.seed);
         }
-        fixed += 4.0 * per_cosine * kTurbulenceCosines;
-        if (image.channels >= 3 && opt.histogram) fixed += 4.0 * kValueTableKnots * opt.colors + 4096.0;
-        const double left = std::max(0.0, opt.max_kb * 1024.0 - fixed);
-        for (size_t s = 0; s < signals.size(); ++s) {
-            const uint32_t jr = structure_cosines(r, signals[s].cosines);
-            budgets[s].max_floats = std::min<size_t>(budgets[s].max_floats,
-                                                     size_t(left / 4.0 * double(jr) / double(structure_cosine_sum)));
-            // Blocks model the structure, they do not store the example: no smaller than 16 px.
-            budgets[s].min_side = kMinBudgetBlockSide;
-        }
+        const double best = *std::min_element(distance, distance + kCandidates);
+        const double allowed = best + std::max(kAutoFloor, kAutoTolerance * (distance[0] - best));
+        size_t pick = 0;
+        while (distance[pick] > allowed) ++pick;
+        r = kAutoCandidates[pick];
+        model = std::move(models[pick]);
+        shift_why = whys[pick], gave_up = gave[pick];
+        std::string list;
+        for (size_t c = 0; c < kCandidates; ++c)
+            list += (c ? ", " : "") + format_number(distance[c], 3) + " at " + format_number(kAutoCandidates[c], 3);
+        model.choice = "auto: r = " + format_number(r, 3) + ", the most random within " +
+                       format_number(allowed - best, 3) + " of the best texture statistics (" + list + ")" +
+                       (shift_why.empty() ? "" : "; " + shift_why);
     }
-    std::string gave_up;
-    for (size_t s = 0; s < signals.size(); ++s) {
-        Signal& sig = signals[s];
-        Channel ch;
-        // Eq. M22: a grey channel is analysed Gaussianised and keeps the table back.
-        ValueTable histogram;
-        std::vector<float> original;
-        if (opt.histogram && !m.palette.present()) {
-            Gaussianised g = gaussianise(sig.values);
-            original = std::move(sig.values);
-            sig.values = std::move(g.values);
-            histogram = std::move(g.table);
-        }
-        if (!analyze_channel(sig.values, w, h, sig.name, sig.cosines, opt, n, budgets[s],
-                             histogram.present() ? &histogram : nullptr, original.empty() ? nullptr : &original, ch,
-                             error))
-            return false;
-        ch.histogram = std::move(histogram);
-        if (budgeted && budgets[s].limited) {
-            char text[200];
-            std::snprintf(text, sizeof text, "%sstructure of %s stopped at %ux%u blocks, error %.3f (goal %.3f)",
-                          gave_up.empty() ? "" : "; ", sig.name.c_str(), ch.structure.blocks_x,
-                          ch.structure.blocks_y, budgets[s].reached, budgets[s].goal);
-            gave_up += text;
-        }
-        m.channels.push_back(std::move(ch));
-    }
-    // Turbulence only moves n_R, so a model without structure does not carry it.
-    const bool any_structure =
-        std::any_of(m.channels.begin(), m.channels.end(), [](const Channel& c) { return c.structure.present(); });
-    if (any_structure && var > 0) m.turbulence = fit_turbulence(y0, w, h, n, var, opt);
-    if (!validate_model(m, error)) return fail(error, "analysis made an invalid model: " + error);
-    model = std::move(m);
-    if (note_out) *note_out = note;
+    if (note_out) *note_out = p.note;
     if (budget_out) {
         const double kb = double(encode_model(model).size()) / 1024.0;
         char text[160];
         if (kb > opt.max_kb)
-            std::snprintf(text, sizeof text, "%.1f KB, over the %.6g KB budget%s", kb, opt.max_kb,
-                          budgeted ? "" : " (r = 1 reproduces the example: no budget)");
+            std::snprintf(text, sizeof text, "%.1f KB, over the %.6g KB budget", kb, opt.max_kb);
         else
             std::snprintf(text, sizeof text, "%.1f KB of the %.6g KB budget", kb, opt.max_kb);
         *budget_out = text;

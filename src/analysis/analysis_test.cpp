@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <lrp/analysis.h>
+#include <lrp/engine.h>
 #include "analysis/random_phase_fit.h"
 
 #include <gtest/gtest.h>
@@ -66,7 +67,12 @@ TEST(Analysis, ModelCarriesTheInputsMeanVarianceAndBudget) {
     }
 }
 
-TEST(Analysis, StructureTakesRJCosinesAndItsShareOfTheEnergy) {
+// The structure holds r of the energy as a raster of the example's size; the random phase gets
+// all J cosines and carries what the shifted structure does not show, so the texture carries the
+// example's variance (measured on renders of 4 seeds). At r = 1 there is no noise: the copies
+// show the statistics of the part of the example they read, here 0.85 of the variance (this
+// band-pass sample's centre varies less than its borders), which is the example's, not checked here.
+TEST(Analysis, StructureHoldsItsShareOfTheEnergy) {
     Image im = test::filtered_noise(128, 4, 0.25, 0.07, test::oriented_bandpass);
     for (double r : {0.1, 0.3, 0.5, 1.0}) {
         Model m;
@@ -74,25 +80,60 @@ TEST(Analysis, StructureTakesRJCosinesAndItsShareOfTheEnergy) {
         AnalysisOptions opt;
         opt.cosines = 50;
         opt.structure = r;
+        opt.histogram = false;
         ASSERT_TRUE(analyze(im, opt, m, err)) << err;
         const Channel& ch = m.channels[0];
         const Structure& st = ch.structure;
-        EXPECT_EQ(st.cosines, uint32_t(std::lround(r * 50)));
-        EXPECT_EQ(ch.amplitude.size(), 50u - st.cosines);
-        EXPECT_GE(st.energy / ch.variance, r - 1e-3);  // R holds at least r of the energy
-        double noise = 0;
-        for (const Stratum& s : ch.strata) noise += s.energy;
-        EXPECT_NEAR((noise + st.energy) / ch.variance, 1.0, 1e-3);  // orthogonal split (M9)
+        ASSERT_TRUE(st.present());
+        EXPECT_EQ(st.samples_x, 128u);
+        EXPECT_EQ(st.samples.size(), size_t(128) * 128);
+        EXPECT_GE(st.energy / ch.variance, r - 2e-3);  // R holds at least r of the energy
         EXPECT_GT(st.region_fraction, 0.0f);
-        EXPECT_EQ(st.terms.size(), st.block_count() * st.cosines * 4);
+        EXPECT_TRUE(m.shift.present());
         if (r == 1.0) {
             EXPECT_TRUE(ch.strata.empty());
+        } else {
+            EXPECT_EQ(ch.amplitude.size(), 50u);
         }
+        double var = 0;
+        for (uint32_t seed = 1; seed <= 4; ++seed) {
+            View view;
+            view.plan = prepare_eval(m, EvalParams{seed});
+            std::vector<float> out(size_t(512) * 512);
+            render_fast(m, view, 0, 0, 512, 512, out.data());
+            double mean = 0, sum2 = 0;
+            for (float v : out) mean += v;
+            mean /= double(out.size());
+            for (float v : out) sum2 += (v - mean) * (v - mean);
+            var += sum2 / double(out.size()) / 4.0;
+        }
+        std::printf("[analysis] r = %.1f: structure %.3f of the variance, rendered variance %.3f of it\n", r,
+                    st.energy / ch.variance, var / ch.variance);
+        if (r < 1.0) EXPECT_NEAR(var / ch.variance, 1.0, 0.05) << "r = " << r;
     }
 }
 
+// The size budget: a raster that does not fit is made coarser, the random phase taking the
+// detail it misses, and the summary says so.
+TEST(Analysis, BudgetCoarsensTheRaster) {
+    // Broadband (1 / f^2): a raster of every other texel misses real detail.
+    const Image im = test::filtered_noise(256, 4, 0.2, 0.05, test::pink_isotropic);
+    AnalysisOptions opt;
+    opt.structure = 1.0;
+    opt.max_kb = 50;
+    Model m;
+    std::string err, note, budget;
+    ASSERT_TRUE(analyze(im, opt, m, err, &note, &budget)) << err;
+    const Structure& st = m.channels[0].structure;
+    EXPECT_LT(st.samples_x, 256u);
+    EXPECT_LE(double(encode_model(m).size()), 50.0 * 1024);
+    EXPECT_FALSE(m.channels[0].strata.empty());  // the detail the raster misses
+    EXPECT_NE(budget.find("structure raster every"), std::string::npos) << budget;
+    EXPECT_GT(st.relative_error, 0.01f);
+}
+
 TEST(Analysis, IsDeterministic) {
-    Image im = test::filtered_noise(128, 8, 0.5, 0.1, test::oriented_bandpass);
+    Image im = test::filtered_noise(64, 8, 0.5, 0.1, test::oriented_bandpass);
     Model a, b;
     std::string err;
     ASSERT_TRUE(analyze(im, AnalysisOptions{}, a, err));

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Structure preservation (paper section 5, supplement section 3): the region R of the example's
-// spectrum that keeps its phases, the structure image it makes, and its block subdivision.
+// spectrum that keeps its phases, the structure image it makes, and its raster.
 #pragma once
 
 #include <cstdint>
@@ -22,31 +22,19 @@ struct StructureSplit {
 // holds the proportion r (in [0, 1]) of the energy; bins k and -k enter together.
 StructureSplit split_structure(const std::vector<float>& y0, int w, int h, double r);
 
-struct BlockOptions {
-    // Stop when the RMS error of the blended blocks against the structure image is at most
-    // tolerance * reference_rms (the example's standard deviation: 20 dB below the texture's own
-    // variation, whatever r) and at most peak * 10^(-min_psnr_db / 20) (peak: the example's
-    // range), so that at r = 1 the blocks give the example back visually lossless (fig. 8).
-    double tolerance = 0.1;
-    double reference_rms = 0;
-    double peak = 0;
-    double min_psnr_db = 36.0;
-    double min_side = 4.0;   // never blocks smaller than this (px)
-    size_t max_terms = size_t(1) << 20;  // never more floats (4 per term) in all blocks
+// The raster of the structure image `image` (w x h, mean-free) into `out` (docs/method.md,
+// section 11): samples_x x samples_y samples over one period, the image itself when the counts
+// equal its size, else its Fourier series on the coarser grid (a low-pass: the detail it cannot
+// hold goes to the random phase), on at most 256 levels (the distinct values where there are so
+// few, which is exact, else a Lloyd-Max quantiser's) for the file's 8-bit codes, so that the
+// model in memory is the model the file holds. Sets samples, coding, energy
+// (the raster's variance) and relative_error (its RMS error at the texel centres against the
+// image, relative to the image's RMS).
+void make_structure_raster(const std::vector<float>& image, int w, int h, uint32_t samples_x, uint32_t samples_y,
+                           Structure& out);
 
-    // The RMS error at which subdivision stops (the two bounds above).
-    double goal() const;
-};
-
-// Block subdivision (paper section 5.3, eq. M10): starting from one block per period, halve the
-// block side while the blended reconstruction's RMS error exceeds the tolerance. Each block
-// keeps `cosines` terms found by weighted matching pursuit on its support.
-// Fills blocks_x/y, cosines, halvings, relative_error and terms of `out`.
-void fit_structure_blocks(const std::vector<float>& structure, int w, int h, uint32_t cosines,
-                          const BlockOptions& options, Structure& out);
-
-// The blended blocks of `st` (eq. M11) at the pixel centres of its w x h period: what the
-// structure layer shows, whose difference from the example the random phase then models.
+// The raster of `st` read at the pixel centres of its w x h period (eq. M11): what the structure
+// layer shows, whose difference from the example the random phase then models.
 std::vector<float> structure_reconstruction(const Structure& st, int w, int h);
 
 }  // namespace lrp

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <lrp/model.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -133,33 +134,65 @@ bool validate_structure(const Structure& st, const std::string& where, std::stri
         return fail(error, w + "energy is not a number in 0..1e18");
     if (!std::isfinite(st.relative_error) || st.relative_error < 0)
         return fail(error, w + "relative error is not a non-negative finite number");
-    if (st.halvings > 16) return fail(error, w + "more than 16 halvings");
     if (!st.present()) {
-        if (!st.terms.empty() || st.blocks_x || st.blocks_y)
-            return fail(error, w + "has blocks but no cosines");
+        if (st.samples_x || st.samples_y || !st.levels.empty())
+            return fail(error, w + "has a raster size or levels but no samples");
         return true;
     }
-    if (st.cosines > kMaxModelCosines)
-        return fail(error, w + "cosines " + std::to_string(st.cosines) + " is above " +
-                               std::to_string(kMaxModelCosines));
-    if (st.blocks_x < 1 || st.blocks_y < 1 || st.blocks_x > 65536 || st.blocks_y > 65536)
-        return fail(error, w + "block grid is outside 1..65536 per side");
-    if (uint64_t(st.block_count()) * st.cosines > kMaxStructureTerms)
-        return fail(error, w + "more than " + std::to_string(kMaxStructureTerms) + " terms");
-    if (st.terms.size() != st.block_count() * st.cosines * 4)
-        return fail(error, w + "term table has " + std::to_string(st.terms.size()) +
-                               " floats, expected " +
-                               std::to_string(st.block_count() * st.cosines * 4));
-    for (size_t i = 0; i < st.terms.size(); i += 4) {
-        const float fx = st.terms[i], fy = st.terms[i + 1], a = st.terms[i + 2],
-                    ph = st.terms[i + 3];
-        if (!std::isfinite(fx) || !std::isfinite(fy) || std::fabs(fx) > 0.5f ||
-            std::fabs(fy) > 0.5f)
-            return fail(error, w + "a frequency is outside [-0.5, 0.5] cycles/unit");
-        if (!std::isfinite(a) || a < 0 || a > kMaxValue)
-            return fail(error, w + "an amplitude is outside 0..1e9");
-        if (!std::isfinite(ph) || ph < 0 || ph >= 1)
-            return fail(error, w + "a phase is outside [0, 1) cycles");
+    if (st.samples_x < kMinStructureSide || st.samples_y < kMinStructureSide || st.samples_x > kMaxStructureSide ||
+        st.samples_y > kMaxStructureSide ||
+        uint64_t(st.samples_x) * st.samples_y > kMaxStructureSamples)
+        return fail(error, w + "raster of " + std::to_string(st.samples_x) + "x" + std::to_string(st.samples_y) +
+                               " samples is outside " + std::to_string(kMinStructureSide) + ".." +
+                               std::to_string(kMaxStructureSide) + " per side or above " +
+                               std::to_string(kMaxStructureSamples) + " samples");
+    if (st.samples.size() != size_t(st.samples_x) * st.samples_y)
+        return fail(error, w + "has " + std::to_string(st.samples.size()) + " samples, its raster " +
+                               std::to_string(size_t(st.samples_x) * st.samples_y));
+    // The coding: every sample one of at most 256 levels, so the file holds them exactly.
+    if (st.levels.empty() || st.levels.size() > 256)
+        return fail(error, w + "has " + std::to_string(st.levels.size()) + " levels, not 1..256");
+    for (size_t i = 0; i < st.levels.size(); ++i)
+        if (!std::isfinite(st.levels[i]) || std::fabs(st.levels[i]) > kMaxValue ||
+            (i > 0 && !(st.levels[i] > st.levels[i - 1])))
+            return fail(error, w + "levels are not increasing finite values within 1e9");
+    for (float v : st.samples)
+        if (!std::binary_search(st.levels.begin(), st.levels.end(), v))
+            return fail(error, w + "a sample is not one of its levels");
+    return true;
+}
+
+bool validate_shift(const Model& m, std::string& error) {
+    const ShiftGrid& g = m.shift;
+    bool any = false;
+    for (const Channel& ch : m.channels) any = any || ch.structure.present();
+    if (!any) {
+        if (g.present() || g.cell_y != 0 || g.lattice_rank)
+            return fail(error, "shift: a model without structure has no shift grid");
+        return true;
+    }
+    const float side = float(std::max(m.input_width, m.input_height));
+    auto within = [](float v, float lo, float hi) { return std::isfinite(v) && v >= lo && v <= hi; };
+    if (!within(g.cell_x, 1.0f, side) || !within(g.cell_y, 1.0f, side))
+        return fail(error, "shift: cell side is outside 1..the example's larger side");
+    if (!within(g.origin_x, 0.0f, g.cell_x) || !within(g.origin_y, 0.0f, g.cell_y) ||
+        !within(g.shear, 0.0f, g.cell_x) || !within(g.quantum, 0.0f, g.cell_x))
+        return fail(error, "shift: origin, shear or quantum is outside 0..the cell");
+    if (!(g.fade_x > 0.0f && g.fade_x <= 1.0f) || !(g.fade_y > 0.0f && g.fade_y <= 1.0f))
+        return fail(error, "shift: a fade is outside (0, 1]");
+    if (g.lattice_rank > 2) return fail(error, "shift: lattice rank is above 2");
+    for (uint32_t v = 0; v < 2; ++v) {
+        const double x = g.lattice[2 * v], y = g.lattice[2 * v + 1];
+        if (!std::isfinite(x) || !std::isfinite(y)) return fail(error, "shift: a lattice vector is not finite");
+        const double len = std::hypot(x, y);
+        if (v < g.lattice_rank && !(len >= 1.0 && len <= side))
+            return fail(error, "shift: a lattice vector is not 1..the example's larger side long");
+        if (v >= g.lattice_rank && len != 0) return fail(error, "shift: a lattice vector beyond its rank is not 0");
+    }
+    if (g.lattice_rank == 2) {
+        const double det = double(g.lattice[0]) * g.lattice[3] - double(g.lattice[1]) * g.lattice[2];
+        if (!(std::fabs(det) >= 0.1 * std::hypot(g.lattice[0], g.lattice[1]) * std::hypot(g.lattice[2], g.lattice[3])))
+            return fail(error, "shift: the lattice vectors are (nearly) parallel");
     }
     return true;
 }
@@ -237,14 +270,14 @@ bool validate_model(const Model& m, std::string& error) {
         if (!validate_value_table(ch.histogram, where, error)) return false;
         if (m.palette.present() && ch.histogram.present())
             return fail(error, where + "a colour model's channels have no value table (its palette has them)");
-        // The cost bound of docs/model-format.md: a channel's cosines, random phase and one
-        // structure block together, are at most the model's J (analysis splits J between them).
-        const uint64_t cosines = uint64_t(ch.amplitude.size()) + ch.structure.cosines;
-        if (cosines > m.cosines)
-            return fail(error, where + std::to_string(cosines) + " cosines (random phase + structure) "
-                                   "are more than the model's J = " + std::to_string(m.cosines));
+        // The cost bound of docs/model-format.md: a channel's random-phase cosines are at most
+        // the model's J.
+        if (ch.amplitude.size() > m.cosines)
+            return fail(error, where + std::to_string(ch.amplitude.size()) +
+                                   " random-phase cosines are more than the model's J = " + std::to_string(m.cosines));
     }
     if (!validate_palette(m.palette, m.channels.size(), error)) return false;
+    if (!validate_shift(m, error)) return false;
     if (!m.turbulence.strata.empty()) {
         if (m.turbulence.structure.present() || m.turbulence.histogram.present())
             return fail(error, "turbulence: must not have a structure or a value table");

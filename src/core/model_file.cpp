@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <new>
 #include <stdexcept>
 
 #include "core/atomic_file.h"
@@ -154,13 +155,48 @@ json encode_value_table(const ValueTable& t, size_t& offset, std::string& payloa
     return j;
 }
 
+// The raster's codes (docs/model-format.md, "Structure raster"): each sample's 8-bit level index,
+// each row as differences from the previous index (the first from 0) modulo 256, deflated.
+// Differences of neighbouring samples are small, which is what deflate packs well (PNG's "Sub"
+// filter).
+std::string encode_raster(const Structure& st) {
+    std::string raw;
+    raw.reserve(st.samples.size());
+    for (uint32_t y = 0; y < st.samples_y; ++y) {
+        uint32_t previous = 0;
+        for (uint32_t x = 0; x < st.samples_x; ++x) {
+            const float v = st.samples[size_t(y) * st.samples_x + x];
+            const uint32_t code = uint32_t(std::lower_bound(st.levels.begin(), st.levels.end(), v) - st.levels.begin());
+            raw.push_back(char((code - previous) & 0xffu));
+            previous = code;
+        }
+    }
+    uLongf size = compressBound(uLong(raw.size()));
+    std::string packed(size, '\0');
+    if (compress2(reinterpret_cast<Bytef*>(packed.data()), &size, reinterpret_cast<const Bytef*>(raw.data()),
+                  uLong(raw.size()), 9) != Z_OK)
+        throw std::bad_alloc();  // with a compressBound() buffer, zlib fails only for want of memory
+    packed.resize(size);
+    return packed;
+}
+
 json encode_structure(const Structure& st, size_t& offset, std::string& payload) {
-    json j = {{"proportion", st.proportion},        {"energy", st.energy},
-              {"region_fraction", st.region_fraction}, {"blocks_x", st.blocks_x},
-              {"blocks_y", st.blocks_y},            {"cosines", st.cosines},
-              {"halvings", st.halvings},            {"relative_error", st.relative_error}};
-    j["terms"] = table_ref(offset, st.terms.size());
-    append_floats(payload, st.terms);
+    json j = {{"proportion", st.proportion},
+              {"energy", st.energy},
+              {"region_fraction", st.region_fraction},
+              {"relative_error", st.relative_error},
+              {"raster", nullptr}};
+    if (!st.present()) return j;
+    json r = {{"width", st.samples_x}, {"height", st.samples_y}};
+    r["levels"] = table_ref(offset, st.levels.size());
+    append_floats(payload, st.levels);
+    // The deflated codes, padded with zero bytes to whole floats.
+    const std::string packed = encode_raster(st);
+    r["codes"] = {{"offset", offset}, {"bytes", packed.size()}};
+    payload += packed;
+    payload.append((4 - packed.size() % 4) % 4, '\0');
+    offset += (packed.size() + 3) / 4;
+    j["raster"] = r;
     return j;
 }
 
@@ -197,22 +233,106 @@ ValueTable decode_value_table(const json& j, const std::string& w, const std::st
     return t;
 }
 
+// The inverse of encode_raster(): the samples of a raster of `st`'s size and levels from the
+// deflated codes at byte `at` (count `bytes`) of the payload.
+void decode_raster(const std::string& payload, size_t at, size_t bytes, const std::string& w, Structure& st) {
+    const size_t n = size_t(st.samples_x) * st.samples_y;
+    std::string raw(n, '\0');
+    uLongf got = uLongf(n);
+    if (uncompress(reinterpret_cast<Bytef*>(raw.data()), &got, reinterpret_cast<const Bytef*>(payload.data() + at),
+                   uLong(bytes)) != Z_OK ||
+        got != n)
+        throw FormatError(w + "the raster's codes do not inflate to its " + std::to_string(n) + " samples");
+    st.samples.resize(n);
+    for (uint32_t y = 0; y < st.samples_y; ++y) {
+        uint32_t code = 0;
+        for (uint32_t x = 0; x < st.samples_x; ++x) {
+            const size_t i = size_t(y) * st.samples_x + x;
+            code = (code + uint32_t(uint8_t(raw[i]))) & 0xffu;
+            if (code >= st.levels.size())
+                throw FormatError(w + "a raster code is beyond its " + std::to_string(st.levels.size()) + " levels");
+            st.samples[i] = st.levels[code];
+        }
+    }
+}
+
 Structure decode_structure(const json& j, const std::string& where, const std::string& payload) {
     const std::string w = where + "structure: ";
-    only_keys(j, {"proportion", "energy", "region_fraction", "blocks_x", "blocks_y", "cosines",
-                  "halvings", "relative_error", "terms"},
-              w);
+    only_keys(j, {"proportion", "energy", "region_fraction", "relative_error", "raster"}, w);
     Structure st;
     st.proportion = get_float(j, "proportion", w);
     st.energy = get_float(j, "energy", w);
     st.region_fraction = get_float(j, "region_fraction", w);
-    st.blocks_x = get_uint(j, "blocks_x", w);
-    st.blocks_y = get_uint(j, "blocks_y", w);
-    st.cosines = get_uint(j, "cosines", w);
-    st.halvings = get_uint(j, "halvings", w);
     st.relative_error = get_float(j, "relative_error", w);
-    st.terms = get_table(j, "terms", w, payload);
+    const json& r = member(j, "raster", w);
+    if (r.is_null()) return st;
+    const std::string wr = w + "raster: ";
+    only_keys(r, {"width", "height", "levels", "codes"}, wr);
+    st.samples_x = get_uint(r, "width", wr);
+    st.samples_y = get_uint(r, "height", wr);
+    if (st.samples_x < kMinStructureSide || st.samples_y < kMinStructureSide || st.samples_x > kMaxStructureSide ||
+        st.samples_y > kMaxStructureSide || uint64_t(st.samples_x) * st.samples_y > kMaxStructureSamples)
+        throw FormatError(wr + "size " + std::to_string(st.samples_x) + "x" + std::to_string(st.samples_y) +
+                          " is outside " + std::to_string(kMinStructureSide) + ".." +
+                          std::to_string(kMaxStructureSide) + " per side or above " +
+                          std::to_string(kMaxStructureSamples) + " samples");
+    st.levels = get_table(r, "levels", wr, payload);
+    if (st.levels.empty() || st.levels.size() > 256) throw FormatError(wr + "has not 1..256 levels");
+    const json& codes = member(r, "codes", wr);
+    only_keys(codes, {"offset", "bytes"}, wr + "codes: ");
+    const uint64_t at = uint64_t(get_uint(codes, "offset", wr + "codes: ")) * 4;
+    const uint64_t bytes = get_uint(codes, "bytes", wr + "codes: ");
+    if (at + bytes > payload.size()) throw FormatError(wr + "codes: run past the end of the payload");
+    decode_raster(payload, size_t(at), size_t(bytes), wr, st);
     return st;
+}
+
+// The shift grid: null (no structure) or {"cell": [x, y], "origin": [x, y], "shear", "quantum",
+// "fade": [x, y], "lattice": [[ax, ay], ...]}.
+json encode_shift(const ShiftGrid& g) {
+    if (!g.present()) return nullptr;
+    json lattice = json::array();
+    for (uint32_t v = 0; v < g.lattice_rank; ++v) lattice.push_back({g.lattice[2 * v], g.lattice[2 * v + 1]});
+    return {{"cell", {g.cell_x, g.cell_y}}, {"origin", {g.origin_x, g.origin_y}}, {"shear", g.shear},
+            {"quantum", g.quantum},        {"fade", {g.fade_x, g.fade_y}},       {"lattice", lattice}};
+}
+
+// A JSON pair of numbers.
+void get_pair(const json& obj, const char* key, const std::string& where, float& a, float& b) {
+    const json& v = member(obj, key, where);
+    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
+        throw FormatError(where + "\"" + key + "\" is not a pair of numbers");
+    for (int i = 0; i < 2; ++i) {
+        const double d = v[i].get<double>();
+        if (!std::isfinite(d) || std::fabs(d) > 3.0e38) throw FormatError(where + "\"" + key + "\" is out of float range");
+        (i ? b : a) = float(d);
+    }
+}
+
+ShiftGrid decode_shift(const json& j) {
+    ShiftGrid g;
+    if (j.is_null()) return g;
+    const std::string w = "shift: ";
+    only_keys(j, {"cell", "origin", "shear", "quantum", "fade", "lattice"}, w);
+    get_pair(j, "cell", w, g.cell_x, g.cell_y);
+    if (!(g.cell_x > 0)) throw FormatError(w + "\"cell\" is not positive (use null for none)");
+    get_pair(j, "origin", w, g.origin_x, g.origin_y);
+    g.shear = get_float(j, "shear", w);
+    g.quantum = get_float(j, "quantum", w);
+    get_pair(j, "fade", w, g.fade_x, g.fade_y);
+    const json& l = member(j, "lattice", w);
+    if (!l.is_array() || l.size() > 2) throw FormatError(w + "\"lattice\" is not an array of at most 2 vectors");
+    g.lattice_rank = uint32_t(l.size());
+    for (size_t v = 0; v < l.size(); ++v) {
+        if (!l[v].is_array() || l[v].size() != 2 || !l[v][0].is_number() || !l[v][1].is_number())
+            throw FormatError(w + "a lattice vector is not a pair of numbers");
+        for (int i = 0; i < 2; ++i) {
+            const double d = l[v][i].get<double>();
+            if (!std::isfinite(d) || std::fabs(d) > 3.0e38) throw FormatError(w + "a lattice vector is out of range");
+            g.lattice[2 * v + i] = float(d);
+        }
+    }
+    return g;
 }
 
 }  // namespace
@@ -256,10 +376,12 @@ std::string encode_model(const Model& m) {
           {"welch_block", m.welch_block},
           {"table_size", m.table_size},
           {"delta_scale", m.delta_scale},
-          {"seed", m.seed}}},
+          {"seed", m.seed},
+          {"choice", m.choice}}},
         {"channels", channels},
         {"palette", palette},
-        {"turbulence", turbulence}};
+        {"turbulence", turbulence},
+        {"shift", encode_shift(m.shift)}};
     std::string text = header.dump();
 
     std::string out(kMagic, kMagic + 8);
@@ -291,6 +413,10 @@ bool decode_prologue(const std::string& bytes, std::string& text, std::string& p
         return error = "truncated file (" + std::to_string(bytes.size()) + " bytes, shorter than the 24-byte prologue)",
                false;
     const uint32_t version = get_u32(bytes, 8);
+    if (version == 1)
+        return error = "model format version 1 (a structure of cosine blocks) is no longer read: analyse the "
+                       "example again",
+               false;
     if (version != Model::kFormatVersion)
         return error = "unsupported model format version " + std::to_string(version) + " (this build reads version " +
                        std::to_string(Model::kFormatVersion) + ")",
@@ -322,13 +448,14 @@ void decode_analysis(const json& h, Model& m) {
     m.input_height = get_uint(in, "height", "input: ");
     m.source = get_string(in, "source", "input: ");
     const json& an = member(h, "analysis", "header: ");
-    only_keys(an, {"cosines", "strata", "welch_block", "table_size", "delta_scale", "seed"}, "analysis: ");
+    only_keys(an, {"cosines", "strata", "welch_block", "table_size", "delta_scale", "seed", "choice"}, "analysis: ");
     m.cosines = get_uint(an, "cosines", "analysis: ");
     m.strata_asked = get_uint(an, "strata", "analysis: ");
     m.welch_block = get_uint(an, "welch_block", "analysis: ");
     m.table_size = get_uint(an, "table_size", "analysis: ");
     m.delta_scale = get_float(an, "delta_scale", "analysis: ");
     m.seed = get_uint(an, "seed", "analysis: ");
+    m.choice = get_string(an, "choice", "analysis: ");
 }
 
 Channel decode_channel(const json& cj, size_t c, const std::string& payload) {
@@ -388,7 +515,7 @@ bool decode_model(const std::string& bytes, Model& model, std::string& error) {
     Model m;
     try {
         const json h = json::parse(text);
-        only_keys(h, {"format", "input", "analysis", "channels", "palette", "turbulence"}, "header: ");
+        only_keys(h, {"format", "input", "analysis", "channels", "palette", "turbulence", "shift"}, "header: ");
         if (get_string(h, "format", "header: ") != "lrpnoise-model")
             throw FormatError("header: \"format\" is not \"lrpnoise-model\"");
         decode_analysis(h, m);
@@ -398,6 +525,7 @@ bool decode_model(const std::string& bytes, Model& model, std::string& error) {
         for (size_t c = 0; c < chs.size(); ++c) m.channels.push_back(decode_channel(chs[c], c, payload));
         m.palette = decode_palette(member(h, "palette", "header: "), payload);
         m.turbulence = decode_turbulence(member(h, "turbulence", "header: "), payload);
+        m.shift = decode_shift(member(h, "shift", "header: "));
     } catch (const nlohmann::json::exception& e) {
         error = std::string("header is not valid JSON: ") + e.what();
         return false;

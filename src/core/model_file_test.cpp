@@ -22,6 +22,7 @@ Model example_model() {
     std::string err;
     AnalysisOptions opt;
     opt.source = "bandpass";
+    opt.structure = 0.3;
     EXPECT_TRUE(analyze(im, opt, m, err)) << err;
     return m;
 }
@@ -50,10 +51,23 @@ TEST(ModelIo, RoundTripIsExact) {
     }
 }
 
+// The raster (8-bit codes of its levels, each row's differences deflated) comes back exactly,
+// and a J = 50 model of a 128^2 example with its structure is tens of KB, not the 64 KB of its
+// samples as floats.
 TEST(ModelIo, J50ModelIsTensOfKilobytes) {
-    size_t bytes = encode_model(example_model()).size();
+    const Model m = example_model();
+    const Structure& st = m.channels[0].structure;
+    ASSERT_TRUE(st.present());
+    EXPECT_EQ(st.samples_x, 128u);
+    EXPECT_LE(st.levels.size(), 256u);
+    size_t bytes = encode_model(m).size();
     EXPECT_LT(bytes, 64u * 1024u);
     EXPECT_GT(bytes, 1024u);
+    Model b;
+    std::string err;
+    ASSERT_TRUE(decode_model(encode_model(m), b, err)) << err;
+    EXPECT_EQ(b.channels[0].structure.samples, st.samples);
+    EXPECT_EQ(b.channels[0].structure.levels, st.levels);
 }
 
 TEST(ModelIo, EveryTruncationIsRejected) {
@@ -75,9 +89,13 @@ TEST(ModelIo, CorruptionVersionAndMagicAreNamed) {
         bad[at] ^= 0x10;
         EXPECT_NE(decode_error(bad).find("checksum"), std::string::npos) << at;
     }
-    std::string v2 = bytes;
-    v2[8] = 2;
-    EXPECT_NE(decode_error(v2).find("version 2"), std::string::npos);
+    std::string v3 = bytes;
+    v3[8] = 3;
+    EXPECT_NE(decode_error(v3).find("version 3"), std::string::npos);
+    // Version 1 held the structure as cosine blocks: named, with what to do.
+    std::string v1 = bytes;
+    v1[8] = 1;
+    EXPECT_NE(decode_error(v1).find("analyse the example again"), std::string::npos);
     std::string magic = bytes;
     magic[0] = 'X';
     EXPECT_NE(decode_error(magic).find("magic"), std::string::npos);
@@ -105,11 +123,39 @@ TEST(ModelIo, OutOfRangeValuesAreRejectedWithTheirName) {
     EXPECT_NE(with([](Model& m) { m.input_width = 3; }).find("input size"), std::string::npos);
     EXPECT_NE(with([](Model& m) { m.channels.clear(); }).find("channels"), std::string::npos);
     ASSERT_TRUE(good.channels[0].structure.present());
-    EXPECT_NE(with([](Model& m) { m.channels[0].structure.terms[3] = 1.0f; }).find("phase"),
+    ASSERT_GE(good.channels[0].structure.levels.size(), 3u);
+    // The raster: its levels increasing, every sample one of them (the file stores indices), its
+    // size in range; a lie about it in the header is caught when its codes inflate.
+    EXPECT_NE(with([](Model& m) {
+                  Structure& st = m.channels[0].structure;
+                  std::swap(st.levels[0], st.levels[1]);
+              }).find("levels are not increasing"),
               std::string::npos);
-    EXPECT_NE(with([](Model& m) { m.channels[0].structure.terms.pop_back(); }).find("term table"),
+    EXPECT_NE(with([](Model& m) { m.channels[0].structure.levels.pop_back(); }).find("levels"), std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.channels[0].structure.samples_x = 4; }).find("raster"), std::string::npos);
+    {
+        Model m = good;
+        m.channels[0].structure.samples.pop_back();
+        std::string err;
+        EXPECT_FALSE(validate_model(m, err));
+        EXPECT_NE(err.find("samples, its raster"), std::string::npos) << err;
+    }
+    EXPECT_NE(with([](Model& m) { m.channels[0].structure.levels.assign(300, 0.0f); }).find("levels"),
               std::string::npos);
-    EXPECT_NE(with([](Model& m) { m.channels[0].structure.blocks_x = 0; }).find("block grid"),
+    // The shift grid: present with a structure, its cell and lattice in range.
+    EXPECT_NE(with([](Model& m) { m.shift.cell_x = 0; }).find("shift"), std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.shift.cell_y = 1e7f; }).find("shift: cell"), std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.shift.fade_x = 0; }).find("fade"), std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.shift.origin_y = -1; }).find("origin"), std::string::npos);
+    EXPECT_NE(with([](Model& m) {
+                  m.shift.lattice_rank = 2;
+                  m.shift.lattice[0] = 10, m.shift.lattice[1] = 0, m.shift.lattice[2] = 20, m.shift.lattice[3] = 0.1f;
+              }).find("parallel"),
+              std::string::npos);
+    EXPECT_NE(with([](Model& m) {
+                  m.shift.lattice_rank = 1;
+                  m.shift.lattice[0] = 0.1f, m.shift.lattice[1] = 0;
+              }).find("lattice vector"),
               std::string::npos);
     EXPECT_NE(with([](Model& m) { m.channels[0].structure.proportion = 2; }).find("proportion"),
               std::string::npos);
@@ -125,7 +171,12 @@ TEST(ModelIo, OutOfRangeValuesAreRejectedWithTheirName) {
     // Finite is not enough: squares of a pixel's terms must not overflow (found by fuzz_model).
     EXPECT_NE(with([](Model& m) { m.channels[0].amplitude[0] = 4e30f; }).find("amplitude is outside 0..1e9"),
               std::string::npos);
-    EXPECT_NE(with([](Model& m) { m.channels[0].structure.terms[2] = 4e30f; }).find("amplitude is outside 0..1e9"),
+    EXPECT_NE(with([](Model& m) {
+                  Structure& st = m.channels[0].structure;
+                  for (float& v : st.samples)
+                      if (v == st.levels.back()) v = 4e30f;
+                  st.levels.back() = 4e30f;
+              }).find("within 1e9"),
               std::string::npos);
     EXPECT_NE(with([](Model& m) { m.channels[0].mean = 2e9f; }).find("mean"), std::string::npos);
 }
@@ -163,7 +214,13 @@ TEST(ModelIo, StructureFieldsAreCheckedWithoutAStructure) {
         mutate(m.channels[0].structure);
         return decode_error(encode_model(m));
     };
-    EXPECT_NE(with([](Structure& s) { s.halvings = 1048576; }).find("halvings"), std::string::npos);
+    {
+        Model m = good;
+        m.channels[0].structure.samples_x = 64;  // the file cannot say this; a host's model can
+        std::string err;
+        EXPECT_FALSE(validate_model(m, err));
+        EXPECT_NE(err.find("no samples"), std::string::npos) << err;
+    }
     EXPECT_NE(with([](Structure& s) { s.region_fraction = 4095; }).find("region fraction"), std::string::npos);
     EXPECT_NE(with([](Structure& s) { s.relative_error = -0.5f; }).find("relative error"), std::string::npos);
     EXPECT_NE(with([](Structure& s) { s.energy = -1; }).find("energy"), std::string::npos);
@@ -176,6 +233,7 @@ TEST(ModelIo, CostLimitsAreWhatAnalyzeProduces) {
     AnalysisOptions opt;
     opt.cosines = kMaxCosines;
     opt.strata = kMaxStrata;
+    opt.structure = 0.5;
     Model big;
     std::string err;
     ASSERT_TRUE(analyze(im, opt, big, err)) << err;
@@ -187,10 +245,10 @@ TEST(ModelIo, CostLimitsAreWhatAnalyzeProduces) {
         return decode_error(encode_model(m));
     };
     EXPECT_NE(with([](Model& m) { m.cosines = kMaxModelCosines + 1; }).find("cosines"), std::string::npos);
-    // More cosines in a channel than the model's J: the stratum table grows by one cosine.
+    // More cosines in a channel than the model's J.
     EXPECT_NE(with([](Model& m) {
                   Channel& ch = m.channels[0];
-                  m.cosines = uint32_t(ch.amplitude.size() + ch.structure.cosines) - 1;
+                  m.cosines = uint32_t(ch.amplitude.size()) - 1;
               }).find("more than the model's J"),
               std::string::npos);
     EXPECT_NE(with([](Model& m) {
@@ -205,17 +263,18 @@ TEST(ModelIo, CostLimitsAreWhatAnalyzeProduces) {
               std::string::npos);
     EXPECT_NE(with([](Model& m) {
                   Structure& s = m.channels[0].structure;
-                  s.blocks_x = 512, s.blocks_y = 64;  // 2^15 blocks of J_R >= 9 cosines: > 2^18 terms
-                  ASSERT_GE(s.cosines, 9u);
-                  s.terms.assign(s.block_count() * s.cosines * 4, 0.0f);
-              }).find("terms"),
+                  s.samples_x = 2048, s.samples_y = 4096;  // 2^23 samples: above 2^22
+                  s.samples.assign(size_t(2048) * 4096, s.levels.front());
+              }).find("raster"),
               std::string::npos);
 }
 
 TEST(ModelIo, ColourModelRoundTripsAndItsPaletteIsValidated) {
     Model a;
     std::string err;
-    ASSERT_TRUE(analyze(test::palette_texture(64, 3), AnalysisOptions{}, a, err)) << err;
+    AnalysisOptions structured;
+    structured.structure = 0.3;
+    ASSERT_TRUE(analyze(test::palette_texture(64, 3), structured, a, err)) << err;
     ASSERT_TRUE(a.palette.present());
     const std::string bytes = encode_model(a);
     Model b;
@@ -270,7 +329,9 @@ TEST(ModelIo, ValueTablesRoundTripAndAreValidated) {
               std::string::npos);
     EXPECT_NE(with([](ValueTable& t) { t.y.back() = 2e9f; }).find("finite"), std::string::npos);
     Model colour;
-    ASSERT_TRUE(analyze(test::palette_texture(64, 3), AnalysisOptions{}, colour, err)) << err;
+    AnalysisOptions structured;
+    structured.structure = 0.3;
+    ASSERT_TRUE(analyze(test::palette_texture(64, 3), structured, colour, err)) << err;
     ASSERT_EQ(colour.palette.coordinate.size(), colour.palette.size());
     Model m = colour;
     m.palette.coordinate.pop_back();

@@ -32,6 +32,16 @@ json model_info(const Model& m, const std::string& file, uint64_t bytes) {
     j["table_size"] = m.table_size;
     j["delta_scale"] = double(m.delta_scale);
     j["seed"] = m.seed;
+    j["choice"] = nullable(m.choice);
+    j["shift"] = nullptr;
+    if (m.shift.present()) {
+        json lattice = json::array();
+        for (uint32_t v = 0; v < m.shift.lattice_rank; ++v)
+            lattice.push_back({m.shift.lattice[2 * v], m.shift.lattice[2 * v + 1]});
+        const ShiftGrid& g = m.shift;
+        j["shift"] = {{"cell", {g.cell_x, g.cell_y}}, {"origin", {g.origin_x, g.origin_y}}, {"shear", g.shear},
+                      {"quantum", g.quantum},        {"fade", {g.fade_x, g.fade_y}},       {"lattice", lattice}};
+    }
     j["palette"] = nullptr;
     if (m.palette.present()) {
         const Palette& p = m.palette;
@@ -67,14 +77,10 @@ json model_info(const Model& m, const std::string& file, uint64_t bytes) {
                               {"region_fraction", st.region_fraction},
                               {"energy", st.energy},
                               {"share_percent", 100.0 * double(st.energy) / double(ch.variance)},
-                              {"blocks_x", st.blocks_x},
-                              {"blocks_y", st.blocks_y},
-                              {"block_width", double(m.input_width) / st.blocks_x},
-                              {"block_height", double(m.input_height) / st.blocks_y},
-                              {"halvings", st.halvings},
-                              {"cosines", st.cosines},
-                              {"terms", st.block_count() * st.cosines},
-                              {"kb", double(st.terms.size()) * 4.0 / 1024.0},
+                              {"samples_x", st.samples_x},
+                              {"samples_y", st.samples_y},
+                              {"sample_spacing", double(m.input_width) / st.samples_x},
+                              {"levels", st.levels.size()},
                               {"relative_error", st.relative_error}};
         json strata = json::array();
         for (const Stratum& s : ch.strata)
@@ -136,6 +142,25 @@ std::string model_info_text(const Model& model, const std::string& file, uint64_
     put(out, "  table          %u frequencies per sub-stratum, delta scale %g\n", whole(j["table_size"]),
         num(j["delta_scale"]));
     put(out, "  default seed   %u\n", whole(j["seed"]));
+    if (!j["choice"].is_null()) put(out, "  chosen         %s\n", printable(j["choice"].get<std::string>()).c_str());
+    if (!j["shift"].is_null()) {
+        const json& g = j["shift"];
+        std::string lattice;
+        for (const json& v : g["lattice"]) {
+            char text[64];
+            std::snprintf(text, sizeof text, "%s(%.2f, %.2f)", lattice.empty() ? "" : ", ", num(v[0]), num(v[1]));
+            lattice += text;
+        }
+        char stagger[64];
+        if (num(g["quantum"]) > 0)
+            std::snprintf(stagger, sizeof stagger, " + a random multiple of %.2f px", num(g["quantum"]));
+        else
+            std::snprintf(stagger, sizeof stagger, " + a random share of the cell");
+        put(out, "  shift cells    %.1f x %.1f px from (%.2f, %.2f), rows staggered by %.2f px a row%s, fades %.3g x %.3g "
+                 "of a cell; lattice %s\n",
+            num(g["cell"][0]), num(g["cell"][1]), num(g["origin"][0]), num(g["origin"][1]), num(g["shear"]), stagger,
+            num(g["fade"][0]), num(g["fade"][1]), lattice.empty() ? "none" : lattice.c_str());
+    }
     if (!j["palette"].is_null()) {
         const json& p = j["palette"];
         put(out, "  palette        %zu colours (scene-linear RGB, by luminance)\n", p["colours"].size());
@@ -170,12 +195,9 @@ std::string model_info_text(const Model& model, const std::string& file, uint64_
             put(out, "    structure: r = %.1f%%, |R| = %.3f%% of the spectrum, energy %.6g (%.1f%%)\n",
                 100.0 * num(st["proportion"]), 100.0 * num(st["region_fraction"]), num(st["energy"]),
                 num(st["share_percent"]));
-            put(out,
-                "    structure blocks: %u x %u of %.1f x %.1f px after %u halvings, J_R = %u, %zu amplitudes "
-                "and phases, %.1f KB, relative RMS error %.4f\n",
-                whole(st["blocks_x"]), whole(st["blocks_y"]), num(st["block_width"]), num(st["block_height"]),
-                whole(st["halvings"]), whole(st["cosines"]), count(st["terms"]), num(st["kb"]),
-                num(st["relative_error"]));
+            put(out, "    structure raster: %u x %u samples (every %.3g px), 8-bit codes of %zu levels, relative RMS error %.4f\n",
+                whole(st["samples_x"]), whole(st["samples_y"]), num(st["sample_spacing"]),
+                count(st["levels"]), num(st["relative_error"]));
         } else {
             put(out, "    structure: none (r = 0)\n");
         }

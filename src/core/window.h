@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "core/constants.h"
+#include "core/trig.h"
 
 namespace lrp {
 
@@ -23,34 +24,35 @@ inline float window_1d(float t) {
 
 // Weights of the two cells overlapping a point on one axis: `near` for the cell whose centre is
 // at distance t in [0, 1) before the point, `far` for the next one (distance 1 - t).
-// near^2 + far^2 = 1 exactly in real arithmetic.
+// near^2 + far^2 = 1 exactly in real arithmetic. In cycles, with the evaluator's cosine and sine
+// (core/trig.h), as the mirrors compute them: cos(pi t / 2) = cos_cycles(t / 4), and
+// theta / (2 pi) = cos^2(pi t / 2) / 4.
 inline void window_pair(float t, float& near_w, float& far_w) {
-    float c = std::cos(0.5f * kPi * t);
-    float theta = 0.5f * kPi * c * c;
-    near_w = std::sin(theta);
-    far_w = std::cos(theta);
+    const float c = cos_cycles(0.25f * t);
+    const float q = 0.25f * c * c;
+    near_w = sin_cycles(q);
+    far_w = cos_cycles(q);
 }
 
 // The same and their derivatives with respect to t (eq. M21): theta'(t) = -(pi^2 / 4) sin(pi t),
 // near' = cos(theta) theta', far' = -sin(theta) theta'. Both vanish at t = 0 and 1 (w is C1).
 inline void window_pair_derivative(float t, float& near_w, float& far_w, float& near_d, float& far_d) {
-    const float c = std::cos(0.5f * kPi * t);
-    const float theta = 0.5f * kPi * c * c;
-    near_w = std::sin(theta);
-    far_w = std::cos(theta);
-    const float dtheta = -0.25f * kPi * kPi * std::sin(kPi * t);
+    window_pair(t, near_w, far_w);
+    const float dtheta = -0.25f * kPi * kPi * sin_cycles(0.5f * t);
     near_d = far_w * dtheta;
     far_d = -near_w * dtheta;
 }
 
 // The cross-fade of random shifting (eq. M12, docs/method.md): the window pair squeezed into a
-// transition of kShiftTransition cells centred on the border between two shift cells (t = 1/2),
-// weight 1 / 0 elsewhere. The supplement switches copies hard at the border; a narrow
-// power-complementary fade hides that seam while most of each cell shows one copy, crisp (a
-// fade over the whole cell would ghost 2 x 2 copies nearly everywhere, at 4x the cost).
+// transition of `fade` cells (a share of the cell, 0 < fade <= 1) centred on the border between
+// two shift cells (t = 1/2), weight 1 / 0 elsewhere; `inverse` is 1 / fade, computed once by the
+// caller (the mirrors receive it as the CPU rounds it). The supplement switches copies hard at the
+// border; a narrow power-complementary fade hides that seam while most of each cell shows one
+// copy, crisp (a fade over the whole cell would ghost 2 x 2 copies nearly everywhere, at 4x the
+// cost). kShiftTransition is the share a grid without lattice takes.
 constexpr float kShiftTransition = 0.25f;
-inline void shift_window_pair(float t, float& near_w, float& far_w) {
-    const float s = (t - 0.5f) * (1.0f / kShiftTransition) + 0.5f;
+inline void shift_window_pair(float t, float inverse, float& near_w, float& far_w) {
+    const float s = (t - 0.5f) * inverse + 0.5f;
     if (s <= 0.0f) {
         near_w = 1.0f, far_w = 0.0f;
     } else if (s >= 1.0f) {
@@ -60,18 +62,18 @@ inline void shift_window_pair(float t, float& near_w, float& far_w) {
     }
 }
 
-// The same and the derivatives with respect to t (0 on the plateaus; ds/dt = 1 / kShiftTransition
-// in the fade).
-inline void shift_window_pair_derivative(float t, float& near_w, float& far_w, float& near_d,
+// The same and the derivatives with respect to t (0 on the plateaus; ds/dt = 1 / fade in the
+// fade).
+inline void shift_window_pair_derivative(float t, float inverse, float& near_w, float& far_w, float& near_d,
                                          float& far_d) {
-    const float s = (t - 0.5f) * (1.0f / kShiftTransition) + 0.5f;
+    const float s = (t - 0.5f) * inverse + 0.5f;
     if (s <= 0.0f) {
         near_w = 1.0f, far_w = 0.0f, near_d = far_d = 0.0f;
     } else if (s >= 1.0f) {
         near_w = 0.0f, far_w = 1.0f, near_d = far_d = 0.0f;
     } else {
         window_pair_derivative(s, near_w, far_w, near_d, far_d);
-        near_d *= 1.0f / kShiftTransition, far_d *= 1.0f / kShiftTransition;
+        near_d *= inverse, far_d *= inverse;
     }
 }
 

@@ -131,9 +131,9 @@ double terms_per_pixel(const Model& model, const View& view) {
     for (const Channel& ch : model.channels) {
         if (layer == Layer::Noise || layer == Layer::All) terms += 4.0 * ch.amplitude.size();
         if (layer != Layer::Noise && ch.structure.present())
-            // Shifted: 2 x 2 blocks in (1 + kShiftTransition)^2 copies on average.
-            terms += (layer == Layer::Structure ? 4.0 : 4.0 * (1.0 + kShiftTransition) * (1.0 + kShiftTransition)) *
-                     ch.structure.cosines;
+            // A raster read is 16 multiply-adds, the work of 8 terms of 2 FMAs; shifted, in
+            // (1 + kShiftTransition)^2 copies on average.
+            terms += layer == Layer::Structure ? 8.0 : 8.0 * (1.0 + kShiftTransition) * (1.0 + kShiftTransition);
     }
     return terms;
 }

@@ -2,9 +2,8 @@
 // The point evaluator (lrp/engine.h, docs/engine.md "Points"): batches of points in any order,
 // grouped by footprint level, 16 points to a vector. The random-phase noise (eq. 1) goes through
 // stratum_points(): each lane draws its own 2 x 2 cells' cosines, in the reference's order. The
-// structure's blocks (M11) go through structure_points(), one lane per read, after the shifted
-// copies (M12) and turbulence (M13) are found per point; the structure table (M19), the palette
-// (M16, M18) and the value tables (M22, M23) are the reference's own functions per point.
+// structure's raster (M11, M19), its shifted copies (M12) and turbulence (M13), the palette (M16,
+// M18) and the value tables (M22, M23) are the reference's own functions per point.
 #include <lrp/engine.h>
 
 #include <algorithm>
@@ -44,22 +43,15 @@ struct PointPlan {
     const EvalPlan* plan = nullptr;
     std::vector<StratumRow> rows[kMaxChannels];
     std::vector<std::vector<float>> split[kMaxChannels];  // StratumRow::split, where it fits
-    // Per channel, the blocks of its structure as the points read them: attenuated under the
-    // footprint (the reference's prefiltered terms), or the model's own.
-    Structure attenuated[kMaxChannels];
-    const Structure* blocks[kMaxChannels] = {};
+    ShiftFrame shift;                                      // shift_frame() of the model and footprint
 };
 
 void prepare_points(const Model& model, const EvalPlan& plan, PointPlan& out) {
     out.plan = &plan;
+    out.shift = shift_frame(model, plan.params.footprint);
     for (uint32_t c = 0; c < model.channels.size(); ++c) {
         const Channel& ch = model.channels[c];
         const float* kt = plan.entry_attenuation[c] ? plan.entry_attenuation[c]->data() : nullptr;
-        out.blocks[c] = &ch.structure;
-        if (ch.structure.present() && plan.params.footprint.active()) {
-            attenuated_structure(ch.structure, plan.params.footprint, out.attenuated[c]);
-            out.blocks[c] = &out.attenuated[c];
-        }
         out.rows[c].resize(ch.strata.size());
         out.split[c].resize(ch.strata.size());
         for (uint32_t si = 0; si < ch.strata.size(); ++si) {
@@ -114,130 +106,50 @@ struct LaneGrid {
     alignas(64) float dxn[kLanes], dxf[kLanes], dyn[kLanes], dyf[kLanes];
 };
 
-// Reads of n_R's blocks (eq. M11) at positions of their own, kLanes at a time through
-// structure_points(); each read's value and gradient land where the caller wants them.
-class BlockReads {
-  public:
-    BlockReads(const Structure& st, uint32_t width, uint32_t height, bool gradient)
-        : st_(st), width_(width), height_(height), gradient_(gradient) {}
-    // Queues the read at (x, y) (structure_value()'s grid, in its arithmetic).
-    void add(double x, double y, float* value, float* gx, float* gy) {
-        const double sx = double(width_) / st_.blocks_x, sy = double(height_) / st_.blocks_y;
-        const Neighbourhood nb = neighbourhood(wrap_period(x, width_), wrap_period(y, height_), sx, sy, gradient_);
-        const int k = n_;
-        for (int b = 0; b < 2; ++b)
-            for (int a = 0; a < 2; ++a) {
-                const int64_t bx = (int64_t(nb.gx.k) + a + st_.blocks_x) % st_.blocks_x;
-                const int64_t by = (int64_t(nb.gy.k) + b + st_.blocks_y) % st_.blocks_y;
-                block_[2 * b + a][k] = int32_t(by * st_.blocks_x + bx);
-            }
-        for (int a = 0; a < 2; ++a) {
-            dx_[a][k] = (nb.gx.t - float(a)) * float(sx), dy_[a][k] = (nb.gy.t - float(a)) * float(sy);
-            wx_[a][k] = nb.wx[a], wy_[a][k] = nb.wy[a], dwx_[a][k] = nb.dwx[a], dwy_[a][k] = nb.dwy[a];
-        }
-        value_[k] = value, gx_[k] = gx, gy_[k] = gy;
-        if (++n_ == kLanes) flush();
-    }
-    void flush() {
-        if (n_ == 0) return;
-        for (int k = n_; k < kLanes; ++k) {
-            // Padding lanes read block 0 with zero weights.
-            for (auto& b : block_) b[k] = 0;
-            for (int a = 0; a < 2; ++a) dx_[a][k] = dy_[a][k] = wx_[a][k] = wy_[a][k] = dwx_[a][k] = dwy_[a][k] = 0;
-        }
-        StructureLanes l;
-        l.terms = st_.terms.data(), l.cosines = st_.cosines;
-        for (int q = 0; q < 4; ++q) l.block[q] = block_[q];
-        for (int a = 0; a < 2; ++a)
-            l.dx[a] = dx_[a], l.dy[a] = dy_[a], l.wx[a] = wx_[a], l.wy[a] = wy_[a], l.dwx[a] = dwx_[a],
-            l.dwy[a] = dwy_[a];
-        alignas(64) float v[kLanes], vx[kLanes], vy[kLanes];
-        structure_points(l, kLanes, v, gradient_ ? vx : nullptr, gradient_ ? vy : nullptr);
-        for (int k = 0; k < n_; ++k) {
-            *value_[k] = v[k];
-            if (gradient_) *gx_[k] = vx[k], *gy_[k] = vy[k];
-        }
-        n_ = 0;
-    }
-
-  private:
-    const Structure& st_;
-    uint32_t width_, height_;
-    bool gradient_;
-    int n_ = 0;
-    alignas(64) int32_t block_[4][kLanes];
-    alignas(64) float dx_[2][kLanes], dy_[2][kLanes], wx_[2][kLanes], wy_[2][kLanes], dwx_[2][kLanes],
-        dwy_[2][kLanes];
-    float *value_[kLanes], *gx_[kLanes], *gy_[kLanes];
-};
-
 // n_R of channel c as the layers read it (structure_layer(): turbulence, M13; shifting, M12;
-// the table under a footprint, M19) at the lanes' points, without the mean: the reference's
-// arithmetic in its order, with the blocks' cosines vectorised over the reads.
+// the raster or the view's table, M11, M19) at the lanes' points, without the mean: the
+// reference's arithmetic in its order.
 void structure_lanes(const Model& model, const PointPlan& l, uint32_t c, int n, const double* px, const double* py,
                      bool gradient, float* value, float* gx, float* gy) {
     const EvalPlan& plan = *l.plan;
     const EvalParams& p = plan.params;
-    const uint32_t w = model.input_width, h = model.input_height;
-    const StructureTable* table = plan.structure_table[c].get();
-    const bool tabled = table && table->present();
+    const RasterRef raster = structure_raster(model.channels[c].structure, model.input_width, model.input_height,
+                                              plan.structure_table[c].get());
     const bool shifted = p.layer != Layer::Structure;
-    // Per point: its turbulence's Jacobian, and per shifted copy (a, b) at [2 b + a] its
-    // weights and their derivatives (a copy of weight 0 is not read) and what it read.
-    float jac[kLanes][4];
-    float cwx[kLanes][4], cwy[kLanes][4], cdx[kLanes][4], cdy[kLanes][4];
-    bool used[kLanes][4];
-    float read[kLanes][4], read_x[kLanes][4], read_y[kLanes][4];
-    BlockReads reads(*l.blocks[c], w, h, gradient);
-    auto fetch = [&](int k, int q, double x, double y) {
-        if (!tabled) return reads.add(x, y, &read[k][q], &read_x[k][q], &read_y[k][q]);
-        float g[2];
-        read[k][q] = structure_table_value(*table, x, y, gradient ? g : nullptr);
-        if (gradient) read_x[k][q] = g[0], read_y[k][q] = g[1];
-    };
     for (int k = 0; k < n; ++k) {
         double tx, ty;
-        turbulence_offset(model, p.seed, p.turbulence, px[k], py[k], tx, ty, gradient ? jac[k] : nullptr);
+        float jac[4], g[2] = {0.0f, 0.0f};
+        turbulence_offset(model, p.seed, p.turbulence, px[k], py[k], tx, ty, gradient ? jac : nullptr);
         const double qx = px[k] + tx, qy = py[k] + ty;
+        float v = 0.0f;
         if (!shifted) {
-            fetch(k, 0, qx, qy);
-            continue;
-        }
-        // Eq. M12 as shifted_structure_value(): the half-period cells about the point.
-        const Neighbourhood sn = shift_neighbourhood(qx, qy, w, h, gradient);
-        const float *wx = sn.wx, *wy = sn.wy, *dwx = sn.dwx, *dwy = sn.dwy;
-        for (int b = 0; b < 2; ++b)
-            for (int a = 0; a < 2; ++a) {
-                const int q = 2 * b + a;
-                used[k][q] = wx[a] != 0.0f && wy[b] != 0.0f;  // a zero weight: a plateau
-                if (!used[k][q]) continue;
-                cwx[k][q] = wx[a], cwy[k][q] = wy[b], cdx[k][q] = dwx[a], cdy[k][q] = dwy[b];
-                double ox, oy;
-                shift_offset(p.seed, neighbour(sn.gx.k, a), neighbour(sn.gy.k, b), w, h, ox, oy);
-                fetch(k, q, qx + ox, qy + oy);
-            }
-    }
-    reads.flush();
-    for (int k = 0; k < n; ++k) {
-        float v = read[k][0], g0 = 0.0f, g1 = 0.0f;
-        if (gradient && !shifted) g0 = read_x[k][0], g1 = read_y[k][0];
-        if (shifted) {
-            v = 0.0f;
-            for (int q = 0; q < 4; ++q) {
-                if (!used[k][q]) continue;
-                const float s = read[k][q];
-                v += cwx[k][q] * cwy[k][q] * s;
-                if (gradient) {
-                    g0 += cdx[k][q] * cwy[k][q] * s + cwx[k][q] * cwy[k][q] * read_x[k][q];
-                    g1 += cwx[k][q] * cdy[k][q] * s + cwx[k][q] * cwy[k][q] * read_y[k][q];
+            v = structure_table_value(raster, qx, qy, gradient ? g : nullptr);
+        } else {
+            // Eq. M12 as shifted_structure_value(): the cells about the point.
+            const ShiftCells sc = shift_cells(l.shift, p.seed, qx, qy, gradient);
+            for (int b = 0; b < 2; ++b) {
+                if (sc.wy[b] == 0.0f) continue;  // a plateau
+                const int32_t row = neighbour(sc.row, b);
+                for (int a = 0; a < 2; ++a) {
+                    if (sc.wx[b][a] == 0.0f) continue;
+                    double dx, dy;
+                    shift_displacement(l.shift, p.seed, neighbour(sc.col[b], a), row, sc.stagger[b], dx, dy);
+                    float r[2];
+                    const float s = structure_table_value(raster, qx + dx, qy + dy, gradient ? r : nullptr);
+                    const float weight = sc.wx[b][a] * sc.wy[b];
+                    v += weight * s;
+                    if (gradient) {
+                        g[0] += sc.dwx[b][a] * sc.wy[b] * s + weight * r[0];
+                        g[1] += sc.wx[b][a] * sc.dwy[b] * s + weight * r[1];
+                    }
                 }
             }
         }
         value[k] = v;
         if (gradient) {
             // grad n_R(q(x)) = J_q^T (grad n_R)(q), q(x) = x + sigma n_T(x).
-            gx[k] = g0 * (1.0f + jac[k][0]) + g1 * jac[k][2];
-            gy[k] = g0 * jac[k][1] + g1 * (1.0f + jac[k][3]);
+            gx[k] = g[0] * (1.0f + jac[0]) + g[1] * jac[2];
+            gy[k] = g[0] * jac[1] + g[1] * (1.0f + jac[3]);
         }
     }
 }

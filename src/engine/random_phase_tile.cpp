@@ -139,8 +139,8 @@ void random_phase_tile(const Model& model, uint32_t channel, const EvalPlan& pla
         // Under a footprint wide against its wavelengths or its cells the stratum is left out.
         if ((plan.skipped_strata[channel] >> si) & 1U) continue;
         const Stratum& st = ch.strata[si];
-        axis_grid(s.xs, st.delta, s.gx, false, p.gradient());
-        axis_grid(s.ys, st.delta, s.gy, false, p.gradient());
+        axis_grid(s.xs, st.delta, s.gx, p.gradient());
+        axis_grid(s.ys, st.delta, s.gy, p.gradient());
         if (st.delta <= kPerPixelCells * pixel)
             per_pixel_stratum(model, channel, si, plan.params.seed, kt, s, p);
         else

@@ -1,147 +1,58 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The structure n_R over a tile: the blocks factorised as the random-phase cells are (eq. M11),
-// each shifted copy on the rectangle its cross-fade covers (M12), the filtered table of a coarse
-// view (M19), or per pixel through the reference where the read position is not separable
-// (turbulence, M13) or blocks are finer than a pixel.
+// The structure n_R over a tile: the raster (eq. M11; a view's filtered table under a footprint,
+// M19), on the rectangle each shifted copy's cross-fade covers (M12), or per pixel through the
+// reference where the read position is not separable (turbulence, M13) or the shift cells are
+// finer than 2 pixels.
 #include <algorithm>
 #include <cmath>
 
 #include "engine/tile.h"
 #include "eval/grid.h"
-#include "eval/prefilter.h"
 #include "eval/structure_value.h"
 
 namespace lrp {
 
 namespace {
 
-// Structure blocks smaller than this many pixels go per pixel, and half-period shift cells
-// under kPerPixelShiftCells pixels make the whole structure go per pixel.
-constexpr double kPerPixelBlocks = 1.0, kPerPixelShiftCells = 2.0;
+// Shift cells under this many pixels make the whole structure go per pixel.
+constexpr double kPerPixelShiftCells = 2.0;
 
-// The separable weight of a shifted copy on [c0, c1) x [r0, r1): per column and row, the shift
-// grid's cross-fade weight and its slope (null: weight 1, slope 0).
-struct CopyWeights {
-    const float *wx = nullptr, *wy = nullptr, *dx = nullptr, *dy = nullptr;
-};
-
-// A run of a piece starting at tile index `from`: its weights squared (eq. M11) and times the
-// copy's weight `extra` (tile-indexed), slopes by the product rule; then moved to tile indices.
-void fold_weights(Run& r, const float* extra, const float* extra_slope, int from) {
-    const bool slopes = !r.slope.empty();
-    for (int i = 0; i < r.end - r.begin; ++i) {
-        const int at = from + r.begin + i;
-        const float w = r.weight[i], e = extra ? extra[at] : 1.0f;
-        r.weight[i] = w * w * e;
-        if (slopes) r.slope[i] = 2.0f * w * r.slope[i] * e + w * w * (extra_slope ? extra_slope[at] : 0.0f);
-    }
-    r.begin += from, r.end += from;
-}
-
-// Each block's terms under a footprint (eq. M17): amplitude times attenuation, negligible terms
-// dropped (the others keep their order). Returns the terms kept.
-int attenuate_terms(Footprint fp, int n, float* amp, float* fx, float* fy, float* ph) {
-    if (!fp.active()) return n;
-    int kept = 0;
-    for (int j = 0; j < n; ++j) {
-        const float h = footprint_attenuation(fp, fx[j], fy[j]);
-        fx[kept] = fx[j], fy[kept] = fy[j], ph[kept] = ph[j], amp[kept] = amp[j] * h;
-        kept += h != 0.0f;
-    }
-    return kept;
-}
-
-// Splits a sequence of wrapped positions into monotone pieces at the wraps.
-std::vector<std::pair<int, int>> monotone_pieces(const std::vector<double>& v) {
-    std::vector<std::pair<int, int>> out;
-    int b = 0;
-    for (int i = 1; i <= int(v.size()); ++i)
-        if (i == int(v.size()) || v[i] < v[i - 1]) out.push_back({b, i}), b = i;
-    return out;
-}
-
-// n_R at positions (xs + ox, ys + oy) over [c0, c1) x [r0, r1) of the tile, times the copy's
-// weights (eq. M11, and M12 for shifted copies).
-void blocks_tile(const Structure& st, uint32_t width, uint32_t height, Footprint fp, TileScratch& s,
-                 const Planes& p, int c0, int c1, int r0, int r1, double ox, double oy, const CopyWeights& cw) {
-    const double bs_x = double(width) / st.blocks_x, bs_y = double(height) / st.blocks_y;
-    const bool gradient = p.gradient();
-    // Wrapped positions of the sub-rectangle; the wrap may cut it once per axis.
-    s.sx.resize(size_t(c1 - c0)), s.sy.resize(size_t(r1 - r0));
-    for (int c = c0; c < c1; ++c) s.sx[c - c0] = wrap_period(s.xs[c] + ox, width);
-    for (int r = r0; r < r1; ++r) s.sy[r - r0] = wrap_period(s.ys[r] + oy, height);
-    AxisGrid gx, gy;
-    Run rx, ry;
-    for (auto [ya, yb] : monotone_pieces(s.sy)) {
-        axis_grid(std::vector<double>(s.sy.begin() + ya, s.sy.begin() + yb), bs_y, gy, false, gradient);
-        for (auto [xa, xb] : monotone_pieces(s.sx)) {
-            axis_grid(std::vector<double>(s.sx.begin() + xa, s.sx.begin() + xb), bs_x, gx, false, gradient);
-            for (int32_t by = gy.k.front(); by <= gy.k.back() + 1; ++by) {
-                cell_run(gy, by, float(bs_y), ry);
-                fold_weights(ry, cw.wy, cw.dy, r0 + ya);
-                const int64_t bby = ((int64_t(by) % st.blocks_y) + st.blocks_y) % st.blocks_y;
-                for (int32_t bx = gx.k.front(); bx <= gx.k.back() + 1; ++bx) {
-                    cell_run(gx, bx, float(bs_x), rx);
-                    fold_weights(rx, cw.wx, cw.dx, c0 + xa);
-                    const int64_t bbx = ((int64_t(bx) % st.blocks_x) + st.blocks_x) % st.blocks_x;
-                    const float* t = &st.terms[(size_t(bby) * st.blocks_x + size_t(bbx)) * st.cosines * 4];
-                    s.amp.resize(st.cosines), s.fx.resize(st.cosines), s.fy.resize(st.cosines),
-                        s.ph.resize(st.cosines);
-                    for (uint32_t j = 0; j < st.cosines; ++j)
-                        s.fx[j] = t[4 * j], s.fy[j] = t[4 * j + 1], s.amp[j] = t[4 * j + 2], s.ph[j] = t[4 * j + 3];
-                    const int n = attenuate_terms(fp, int(st.cosines), s.amp.data(), s.fx.data(), s.fy.data(),
-                                                  s.ph.data());
-                    accumulate_cell(s, p, rx, ry, n, s.amp.data(), s.fx.data(), s.fy.data(), s.ph.data());
-                }
-            }
-        }
-    }
-}
-
-// The half-period cells of the shift grid (eq. M12) that touch the tile, in row-major order:
-// visit(rx, ry, ox, oy) with the cell's runs (weights: the power-complementary cross-fade, zeros
-// trimmed; slopes with a gradient) and its read offset.
+// The cells of the shift grid (eq. M12) that touch the tile, row by row of the staggered grid:
+// visit(rx, ry, dx, dy) with the cell's runs (weights: the power-complementary cross-fade, zeros
+// trimmed; slopes with a gradient) and its displacement, as shift_cells() and
+// shift_displacement() give them for each pixel.
 template <class Visit>
-void for_each_shift_cell(const TileScratch& s, uint32_t width, uint32_t height, uint32_t seed, bool slopes,
-                         Visit visit) {
-    AxisGrid gx, gy;
-    axis_grid(s.xs, 0.5 * width, gx, true, slopes);
-    axis_grid(s.ys, 0.5 * height, gy, true, slopes);
+void for_each_shift_cell(TileScratch& s, const ShiftFrame& f, uint32_t seed, bool slopes, Visit visit) {
+    AxisGrid gy;
+    s.sy.resize(s.ys.size());
+    for (size_t r = 0; r < s.ys.size(); ++r) s.sy[r] = s.ys[r] - f.origin_y;
+    axis_grid(s.sy, f.cell_y, gy, slopes, f.inverse_fade_y);
     Run rx, ry;
-    for (int32_t cy = gy.k.front(); cy <= gy.k.back() + 1; ++cy) {
-        cell_run(gy, cy, 0.5f * height, ry);
+    for (int32_t row = gy.k.front(); row <= gy.k.back() + 1; ++row) {
+        cell_run(gy, row, float(f.cell_y), ry);
         trim_run(ry);
-        for (int32_t cx = gx.k.front(); cx <= gx.k.back() + 1; ++cx) {
-            cell_run(gx, cx, 0.5f * width, rx);
+        if (ry.end <= ry.begin) continue;
+        // The row's cells start at its stagger: the columns' positions less it, as shift_cells().
+        const double stagger = shift_row_offset(f, seed, row);
+        s.sx.resize(s.xs.size());
+        for (size_t c = 0; c < s.xs.size(); ++c) s.sx[c] = s.xs[c] - stagger;
+        axis_grid(s.sx, f.cell_x, s.gx, slopes, f.inverse_fade_x);
+        for (int32_t col = s.gx.k.front(); col <= s.gx.k.back() + 1; ++col) {
+            cell_run(s.gx, col, float(f.cell_x), rx);
             trim_run(rx);
-            if (rx.end <= rx.begin || ry.end <= ry.begin) continue;
-            double ox, oy;
-            shift_offset(seed, cx, cy, width, height, ox, oy);
-            visit(rx, ry, ox, oy);
+            if (rx.end <= rx.begin) continue;
+            double dx, dy;
+            shift_displacement(f, seed, col, row, stagger, dx, dy);
+            visit(rx, ry, dx, dy);
         }
     }
 }
 
-// A shift cell's runs spread over the tile's columns and rows, for CopyWeights.
-CopyWeights copy_weights(TileScratch& s, const Run& rx, const Run& ry) {
-    s.shift_wx.resize(s.xs.size()), s.shift_wy.resize(s.ys.size());
-    for (int c = rx.begin; c < rx.end; ++c) s.shift_wx[c] = rx.weight[c - rx.begin];
-    for (int r = ry.begin; r < ry.end; ++r) s.shift_wy[r] = ry.weight[r - ry.begin];
-    CopyWeights cw{s.shift_wx.data(), s.shift_wy.data(), nullptr, nullptr};
-    if (!rx.slope.empty()) {
-        s.shift_dx.resize(s.xs.size()), s.shift_dy.resize(s.ys.size());
-        for (int c = rx.begin; c < rx.end; ++c) s.shift_dx[c] = rx.slope[c - rx.begin];
-        for (int r = ry.begin; r < ry.end; ++r) s.shift_dy[r] = ry.slope[r - ry.begin];
-        cw.dx = s.shift_dx.data(), cw.dy = s.shift_dy.data();
-    }
-    return cw;
-}
-
-// The table over the rectangle of a copy: per pixel the 4 x 4 interpolation at its column's and
+// The raster over the rectangle of a copy: per pixel the 4 x 4 interpolation at its column's and
 // row's taps (taps indexed by tile column and row), times the copy's separable weight (wx, wy
 // from index c0, r0; null: 1) and, with a gradient, its slopes by the product rule.
-void table_rect(const StructureTable& t, const TileScratch& s, int c0, int c1, int r0, int r1, const float* wx,
-                const float* dwx, const float* wy, const float* dwy, const Planes& p) {
+void raster_rect(const RasterRef& t, const TileScratch& s, int c0, int c1, int r0, int r1, const float* wx,
+                 const float* dwx, const float* wy, const float* dwy, const Planes& p) {
     for (int r = r0; r < r1; ++r) {
         const TableTaps& ty = s.row_taps[r];
         const float y = wy ? wy[r - r0] : 1.0f;
@@ -167,46 +78,38 @@ void table_rect(const StructureTable& t, const TileScratch& s, int c0, int c1, i
     }
 }
 
-// n_R read from a coarse view's table (eq. M19), unshifted (`plain`) or shifted (M12): per shift
-// cell, the taps of each column and row of its runs once, then one 4 x 4 interpolation per
-// pixel, times the cell's weights.
-void tabled_tile(const StructureTable& t, bool plain, uint32_t width, uint32_t height, uint32_t seed,
-                 TileScratch& s, const Planes& p) {
+// n_R from the raster, unshifted (`plain`) or shifted (M12): per shift cell, the taps of each
+// column and row of its runs once, then one 4 x 4 interpolation per pixel, times the cell's
+// weights.
+void raster_tile(const RasterRef& t, bool plain, const ShiftFrame& f, uint32_t seed, TileScratch& s,
+                 const Planes& p) {
     const int tw = int(s.xs.size()), th = int(s.ys.size());
     const bool gradient = p.gradient();
     s.column_taps.resize(size_t(tw)), s.row_taps.resize(size_t(th));
     if (plain) {
         for (int c = 0; c < tw; ++c) s.column_taps[c] = table_taps(s.xs[c], t.nx, t.width, gradient);
         for (int r = 0; r < th; ++r) s.row_taps[r] = table_taps(s.ys[r], t.ny, t.height, gradient);
-        table_rect(t, s, 0, tw, 0, th, nullptr, nullptr, nullptr, nullptr, p);
+        raster_rect(t, s, 0, tw, 0, th, nullptr, nullptr, nullptr, nullptr, p);
         return;
     }
-    for_each_shift_cell(s, width, height, seed, gradient, [&](const Run& rx, const Run& ry, double ox, double oy) {
-        for (int c = rx.begin; c < rx.end; ++c) s.column_taps[c] = table_taps(s.xs[c] + ox, t.nx, t.width, gradient);
-        for (int r = ry.begin; r < ry.end; ++r) s.row_taps[r] = table_taps(s.ys[r] + oy, t.ny, t.height, gradient);
-        table_rect(t, s, rx.begin, rx.end, ry.begin, ry.end, rx.weight.data(), gradient ? rx.slope.data() : nullptr,
-                   ry.weight.data(), gradient ? ry.slope.data() : nullptr, p);
+    for_each_shift_cell(s, f, seed, gradient, [&](const Run& rx, const Run& ry, double dx, double dy) {
+        for (int c = rx.begin; c < rx.end; ++c) s.column_taps[c] = table_taps(s.xs[c] + dx, t.nx, t.width, gradient);
+        for (int r = ry.begin; r < ry.end; ++r) s.row_taps[r] = table_taps(s.ys[r] + dy, t.ny, t.height, gradient);
+        raster_rect(t, s, rx.begin, rx.end, ry.begin, ry.end, rx.weight.data(), gradient ? rx.slope.data() : nullptr,
+                    ry.weight.data(), gradient ? ry.slope.data() : nullptr, p);
     });
 }
 
-// The blocks attenuated under `fp` once per tile (attenuated_structure(), eval/prefilter.h).
-const Structure& filtered_structure(const Structure& st, Footprint fp, TileScratch& s) {
-    attenuated_structure(st, fp, s.filtered);
-    return s.filtered;
-}
-
-// Per pixel, with the reference's structure_layer(): from the table (M19), or under a footprint
-// from the blocks with their cosines attenuated once for the tile, the negligible ones dropped.
+// Per pixel, with the reference's structure_layer().
 void per_pixel_tile(const Model& model, const Channel& ch, const EvalPlan& plan, const StructureTable* table,
                     TileScratch& s, const Planes& p) {
-    const Footprint fp = plan.params.footprint;
-    const Structure& st = !table && fp.active() ? filtered_structure(ch.structure, fp, s) : ch.structure;
     const int tw = int(s.xs.size()), th = int(s.ys.size());
     for (int r = 0; r < th; ++r)
         for (int k = 0; k < tw; ++k) {
             float g[2];
             const size_t at = size_t(r) * p.stride + k;
-            p.value[at] += structure_layer(model, plan.params, st, {}, table, s.xs[k], s.ys[r], p.gradient() ? g : nullptr);
+            p.value[at] += structure_layer(model, plan.params, ch.structure, table, s.xs[k], s.ys[r],
+                                           p.gradient() ? g : nullptr);
             if (p.gradient()) p.dx[at] += g[0], p.dy[at] += g[1];
         }
 }
@@ -217,35 +120,21 @@ void structure_tile(const Model& model, uint32_t channel, const EvalPlan& plan, 
                     const Planes& p) {
     const Channel& ch = model.channels[channel];
     const EvalParams& params = plan.params;
+    if (!ch.structure.present() || plan.structure_left_out[channel]) return;
     const StructureTable* table = plan.structure_table[channel].get();
-    const bool tabled = table && table->present();
-    if (!ch.structure.present() || plan.structure_left_out[channel] ||
-        (!tabled && structure_negligible(ch.structure, params.footprint)))
-        return;
-    const uint32_t width = model.input_width, height = model.input_height;
-    const double block = std::min(double(width) / ch.structure.blocks_x, double(height) / ch.structure.blocks_y);
     const bool turbulent = params.turbulence > 0.0f && !model.turbulence.strata.empty();
-    // Half-period shift cells under 2 pixels (the coarsest levels): per cell the work would grow
-    // with the cells a pixel covers.
-    const bool fine_shift = 0.5 * std::min(width, height) < kPerPixelShiftCells * pixel;
-    if (tabled && !turbulent && !fine_shift) {
-        tabled_tile(*table, params.layer == Layer::Structure, width, height, params.seed, s, p);
-    } else if (tabled || turbulent || block < kPerPixelBlocks * pixel) {
-        // Turbulence makes the read position non-separable; blocks smaller than a pixel, or shift
-        // cells under 2 pixels, would cost per block or cell what grows with those a pixel covers.
-        per_pixel_tile(model, ch, plan, tabled ? table : nullptr, s, p);
-    } else if (params.layer == Layer::Structure) {
-        blocks_tile(ch.structure, width, height, params.footprint, s, p, 0, int(s.xs.size()), 0, int(s.ys.size()),
-                    0.0, 0.0, CopyWeights{});
-    } else {
-        // Each half-period cell a shifted copy on the runs it touches, with the shift grid's weights.
-        for_each_shift_cell(s, width, height, params.seed, p.gradient(),
-                            [&](const Run& rx, const Run& ry, double ox, double oy) {
-                                const CopyWeights cw = copy_weights(s, rx, ry);
-                                blocks_tile(ch.structure, width, height, params.footprint, s, p, rx.begin, rx.end,
-                                            ry.begin, ry.end, ox, oy, cw);
-                            });
+    const ShiftFrame f = shift_frame(model, params.footprint);
+    // Shift cells under 2 pixels (the coarsest levels): per cell the work would grow with the
+    // cells a pixel covers.
+    const bool fine_shift =
+        params.layer != Layer::Structure && std::min(f.cell_x, f.cell_y) < kPerPixelShiftCells * pixel;
+    if (turbulent || fine_shift) {
+        // Turbulence makes the read position non-separable.
+        per_pixel_tile(model, ch, plan, table, s, p);
+        return;
     }
+    raster_tile(structure_raster(ch.structure, model.input_width, model.input_height, table),
+                params.layer == Layer::Structure, f, params.seed, s, p);
 }
 
 }  // namespace lrp

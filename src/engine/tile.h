@@ -22,8 +22,9 @@ struct AxisGrid {
     std::vector<float> t, w_near, w_far, dw_near, dw_far;
     bool derivatives() const { return !dw_near.empty(); }
 };
-// `shift` selects the narrow cross-fade of the shift grid (eq. M12) instead of the window.
-void axis_grid(const std::vector<double>& pos, double side, AxisGrid& g, bool shift, bool derivatives);
+// `shift_inverse` > 0 selects the shift grid's cross-fade (eq. M12) of that inverse fade instead of
+// the window.
+void axis_grid(const std::vector<double>& pos, double side, AxisGrid& g, bool derivatives, float shift_inverse = 0);
 
 // The pixels of one axis that a cell touches: a run [begin, end) with per-pixel weight, offset
 // from the cell centre and (with derivatives) the weight's slope. Positions are monotone along a
@@ -61,21 +62,19 @@ struct TileScratch {
     std::vector<Run> column_runs;
     // One cell's padded runs and factors (and their derivatives).
     std::vector<float> wx, sx_, ox, wy, sy_, oy, ar, ai, br, bi, axr, axi, byr, byi;
-    std::vector<float> amp, fx, fy, ph;  // one cell's or block's terms
+    std::vector<float> amp, fx, fy, ph;  // one cell's terms
     std::vector<uint32_t> draw_table;    // one cell's draws (cosine_draws)
     std::vector<float> draw_jx, draw_jy, draw_phase;
     // stratum_row's padded column grid and row outputs.
     std::vector<int32_t> kx;
     std::vector<float> tx, wn, wf, dwn, dwf, row, row_x, row_y;
     std::vector<float> split;  // StratumRow::split
-    Structure filtered;        // filtered_structure()
     std::vector<float> plane[kMaxChannels], plane_x, plane_y;  // the accumulators
     std::vector<float> index, coord, red, green, blue;          // one row of a colour model
-    std::vector<TableTaps> column_taps, row_taps;               // tabled structure
-    std::vector<float> shift_wx, shift_wy, shift_dx, shift_dy;  // a shift cell's weights over the tile
+    std::vector<TableTaps> column_taps, row_taps;               // the structure raster
 };
 
-// Terms of one local noise or block, accumulated into `p` (eq. M1-M4 or M11): term j has
+// Terms of one local noise, accumulated into `p` (eq. M1-M4): term j has
 // amplitude amp[j], frequency (fx[j], fy[j]) and phase ph[j] (cycles), on the columns and rows
 // runs: by the separable factors (2 FMAs per term and pixel, 6 with the gradient).
 void accumulate_cell(TileScratch& s, const Planes& p, const Run& rx, const Run& ry, int terms, const float* amp,

@@ -293,67 +293,6 @@ LRP_INLINE void stratum_row_body(const StratumRow& s, int n, const RowColumns& x
         stratum_row_lanes<false, kGradient>(s, n, x, y, out, out_x, out_y, lookup);
 }
 
-// cos and sin as the reference evaluator computes them (eval/trig.h: libm of the float
-// 2 pi (a - floor(a))): the same float argument, rounded alike, then a quadrant reduction
-// (Cody-Waite, two FMAs) and the quarter polynomials on [-pi/4, pi/4], so the
-// result is within about an ulp of libm's. The structure's terms are few and large: the
-// reference's own argument rounding (2e-7 radians at 1/2 cycle) is the larger part of its error,
-// and reproducing it keeps a point within 1e-5 of sigma of the reference through a value table.
-LRP_INLINE void reference_cos_sin(float a, float& co, float& si) {
-    constexpr float kHalfPiHi = 1.57079637f, kHalfPiLo = -4.37113900e-08f;
-    const float n = __builtin_nearbyintf(a);
-    const float fl = n > a ? n - 1.0f : n;
-    const float x = kTwoPi * (a - fl);
-    const float k = __builtin_nearbyintf(x * 0.636619772f);
-    quarter_phasor(std::fma(-k, kHalfPiLo, std::fma(-k, kHalfPiHi, x)), int(k), co, si);
-}
-
-template <bool kGradient>
-LRP_INLINE void structure_points_body(const StructureLanes& s, int n, float* out, float* out_x, float* out_y) {
-    constexpr int kLanes = kAccumulateLanes;
-    const size_t block_floats = size_t(s.cosines) * 4;
-    for (int c0 = 0; c0 < n; c0 += kLanes) {
-        float sum[kLanes] = {}, sum_x[kLanes] = {}, sum_y[kLanes] = {};
-        for (int b = 0; b < 2; ++b)
-            for (int a = 0; a < 2; ++a) {
-                const float* base[kLanes];
-                float local[kLanes] = {}, local_x[kLanes] = {}, local_y[kLanes] = {};
-                for (int k = 0; k < kLanes; ++k) base[k] = s.terms + size_t(s.block[2 * b + a][c0 + k]) * block_floats;
-                const float *dx = s.dx[a] + c0, *dy = s.dy[b] + c0;
-                for (uint32_t j = 0; j < s.cosines; ++j) {
-                    float fx[kLanes], fy[kLanes], amp[kLanes], ph[kLanes];
-                    for (int k = 0; k < kLanes; ++k) {
-                        const float* t = base[k] + 4 * j;
-                        fx[k] = t[0], fy[k] = t[1], amp[k] = t[2], ph[k] = t[3];
-                    }
-                    for (int k = 0; k < kLanes; ++k) {
-                        const float arg = fx[k] * dx[k] + fy[k] * dy[k] + ph[k];
-                        float co, si;
-                        reference_cos_sin(arg, co, si);
-                        local[k] = local[k] + amp[k] * co;
-                        if (kGradient) {
-                            const float slope = kTwoPi * amp[k] * si;
-                            local_x[k] = local_x[k] - fx[k] * slope, local_y[k] = local_y[k] - fy[k] * slope;
-                        }
-                    }
-                }
-                for (int k = 0; k < kLanes; ++k) {
-                    const float wx = s.wx[a][c0 + k], wy = s.wy[b][c0 + k];
-                    const float weight = wx * wy;
-                    sum[k] = sum[k] + weight * weight * local[k];
-                    if (kGradient) {
-                        const float wdx = s.dwx[a][c0 + k] * wy, wdy = wx * s.dwy[b][c0 + k];
-                        sum_x[k] = sum_x[k] + (2.0f * weight * wdx * local[k] + weight * weight * local_x[k]);
-                        sum_y[k] = sum_y[k] + (2.0f * weight * wdy * local[k] + weight * weight * local_y[k]);
-                    }
-                }
-            }
-        for (int k = 0; k < kLanes; ++k) {
-            out[c0 + k] = sum[k];
-            if (kGradient) out_x[c0 + k] = sum_x[k], out_y[c0 + k] = sum_y[k];
-        }
-    }
-}
 
 // Register blocking: kRows rows x kLanes columns stay in registers across all terms; each term's
 // column phasors are loaded once for the rows, and the rows are independent FMA chains (latency
@@ -432,10 +371,6 @@ LRP_PATHS(accumulate_path,
           if (acc_x) accumulate_body<true, 2>(acc, acc_x, acc_y, stride, rows, cols, terms, f);
           else accumulate_body<false, kAccumulateRows>(acc, acc_x, acc_y, stride, rows, cols, terms, f))
 
-LRP_PATHS(structure_points_path, (const StructureLanes& s, int n, float* out, float* ox, float* oy),
-          if (ox) structure_points_body<true>(s, n, out, ox, oy);
-          else structure_points_body<false>(s, n, out, ox, oy))
-
 // stratum_row: the AVX-512 path looks its table up with permutes when the stratum has a split
 // table; the lookup only moves data, so every path computes the same values.
 #define LRP_ROW_PATHS(name, rows_type, wrap)                                                          \
@@ -473,11 +408,10 @@ struct Kernels {
     decltype(&accumulate_path_sse2) accumulate;
     decltype(&stratum_row_path_sse2) stratum_row;
     decltype(&stratum_points_path_sse2) stratum_points;
-    decltype(&structure_points_path_sse2) structure_points;
 };
 #define LRP_KERNELS(isa) \
     {phasors_path_##isa, cell_factors_path_##isa, cosine_draws_path_##isa, cell_direct_path_##isa, accumulate_path_##isa, stratum_row_path_##isa, \
-     stratum_points_path_##isa, structure_points_path_##isa}
+     stratum_points_path_##isa}
 const Kernels kKernels[3] = {LRP_KERNELS(sse2), LRP_KERNELS(avx2), LRP_KERNELS(avx512)};
 
 const Kernels& kernels() { return kKernels[active_isa_index()]; }
@@ -527,10 +461,6 @@ void stratum_points(const StratumRow& s, int n, const RowColumns& x, const RowCo
 void stratum_points_gradient(const StratumRow& s, int n, const RowColumns& x, const RowColumns& y, float* out,
                              float* out_x, float* out_y) {
     kernels().stratum_points(s, n, x, y, out, out_x, out_y);
-}
-
-void structure_points(const StructureLanes& s, int n, float* out, float* out_x, float* out_y) {
-    kernels().structure_points(s, n, out, out_x, out_y);
 }
 
 void accumulate_terms(float* acc, int stride, int rows, int cols, int terms, const float* ar, const float* ai,

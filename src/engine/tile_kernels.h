@@ -98,23 +98,6 @@ void stratum_points(const StratumRow& s, int n, const RowColumns& x, const RowCo
 void stratum_points_gradient(const StratumRow& s, int n, const RowColumns& x, const RowColumns& y, float* out,
                              float* out_x, float* out_y);
 
-// The structure's blocks (eq. M11) read per lane, each lane at its own position (the point
-// evaluator's structure reads): lane c blends its 2 x 2 blocks with the squared window,
-//   out[c] = sum_{b, a} (wx[a][c] wy[b][c])^2 sum_j A cos(2 pi (fx dx[a][c] + fy dy[b][c] + phi))
-// over the terms (fx, fy, A, phi) of block block[2 b + a][c], in the reference's order
-// (structure_value()); with out_x, the gradient (d(W^2) = 2 W dW). Terms are read lane by lane,
-// and their cosines are the reference's to about an ulp: its float argument 2 pi (a - floor(a)),
-// rounded alike, then accurate polynomials (the structure's terms are few and large, and the
-// reference's own argument rounding would otherwise be the difference).
-struct StructureLanes {
-    const float* terms = nullptr;  // per block, `cosines` x (fx, fy, amplitude, phase)
-    uint32_t cosines = 0;
-    const int32_t* block[4] = {};  // per lane, the block of neighbour (a, b) at [2 b + a]
-    const float *dx[2] = {}, *dy[2] = {};  // per lane, offsets from the centres of a (b) = 0, 1
-    const float *wx[2] = {}, *wy[2] = {}, *dwx[2] = {}, *dwy[2] = {};
-};
-void structure_points(const StructureLanes& s, int n, float* out, float* out_x, float* out_y);
-
 // Rank-J complex update of a rows x cols block of `acc` (row stride `stride`):
 //   acc[r][c] += sum_j (ar[j][c] br[j][r] - ai[j][c] bi[j][r])
 // with a* laid out [j * cols + c] and b* laid out [j * bstride + r]. 2 FMAs per term and pixel.

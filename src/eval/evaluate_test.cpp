@@ -127,8 +127,8 @@ Model gradient_model(const GradientCase& c) {
 TEST_P(Gradient, MatchesCentralDifferences) {
     const GradientCase& c = GetParam();
     const Model m = gradient_model(c);
-    // Steps of 1e-2 texture units: truncation (2 pi f h)^2 / 6 < 2e-4 at the highest frequency
-    // (1/2), rounding (float values near 1e-7 sigma) under 1e-4 of the gradient.
+    // Steps of 1e-2 and 5e-3 texture units, extrapolated: truncation O(h^4), rounding (float
+    // values near 1e-7 sigma) under 1e-4 of the gradient.
     const double h = 1e-2, sigma = std::sqrt(double(m.channels[0].variance));
     float out[3];
     for (double footprint : {0.0, 1.0, 3.0, 12.0, 40.0})
@@ -153,8 +153,13 @@ TEST_P(Gradient, MatchesCentralDifferences) {
                         dx = (double(xp.height) - xm.height) / (2 * step);
                         dy = (double(yp.height) - ym.height) / (2 * step);
                     };
-                    double dx, dy;
+                    // Richardson's extrapolation of two central differences: its error is
+                    // O(h^4), where one difference's O(h^2) reaches 1e-3 on the shifted structure
+                    // under turbulence (narrow fades read through a warp: large third derivatives).
+                    double dx, dy, dx2, dy2;
                     differences(h, dx, dy);
+                    differences(0.5 * h, dx2, dy2);
+                    dx = (4.0 * dx2 - dx) / 3.0, dy = (4.0 * dy2 - dy) / 3.0;
                     err2 += (s.dx - dx) * (s.dx - dx) + (s.dy - dy) * (s.dy - dy);
                     ref2 += double(s.dx) * s.dx + double(s.dy) * s.dy;
                 }

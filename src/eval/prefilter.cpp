@@ -23,18 +23,46 @@ double mean_k2(const Model& model, const std::vector<float>& kt, uint32_t k) {
 
 }  // namespace
 
-double structure_variance(const Model& model, const Structure& s, Footprint fp) {
-    constexpr int kPoints = 1024;
-    const double a1 = 0.75487766624669276, a2 = 0.56984029099805327;
-    double sum = 0, sum2 = 0;
-    for (int n = 0; n < kPoints; ++n) {
-        const double u = 0.5 + a1 * n, v = 0.5 + a2 * n;
-        const double x = (u - std::floor(u)) * model.input_width, y = (v - std::floor(v)) * model.input_height;
-        const double value = structure_value(s, model.input_width, model.input_height, x, y, fp);
-        sum += value, sum2 += value * value;
-    }
-    const double mean = sum / kPoints;
-    return std::max(0.0, sum2 / kPoints - mean * mean);
+double structure_variance(const Structure& s) {
+    StructureTable t;
+    t.values = s.samples;
+    return table_variance(t);
+}
+
+void structure_samples(const Model& model, const Structure& st, Layer layer, uint32_t seed,
+                       const StructureTable* table, Footprint fp, std::vector<float>& point,
+                       std::vector<float>& filtered, uint32_t points) {
+    point.clear(), filtered.clear();
+    const ShiftFrame f = shift_frame(model), ff = shift_frame(model, fp);
+    if (!st.present()) return;
+    const bool shifted = layer != Layer::Structure && f.present();
+    const double w = shifted ? 8.0 * f.cell_x : model.input_width, h = shifted ? 8.0 * f.cell_y : model.input_height;
+    const double step = std::max(1.0, std::floor(std::sqrt(w * h / points)));
+    for (double y = 0.5; y < h; y += step)
+        for (double x = 0.5; x < w; x += step) {
+            if (shifted) {
+                point.push_back(shifted_structure_value(st, f, seed, x, y));
+                if (table) filtered.push_back(shifted_structure_value(st, ff, seed, x, y, table));
+            } else {
+                point.push_back(structure_value(st, model.input_width, model.input_height, x, y));
+                if (table) filtered.push_back(structure_value(st, model.input_width, model.input_height, x, y, table));
+            }
+        }
+}
+
+double shifted_variance(const Structure& st, const ShiftFrame& f, uint32_t seed, const StructureTable* table,
+                        uint32_t seeds, uint32_t points) {
+    if (!st.present() || !f.present()) return 0.0;
+    const double w = 8.0 * f.cell_x, h = 8.0 * f.cell_y;
+    const double step = std::max(1.0, std::floor(std::sqrt(w * h / points)));
+    double sum = 0, sum2 = 0, n = 0;
+    for (uint32_t s = 0; s < seeds; ++s)
+        for (double y = 0.5; y < h; y += step)
+            for (double x = 0.5; x < w; x += step) {
+                const double v = shifted_structure_value(st, f, seed + s, x, y, table);
+                sum += v, sum2 += v * v, n += 1;
+            }
+    return n > 0 ? std::max(0.0, sum2 / n - (sum / n) * (sum / n)) : 0.0;
 }
 
 double table_variance(const StructureTable& t) {
@@ -66,13 +94,6 @@ bool stratum_skipped(const Model& model, const Channel& ch, const Stratum& st, F
     return double(st.delta) < double(std::max(fp.x, fp.y)) && kept < kUnresolvedShare * double(ch.variance);
 }
 
-bool structure_negligible(const Structure& s, Footprint fp) {
-    if (!fp.active()) return false;
-    for (size_t t = 0; t < s.terms.size(); t += 4)
-        if (s.terms[t + 2] != 0.0f && footprint_attenuation(fp, s.terms[t], s.terms[t + 1]) != 0.0f) return false;
-    return true;
-}
-
 double residual_variance(const Model& model, uint32_t c, const EvalPlan& p, double unfiltered) {
     const Channel& ch = model.channels[c];
     const Footprint fp = p.params.footprint;
@@ -94,48 +115,23 @@ double residual_variance(const Model& model, uint32_t c, const EvalPlan& p, doub
     }
     const Structure& s = ch.structure;
     if (layer != Layer::Noise && s.present()) {
-        // A block's cosines are fitted jointly and are far from orthogonal over it, so their
-        // A^2 / 2 overstates the variance many times. n_R is periodic: measure its variance,
-        // point-sampled and filtered, over one period instead (shifting moves it, keeping the
-        // variance). Where the filter leaves none of its cosines, or the structure is left out
-        // (M19), all of it is removed.
+        // Its variance, point-sampled and filtered: unshifted, n_R is periodic, and the raster's
+        // and the table's samples cover a period evenly; shifted, as its copies show it (they
+        // read a part of the example), on the same sample points. Where the structure is left
+        // out (M19), all of it is removed.
         const StructureTable* table = p.structure_table[c].get();
         double filtered = 0;
         if (p.structure_left_out[c])
             filtered = 0;
-        else if (table && table->present())
+        else if (!table || !table->present())
+            filtered = unfiltered;
+        else if (layer == Layer::Structure)
             filtered = table_variance(*table);
-        else if (!structure_negligible(s, fp))
-            filtered = structure_variance(model, s, fp);
+        else
+            filtered = shifted_variance(s, shift_frame(model, fp), kStatisticsSeed, table);
         var += std::max(0.0, unfiltered - filtered);
     }
     return var;
-}
-
-void attenuated_structure(const Structure& st, Footprint fp, Structure& f) {
-    f.blocks_x = st.blocks_x, f.blocks_y = st.blocks_y;
-    const size_t blocks = st.block_count(), in = size_t(st.cosines) * 4;
-    // Each block's kept terms at the start of its slot of the original size...
-    f.terms.assign(blocks * in, 0.0f);
-    size_t longest = 0;
-    for (size_t b = 0; b < blocks; ++b) {
-        float* out = &f.terms[b * in];
-        size_t n = 0;
-        for (uint32_t j = 0; j < st.cosines; ++j) {
-            const float* t = &st.terms[b * in + j * 4];
-            const float h = footprint_attenuation(fp, t[0], t[1]);
-            if (h == 0.0f) continue;
-            out[4 * n] = t[0], out[4 * n + 1] = t[1], out[4 * n + 2] = t[2] * h, out[4 * n + 3] = t[3];
-            ++n;
-        }
-        longest = std::max(longest, n);
-    }
-    // ... then the slots shrunk to the longest (moving forward never overwrites a source).
-    f.cosines = uint32_t(std::max<size_t>(longest, 1));
-    const size_t kept = size_t(f.cosines) * 4;
-    if (kept < in)
-        for (size_t b = 1; b < blocks; ++b) std::copy_n(&f.terms[b * in], kept, &f.terms[b * kept]);
-    f.terms.resize(blocks * kept);
 }
 
 }  // namespace lrp

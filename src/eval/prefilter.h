@@ -10,6 +10,7 @@
 #include <lrp/evaluate.h>
 
 #include "core/constants.h"
+#include "eval/structure_value.h"
 
 namespace lrp {
 
@@ -52,25 +53,38 @@ constexpr double kUnresolvedShare = 1e-3;
 bool stratum_skipped(const Model& model, const Channel& ch, const Stratum& st, Footprint fp,
                      const std::vector<float>& kt);
 
-// True if every cosine of the structure is negligible under `fp` (never without a footprint).
-bool structure_negligible(const Structure& st, Footprint fp);
+// Variance of n_R over one period, point-sampled: of the raster's samples, which cover it evenly.
+double structure_variance(const Structure& st);
 
-// `st` with every cosine's amplitude times its attenuation under `fp` (eq. M17) and the
-// negligible cosines dropped (each block keeps its order; blocks are padded with zero terms to
-// the longest), into `out` (its storage reused). Evaluated without a footprint it gives the
-// reference's prefiltered values term for term: the engines' per-pixel and per-point structure.
-void attenuated_structure(const Structure& st, Footprint fp, Structure& out);
+// The seed the statistics of a view are measured under (shifted_variance(), structure_samples() in
+// prepare_evals()): one for every view, so that what a view prepares depends on its footprint and
+// layer, not on its seed (the OSL exporter tabulates it once for any Seed).
+constexpr uint32_t kStatisticsSeed = 0;
 
-// Variance of n_R over one period, at 1024 points of the R2 low-discrepancy sequence (no lattice
-// to resonate with the block grid), each cosine attenuated under `fp`.
-double structure_variance(const Model& model, const Structure& st, Footprint fp);
+// Variance of the shifted structure (eq. M12) of `st` under the shift frame `f`, read from `table`
+// (null: the raster): over 8 x 8 cells from the origin at seeds seed .. seed + seeds - 1, about
+// `points` texel-centre samples a seed. The copies read the part of the example their cells may
+// reach, whose statistics are not the whole period's (docs/method.md, section 12): what the
+// shifted layers show.
+double shifted_variance(const Structure& st, const ShiftFrame& f, uint32_t seed, const StructureTable* table = nullptr,
+                        uint32_t seeds = 1, uint32_t points = 16384);
+
+// The structure as `layer` shows it (shifted, eq. M12, over 8 x 8 cells; unshifted, over one
+// period) at about `points` texel-centre sample points under `seed`: from the raster into `point`,
+// and, where `table` is not null, from it (under `footprint`'s shift frame) at the same points
+// into `filtered`. The mean of a value table's expectation under a footprint (prepare_evals(),
+// eq. M23) is measured on them.
+void structure_samples(const Model& model, const Structure& st, Layer layer, uint32_t seed,
+                       const StructureTable* table, Footprint footprint, std::vector<float>& point,
+                       std::vector<float>& filtered, uint32_t points = 16384);
 
 // Variance of a table's samples, which cover one period evenly: the filtered n_R's variance.
 double table_variance(const StructureTable& table);
 
 // Eq. M18 for channel c under `plan` (its footprint, entry attenuation, skipped strata, structure
 // table and left-out structure already set): the variance of the layers in plan.params.layer that
-// the footprint removes. `unfiltered` is the point-sampled variance of the channel's n_R.
+// the footprint removes. `unfiltered` is the point-sampled variance of the channel's n_R as the
+// layer shows it: structure_variance() for Layer::Structure, shifted_variance() for the others.
 double residual_variance(const Model& model, uint32_t c, const EvalPlan& plan, double unfiltered);
 
 }  // namespace lrp

@@ -19,30 +19,61 @@ void prepare_structure(const Model& model, uint32_t c, const EvalParams& base, c
                        std::vector<EvalPlan>& out) {
     const Structure& st = model.channels[c].structure;
     std::vector<bool> wanted(fps.size());
-    for (size_t f = 0; f < fps.size(); ++f)
-        wanted[f] = structure_table_wanted(st, model.input_width, model.input_height, fps[f]);
+    for (size_t f = 0; f < fps.size(); ++f) wanted[f] = structure_table_wanted(st, fps[f]);
     if (std::none_of(wanted.begin(), wanted.end(), [](bool b) { return b; })) return;
-    const uint32_t mx = period_samples(model.input_width), my = period_samples(model.input_height);
-    std::vector<StructureTable> tables =
-        make_structure_tables(structure_period(st, model.input_width, model.input_height, mx, my), mx, my,
-                              model.input_width, model.input_height, fps, wanted);
-    const double half = 0.5 * std::min(model.input_width, model.input_height);
+    std::vector<StructureTable> tables = make_structure_tables(st, model.input_width, model.input_height, fps, wanted);
+    const double cell = std::min(model.shift.cell_x, model.shift.cell_y);
     for (size_t f = 0; f < fps.size(); ++f) {
         if (!wanted[f]) continue;
-        // Half-period shift cells smaller than the footprint (M19): a pixel averages several
+        // Shift cells smaller than the footprint (M19): a pixel averages several
         // independently shifted copies, which the copies at its centre do not represent; when
         // what the filter leaves of n_R is also below kUnresolvedShare of the variance, the
         // structure is left out, as an unresolved stratum is. An all-zero table adds nothing.
         const double kept = table_variance(tables[f]);
         const bool zero = std::all_of(tables[f].values.begin(), tables[f].values.end(),
                                       [](float v) { return v == 0.0f; });
-        if (zero || (base.layer != Layer::Structure && half < double(std::max(fps[f].x, fps[f].y)) &&
+        if (zero || (base.layer != Layer::Structure && cell < double(std::max(fps[f].x, fps[f].y)) &&
                      kept < kUnresolvedShare * double(model.channels[c].variance))) {
             out[f].structure_left_out[c] = true;
             continue;
         }
         out[f].structure_table[c] = std::make_shared<const StructureTable>(std::move(tables[f]));
     }
+}
+
+// Eq. M23 takes the detail a footprint removes as Gaussian and independent of what it keeps; the
+// structure's is neither (a texel over mortar and brick), and through a skewed table the level's
+// mean drifts (on brick.png at r = 0.9, -2.4% at level 4). The structure's own distribution
+// restores it: with the noise Gaussian (variance s_N point-sampled), the point-sampled mean is
+// E[T_{s_N}(S)] and the filtered one E[T_{s_S + s_N}(S_f)] (T_v the table's expectation under
+// variance v, S and S_f the structure point-sampled and filtered at the same points, s_S the
+// variance between them); their difference is added to the view's table. 0 without structure.
+float structure_mean_offset(const Model& model, uint32_t c, const EvalPlan& p) {
+    const Channel& ch = model.channels[c];
+    const Layer layer = p.params.layer;
+    const StructureTable* table = p.structure_table[c].get();
+    if (layer == Layer::Noise || !ch.structure.present() || p.structure_left_out[c] || !table || !table->present())
+        return 0.0f;
+    std::vector<float> point, filtered;
+    structure_samples(model, ch.structure, layer, kStatisticsSeed, table, p.params.footprint, point, filtered);
+    double noise = 0;
+    if (layer == Layer::All)
+        for (float a : ch.amplitude) noise += 0.5 * double(a) * a;
+    auto variance = [](const std::vector<float>& v) {
+        double m = 0, s2 = 0;
+        for (float x : v) m += x;
+        m /= double(v.size());
+        for (float x : v) s2 += (x - m) * (x - m);
+        return s2 / double(v.size());
+    };
+    const double removed = std::max(0.0, variance(point) - variance(filtered));
+    const ValueTable& t = ch.histogram;
+    const ValueTable point_table = noise > 0 ? smoothed_value_table(t, float(noise)) : t;
+    const ValueTable filtered_table = smoothed_value_table(t, float(removed + noise));
+    const ValueLookup a = value_lookup(point_table), b = value_lookup(filtered_table);
+    double sum = 0;
+    for (size_t i = 0; i < point.size(); ++i) sum += double(table_value(a, point[i])) - table_value(b, filtered[i]);
+    return float(sum / double(point.size()));
 }
 
 }  // namespace
@@ -61,9 +92,12 @@ std::vector<EvalPlan> prepare_evals(const Model& model, const EvalParams& base,
     bool nonlinear[kMaxChannels] = {};
     for (uint32_t c = 0; c < channels; ++c) nonlinear[c] = palette || model.channels[c].histogram.present();
     double unfiltered[kMaxChannels] = {};
+    const bool any_filtered = std::any_of(footprints.begin(), footprints.end(), [](Footprint f) { return f.active(); });
     for (uint32_t c = 0; c < channels; ++c)
-        if (nonlinear[c] && model.channels[c].structure.present())
-            unfiltered[c] = structure_variance(model, model.channels[c].structure, Footprint{});
+        if (nonlinear[c] && any_filtered && model.channels[c].structure.present())
+            unfiltered[c] = base.layer == Layer::Structure
+                                ? structure_variance(model.channels[c].structure)
+                                : shifted_variance(model.channels[c].structure, shift_frame(model), kStatisticsSeed);
     for (EvalPlan& p : out) {
         const Footprint fp = p.params.footprint;
         if (!fp.active()) continue;
@@ -77,10 +111,15 @@ std::vector<EvalPlan> prepare_evals(const Model& model, const EvalParams& base,
         for (uint32_t c = 0; c < channels; ++c) {
             if (!nonlinear[c]) continue;
             p.residual_variance[c] = float(residual_variance(model, c, p, unfiltered[c]));
-            // Eq. M23: the output is the table's expectation under what the footprint removed.
+            // Eq. M23: the output is the table's expectation under what the footprint removed,
+            // its mean held to the point-sampled texture's.
             const ValueTable& t = model.channels[c].histogram;
-            if (value_tables && t.present() && p.residual_variance[c] > 0.0f)
-                p.value_table[c] = std::make_shared<const ValueTable>(smoothed_value_table(t, p.residual_variance[c]));
+            if (value_tables && t.present() && p.residual_variance[c] > 0.0f) {
+                ValueTable smoothed = smoothed_value_table(t, p.residual_variance[c]);
+                p.value_offset[c] = structure_mean_offset(model, c, p);
+                for (float& y : smoothed.y) y += p.value_offset[c];
+                p.value_table[c] = std::make_shared<const ValueTable>(std::move(smoothed));
+            }
         }
         if (value_tables && palette && !model.palette.coordinate.empty() && p.residual_variance[1] > 0.0f) {
             auto tables = std::make_shared<std::vector<ValueTable>>();

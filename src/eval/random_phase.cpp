@@ -4,7 +4,7 @@
 #include "core/hash.h"
 #include "eval/grid.h"
 #include "eval/prefilter.h"
-#include "eval/trig.h"
+#include "core/trig.h"
 
 namespace lrp {
 

@@ -26,9 +26,10 @@ uint32_t smooth_size(uint32_t m) {
 
 // Samples per period on one axis: 8 per footprint width, and at least 8 (so that the 4 taps
 // of an interpolation wrap at most once, and a footprint wider than the period still gets a
-// table, of its constant).
-uint32_t table_side(double period, double footprint) {
-    return smooth_size(std::max<uint32_t>(8, uint32_t(std::ceil(8.0 * period / double(footprint)))));
+// table, of its constant), at most the raster's (it holds no finer detail).
+uint32_t table_side(double period, double footprint, uint32_t raster) {
+    const double wanted = std::min(double(raster), std::ceil(8.0 * period / footprint));
+    return smooth_size(std::max<uint32_t>(8, uint32_t(wanted)));
 }
 
 // Signed frequency index of DFT bin k of n.
@@ -52,121 +53,49 @@ inline void catmull_rom_slopes(float t, float w[4]) {
     w[3] = 0.5f * (3.0f * t2 - 2.0f * t);
 }
 
-// scale weight[c] e^{2 pi i (f offset[c] + phase)} for each sample c of a block's axis: along a run
-// of samples spaced `step` apart the phasor is rotated by e^{2 pi i f step} (one complex multiply
-// instead of a sine and a cosine per sample), and computed afresh where the run wraps around the
-// period.
-void axis_phasors(const std::vector<double>& offset, const std::vector<double>& weight, float f, float phase,
-                  double scale, double step, std::vector<float>& re, std::vector<float>& im) {
-    const size_t n = offset.size();
-    re.resize(n), im.resize(n);
-    const std::complex<double> turn = std::polar(1.0, kTwoPiD * double(f) * step);
-    std::complex<double> z;
-    for (size_t c = 0; c < n; ++c) {
-        if (c == 0 || std::fabs(offset[c] - offset[c - 1] - step) > 1e-9 * step)
-            z = std::polar(1.0, kTwoPiD * (double(f) * offset[c] + phase));
-        else
-            z *= turn;
-        const double w = scale * weight[c];
-        re[c] = float(w * z.real()), im[c] = float(w * z.imag());
-    }
-}
-
-// One axis of the period against one axis of the block grid: for each block column q, the
-// samples its window touches, with the squared window weight and the offset from its centre.
-struct BlockAxis {
-    std::vector<std::vector<uint32_t>> sample;
-    std::vector<std::vector<double>> weight, offset;
-};
-BlockAxis block_axis(double period, uint32_t samples, uint32_t blocks) {
-    BlockAxis ax;
-    ax.sample.resize(blocks), ax.weight.resize(blocks), ax.offset.resize(blocks);
-    const double side = period / blocks;
-    for (uint32_t i = 0; i < samples; ++i) {
-        const GridPoint g = grid_point(0.5 + double(i) * period / samples, side);
-        float w[2];
-        window_pair(g.t, w[0], w[1]);
-        for (int a = 0; a < 2; ++a) {
-            const uint32_t q = uint32_t(((int64_t(g.k) + a) % blocks + blocks) % blocks);
-            ax.sample[q].push_back(i);
-            ax.weight[q].push_back(double(w[a]) * w[a]);
-            ax.offset[q].push_back((double(g.t) - a) * side);
-        }
-    }
-    return ax;
-}
-
 }  // namespace
 
-uint32_t period_samples(uint32_t size) { return smooth_size(size); }
+bool structure_table_wanted(const Structure& st, Footprint fp) { return st.present() && fp.active(); }
 
-std::vector<float> structure_period(const Structure& st, uint32_t width, uint32_t height, uint32_t samples_x,
-                                    uint32_t samples_y) {
-    std::vector<float> out(size_t(samples_x) * samples_y, 0.0f);
-    if (!st.present()) return out;
-    // cos(2 pi (fx dx + fy dy + phi)) = Re(e^{2 pi i (fx dx + phi)} e^{2 pi i fy dy}): per block and
-    // term, a column phasor times a row phasor, each with its squared window weight (M11).
-    const BlockAxis ax = block_axis(width, samples_x, st.blocks_x), ay = block_axis(height, samples_y, st.blocks_y);
-    std::vector<float> cr, ci, rr, ri;
-    for (uint32_t by = 0; by < st.blocks_y; ++by)
-        for (uint32_t bx = 0; bx < st.blocks_x; ++bx) {
-            const float* t = &st.terms[(size_t(by) * st.blocks_x + bx) * st.cosines * 4];
-            const size_t nc = ax.sample[bx].size(), nr = ay.sample[by].size();
-            for (uint32_t j = 0; j < st.cosines; ++j, t += 4) {
-                if (t[2] == 0.0f) continue;
-                cr.resize(nc), ci.resize(nc), rr.resize(nr), ri.resize(nr);
-                axis_phasors(ax.offset[bx], ax.weight[bx], t[0], t[3], double(t[2]), double(width) / samples_x, cr, ci);
-                axis_phasors(ay.offset[by], ay.weight[by], t[1], 0.0f, 1.0, height / double(samples_y), rr, ri);
-                for (size_t r = 0; r < nr; ++r) {
-                    float* row = &out[size_t(ay.sample[by][r]) * samples_x];
-                    const uint32_t* cols = ax.sample[bx].data();
-                    const float br = rr[r], bi = ri[r];
-                    for (size_t c = 0; c < nc; ++c) row[cols[c]] += cr[c] * br - ci[c] * bi;
-                }
-            }
-        }
-    return out;
-}
-
-bool structure_table_wanted(const Structure& st, uint32_t width, uint32_t height, Footprint fp) {
-    if (!st.present() || !fp.active()) return false;
-    if (uint64_t(period_samples(width)) * period_samples(height) > kMaxPeriodSamples) return false;
-    const double block = std::min(double(width) / st.blocks_x, double(height) / st.blocks_y);
-    const double w = std::max(fp.x, fp.y);
-    return block < 8.0 * w && table_side(width, w) <= kMaxTableSide && table_side(height, w) <= kMaxTableSide;
-}
-
-std::vector<StructureTable> make_structure_tables(const std::vector<float>& period, uint32_t samples_x,
-                                                  uint32_t samples_y, uint32_t width, uint32_t height,
+std::vector<StructureTable> make_structure_tables(const Structure& st, uint32_t width, uint32_t height,
                                                   const std::vector<Footprint>& footprints,
                                                   const std::vector<bool>& wanted) {
     std::vector<StructureTable> tables(footprints.size());
     if (std::none_of(wanted.begin(), wanted.end(), [](bool b) { return b; })) return tables;
-    // Fourier coefficients of the period's samples; bin k is the frequency k / width.
-    const int pw = int(samples_x), ph = int(samples_y);
-    std::vector<Complex> in(period.begin(), period.end()), spectrum(in.size());
+    // Fourier coefficients of the raster; bin k is the frequency k / width.
+    const int pw = int(st.samples_x), ph = int(st.samples_y);
+    std::vector<Complex> in(st.samples.begin(), st.samples.end()), spectrum(in.size());
     Fft2d(pw, ph, false).transform(in.data(), spectrum.data());
     for (size_t f = 0; f < footprints.size(); ++f) {
         if (!wanted[f]) continue;
-        // The same footprint side on both axes as structure_table_wanted(); K(f) per axis.
+        // The same footprint side on both axes; K(f) per axis.
         const double w = std::max(footprints[f].x, footprints[f].y);
         StructureTable& t = tables[f];
-        t.nx = table_side(width, w), t.ny = table_side(height, w);
+        t.nx = table_side(width, w, st.samples_x), t.ny = table_side(height, w, st.samples_y);
         t.width = width, t.height = height;
         const int nx = int(t.nx), ny = int(t.ny);
         // Each coefficient that both grids hold, times K(f) (eq. M17); the rest are dropped
-        // (their K is below 1e-12: the table holds 4 footprints' worth of cycles per axis).
+        // (their K is below 1e-12 where the table is coarser than the raster: it holds 4
+        // footprints' worth of cycles per axis). A raster's Nyquist bin (even counts) is split
+        // between +-N/2 where the table is finer, so the table stays real.
         std::vector<Complex> cropped(size_t(nx) * ny, Complex(0, 0)), out(cropped.size());
         for (int ky = 0; ky < ph; ++ky) {
             const int sy = signed_bin(ky, ph);
-            if (2 * std::abs(sy) >= ny) continue;
+            if (2 * std::abs(sy) > ny || (2 * std::abs(sy) == ny && ny < ph)) continue;
             for (int kx = 0; kx < pw; ++kx) {
                 const int sx = signed_bin(kx, pw);
-                if (2 * std::abs(sx) >= nx) continue;
+                if (2 * std::abs(sx) > nx || (2 * std::abs(sx) == nx && nx < pw)) continue;
                 const float h = footprint_attenuation(footprints[f], float(sx) / float(width), float(sy) / float(height));
                 if (h == 0.0f) continue;
-                cropped[size_t((sy + ny) % ny) * nx + size_t((sx + nx) % nx)] =
-                    spectrum[size_t(ky) * pw + kx] * (h / float(double(pw) * ph));
+                const Complex c = spectrum[size_t(ky) * pw + kx] * (h / float(double(pw) * ph));
+                // A Nyquist bin of the raster stands for +-N/2: in a finer table, half to each.
+                const bool split_x = 2 * sx == pw && nx > pw, split_y = 2 * sy == ph && ny > ph;
+                const float share = (split_x ? 0.5f : 1.0f) * (split_y ? 0.5f : 1.0f);
+                for (int mx = 0; mx <= int(split_x); ++mx)
+                    for (int my = 0; my <= int(split_y); ++my) {
+                        const int ux = mx ? -sx : sx, uy = my ? -sy : sy;
+                        cropped[size_t((uy + ny) % ny) * nx + size_t((ux + nx) % nx)] += c * share;
+                    }
             }
         }
         Fft2d(nx, ny, true).transform(cropped.data(), out.data());
@@ -206,7 +135,7 @@ TableTaps table_taps(double x, uint32_t samples, double period, bool slopes) {
     return taps;
 }
 
-float structure_table_value(const StructureTable& t, double x, double y, float* gradient) {
+float structure_table_value(const RasterRef& t, double x, double y, float* gradient) {
     const bool slopes = gradient != nullptr;
     const TableTaps tx = table_taps(x, t.nx, t.width, slopes), ty = table_taps(y, t.ny, t.height, slopes);
     if (gradient) table_gradient(t, tx, ty, gradient);

@@ -1,109 +1,217 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "eval/structure_value.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/hash.h"
 #include "eval/grid.h"
-#include "eval/prefilter.h"
-#include "eval/structure_table.h"
-#include "eval/trig.h"
 #include "eval/turbulence.h"
 
 namespace lrp {
 
-float structure_value(const Structure& st, uint32_t width, uint32_t height, double x, double y, Footprint fp,
+namespace {
+
+// floor(v + 1/2): ties up, the same in the mirrors (GLSL's round() leaves ties to the
+// implementation, OSL's rounds them away from zero).
+inline double round_half_up(double v) { return floor_exact(v + 0.5); }
+
+}  // namespace
+
+float structure_value(const Structure& st, uint32_t width, uint32_t height, double x, double y,
                       const StructureTable* table, float* gradient) {
     if (!st.present()) {
         if (gradient) gradient[0] = gradient[1] = 0.0f;
         return 0.0f;
     }
-    if (table && table->present()) return structure_table_value(*table, x, y, gradient);
-    // Blocks tile one period; a point blends the 2 x 2 nearest block centres with the squared
-    // window, a partition of unity (eq. M11). Offsets are taken from each block's centre, so
-    // wrapping around the period needs no special case.
-    const double sx = double(width) / st.blocks_x, sy = double(height) / st.blocks_y;
-    const Neighbourhood nb =
-        neighbourhood(wrap_period(x, width), wrap_period(y, height), sx, sy, gradient != nullptr);
-    const GridPoint &gx = nb.gx, &gy = nb.gy;
-    float sum = 0.0f, sum_x = 0.0f, sum_y = 0.0f;
-    for (int b = 0; b < 2; ++b)
-        for (int a = 0; a < 2; ++a) {
-            const int64_t bx = (int64_t(gx.k) + a + st.blocks_x) % st.blocks_x;
-            const int64_t by = (int64_t(gy.k) + b + st.blocks_y) % st.blocks_y;
-            const float* t = &st.terms[(size_t(by) * st.blocks_x + size_t(bx)) * st.cosines * 4];
-            const float dx = (gx.t - float(a)) * float(sx), dy = (gy.t - float(b)) * float(sy);
-            float local = 0.0f, local_x = 0.0f, local_y = 0.0f;
-            for (uint32_t j = 0; j < st.cosines; ++j, t += 4) {
-                const float h = footprint_attenuation(fp, t[0], t[1]);
-                if (h == 0.0f) continue;
-                const float arg = t[0] * dx + t[1] * dy + t[3];
-                local += t[2] * h * cos_cycles(arg);
-                if (gradient) {
-                    const float slope = kTwoPi * (t[2] * h) * sin_cycles(arg);
-                    local_x -= t[0] * slope, local_y -= t[1] * slope;
-                }
-            }
-            const float weight = nb.wx[a] * nb.wy[b];
-            sum += weight * weight * local;
-            if (gradient) {
-                // d(W^2)/dx = 2 W dW/dx.
-                const float wdx = nb.dwx[a] * nb.wy[b], wdy = nb.wx[a] * nb.dwy[b];
-                sum_x += 2.0f * weight * wdx * local + weight * weight * local_x;
-                sum_y += 2.0f * weight * wdy * local + weight * weight * local_y;
-            }
+    // Eq. M11: the raster by Catmull-Rom interpolation (the filtered table, M19, the same way).
+    return structure_table_value(structure_raster(st, width, height, table), x, y, gradient);
+}
+
+ShiftFrame shift_frame(const Model& m, Footprint fp) {
+    double spacing = 1.0;
+    for (const Channel& ch : m.channels)
+        if (ch.structure.present())
+            spacing = std::max({spacing, double(m.input_width) / ch.structure.samples_x,
+                                double(m.input_height) / ch.structure.samples_y});
+    return shift_frame(m.shift, m.input_width, m.input_height, spacing, fp);
+}
+
+namespace {
+
+// v to the nearest multiple of 2^-8 texel (kShiftStep): every quantity a shift decision reads
+// is one, so that each sum and product below is exact in float as in double while positions stay
+// under 2^15 texels, and the mirrors pick the same cells and displacements as the reference.
+constexpr double kShiftStep = 1.0 / 256.0;
+inline double on_step(double v) { return std::round(v / kShiftStep) * kShiftStep; }
+
+}  // namespace
+
+ShiftFrame shift_frame(const ShiftGrid& g, uint32_t width, uint32_t height, double spacing, Footprint fp) {
+    ShiftFrame f;
+    f.width = width, f.height = height;
+    if (!g.present()) return f;
+    f.cell_x = std::max(kShiftStep, on_step(g.cell_x)), f.cell_y = std::max(kShiftStep, on_step(g.cell_y));
+    f.origin_x = on_step(g.origin_x), f.origin_y = on_step(g.origin_y), f.shear = on_step(g.shear);
+    // A row's random share of a cell: share_count steps of share_step (the quantum, or 2^-8
+    // texel steps, at most 4096 of them).
+    const double quantum = on_step(g.quantum);
+    f.share_step = quantum > 0 ? quantum : std::max(kShiftStep, std::ceil(f.cell_x / 4096.0 / kShiftStep) * kShiftStep);
+    f.share_count = uint32_t(std::clamp(std::floor(f.cell_x / f.share_step + 0.5), 1.0, 4096.0));
+    f.fade_x = std::min(1.0f, std::max(g.fade_x, fp.x / float(f.cell_x)));
+    f.fade_y = std::min(1.0f, std::max(g.fade_y, fp.y / float(f.cell_y)));
+    f.inverse_fade_x = 1.0f / f.fade_x, f.inverse_fade_y = 1.0f / f.fade_y;
+    // The reach of a cell: its side and half a fade band each way; beyond it, Catmull-Rom's 2
+    // samples (of the coarsest raster) and the rounding to whole texels (half a texel). The
+    // range is rounded inwards to steps.
+    const double margin = 2.0 * spacing + 0.5;
+    const double extent_x = (1.0 + double(g.fade_x)) * f.cell_x, extent_y = (1.0 + double(g.fade_y)) * f.cell_y;
+    auto range = [&](double extent, double period, double& lo, double& span) {
+        const double a = margin + 0.5 * extent, b = period - margin - 0.5 * extent;
+        lo = std::ceil(a / kShiftStep) * kShiftStep;
+        span = b >= a ? std::floor(b / kShiftStep) * kShiftStep - lo : -1.0;
+        if (b >= a && span < 0) span = 0;
+    };
+    range(extent_x, f.width, f.lo_x, f.span_x);
+    range(extent_y, f.height, f.lo_y, f.span_y);
+    // A rank-1 lattice (stripes, rows) becomes rank 2 with a's perpendicular of its length: the
+    // read centre then moves across the stripes by whole periods of a as well.
+    f.rank = g.lattice_rank ? 2 : 0;
+    for (int i = 0; i < 2; ++i) f.a[i] = on_step(g.lattice[i]), f.b[i] = on_step(g.lattice[2 + i]);
+    if (g.lattice_rank == 1) f.b[0] = -f.a[1], f.b[1] = f.a[0];
+    if (f.rank == 2) {
+        const double det = f.a[0] * f.b[1] - f.a[1] * f.b[0];
+        f.inverse[0] = f.b[1] / det, f.inverse[1] = -f.b[0] / det;
+        f.inverse[2] = -f.a[1] / det, f.inverse[3] = f.a[0] / det;
+    }
+    return f;
+}
+
+double shift_row_offset(const ShiftFrame& f, uint32_t seed, int32_t row) {
+    const uint32_t k = hash_u32(cell_key(seed, kStaggerStream, 0, row)) >> 20;  // 12 random bits
+    // shear row modulo the cell, exactly: the quotient's floor may be one off in float, the
+    // remainder's fix-up puts it back.
+    double sheared = f.shear * double(row);
+    sheared -= f.cell_x * std::floor(sheared / f.cell_x);
+    if (sheared < 0) sheared += f.cell_x;
+    else if (sheared >= f.cell_x) sheared -= f.cell_x;
+    const double share = f.share_step * double((k * f.share_count) >> 12);
+    return f.origin_x + sheared + share;
+}
+
+namespace {
+
+// How far the read centre o lies outside [lo, lo + span] (0 inside; the whole period, where the
+// span is negative, contains every o).
+inline double outside(double o, double lo, double span) {
+    return span < 0 ? 0.0 : std::max(0.0, lo - o) + std::max(0.0, o - (lo + span));
+}
+
+// A read centre from 11 random bits: lo plus whole texels of the span (whole texels of the
+// period where the span is negative), each product under 2^31.
+inline double read_centre(uint32_t h, double lo, double span, double period) {
+    const uint32_t k = h >> 21;
+    return span >= 0 ? lo + double((uint32_t(span) * k) >> 11) : double((uint32_t(period) * k) >> 11);
+}
+
+}  // namespace
+
+void shift_displacement(const ShiftFrame& f, uint32_t seed, int32_t col, int32_t row, double stagger, double& dx,
+                        double& dy) {
+    const uint32_t h1 = hash_u32(cell_key(seed, kShiftStream, col, row)), h2 = hash_u32(h1);
+    // The read centre: inside the example where it has room for a cell, else anywhere in the
+    // period (every frequency of n_R then gets a uniform phase, as in the supplement's shift).
+    const double ox = read_centre(h1, f.lo_x, f.span_x, f.width), oy = read_centre(h2, f.lo_y, f.span_y, f.height);
+    const double cx = (double(col) + 0.5) * f.cell_x + stagger, cy = f.origin_y + (double(row) + 0.5) * f.cell_y;
+    dx = ox - cx, dy = oy - cy;
+    if (f.rank > 0) {
+        // A whole number of lattice vectors (bricks meet bricks across the cells' borders): of
+        // the nearest point (rounded, which float may round otherwise) and its 8 neighbours, the
+        // one whose read centre is least outside the range, then nearest O (largest axis
+        // distance), the first in this order on ties. Every compared value is exact.
+        const double p = round_half_up(f.inverse[0] * dx + f.inverse[1] * dy);
+        const double q = round_half_up(f.inverse[2] * dx + f.inverse[3] * dy);
+        constexpr int kSteps[9][2] = {{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, -1}, {1, -1}, {-1, 1}};
+        double best_out = 0, best_gap = 0, bx = 0, by = 0;
+        for (int s = 0; s < 9; ++s) {
+            const double i = p + kSteps[s][0], j = q + kSteps[s][1];
+            const double tx = i * f.a[0] + j * f.b[0], ty = i * f.a[1] + j * f.b[1];
+            const double out = outside(cx + tx, f.lo_x, f.span_x) + outside(cy + ty, f.lo_y, f.span_y);
+            const double gap = std::max(std::fabs(tx - dx), std::fabs(ty - dy));
+            if (s == 0 || out < best_out || (out == best_out && gap < best_gap))
+                best_out = out, best_gap = gap, bx = tx, by = ty;
         }
-    if (gradient) gradient[0] = sum_x, gradient[1] = sum_y;
-    return sum;
+        dx = bx, dy = by;
+    }
+    dx = round_half_up(dx), dy = round_half_up(dy);
 }
 
-Neighbourhood shift_neighbourhood(double x, double y, uint32_t width, uint32_t height, bool derivatives) {
-    return neighbourhood_with(x, y, 0.5 * width, 0.5 * height, derivatives, shift_window_pair,
-                              shift_window_pair_derivative);
+ShiftCells shift_cells(const ShiftFrame& f, uint32_t seed, double x, double y, bool derivatives) {
+    ShiftCells c{};
+    const GridPoint gy = grid_point(y - f.origin_y, f.cell_y);
+    c.row = gy.k;
+    if (derivatives) {
+        const float per_unit = float(1.0 / f.cell_y);
+        shift_window_pair_derivative(gy.t, f.inverse_fade_y, c.wy[0], c.wy[1], c.dwy[0], c.dwy[1]);
+        c.dwy[0] *= per_unit, c.dwy[1] *= per_unit;
+    } else {
+        shift_window_pair(gy.t, f.inverse_fade_y, c.wy[0], c.wy[1]);
+    }
+    for (int b = 0; b < 2; ++b) {
+        c.stagger[b] = shift_row_offset(f, seed, neighbour(c.row, b));
+        const GridPoint gx = grid_point(x - c.stagger[b], f.cell_x);
+        c.col[b] = gx.k;
+        if (derivatives) {
+            const float per_unit = float(1.0 / f.cell_x);
+            shift_window_pair_derivative(gx.t, f.inverse_fade_x, c.wx[b][0], c.wx[b][1], c.dwx[b][0], c.dwx[b][1]);
+            c.dwx[b][0] *= per_unit, c.dwx[b][1] *= per_unit;
+        } else {
+            shift_window_pair(gx.t, f.inverse_fade_x, c.wx[b][0], c.wx[b][1]);
+        }
+    }
+    return c;
 }
 
-void shift_offset(uint32_t seed, int32_t cx, int32_t cy, uint32_t width, uint32_t height, double& ox, double& oy) {
-    const uint32_t h1 = hash_u32(cell_key(seed, kShiftStream, cx, cy)), h2 = hash_u32(h1);
-    ox = 0.5 * (2.0 * hash_unit(h1)) * width;
-    oy = 0.5 * (2.0 * hash_unit(h2)) * height;
-}
-
-float shifted_structure_value(const Structure& st, uint32_t width, uint32_t height, uint32_t seed, double x,
-                              double y, Footprint fp, const StructureTable* table, float* gradient) {
+float shifted_structure_value(const Structure& st, const ShiftFrame& f, uint32_t seed, double x, double y,
+                              const StructureTable* table, float* gradient) {
     if (gradient) gradient[0] = gradient[1] = 0.0f;
     if (!st.present()) return 0.0f;
-    // Eq. M12: x <- x + 1/2 t(floor(2 x)) in units of the period, on the grid of half-periods,
-    // with t uniform in [0, 2)^2: the offset is uniform over the whole period, so every
-    // frequency of n_R gets a uniform phase and copies decorrelate. Neighbouring half-cells
-    // cross-fade with weights whose squares sum to 1, which keeps the variance of the copies.
-    // The fade is narrow (shift_window_pair): most points see one copy.
-    const Neighbourhood nb = shift_neighbourhood(x, y, width, height, gradient != nullptr);
-    const float *wx = nb.wx, *wy = nb.wy, *dwx = nb.dwx, *dwy = nb.dwy;
+    // Eq. M12: each cell of the staggered grid reads n_R displaced into the example;
+    // neighbouring cells cross-fade with weights whose squares sum to 1, which keeps the variance
+    // of the decorrelated copies. The fade is narrow (shift_window_pair): most points see one copy.
+    const ShiftCells c = shift_cells(f, seed, x, y, gradient != nullptr);
+    const uint32_t w = uint32_t(f.width), h = uint32_t(f.height);
     float sum = 0.0f;
-    for (int b = 0; b < 2; ++b)
+    for (int b = 0; b < 2; ++b) {
+        if (c.wy[b] == 0.0f) continue;  // a plateau, where the derivative is 0 too
+        const int32_t row = neighbour(c.row, b);
         for (int a = 0; a < 2; ++a) {
-            // A zero weight lies on a plateau, where its derivative is 0 too.
-            if (wx[a] == 0.0f || wy[b] == 0.0f) continue;
-            double ox, oy;
-            shift_offset(seed, neighbour(nb.gx.k, a), neighbour(nb.gy.k, b), width, height, ox, oy);
+            if (c.wx[b][a] == 0.0f) continue;
+            double dx, dy;
+            shift_displacement(f, seed, neighbour(c.col[b], a), row, c.stagger[b], dx, dy);
             float g[2];
-            const float s = structure_value(st, width, height, x + ox, y + oy, fp, table, gradient ? g : nullptr);
-            sum += wx[a] * wy[b] * s;
+            const float s = structure_value(st, w, h, x + dx, y + dy, table, gradient ? g : nullptr);
+            const float weight = c.wx[b][a] * c.wy[b];
+            sum += weight * s;
             if (gradient) {
-                gradient[0] += dwx[a] * wy[b] * s + wx[a] * wy[b] * g[0];
-                gradient[1] += wx[a] * dwy[b] * s + wx[a] * wy[b] * g[1];
+                gradient[0] += c.dwx[b][a] * c.wy[b] * s + weight * g[0];
+                gradient[1] += c.wx[b][a] * c.dwy[b] * s + weight * g[1];
             }
         }
+    }
     return sum;
 }
 
-float structure_layer(const Model& model, const EvalParams& p, const Structure& st, Footprint fp,
-                      const StructureTable* table, double x, double y, float* gradient) {
+float structure_layer(const Model& model, const EvalParams& p, const Structure& st, const StructureTable* table,
+                      double x, double y, float* gradient) {
     double tx, ty;
     float jacobian[4], g[2];
     turbulence_offset(model, p.seed, p.turbulence, x, y, tx, ty, gradient ? jacobian : nullptr);
-    const uint32_t w = model.input_width, h = model.input_height;
     const float value = p.layer == Layer::Structure
-                            ? structure_value(st, w, h, x + tx, y + ty, fp, table, gradient ? g : nullptr)
-                            : shifted_structure_value(st, w, h, p.seed, x + tx, y + ty, fp, table, gradient ? g : nullptr);
+                            ? structure_value(st, model.input_width, model.input_height, x + tx, y + ty, table,
+                                              gradient ? g : nullptr)
+                            : shifted_structure_value(st, shift_frame(model, p.footprint), p.seed, x + tx, y + ty, table,
+                                                      gradient ? g : nullptr);
     if (gradient) {
         // grad n_R(q(x)) = J_q^T (grad n_R)(q), q(x) = x + sigma n_T(x).
         gradient[0] = g[0] * (1.0f + jacobian[0]) + g[1] * jacobian[2];

@@ -30,7 +30,7 @@ double coordinate(uint32_t index, uint32_t stream) {
 
 const std::vector<std::string>& golden_models() {
     static const std::vector<std::string> names = {"grey_r0", "grey_r03_turbulence", "colour_r03",
-                                                   "grey_hist_r03", "colour_hist_r03"};
+                                                   "grey_hist_auto", "colour_hist_auto", "lattice_r1"};
     return names;
 }
 

@@ -40,7 +40,8 @@ inline void expect_golden(const char* what, const std::string& name, const Model
     double g2 = 0;
     for (const GoldenPoint& p : f.points) g2 += double(p.height.dx) * p.height.dx + double(p.height.dy) * p.height.dy;
     const double gradient_rms = std::sqrt(g2 / (2.0 * f.points.size()));
-    double worst = 0, worst_height = 0, worst_gradient = 0;
+    double worst = 0, worst_height = 0, worst_gradient = 0, at_gradient = 0;
+    size_t worst_at = 0;
     size_t exact = 0, values = 0, flipped = 0;
     for (size_t i = 0; i < f.points.size(); ++i) {
         const GoldenPoint &a = f.points[i], &b = got[i];
@@ -54,13 +55,18 @@ inline void expect_golden(const char* what, const std::string& name, const Model
         else
             worst = std::max(worst, d);
         worst_height = std::max(worst_height, double(std::fabs(a.height.height - b.height.height)));
-        worst_gradient = std::max({worst_gradient, double(std::fabs(a.height.dx - b.height.dx)),
-                                   double(std::fabs(a.height.dy - b.height.dy))});
+        const double dg = std::max(double(std::fabs(a.height.dx - b.height.dx)), double(std::fabs(a.height.dy - b.height.dy)));
+        if (dg > worst_gradient)
+            worst_gradient = dg, worst_at = i, at_gradient = std::hypot(double(a.height.dx), double(a.height.dy));
     }
     std::printf("[golden] %s %-20s %zu points: %zu of %zu values bit-exact; max |value| %.3g (tol %.3g), "
                 "height %.3g (tol %.3g), gradient %.3g (tol %.3g), colour flips %zu\n",
                 what, name.c_str(), f.points.size(), exact, values, worst, value_tol * sigma, worst_height,
                 value_tol * sigma0, worst_gradient, gradient_tol * gradient_rms, flipped);
+    if (worst_gradient > gradient_tol * gradient_rms)
+        std::printf("[golden] worst gradient at point %zu (layer %d, footprint %g, turbulence %g): |gradient| %.3g\n",
+                    worst_at, int(f.points[worst_at].layer), double(f.points[worst_at].footprint),
+                    double(f.points[worst_at].turbulence), at_gradient);
     EXPECT_LE(worst, value_tol * sigma) << name;
     EXPECT_LE(worst_height, value_tol * sigma0) << name;
     EXPECT_LE(worst_gradient, gradient_tol * gradient_rms) << name;

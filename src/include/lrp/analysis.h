@@ -18,17 +18,22 @@ struct AnalysisOptions {
     uint32_t seed = 0;         // stored as the model's default render seed
     uint32_t table_size = 32;  // M: pre-sampled frequencies per sub-stratum (power of two)
     float delta_scale = 1.0f;  // multiplies the Delta rule (eq. M5); 1 is the documented rule
-    double structure = 0.3;    // r in [0, 1]: share of the energy whose phases are kept
+    // r in [0, 1]: share of the energy whose phases are kept; kStructureAuto: chosen for the
+    // example by measuring (docs/method.md, section 20), the default.
+    double structure = -1.0;
     uint32_t colors = 5;       // K: dominant colours of a colour example (supplement section 2)
     bool grey = false;         // analyse a colour example's luminance only
     // Keep the example's value distribution (eq. M22): analyse the Gaussianised example and
     // store the table that maps the synthesised values back; false: Gaussian output.
     bool histogram = true;
-    // Size budget of the model, KB (r < 1): the structure's blocks stop subdividing before the
-    // model would exceed it (and never go below 16 px); at r = 1 it is not applied.
-    double max_kb = 64.0;
+    // Size budget of the model, KB: the structure's raster is coarsened (its finer detail left to
+    // the random phase) until the model fits.
+    double max_kb = 256.0;
     std::string source;        // example's file name, recorded in the model
 };
+
+// AnalysisOptions::structure for "choose r for the example".
+constexpr double kStructureAuto = -1.0;
 
 // Limits of the options, shared by the CLI's checks and analyze() itself.
 constexpr uint32_t kMaxCosines = kMaxModelCosines;
@@ -45,10 +50,11 @@ bool check_analysis_options(const AnalysisOptions& options, std::string& error);
 // a luminance (Rec. 709) model with one channel. Otherwise (3 or more channels; beyond RGB
 // ignored) a colour model: a palette of at most K colours and two channels, I and v
 // (docs/method.md, section 13). Requires both sides >= 16, finite pixels and non-zero variance.
-// On success fills `model` (which then validates) and returns true, and `note` (if given)
-// receives a remark such as a reduced K, and `budget` (if given) the model's size against
-// options.max_kb and what the budget gave up (a structure that stopped before its error goal);
-// otherwise returns false with `error` set to one sentence.
+// On success fills `model` (which then validates; model.choice says what `structure` auto chose
+// and why) and returns true, and `note` (if given) receives a remark such as a reduced K, and
+// `budget` (if given) the model's size against options.max_kb and what the budget gave up (a
+// structure raster coarser than the example); otherwise returns false with `error` set to one
+// sentence.
 bool analyze(const Image& image, const AnalysisOptions& options, Model& model, std::string& error,
              std::string* note = nullptr, std::string* budget = nullptr);
 

@@ -66,8 +66,11 @@ struct EvalPlan {
     // Per channel, true: the structure is left out under the footprint (eq. M19).
     bool structure_left_out[kMaxChannels] = {};
     // Per channel with a value table (eq. M22), under a footprint: the table's expectation over
-    // the residual variance (eq. M23); null elsewhere, where the model's table is read.
+    // the residual variance (eq. M23), plus value_offset[c], which keeps the mean of the
+    // point-sampled texture where the structure's detail is not Gaussian; null elsewhere, where the
+    // model's table is read.
     std::shared_ptr<const ValueTable> value_table[kMaxChannels];
+    float value_offset[kMaxChannels] = {};
     // The same for a palette's coordinate tables, one per colour (null: the model's).
     std::shared_ptr<const std::vector<ValueTable>> coordinate_tables;
 };

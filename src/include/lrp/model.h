@@ -18,14 +18,14 @@ constexpr uint32_t kMaxChannelStrata = 64;
 
 // ---- Limits of a model, what `analyze` can produce (validate_model; docs/model-format.md). They
 // bound what one pixel costs whatever the file says: a channel sums at most kMaxModelCosines
-// random-phase and structure cosines (J; J_R per block), the turbulence at most
-// kMaxTurbulenceCosines, so a pixel evaluates at most
-//   4 (kMaxChannels kMaxModelCosines (1 + t)^2 + kMaxTurbulenceCosines) cosines
-// (4 window cells or blocks, t the shift's transition share), and a model file holds at most
-// kMaxStructureTerms structure terms per channel.
+// random-phase cosines (J) in each of its 4 window cells, the turbulence at most
+// kMaxTurbulenceCosines, and the structure is 16 samples per shifted copy (at most 4 copies), so a
+// pixel evaluates at most 4 (kMaxChannels (kMaxModelCosines + 16) + kMaxTurbulenceCosines) terms;
+// a channel's structure holds at most kMaxStructureSamples samples.
 constexpr uint32_t kMaxModelCosines = 1024;
 constexpr uint32_t kMaxTurbulenceCosines = 64;
-constexpr uint64_t kMaxStructureTerms = uint64_t(1) << 18;
+constexpr uint64_t kMaxStructureSamples = uint64_t(1) << 22;
+constexpr uint32_t kMinStructureSide = 8, kMaxStructureSide = 2048;  // samples per axis
 constexpr uint32_t kMaxTableSize = 1024;  // pre-sampled frequencies per cosine
 // Values are scene-linear and at most kMaxValue in magnitude (means, amplitudes, palette
 // entries; variances and energies at most kMaxValue^2): an HDR example's brightest pixels are
@@ -48,23 +48,47 @@ struct Stratum {
     float energy = 0;      // variance it carries (sum of its bins' PSD)
 };
 
-// The structure n_R of one channel (docs/method.md, section 10): the part R of the example's
-// spectrum whose phases are kept, as a grid of blocks over one period of the example (its size),
-// each block a sum of `cosines` cosines valid around the block, blended with the window.
+// The structure n_R of one channel (docs/method.md, sections 10-11): the structure image, the
+// part R of the example's spectrum whose phases are kept, as samples over one period of the
+// example (its size), read by Catmull-Rom interpolation (eq. M11). Sample (i, j) of a
+// samples_x x samples_y raster sits at texture position (0.5 + i W / samples_x,
+// 0.5 + j H / samples_y): the example's texel centres when the counts equal its size.
 struct Structure {
     float proportion = 0;       // r asked: share of the energy in R
     float energy = 0;           // variance of the structure image (energy of R)
     float region_fraction = 0;  // |R| / (W H): share of the spectrum's bins in R
-    uint32_t blocks_x = 0, blocks_y = 0;  // grid over one period; block side W/bx x H/by
-    uint32_t cosines = 0;       // J_R per block; 0 means no structure
-    uint32_t halvings = 0;      // subdivision steps taken from one block
-    float relative_error = 0;   // RMS(blocks - structure image) / RMS(structure image)
-    // Per block (row-major), `cosines` terms of (fx, fy, amplitude, phase), the phase in cycles
-    // relative to the block centre. Unused terms have amplitude 0.
-    std::vector<float> terms;
+    // RMS(raster read at the texel centres - structure image) / RMS(structure image): 0 for a
+    // raster of the example's size, what a coarser raster (a size budget) gives up otherwise.
+    float relative_error = 0;
+    uint32_t samples_x = 0, samples_y = 0;
+    std::vector<float> samples;  // row-major, without the mean
+    // The values the samples take, increasing, at most 256: the file stores each sample as its
+    // 8-bit index (docs/model-format.md). The distinct values themselves where there are so few
+    // (an 8-bit grey example, a palette's index: exact), else the levels of a Lloyd-Max quantiser.
+    std::vector<float> levels;
 
-    bool present() const { return cosines > 0; }
-    size_t block_count() const { return size_t(blocks_x) * blocks_y; }
+    bool present() const { return !samples.empty(); }
+};
+
+// Random shifting (docs/method.md, section 12, eq. M12): the plane is cut into rows of cells, each
+// row's cells offset along x by its stagger; a cell shows the structure displaced so that it reads
+// the example inside its borders, by a whole number of lattice vectors when the example has a
+// lattice (bricks, tiles, planks), so that neighbouring copies line up. With a lattice along the
+// axes the cells are whole numbers of its periods, their borders where the example's repeats
+// differ least (the mortar, the joints), and the stagger follows the lattice, so seams fall
+// between features, not across them. Shared by every channel, so the copies of a colour model's
+// index and coordinate agree.
+struct ShiftGrid {
+    float cell_x = 0, cell_y = 0;      // a cell's sides, texture units; 0 in a model without structure
+    float origin_x = 0, origin_y = 0;  // rows start at origin_y + k cell_y; a row's cells at
+                                       // origin_x + its stagger + k cell_x
+    float shear = 0;                   // a row's stagger: row shear (mod cell_x), plus ...
+    float quantum = 0;                 // ... a random share of cell_x, in whole multiples of this (0: any)
+    float fade_x = 0, fade_y = 0;      // the cross-fade's band, a share of the cell, in (0, 1]
+    uint32_t lattice_rank = 0;         // 0: none, 1: (ax, ay), 2: (ax, ay) and (bx, by)
+    float lattice[4] = {};             // ax, ay, bx, by, texture units
+
+    bool present() const { return cell_x > 0; }
 };
 
 // A monotone map from the Gaussian space a channel is synthesised in to the example's values
@@ -118,7 +142,7 @@ struct Palette {
 };
 
 struct Model {
-    static constexpr uint32_t kFormatVersion = 1;
+    static constexpr uint32_t kFormatVersion = 2;
 
     uint32_t input_width = 0;    // size of the analysed example, pixels
     uint32_t input_height = 0;
@@ -129,6 +153,9 @@ struct Model {
     float delta_scale = 1;       // factor applied to the Delta rule at analysis (fig. 9-11)
     uint32_t seed = 0;           // default render seed
     std::string source;          // file name of the example (no directory), for `info`
+    // What `analyze` chose for the example and why (`--structure auto`: r, the shift cell, the
+    // lattice), one line for `info`; informative, as `source`.
+    std::string choice;
     // Grey: one channel "Y". Colour: channel 0 "I" (the palette index, J cosines) and channel 1
     // "v" (the coordinate along the variation, J/2 cosines), and a palette.
     std::vector<Channel> channels;
@@ -137,6 +164,7 @@ struct Model {
     // the strongest third of the spectrum; its strata and tables only (no mean, no structure).
     // Empty in a model without structure (turbulence only moves n_R).
     Channel turbulence;
+    ShiftGrid shift;  // present exactly when a channel has a structure
 
     float bin_width() const { return welch_block ? 1.0f / float(welch_block) : 0.0f; }
     // Channels of a rendered image: 3 (R, G, B) for a colour model, else one per channel.

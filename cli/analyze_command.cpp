@@ -60,9 +60,11 @@ void add_analyze(CLI::App& app, AnalyzeArgs& a) {
         ->check(CLI::Range(uint64_t(256), uint64_t(1) << 40))
         ->capture_default_str();
     c->add_option("--histogram", a.histogram,
-                  "on: keep the example's value distribution (its histogram, eq. M22); off: Gaussian "
-                  "values, as the random-phase noise makes them")
-        ->check(CLI::IsMember({"on", "off"}))
+                  "auto: keep the example's value distribution (its histogram, eq. M22) as far as the "
+                  "spectrum allows (a grey table is weakened where the noise carries the example and the "
+                  "whole table would cost spectrum; the summary line says so); on: keep all of it; off: "
+                  "Gaussian values, as the random-phase noise makes them")
+        ->check(CLI::IsMember({"auto", "on", "off"}))
         ->capture_default_str();
     c->add_option("--max-kb", a.options.max_kb,
                   "Size budget of the model in KB: the structure's raster is made coarser (its finest detail "
@@ -97,7 +99,8 @@ int run_analyze(const AnalyzeArgs& a) {
     ro.max_pixels = a.max_pixels;
     if (!read_example(a.input, image, colorspace, error, ro)) return report_error(error);
     AnalysisOptions opt = a.options;
-    opt.histogram = a.histogram == "on";
+    opt.histogram = a.histogram != "off";
+    opt.histogram_strength = a.histogram == "on" ? 1.0 : kHistogramAuto;
     opt.structure = a.structure == "auto" ? kStructureAuto : std::strtod(a.structure.c_str(), nullptr);
     Model model;
     std::string note, budget;

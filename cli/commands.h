@@ -20,7 +20,7 @@ struct AnalyzeArgs {
     AnalysisOptions options;  // the options bind to its fields; its defaults are the CLI's
     std::string in_colorspace;
     uint64_t max_pixels = kDefaultMaxExamplePixels;
-    std::string histogram = "on";  // --histogram on|off (eq. M22)
+    std::string histogram = "auto";  // --histogram auto|on|off (eq. M22)
     std::string report;            // --report FILE.png: the contact sheet (cli/report.h)
     std::string structure = "auto";  // --structure auto|R
 };

@@ -205,6 +205,7 @@ class Errors(Case):
                 (dict(structure=float("nan")), "structure proportion r must be in [0, 1]"),
                 (dict(structure="half"), 'structure must be "auto" or a number in [0, 1]'),
                 (dict(structure="0.3"), 'structure must be "auto" or a number in [0, 1]'),
+                (dict(histogram="off"), 'histogram must be "auto", True or False'),
                 (dict(colors=0), "colours (K) must be in 1..16"), (dict(colors=17), "colours (K) must be in 1..16"),
                 (dict(max_kb=0), "size budget (max KB) must be in (0, 1e6]"),
                 (dict(max_kb=-5), "size budget (max KB) must be in (0, 1e6]"),
@@ -219,7 +220,7 @@ class Errors(Case):
                                                             "NoSuchSpace"),
                                  lrpnoise.analyze, grey, in_colorspace="NoSuchSpace")
         for kwargs in (dict(cosines="50"), dict(cosines=5.0), dict(cosines=True), dict(structure=None),
-                       dict(histogram="off"), dict(histogram=1), dict(grey=1), dict(in_colorspace=3), dict(seed=None)):
+                       dict(histogram=1), dict(histogram=None), dict(grey=1), dict(in_colorspace=3), dict(seed=None)):
             with self.subTest(kwargs=kwargs):
                 self.assertRaises(TypeError, lrpnoise.analyze, grey, **kwargs)
         self.assertRaises(TypeError, lrpnoise.analyze, grey, 50)  # options are keywords

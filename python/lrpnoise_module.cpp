@@ -191,8 +191,8 @@ int thread_count(int threads) { return threads > 0 ? threads : tbb::info::defaul
 
 std::unique_ptr<PyModel> analyze_py(const py::object& source, const py::object& cosines, const py::object& strata,
                                     const py::object& structure, const py::object& colors, bool grey,
-                                    const py::object& in_colorspace, const py::object& seed, bool histogram,
-                                    const py::object& max_kb) {
+                                    const py::object& in_colorspace, const py::object& seed,
+                                    const py::object& histogram, const py::object& max_kb) {
     AnalysisOptions opt;
     opt.cosines = u32_arg(cosines, "cosines");
     opt.strata = u32_arg(strata, "strata");
@@ -206,7 +206,17 @@ std::unique_ptr<PyModel> analyze_py(const py::object& source, const py::object& 
     }
     opt.colors = u32_arg(colors, "colors");
     opt.grey = grey;
-    opt.histogram = histogram;
+    // "auto" (the default), True (all of the table) or False (Gaussian values).
+    if (py::isinstance<py::str>(histogram)) {
+        if (histogram.cast<std::string>() != "auto") raise_value("histogram must be \"auto\", True or False");
+        opt.histogram_strength = kHistogramAuto;
+    } else if (py::isinstance<py::bool_>(histogram)) {
+        opt.histogram = histogram.cast<bool>();
+        opt.histogram_strength = 1.0;
+    } else {
+        throw py::type_error("histogram must be \"auto\" or a bool, not " +
+                             std::string(py::str(py::type::handle_of(histogram).attr("__name__"))));
+    }
     opt.max_kb = float_arg(max_kb, "max_kb");
     std::string error;
     const long long s = int_arg(seed, "seed");
@@ -599,10 +609,10 @@ turbulence or thread count. The GIL is released while it evaluates.)doc")
 
     m.def("analyze", &analyze_py, py::arg("image"), py::kw_only(), py::arg("cosines") = 50, py::arg("strata") = 4,
           py::arg("structure") = "auto", py::arg("colors") = 5, py::arg("grey").noconvert() = false,
-          py::arg("in_colorspace") = py::none(), py::arg("seed") = 0, py::arg("histogram").noconvert() = true,
+          py::arg("in_colorspace") = py::none(), py::arg("seed") = 0, py::arg("histogram") = "auto",
           py::arg("max_kb") = 256.0, R"doc(
 analyze(image, *, cosines=50, strata=4, structure="auto", colors=5, grey=False,
-        in_colorspace=None, seed=0, histogram=True, max_kb=256) -> Model
+        in_colorspace=None, seed=0, histogram="auto", max_kb=256) -> Model
 
 Analyses an example texture into a model, as `lrpnoise analyze` does.
 
@@ -619,7 +629,10 @@ Analyses an example texture into a model, as `lrpnoise analyze` does.
   grey           analyse a colour example's luminance only
   in_colorspace  OCIO colourspace of the input (default: the file's metadata, else by type)
   seed           the default render seed stored in the model (0..4294967295)
-  histogram      keep the example's value distribution (False: Gaussian values)
+  histogram      "auto": keep the example's value distribution as far as the spectrum allows
+                 (a grey table weakened where the noise carries the example and the whole
+                 table would cost spectrum; Model.info()["choice"] says so); True: all of it;
+                 False: Gaussian values
   max_kb         the model's size budget in KB: the structure's raster is made coarser (its
                  finest detail left to the random phase) until the model fits
 

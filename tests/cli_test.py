@@ -188,6 +188,34 @@ class Histogram(Case):
             else:
                 self.assertGreater(outside, 0.01)  # Gaussian values: what the table is for
 
+    def test_auto_weakens_a_table_that_costs_the_spectrum(self):
+        # brick.png at r = 0: its whole table would cost over a decibel of spectrum (mortar
+        # against brick); auto weakens it and says so, `on` keeps it whole. The weakened table
+        # spreads the values towards the Gaussian: the histogram moves from the example's
+        # (KS against the example's values) but less than Gaussian values do.
+        src = os.path.join(DATA, "brick.png")
+        ex = read_pixels(src)[0][:, :, 0].astype(np.float64)
+        ex = np.where(ex <= 0.04045, ex / 12.92, ((ex + 0.055) / 1.055) ** 2.4)
+        ks = {}
+        for hist in ("auto", "on", "off"):
+            model, out = self.path("b_%s.lrp" % hist), self.path("b_%s.exr" % hist)
+            r = run("analyze", src, "-o", model, "--structure", "0", "--histogram", hist)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            if hist == "auto":
+                self.assertRegex(r.stdout, r"value table at \d+% \(\d+% at r = 0: where the noise carries the example")
+            else:
+                self.assertNotIn("value table at", r.stdout)
+            # Twice the example's side: a smaller render samples too few bricks for its histogram.
+            self.assertEqual(run("render", model, "-o", out, "--size", "1024x1024").returncode, 0)
+            px = np.sort(read_pixels(out)[0][:, :, 0].ravel())
+            grid = np.quantile(ex, np.linspace(0.01, 0.99, 99))
+            ks[hist] = float(np.abs(np.searchsorted(px, grid) / px.size - np.searchsorted(np.sort(ex.ravel()), grid) / ex.size).max())
+        print("[histogram] brick at r = 0: KS auto %.3f, on %.3f, off %.3f" % (ks["auto"], ks["on"], ks["off"]), file=sys.stderr)
+        # (One 1024^2 render holds few of brick.png's largest scales: the whole table's KS is a
+        # few hundredths by the seed alone, 0.002 to 0.04.)
+        self.assertLess(ks["on"], 0.5 * ks["auto"])
+        self.assertLess(ks["auto"], ks["off"])
+
     def test_two_values_stay_two_values(self):
         # A mask: the table keeps its two values, finite and in order, and the render shows them
         # (point samples at the levels, between them only where the noise crosses).
@@ -651,7 +679,7 @@ class Aov(Case):
         # than the cosines: there steps of 1e-3 keep the differences' own error small (float32
         # heights near 0.2 round to 1e-8, 1e-5 of the differences).
         self.check(self.model("brick.png", "--structure", "0.3", "--histogram", "off"), ["Y"])
-        self.check(self.model("brick.png", "--structure", "0.3"), ["Y"], step=1e-3)
+        self.check(self.model("brick.png", "--structure", "0.3", "--histogram", "on"), ["Y"], step=1e-3)
 
     def test_colour_height_is_the_index(self):
         src = self.path("pal.png")
@@ -887,12 +915,15 @@ class Trace(Case):
         h = c["height"].astype(np.float64)
         n = np.stack([c["N.X"], c["N.Y"], c["N.Z"]], -1)
         s = scale / size
-        hx = (h[1:-1, 2:] - h[1:-1, :-2]) / (2 * s)
-        hy = (h[2:, 1:-1] - h[:-2, 1:-1]) / (2 * s)
+        # Fourth-order central differences: the second-order ones' own truncation error is of
+        # the size of the bound on a rough example (1.1e-2 on this one, falling as s^2 with
+        # finer pixels while the fourth-order one falls to 3e-3, 1e-3, 4e-4 at s, s/2, s/4).
+        hx = (-h[2:-2, 4:] + 8 * h[2:-2, 3:-1] - 8 * h[2:-2, 1:-3] + h[2:-2, :-4]) / (12 * s)
+        hy = (-h[4:, 2:-2] + 8 * h[3:-1, 2:-2] - 8 * h[1:-3, 2:-2] + h[:-4, 2:-2]) / (12 * s)
         # The plane's normal +Y; texture x along +X, texture y (down the image) along +Z.
         m = np.stack([-bump * hx, np.ones_like(hx), -bump * hy], -1)
         m /= np.linalg.norm(m, axis=-1, keepdims=True)
-        d = np.abs(m - n[1:-1, 1:-1])
+        d = np.abs(m - n[2:-2, 2:-2])
         tilt = np.degrees(np.arccos(np.clip(n[:, :, 1], -1, 1))).mean()
         print(f"[trace] bump normal against central differences: max {d.max():.3g}, RMS "
               f"{np.sqrt((d ** 2).mean()):.3g}, mean tilt {tilt:.1f} deg", file=sys.stderr)

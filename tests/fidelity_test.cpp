@@ -4,6 +4,8 @@
 // Targets (issue #2): LSD within 1 dB of the ideal random-phase texture, variance within 5%.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -82,6 +84,30 @@ TEST_P(Fidelity, SpectrumAndVarianceAtJ50) {
     }
 }
 
+// Issue #26: the value table (eq. M22, at the default strength) costs the spectrum little: at
+// r = 0 the render is within 0.5 dB of the ideal random-phase texture's LSD, and keeps the
+// variance (the Gaussianised values of few levels have unit variance). A 6-level example (gravel
+// posterised) keeps its values; the bundled photographs may weaken their tables.
+TEST_P(Fidelity, TheValueTableKeepsTheSpectrum) {
+    const Case& c = GetParam();
+    if (c.make_truth) GTEST_SKIP() << "synthetic: Gaussian by construction";
+    Image input = c.make_input();
+    AnalysisOptions opt;
+    opt.structure = 0.0;
+    const test::Fidelity f = test::measure_fidelity(input, nullptr, opt, 2048);
+    std::printf("[fidelity] %-10s value table: LSD %.3f dB (ideal %.3f dB, excess %.3f) variance ratio %.4f\n", c.name,
+                f.lsd_db, f.ideal_lsd_db, f.lsd_db - f.ideal_lsd_db, f.variance_ratio);
+    RecordProperty("table_lsd_db", std::to_string(f.lsd_db));
+    EXPECT_LE(f.lsd_db, f.ideal_lsd_db + 0.5);
+    EXPECT_NEAR(f.variance_ratio, 1.0, 0.05);
+}
+
+Image six_levels() {
+    Image im = test::bundled_example("gravel.png");
+    for (float& v : im.pixels) v = std::min(5.0f, std::floor(v * 6.0f)) / 5.0f;
+    return im;
+}
+
 INSTANTIATE_TEST_SUITE_P(Synthetic, Fidelity,
                          ::testing::Values(Case{"bandpass", bandpass_input, bandpass_truth},
                                            Case{"pink", pink_input, pink_truth},
@@ -90,7 +116,8 @@ INSTANTIATE_TEST_SUITE_P(Synthetic, Fidelity,
 INSTANTIATE_TEST_SUITE_P(Real, Fidelity,
                          ::testing::Values(Case{"brick", brick, nullptr},
                                            Case{"grass", grass, nullptr},
-                                           Case{"gravel", gravel, nullptr}),
+                                           Case{"gravel", gravel, nullptr},
+                                           Case{"six_levels", six_levels, nullptr}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace

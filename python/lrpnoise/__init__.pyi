@@ -77,7 +77,7 @@ def analyze(
     grey: bool = False,
     in_colorspace: Optional[str] = None,
     seed: int = 0,
-    histogram: bool = True,
+    histogram: Union[bool, Literal["auto"]] = "auto",
     max_kb: float = 256.0,
 ) -> Model: ...
 def pixel_footprint(scale_x: float, scale_y: Optional[float] = None) -> Tuple[float, float]: ...

@@ -28,6 +28,9 @@ constexpr double kTurbulenceParts = 3.0;
 constexpr uint32_t kTurbulenceStrata = 3, kTurbulenceCosines = 12;
 // The share of a channel's variance below which its residual gets no random phase.
 constexpr double kNegligibleResidual = 1e-3;
+// What a grey channel's value table may cost of the spectrum at r = 0 beyond what a linear one
+// costs, in dB of predicted log-spectral distance (choose_table_strength()).
+constexpr double kTableSpectrumCost = 0.2;
 
 bool fail(std::string& error, std::string msg) {
     error = std::move(msg);
@@ -107,7 +110,18 @@ struct Signal {
     std::vector<float> original;  // a Gaussianised grey channel's values before (eq. M24), else empty
     ValueTable histogram;         // its table back (eq. M22), or none
     uint32_t cosines = 0;
+    double strength = 1.0;        // the table's at r = 0 (weakened_table(); 1 at r = 1)
+    // A palette's index: what its values show, the luminance of the colours' means per pixel
+    // (in `original`), and the step map from the index to it, for eq. M24 only (not stored).
+    ValueTable shows;
 };
+
+// The table a channel of proportion r keeps: weakened where the random phase carries the
+// example (at r = 0, by `strength`), whole where the structure does (at r = 1, so that the
+// structure layer gives the example back).
+ValueTable signal_table(const Signal& sig, double r) {
+    return sig.strength >= 1.0 ? sig.histogram : weakened_table(sig.histogram, sig.strength + (1.0 - sig.strength) * r);
+}
 
 // What the analysis needs of the example whatever r is.
 struct Prepared {
@@ -117,6 +131,9 @@ struct Prepared {
     std::vector<float> y0;        // the mean-free luminance: the turbulence's, the lattice's
     double variance = 0;          // of the luminance
     std::string note;
+    // What choose_table_strength() gave up, if anything: the grey table's strength at r = 0 and
+    // the predicted costs of the whole table and of that strength, dB.
+    double table_strength = 1.0, whole_table_cost = 0, table_cost = 0;
 };
 
 // One scalar channel (docs/method.md, sections 3-11) with the structure of proportion r as a
@@ -165,14 +182,15 @@ bool analyze_channel(const Prepared& p, const Signal& sig, double r, uint32_t sa
         rp.strata = opt.strata, rp.cosines = sig.cosines, rp.table_size = opt.table_size;
         rp.delta_scale = opt.delta_scale;
         std::vector<double> psd = example_psd(residual, w, h, n, residual_var);
-        if (sig.histogram.present() && !sig.original.empty()) {
+        if ((sig.histogram.present() || sig.shows.present()) && !sig.original.empty()) {
+            const ValueTable table = sig.histogram.present() ? signal_table(sig, r) : sig.shows;
             // Eq. M24: the PSD the Gaussian field needs for table(G) to have the example's.
             double om, ov;
             mean_variance(sig.original, om, ov);
             std::vector<float> o0(sig.original.size());
             for (size_t i = 0; i < o0.size(); ++i) o0[i] = float(sig.original[i] - om);
             const std::vector<double> factor =
-                spectrum_correction(sig.histogram, example_psd(o0, w, h, n, ov), example_psd(y0, w, h, n, var), n);
+                spectrum_correction(table, example_psd(o0, w, h, n, ov), example_psd(y0, w, h, n, var), n);
             double before = 0, after = 0;
             for (size_t i = 0; i < psd.size(); ++i) before += psd[i], psd[i] *= factor[i], after += psd[i];
             if (after > 0)
@@ -181,6 +199,58 @@ bool analyze_channel(const Prepared& p, const Signal& sig, double r, uint32_t sa
         fit_random_phase(sorted_bins(psd, n), n, rp, ch);
     }
     return true;
+}
+
+// How strong a grey channel's table is at r = 0 (docs/method.md, section 18, "What the table
+// costs"): table(G) cannot have every spectrum (a bimodal table, mortar against brick, leaves a
+// peaked one out of reach); the strongest of 1, 0.9, .. 0 whose predicted cost
+// (table_spectrum_cost()) is within kTableSpectrumCost dB of a linear table's, or the option's;
+// whole where the example has few values.
+void choose_table_strength(Prepared& p, Signal& s, bool few_levels, const AnalysisOptions& opt) {
+    if (opt.histogram_strength >= 0.0) {
+        s.strength = std::min(1.0, opt.histogram_strength);
+        return;
+    }
+    // An example of few values (a mask, a flat drawing) keeps them: values in between would be
+    // new ones.
+    if (few_levels) return;
+    double om, ov;
+    mean_variance(s.original, om, ov);
+    std::vector<float> o0(s.original.size());
+    for (size_t i = 0; i < o0.size(); ++i) o0[i] = float(s.original[i] - om);
+    const std::vector<double> target = example_psd(o0, p.w, p.h, p.n, ov);
+    double cost[11];
+    for (int k = 0; k <= 10; ++k) cost[k] = table_spectrum_cost(weakened_table(s.histogram, 0.1 * k), target, p.n);
+    int pick = 10;
+    while (pick > 0 && cost[pick] > cost[0] + kTableSpectrumCost) --pick;
+    s.strength = 0.1 * pick;
+    p.table_strength = s.strength, p.whole_table_cost = cost[10], p.table_cost = cost[pick];
+}
+
+// The palette index shows the colours' luminances through thresholds: a step map of a Gaussian
+// field, which moves energy between scales as a grey table does (eq. M24). So the index gets the
+// grey channel's spectrum correction with that map, against the spectrum of the luminance of
+// each pixel's colour mean (docs/method.md, section 13): the colours' layout keeps the example's
+// spectrum where evenly or unevenly spaced index values alone would not.
+void index_luminance(const Palette& pal, const std::vector<uint8_t>& colour, Signal& s) {
+    const size_t k = pal.size();
+    if (k < 2) return;
+    std::vector<double> lum(k);
+    for (size_t c = 0; c < k; ++c) lum[c] = luminance(pal.colour[3 * c], pal.colour[3 * c + 1], pal.colour[3 * c + 2]);
+    s.original.resize(colour.size());
+    for (size_t i = 0; i < colour.size(); ++i) s.original[i] = float(lum[colour[i]]);
+    // The map on the index's own scale (its values have unit variance, M14): a colour from the
+    // thresholds of M15, at 1024 knots on [-5, 5].
+    ValueTable& t = s.shows;
+    t.z_lo = -5.0f, t.z_hi = 5.0f;
+    t.y.resize(1024);
+    for (size_t j = 0; j < t.y.size(); ++j) {
+        const float z = t.z_lo + (t.z_hi - t.z_lo) * float(j) / float(t.y.size() - 1);
+        size_t c = 0;
+        while (c + 1 < k && z > pal.threshold[c]) ++c;
+        t.y[j] = float(lum[c]);
+    }
+    for (size_t j = 1; j < t.y.size(); ++j) t.y[j] = std::max(t.y[j], t.y[j - 1]);
 }
 
 // True when every pixel has R = G = B: a grey image stored as colour stays grey.
@@ -229,7 +299,7 @@ bool build_model(const Prepared& p, double r, uint32_t divisor, const AnalysisOp
     for (const Signal& sig : p.signals) {
         Channel ch;
         if (!analyze_channel(p, sig, r, sx, sy, frame, opt, ch, error)) return false;
-        ch.histogram = sig.histogram;
+        ch.histogram = sig.histogram.present() ? signal_table(sig, r) : ValueTable{};
         m.channels.push_back(std::move(ch));
     }
     // Turbulence only moves n_R, and shifting only shifts it: a model without structure carries
@@ -325,6 +395,8 @@ bool check_analysis_options(const AnalysisOptions& opt, std::string& error) {
         return fail(error, "delta scale must be in 0.01..100");
     if (!(opt.structure == kStructureAuto || (opt.structure >= 0.0 && opt.structure <= 1.0)))
         return fail(error, "structure proportion r must be in [0, 1] (or auto)");
+    if (!(opt.histogram_strength == kHistogramAuto || (opt.histogram_strength >= 0.0 && opt.histogram_strength <= 1.0)))
+        return fail(error, "histogram strength must be in [0, 1] (or auto)");
     if (!(opt.max_kb > 0.0 && opt.max_kb <= kMaxBudgetKb))
         return fail(error, "size budget (max KB) must be in (0, 1e6]");
     if (opt.colors < 1 || opt.colors > kMaxColors)
@@ -365,7 +437,9 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
         m.palette = std::move(split.palette);
         p.note = split.note;
         // Supplement section 2: J cosines for the index, J/2 for the coordinate.
-        p.signals.push_back({"I", std::move(split.index), {}, {}, opt.cosines});
+        Signal index{"I", std::move(split.index), {}, {}, opt.cosines};
+        if (opt.histogram) index_luminance(m.palette, split.colour, index);
+        p.signals.push_back(std::move(index));
         p.signals.push_back({"v", std::move(split.variation), {}, {}, std::max(1U, opt.cosines / 2)});
     } else {
         Signal s{"Y", std::move(y), {}, {}, opt.cosines};
@@ -375,6 +449,7 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
             s.original = std::move(s.values);
             s.values = std::move(g.values);
             s.histogram = std::move(g.table);
+            choose_table_strength(p, s, g.few_levels, opt);
         }
         p.signals.push_back(std::move(s));
     }
@@ -414,6 +489,13 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
                        format_number(allowed - best, 3) + " of the best texture statistics (" + list + ")" +
                        (shift_why.empty() ? "" : "; " + shift_why);
     }
+    // Only where the table was weakened at this r.
+    if (p.table_strength < 1.0 && r < 1.0)
+        model.choice += "; value table at " + format_number(100.0 * (p.table_strength + (1.0 - p.table_strength) * r), 3) +
+                        "% (" + format_number(100.0 * p.table_strength, 3) +
+                        "% at r = 0: where the noise carries the example, the whole table would cost " +
+                        format_number(p.whole_table_cost, 2) + " dB of spectrum, " + format_number(p.table_cost, 2) +
+                        " dB at that strength)";
     if (note_out) *note_out = p.note;
     if (budget_out) {
         const double kb = double(encode_model(model).size()) / 1024.0;

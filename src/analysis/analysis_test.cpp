@@ -109,7 +109,9 @@ TEST(Analysis, StructureHoldsItsShareOfTheEnergy) {
         }
         std::printf("[analysis] r = %.1f: structure %.3f of the variance, rendered variance %.3f of it\n", r,
                     st.energy / ch.variance, var / ch.variance);
-        if (r < 1.0) EXPECT_NEAR(var / ch.variance, 1.0, 0.05) << "r = " << r;
+        if (r < 1.0) {
+            EXPECT_NEAR(var / ch.variance, 1.0, 0.05) << "r = " << r;
+        }
     }
 }
 

@@ -59,13 +59,31 @@ Gaussianised gaussianise(const std::vector<float>& values, uint32_t knots) {
     out.values.resize(n);
     // Runs of equal values take the quantile of their mean rank: an example with few distinct
     // values (a mask, 8-bit flats) maps each value to one Gaussian value.
+    struct Run {
+        size_t first, end;
+        double g;
+    };
+    std::vector<Run> runs;
+    double sum = 0, square = 0;
     for (size_t i = 0; i < n;) {
         size_t j = i;
         while (j < n && values[order[j]] == values[order[i]]) ++j;
-        const double rank = 0.5 * double(i + j - 1);
-        const float g = float(normal_quantile((rank + 0.5) / double(n)));
-        for (size_t k = i; k < j; ++k) out.values[order[k]] = g;
+        const double rank = 0.5 * double(i + j - 1), g = normal_quantile((rank + 0.5) / double(n));
+        runs.push_back({i, j, g});
+        sum += double(j - i) * g, square += double(j - i) * g * g;
         i = j;
+    }
+    // Their variance is under 1 where runs are long (6 levels: 0.84), yet the field the table
+    // reads must be N(0, 1): scaled to unit variance, each run kept inside its own interval of
+    // quantiles, so that table(g_i) is still values_i.
+    const double var = square / double(n) - (sum / double(n)) * (sum / double(n));
+    const double scale = var > 0 && var < 1 ? 1.0 / std::sqrt(var) : 1.0;
+    for (const Run& r : runs) {
+        double g = r.g * scale;
+        const double inset = 0.25 / double(n);
+        if (r.first > 0) g = std::max(g, normal_quantile((double(r.first) + inset) / double(n)));
+        if (r.end < n) g = std::min(g, normal_quantile((double(r.end) - inset) / double(n)));
+        for (size_t k = r.first; k < r.end; ++k) out.values[order[k]] = float(g);
     }
     // The example's CDF as a piecewise-linear function of the value. An example of many distinct
     // values (an 8-bit photograph: each code stands for the interval of values that rounded to
@@ -79,6 +97,7 @@ Gaussianised gaussianise(const std::vector<float>& values, uint32_t knots) {
     for (size_t i = 0; i < n; ++i)
         if (i + 1 == n || values[order[i + 1]] != values[order[i]]) distinct.push_back(values[order[i]]), upto.push_back(i + 1);
     const size_t levels = distinct.size();
+    out.few_levels = levels < kDenseLevels;
     if (levels >= kDenseLevels) {
         level.push_back(distinct.front()), cumulative.push_back(0.0);
         for (size_t k = 0; k + 1 < levels; ++k)
@@ -120,8 +139,29 @@ Gaussianised gaussianise(const std::vector<float>& values, uint32_t knots) {
     return out;
 }
 
-std::vector<double> spectrum_correction(const ValueTable& table, const std::vector<double>& target,
-                                        const std::vector<double>& gaussian, int n) {
+namespace {
+
+// h(rho) = sum_k b_k rho^k of a table (eq. M24) on a grid of rho in [-1, 1], non-decreasing.
+constexpr int kRhoGrid = 4001;
+
+struct HermiteMap {
+    double variance = 0;
+    std::vector<double> h;  // at rho = -1 + 2 i / (kRhoGrid - 1)
+    double at(double rho) const {
+        const double u = (std::clamp(rho, -1.0, 1.0) + 1.0) * 0.5 * (kRhoGrid - 1);
+        const size_t i = std::min<size_t>(size_t(u), kRhoGrid - 2);
+        return h[i] + (u - double(i)) * (h[i + 1] - h[i]);
+    }
+    double inverse(double cov) const {
+        if (cov <= h.front()) return -1.0;
+        if (cov >= h.back()) return 1.0;
+        const size_t i = size_t(std::upper_bound(h.begin(), h.end(), cov) - h.begin());
+        const double span = h[i] - h[i - 1], f = span > 0 ? (cov - h[i - 1]) / span : 0.0;
+        return -1.0 + 2.0 * (double(i - 1) + f) / (kRhoGrid - 1);
+    }
+};
+
+HermiteMap hermite_map(const ValueTable& table) {
     // Hermite coefficients of the table by quadrature over z in [-9, 9] (the table is constant
     // beyond its ends; phi(9) is 1e-18): c_k = E[f(Z) He_k(Z)], b_k = c_k^2 / k!.
     constexpr int kTerms = 48, kPoints = 12001;
@@ -144,67 +184,155 @@ std::vector<double> spectrum_correction(const ValueTable& table, const std::vect
             h0 = h1, h1 = h2;
         }
     }
-    const double variance = second - mean * mean;
+    HermiteMap m;
+    m.variance = second - mean * mean;
     std::vector<double> b(kTerms + 1, 0.0);
     double sum = 0;
     for (int k = 1; k <= kTerms; ++k) b[k] = c[k] * c[k], sum += b[k];
-    const double rest = std::max(0.0, variance - sum);  // the higher terms, put at rho^(kTerms + 1)
-    std::vector<double> factor(size_t(n) * n, 1.0);
-    if (!(variance > 0)) return factor;
-    // h on a grid of rho in [-1, 1], made non-decreasing, inverted by interpolation.
-    constexpr int kGrid = 4001;
-    std::vector<double> hv(kGrid);
-    for (int i = 0; i < kGrid; ++i) {
-        const double rho = -1.0 + 2.0 * i / (kGrid - 1);
+    const double rest = std::max(0.0, m.variance - sum);  // the higher terms, put at rho^(kTerms + 1)
+    m.h.resize(kRhoGrid);
+    for (int i = 0; i < kRhoGrid; ++i) {
+        const double rho = -1.0 + 2.0 * i / (kRhoGrid - 1);
         double p = 1.0, v = 0.0;
         for (int k = 1; k <= kTerms; ++k) p *= rho, v += b[k] * p;
-        hv[i] = v + rest * p * rho;
-        if (i) hv[i] = std::max(hv[i], hv[i - 1]);
+        m.h[size_t(i)] = v + rest * p * rho;
+        if (i) m.h[size_t(i)] = std::max(m.h[size_t(i)], m.h[size_t(i) - 1]);
     }
-    auto inverse = [&](double cov) {
-        if (cov <= hv.front()) return -1.0;
-        if (cov >= hv.back()) return 1.0;
-        const size_t i = size_t(std::upper_bound(hv.begin(), hv.end(), cov) - hv.begin());
-        const double span = hv[i] - hv[i - 1], f = span > 0 ? (cov - hv[i - 1]) / span : 0.0;
-        return -1.0 + 2.0 * (double(i - 1) + f) / (kGrid - 1);
-    };
-    // The example's autocovariance (inverse DFT of its PSD), scaled to the table's variance.
+    return m;
+}
+
+// The Welch estimate is the PSD convolved with the blocks' window (a Hann window of side n): its
+// inverse DFT is the windowed block's circular autocorrelation, the field's covariance times the
+// window's circular autocorrelation w(tau) (exactly where the covariance at tau and at tau - n
+// agree, as for a period dividing n; nearly where the lag is short), per axis. w >= 1/3.
+std::vector<double> window_correlation(int n) {
+    std::vector<double> hann(static_cast<size_t>(n)), w1(static_cast<size_t>(n));
+    for (int x = 0; x < n; ++x) hann[size_t(x)] = 0.5 - 0.5 * std::cos(2 * M_PI * x / n);
+    for (int t = 0; t < n; ++t) {
+        double sum = 0;
+        for (int x = 0; x < n; ++x) sum += hann[size_t(x)] * hann[size_t((x + t) % n)];
+        w1[size_t(t)] = sum;
+    }
+    for (int t = n - 1; t >= 0; --t) w1[size_t(t)] /= w1[0];
+    return w1;
+}
+
+// The Gaussian field's PSD (n x n, DC 0, unnormalised) for which table(G) has the example's
+// autocovariance: h^-1 of the example's autocorrelation (its Welch PSD `target`, unwindowed),
+// clamped to a PSD. Empty when the target has no energy.
+std::vector<double> gaussian_psd(const HermiteMap& m, const std::vector<double>& target, int n,
+                                 const std::vector<double>& w1) {
     const double target_sum = std::accumulate(target.begin(), target.end(), 0.0);
-    const double gaussian_sum = std::accumulate(gaussian.begin(), gaussian.end(), 0.0);
-    if (!(target_sum > 0) || !(gaussian_sum > 0)) return factor;
+    if (!(target_sum > 0) || !(m.variance > 0)) return {};
     Fft2d inverse_fft(n, true), forward(n, false);
     std::vector<Complex> a(size_t(n) * n), r(a.size());
     for (size_t i = 0; i < a.size(); ++i) a[i] = Complex(float(target[i] / target_sum), 0.0f);
     inverse_fft.transform(a.data(), r.data());  // autocorrelation, r(0) = 1
-    // The Welch estimate is the PSD convolved with the blocks' window (a Hann window of side n):
-    // its autocovariance is the example's times the window's normalised autocorrelation w(tau).
-    // h^-1 applies to the example's own: divide by w before, multiply after (lags wrapped to
-    // [-n/2, n/2), where w is largest).
-    std::vector<double> hann(static_cast<size_t>(n)), w1(static_cast<size_t>(n));
-    for (int x = 0; x < n; ++x) hann[size_t(x)] = 0.5 - 0.5 * std::cos(2 * M_PI * x / n);
-    for (int t = 0; t < n; ++t) {
-        const int lag = std::min(t, n - t);
-        double sum = 0;
-        for (int x = 0; x + lag < n; ++x) sum += hann[size_t(x)] * hann[size_t(x + lag)];
-        w1[size_t(t)] = sum;
-    }
-    for (int t = n - 1; t >= 0; --t) w1[size_t(t)] /= w1[0];
     for (int ty = 0; ty < n; ++ty)
         for (int tx = 0; tx < n; ++tx) {
             Complex& x = r[size_t(ty) * n + tx];
             const double w = w1[size_t(tx)] * w1[size_t(ty)];
-            const double cov = w > 1e-6 ? double(x.real()) / w : 0.0;
-            x = Complex(float(w * inverse(std::clamp(cov, -1.0, 1.0) * variance)), 0.0f);
+            const double cov = double(x.real()) / w;
+            x = Complex(float(w * m.inverse(std::clamp(cov, -1.0, 1.0) * m.variance)), 0.0f);
         }
-    forward.transform(r.data(), a.data());  // the Gaussian field's PSD, times n^2
-    double corrected_sum = 0;
-    for (size_t i = 1; i < a.size(); ++i) corrected_sum += std::max(0.0, double(a[i].real()));
+    forward.transform(r.data(), a.data());
+    std::vector<double> pg(a.size(), 0.0);
+    for (size_t i = 1; i < a.size(); ++i) pg[i] = std::max(0.0, double(a[i].real()));
+    return pg;
+}
+
+}  // namespace
+
+std::vector<double> spectrum_correction(const ValueTable& table, const std::vector<double>& target,
+                                        const std::vector<double>& gaussian, int n) {
+    std::vector<double> factor(size_t(n) * n, 1.0);
+    const double gaussian_sum = std::accumulate(gaussian.begin(), gaussian.end(), 0.0);
+    if (!(gaussian_sum > 0)) return factor;
+    const std::vector<double> pg = gaussian_psd(hermite_map(table), target, n, window_correlation(n));
+    const double corrected_sum = std::accumulate(pg.begin(), pg.end(), 0.0);
     if (!(corrected_sum > 0)) return factor;
-    for (size_t i = 1; i < a.size(); ++i) {
-        const double want = std::max(0.0, double(a[i].real())) / corrected_sum, have = gaussian[i] / gaussian_sum;
+    for (size_t i = 1; i < pg.size(); ++i) {
+        const double want = pg[i] / corrected_sum, have = gaussian[i] / gaussian_sum;
         if (want > 0 && have > 0) factor[i] = std::clamp(want / have, 1.0 / 16, 16.0);
     }
     return factor;
+}
+
+double table_spectrum_cost(const ValueTable& table, const std::vector<double>& target, int n) {
+    const HermiteMap m = hermite_map(table);
+    const std::vector<double> w1 = window_correlation(n);
+    const std::vector<double> pg = gaussian_psd(m, target, n, w1);
+    if (pg.empty()) return 0.0;
+    // What table(G) shows: the Welch PSD of h(rho_G), rho_G the corrected field's correlation
+    // (pg is a Welch PSD: its correlation is rho_G windowed).
+    Fft2d inverse_fft(n, true), forward(n, false);
+    std::vector<Complex> a(pg.size()), r(pg.size());
+    for (size_t i = 0; i < pg.size(); ++i) a[i] = Complex(float(pg[i]), 0.0f);
+    inverse_fft.transform(a.data(), r.data());
+    const double r0 = double(r[0].real());
+    if (!(r0 > 0)) return 0.0;
+    for (int ty = 0; ty < n; ++ty)
+        for (int tx = 0; tx < n; ++tx) {
+            Complex& x = r[size_t(ty) * n + tx];
+            const double w = w1[size_t(tx)] * w1[size_t(ty)];
+            x = Complex(float(w * m.at(double(x.real()) / (r0 * w))), 0.0f);
+        }
+    forward.transform(r.data(), a.data());
+    // The log-spectral distance (docs/method.md, M8): power-weighted, both PSDs to the same sum,
+    // a floor of 1e-3 of the mean power.
+    double out_sum = 0, target_sum = 0;
+    for (size_t i = 1; i < pg.size(); ++i) out_sum += std::max(0.0, double(a[i].real())), target_sum += target[i];
+    if (!(out_sum > 0) || !(target_sum > 0)) return 0.0;
+    const double floor = 1e-3 * target_sum / double(pg.size() - 1);
+    double num = 0;
+    for (size_t i = 1; i < pg.size(); ++i) {
+        const double got = std::max(0.0, double(a[i].real())) * target_sum / out_sum;
+        const double d = 10.0 * std::log10((got + floor) / (target[i] + floor));
+        num += target[i] * d * d;
+    }
+    return std::sqrt(num / target_sum);
+}
+
+ValueTable weakened_table(const ValueTable& t, double strength) {
+    if (strength >= 1.0) return t;
+    const ValueLookup l = value_lookup(t);
+    // The table's mean and variance under N(0, 1), by the quadrature of hermite_map().
+    constexpr int kPoints = 4001;
+    double mean = 0, second = 0;
+    for (int i = 0; i < kPoints; ++i) {
+        const double z = -9.0 + 18.0 * i / (kPoints - 1);
+        const double w = (i == 0 || i == kPoints - 1 ? 0.5 : 1.0) * 18.0 / (kPoints - 1) * std::exp(-0.5 * z * z) /
+                         std::sqrt(2 * M_PI);
+        const double f = table_value(l, float(z));
+        mean += w * f, second += w * f * f;
+    }
+    const double sd = std::sqrt(std::max(0.0, second - mean * mean));
+    ValueTable out = t;
+    const double step = (double(t.z_hi) - double(t.z_lo)) / double(t.y.size() - 1);
+    const double a = std::clamp(strength, 0.0, 1.0);
+    for (size_t k = 0; k < out.y.size(); ++k) {
+        const double z = double(t.z_lo) + step * double(k);
+        out.y[k] = float((1.0 - a) * (mean + sd * z) + a * double(t.y[k]));
+    }
+    // The blend of two monotone maps is monotone; its variance is under the table's where they
+    // differ: scaled back about the mean. Not clamped to the example's range: a clamp would
+    // bend the Gaussian part into a table of its own (a white tile's saturation), and cost the
+    // spectrum this is for.
+    double m2 = 0, s2 = 0;
+    const ValueLookup lo = value_lookup(out);
+    for (int i = 0; i < kPoints; ++i) {
+        const double z = -9.0 + 18.0 * i / (kPoints - 1);
+        const double w = (i == 0 || i == kPoints - 1 ? 0.5 : 1.0) * 18.0 / (kPoints - 1) * std::exp(-0.5 * z * z) /
+                         std::sqrt(2 * M_PI);
+        const double f = table_value(lo, float(z));
+        m2 += w * f, s2 += w * f * f;
+    }
+    const double sd2 = std::sqrt(std::max(0.0, s2 - m2 * m2));
+    if (sd2 > 0)
+        for (float& y : out.y)
+            y = float(m2 + (double(y) - m2) * sd / sd2);
+    for (size_t k = 1; k < out.y.size(); ++k) out.y[k] = std::max(out.y[k], out.y[k - 1]);
+    return out;
 }
 
 }  // namespace lrp

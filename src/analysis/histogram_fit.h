@@ -16,8 +16,10 @@ double normal_quantile(double p);
 
 // The Gaussianised values and the table of the inverse map.
 struct Gaussianised {
-    std::vector<float> values;  // g_i = Phi^-1((rank_i + 1/2) / n), equal values at their mean rank
+    std::vector<float> values;  // g_i = Phi^-1((rank_i + 1/2) / n), equal values at their mean rank,
+                                // scaled to unit variance inside their run's quantiles
     ValueTable table;           // table(g) = the example's quantile at Phi(g) (eq. M22)
+    bool few_levels = false;    // fewer than kDenseLevels (32) distinct values: a CDF of steps
 };
 
 // Gaussianises `values` (at least 2). The table has `knots` knots evenly spaced on
@@ -36,5 +38,18 @@ Gaussianised gaussianise(const std::vector<float>& values, uint32_t knots = kVal
 // example's. Factors are clamped to [1/16, 16]; 1 where either PSD is 0.
 std::vector<double> spectrum_correction(const ValueTable& table, const std::vector<double>& target,
                                         const std::vector<double>& gaussian, int n);
+
+// What table(G) costs of the example's spectrum where G's PSD is corrected as above: the
+// log-spectral distance (dB, docs/method.md M8) between the Welch PSD that table(G) has in
+// expectation (the forward map h of G's correlation) and `target` (the example's, n x n, DC
+// excluded). h^-1 reaches every autocovariance only where the result is one: a bimodal table
+// (mortar against brick) leaves part of a peaked spectrum out of reach, and this says how much
+// (against a linear table's, which shows what the lag-wise clamps alone cost).
+double table_spectrum_cost(const ValueTable& table, const std::vector<double>& target, int n);
+
+// `t` blended towards the Gaussian of its own mean and variance, (1 - strength) of the way
+// (quantile by quantile), scaled back to its variance (beyond the example's range where the
+// Gaussian part reaches out, as Gaussian values do); t itself at strength 1.
+ValueTable weakened_table(const ValueTable& t, double strength);
 
 }  // namespace lrp

@@ -120,5 +120,94 @@ TEST(SpectrumCorrection, ATranslatedGaussianFieldNeedsNone) {
     }
 }
 
+// Few levels (6, equally often): the Gaussianised values have unit variance (their mean-rank
+// quantiles alone have 0.84), each still maps back to its own value.
+TEST(Gaussianise, FewLevelsHaveUnitVariance) {
+    std::vector<float> v(6000);
+    for (size_t i = 0; i < v.size(); ++i) v[i] = 0.2f * float((i * 7919) % 6);
+    const Gaussianised out = gaussianise(v);
+    double m = 0, q = 0;
+    for (float g : out.values) m += g, q += double(g) * g;
+    m /= double(v.size());
+    const double var = q / double(v.size()) - m * m;
+    std::printf("[gaussianise] 6 levels: variance %.4f\n", var);
+    EXPECT_NEAR(var, 1.0, 0.01);
+    const ValueLookup l = value_lookup(out.table);
+    for (size_t i = 0; i < v.size(); ++i) ASSERT_EQ(table_value(l, out.values[i]), v[i]) << i;
+}
+
+// The mean and variance of a table under N(0, 1), by the trapezoid rule on [-9, 9].
+void table_moments(const ValueTable& t, double& mean, double& var) {
+    const ValueLookup l = value_lookup(t);
+    double m = 0, q = 0;
+    for (int i = 0; i <= 18000; ++i) {
+        const double z = -9.0 + 0.001 * i, w = 0.001 * std::exp(-0.5 * z * z) / std::sqrt(2 * M_PI);
+        const double f = table_value(l, float(z));
+        m += w * f, q += w * f * f;
+    }
+    mean = m, var = q - m * m;
+}
+
+// A weakened table: the table at strength 1, linear in z at 0 (the Gaussian of the table's
+// moments), monotone, and of the table's mean and variance at every strength.
+TEST(WeakenedTable, BlendsTowardsTheGaussianKeepingMeanAndVariance) {
+    std::vector<float> v(20000);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (float& x : v) x = u(rng) < 0.2f ? 0.05f * u(rng) : 0.6f + 0.3f * u(rng);  // mortar and brick
+    const ValueTable t = gaussianise(v).table;
+    double m0, v0;
+    table_moments(t, m0, v0);
+    for (double a : {1.0, 0.7, 0.4, 0.0}) {
+        const ValueTable w = weakened_table(t, a);
+        ASSERT_EQ(w.y.size(), t.y.size());
+        for (size_t k = 1; k < w.y.size(); ++k) ASSERT_GE(w.y[k], w.y[k - 1]) << a << " " << k;
+        double m, var;
+        table_moments(w, m, var);
+        EXPECT_NEAR(m, m0, 0.01 * std::sqrt(v0)) << a;
+        EXPECT_NEAR(var, v0, 0.01 * v0) << a;
+        if (a == 1.0) {
+            EXPECT_EQ(w.y, t.y);
+        }
+        if (a == 0.0) {
+            // Linear: equal steps between knots.
+            const double step = double(w.y[1]) - double(w.y[0]);
+            for (size_t k = 2; k < w.y.size(); ++k) ASSERT_NEAR(double(w.y[k]) - double(w.y[k - 1]), step, 1e-4);
+        }
+    }
+}
+
+// The cost of a table to the spectrum (eq. M24): none for a linear table of a Gaussian field's
+// own spectrum (h is linear: every autocovariance is reached), more for a bimodal table of a
+// peaked spectrum than for the same table weakened.
+TEST(TableSpectrumCost, BimodalTablesCostAPeakedSpectrum) {
+    const int side = 256, n = 32;
+    // A peaked spectrum: a sum of a few plane waves plus a little noise.
+    std::vector<float> y(size_t(side) * side);
+    std::mt19937 rng(5);
+    std::normal_distribution<float> g(0.0f, 0.2f);
+    for (int j = 0; j < side; ++j)
+        for (int i = 0; i < side; ++i)
+            y[size_t(j) * side + i] = float(std::cos(2 * M_PI * i / 16.0) + std::cos(2 * M_PI * j / 16.0)) + g(rng);
+    double m = 0, q = 0;
+    for (float x : y) m += x;
+    m /= double(y.size());
+    for (float& x : y) x = float(x - m), q += double(x) * x;
+    const std::vector<double> target = example_psd(y, side, side, n, q / double(y.size()));
+    ValueTable linear, step;  // the identity, a soft sign
+    linear.z_lo = step.z_lo = -4, linear.z_hi = step.z_hi = 4;
+    for (int k = 0; k < 65; ++k) {
+        const double z = -4.0 + 0.125 * k;
+        linear.y.push_back(float(z)), step.y.push_back(float(std::tanh(4.0 * z)));
+    }
+    const double c_linear = table_spectrum_cost(linear, target, n);
+    const double c_step = table_spectrum_cost(step, target, n);
+    const double c_half = table_spectrum_cost(weakened_table(step, 0.5), target, n);
+    std::printf("[table cost] linear %.3f dB, soft sign %.3f dB, at half strength %.3f dB\n", c_linear, c_step, c_half);
+    EXPECT_LE(c_linear, 0.05);
+    EXPECT_GE(c_step, c_linear + 0.5);
+    EXPECT_LT(c_half, c_step);
+}
+
 }  // namespace
 }  // namespace lrp

@@ -161,6 +161,41 @@ float quantile(std::vector<float>& v, double q) {
     return v[j];
 }
 
+// Eq. M14: colour k's index is the mean of a standard normal over its share's interval of
+// quantiles, [Phi^-1(s_0 + .. + s_(k-1)), Phi^-1(s_0 + .. + s_k)], the values then scaled to unit
+// variance (their spread is under 1: the label is a Gaussianised value of few levels, as a grey
+// example of few values is, section 18) and each kept inside its interval. The index is then
+// what a Gaussian field cut at those quantiles gives, so the thresholds of M15 fall between the
+// values by construction, whatever the shares (evenly spaced values put a 69% colour's threshold
+// below the next colour's value, and the clamp there took 13% of the image from it).
+std::vector<float> index_values(const std::vector<float>& share) {
+    const size_t k = share.size();
+    if (k == 1) return {0.0f};
+    auto phi = [](double z) { return std::isfinite(z) ? std::exp(-0.5 * z * z) / std::sqrt(2 * M_PI) : 0.0; };
+    std::vector<double> lo(k), hi(k), mean(k);
+    double cumulative = 0, square = 0;
+    for (size_t r = 0; r < k; ++r) {
+        const double s = std::max(1e-12, double(share[r]));
+        lo[r] = r ? hi[r - 1] : -std::numeric_limits<double>::infinity();
+        cumulative += s;
+        hi[r] = r + 1 < k ? normal_quantile(std::min(cumulative, 1.0 - 1e-12)) : std::numeric_limits<double>::infinity();
+        mean[r] = (phi(lo[r]) - phi(hi[r])) / s;
+        square += s * mean[r] * mean[r];
+    }
+    const double scale = square > 0 && square < 1 ? 1.0 / std::sqrt(square) : 1.0;
+    std::vector<float> out(k);
+    for (size_t r = 0; r < k; ++r) {
+        // Inside the interval, by a margin of a thousandth of it (or of 1 at an open end).
+        const double width = std::isfinite(lo[r]) && std::isfinite(hi[r]) ? hi[r] - lo[r] : 1.0;
+        double v = mean[r] * scale;
+        if (std::isfinite(lo[r])) v = std::max(v, lo[r] + 1e-3 * width);
+        if (std::isfinite(hi[r])) v = std::min(v, hi[r] - 1e-3 * width);
+        out[r] = float(v);
+    }
+    for (size_t r = 1; r < k; ++r) out[r] = std::max(out[r], std::nextafter(out[r - 1], 1e30f));
+    return out;
+}
+
 // Thresholds (M15): the synthesised index is close to Gaussian with the index signal's mean and
 // variance, so cutting it at its quantiles gives each colour its share of the image. Each is
 // kept strictly between the neighbouring index values, so an exact index value (the structure at
@@ -226,9 +261,9 @@ PaletteSplit split_palette(const Image& im, uint32_t colours) {
             p.colour.push_back(float(c.mean[j]));
             p.variation.push_back(float(c.sigma * c.axis[j]));
         }
-        p.index_value.push_back(k == 1 ? 0.0f : float(-1.0 + 2.0 * r / double(k - 1)));  // M14
         p.share.push_back(float(double(c.count) / double(n)));
     }
+    p.index_value = index_values(p.share);
     // Per pixel, the index value of its colour and its unit-variance coordinate v along the axis.
     out.index.resize(n);
     out.variation.resize(n);

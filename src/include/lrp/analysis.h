@@ -26,6 +26,10 @@ struct AnalysisOptions {
     // Keep the example's value distribution (eq. M22): analyse the Gaussianised example and
     // store the table that maps the synthesised values back; false: Gaussian output.
     bool histogram = true;
+    // How much of the table a grey channel keeps where the random phase carries the example
+    // (r = 0; all of it at r = 1): kHistogramAuto, as much as costs the spectrum at most 0.2 dB
+    // more than none would (docs/method.md, section 18), the default; 1, all of it; 0..1 forced.
+    double histogram_strength = -1.0;
     // Size budget of the model, KB: the structure's raster is coarsened (its finer detail left to
     // the random phase) until the model fits.
     double max_kb = 256.0;
@@ -34,6 +38,8 @@ struct AnalysisOptions {
 
 // AnalysisOptions::structure for "choose r for the example".
 constexpr double kStructureAuto = -1.0;
+// AnalysisOptions::histogram_strength for "as strong as the spectrum allows".
+constexpr double kHistogramAuto = -1.0;
 
 // Limits of the options, shared by the CLI's checks and analyze() itself.
 constexpr uint32_t kMaxCosines = kMaxModelCosines;

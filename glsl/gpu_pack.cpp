@@ -62,6 +62,7 @@ bool pack_gpu_view(const Model& model, const EvalPlan& plan, GpuBuffers& out, st
     const ShiftFrame f = shift_frame(model, p.footprint);
     v.shift_rank = f.rank;
     v.shift_inverse_fade_x = f.inverse_fade_x, v.shift_inverse_fade_y = f.inverse_fade_y;
+    v.shift_correlation_x = f.correlation_x, v.shift_correlation_y = f.correlation_y;
     v.shift_cell_x = f.cell_x, v.shift_cell_y = f.cell_y, v.shift_origin_x = f.origin_x, v.shift_origin_y = f.origin_y;
     v.shift_shear = f.shear, v.shift_share_step = f.share_step, v.shift_share_count = f.share_count;
     v.shift_lo_x = f.lo_x, v.shift_span_x = f.span_x, v.shift_lo_y = f.lo_y, v.shift_span_y = f.span_y;

@@ -33,6 +33,7 @@ struct GpuView {
     float bin_width = 0, sigma = 0, fp_x = 0, fp_y = 0;
     double width = 0, height = 0;
     float shift_inverse_fade_x = 1, shift_inverse_fade_y = 1;
+    float shift_correlation_x = 0, shift_correlation_y = 0;
     // The shift grid (ShiftFrame, eval/structure_value.h).
     double shift_cell_x = 0, shift_cell_y = 0, shift_origin_x = 0, shift_origin_y = 0, shift_shear = 0,
            shift_share_step = 0;
@@ -40,7 +41,7 @@ struct GpuView {
     double shift_a[2] = {}, shift_b[2] = {}, shift_inverse[4] = {};
     GpuChannel channel[5];  // the model's channels, and [4] the turbulence's n_T
 };
-static_assert(sizeof(GpuView) == 232 + 5 * 96, "GpuView must match LrpView in lrp.glsl");
+static_assert(sizeof(GpuView) == 240 + 5 * 96, "GpuView must match LrpView in lrp.glsl");
 
 struct GpuBuffers {
     GpuView view;

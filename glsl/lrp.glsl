@@ -65,10 +65,11 @@ layout(std430, binding = LRP_VIEW_BINDING) readonly buffer LrpView {
     float lrp_fp_y;
     double lrp_width;       // the period of n_R: the example's size
     double lrp_height;
-    // The shift grid (eval/structure_value.h ShiftFrame): the fades' reciprocals, the cells, the
-    // rows' origin, shear and share step, the read-centre ranges, the lattice vectors and the
-    // inverse of their matrix.
+    // The shift grid (eval/structure_value.h ShiftFrame): the fades' reciprocals and the copies'
+    // correlations (M12b), the cells, the rows' origin, shear and share step, the read-centre
+    // ranges, the lattice vectors and the inverse of their matrix.
     float lrp_shift_inverse_fade_x, lrp_shift_inverse_fade_y;
+    float lrp_shift_correlation_x, lrp_shift_correlation_y;
     double lrp_shift_cell_x, lrp_shift_cell_y, lrp_shift_origin_x, lrp_shift_origin_y, lrp_shift_shear, lrp_shift_share_step;
     double lrp_shift_lo_x, lrp_shift_span_x, lrp_shift_lo_y, lrp_shift_span_y;
     double lrp_shift_ax, lrp_shift_ay, lrp_shift_bx, lrp_shift_by;
@@ -158,8 +159,9 @@ void lrp_window_pair(float t, out float near, out float far, out float dnear, ou
     dfar = -near * dtheta;
 }
 
-// shift_window_pair_derivative (M12).
-void lrp_shift_window_pair(float t, float inverse, out float near, out float far, out float dnear, out float dfar) {
+// shift_window_pair_derivative (M12, M12b).
+void lrp_shift_window_pair(float t, float inverse, float rho, out float near, out float far, out float dnear,
+                           out float dfar) {
     precise float s = (t - 0.5) * inverse + 0.5;
     if (s <= 0.0) {
         near = 1.0; far = 0.0; dnear = 0.0; dfar = 0.0;
@@ -169,6 +171,14 @@ void lrp_shift_window_pair(float t, float inverse, out float near, out float far
         lrp_window_pair(s, near, far, dnear, dfar);
         dnear *= inverse;
         dfar *= inverse;
+        // shift_fade_gain.
+        precise float m = 1.0 + 2.0 * rho * near * far;
+        float k = 1.0 / sqrt(m);
+        precise float dk = -rho * (dnear * far + near * dfar) * (k * k * k);
+        dnear = dnear * k + near * dk;
+        dfar = dfar * k + far * dk;
+        near *= k;
+        far *= k;
     }
 }
 
@@ -352,7 +362,7 @@ float lrp_structure_shifted(uint c, double x, double y, bool grad, out vec2 g) {
     lrp_grid_point(y - lrp_shift_origin_y, lrp_shift_cell_y, row, ty);
     float per_y = float(1.0 / lrp_shift_cell_y), per_x = float(1.0 / lrp_shift_cell_x);
     float wy[2], dwy[2];
-    lrp_shift_window_pair(ty, lrp_shift_inverse_fade_y, wy[0], wy[1], dwy[0], dwy[1]);
+    lrp_shift_window_pair(ty, lrp_shift_inverse_fade_y, lrp_shift_correlation_y, wy[0], wy[1], dwy[0], dwy[1]);
     float sum = 0.0;
     for (int b = 0; b < 2; ++b) {
         if (wy[b] == 0.0) continue;
@@ -363,7 +373,7 @@ float lrp_structure_shifted(uint c, double x, double y, bool grad, out vec2 g) {
         float tx;
         lrp_grid_point(x - stagger, lrp_shift_cell_x, col, tx);
         float wx[2], dwx[2];
-        lrp_shift_window_pair(tx, lrp_shift_inverse_fade_x, wx[0], wx[1], dwx[0], dwx[1]);
+        lrp_shift_window_pair(tx, lrp_shift_inverse_fade_x, lrp_shift_correlation_x, wx[0], wx[1], dwx[0], dwx[1]);
         for (int a = 0; a < 2; ++a) {
             if (wx[a] == 0.0) continue;
             double dx, dy;

@@ -118,9 +118,10 @@ void lrp_window_pair(float t, output float near, output float far, output float 
 }
 
 // shift_window_pair_derivative: the window squeezed into the fade band of random shifting (M12),
-// `inverse` = 1 / the band's share of a cell.
-void lrp_shift_window_pair(float t, float inverse, output float near, output float far, output float dnear,
-                           output float dfar) {
+// `inverse` = 1 / the band's share of a cell, keeping the variance of copies correlated by `rho`
+// (M12b).
+void lrp_shift_window_pair(float t, float inverse, float rho, output float near, output float far,
+                           output float dnear, output float dfar) {
     float s = (t - 0.5) * inverse + 0.5;
     if (s <= 0.0) {
         near = 1.0; far = 0.0; dnear = 0.0; dfar = 0.0;
@@ -130,6 +131,13 @@ void lrp_shift_window_pair(float t, float inverse, output float near, output flo
         lrp_window_pair(s, near, far, dnear, dfar);
         dnear *= inverse;
         dfar *= inverse;
+        // shift_fade_gain.
+        float k = 1.0 / sqrt(1.0 + 2.0 * rho * near * far);
+        float dk = -rho * (dnear * far + near * dfar) * (k * k * k);
+        dnear = dnear * k + near * dk;
+        dfar = dfar * k + far * dk;
+        near *= k;
+        far *= k;
     }
 }
 
@@ -373,7 +381,7 @@ float lrp_structure_shifted(float data[], float meta[], int levels, int seed, fl
     float inverse_x = 1.0 / min(1.0, max(LRP_SHIFT_FADE_X, fpx / LRP_SHIFT_CELL_X));
     float inverse_y = 1.0 / min(1.0, max(LRP_SHIFT_FADE_Y, fpy / LRP_SHIFT_CELL_Y));
     float wy[2], dwy[2];
-    lrp_shift_window_pair(ty, inverse_y, wy[0], wy[1], dwy[0], dwy[1]);
+    lrp_shift_window_pair(ty, inverse_y, LRP_SHIFT_CORRELATION_Y, wy[0], wy[1], dwy[0], dwy[1]);
     float sum = 0.0;
     for (int b = 0; b < 2; ++b) {
         if (wy[b] == 0.0) continue;
@@ -383,7 +391,7 @@ float lrp_structure_shifted(float data[], float meta[], int levels, int seed, fl
         float tx;
         lrp_grid_point(x - stagger, LRP_SHIFT_CELL_X, col, tx);
         float wx[2], dwx[2];
-        lrp_shift_window_pair(tx, inverse_x, wx[0], wx[1], dwx[0], dwx[1]);
+        lrp_shift_window_pair(tx, inverse_x, LRP_SHIFT_CORRELATION_X, wx[0], wx[1], dwx[0], dwx[1]);
         for (int a = 0; a < 2; ++a) {
             if (wx[a] == 0.0) continue;
             float dx, dy;

@@ -132,6 +132,8 @@ void write_shift(Writer& w, const Model& model) {
     w.define("LRP_SHIFT_SHARE_COUNT", int(f.share_count));
     w.define_float("LRP_SHIFT_FADE_X", f.fade_x);
     w.define_float("LRP_SHIFT_FADE_Y", f.fade_y);
+    w.define_float("LRP_SHIFT_CORRELATION_X", f.correlation_x);
+    w.define_float("LRP_SHIFT_CORRELATION_Y", f.correlation_y);
     w.define_float("LRP_SHIFT_LO_X", float(f.lo_x));
     w.define_float("LRP_SHIFT_SPAN_X", float(f.span_x));
     w.define_float("LRP_SHIFT_LO_Y", float(f.lo_y));

@@ -41,7 +41,8 @@ def info_text(info):
         stagger = (" + a random multiple of %.2f px" % g["quantum"]) if g["quantum"] > 0 else " + a random share of the cell"
         lattice = ", ".join("(%.2f, %.2f)" % tuple(v) for v in g["lattice"]) or "none"
         out.append("  shift cells    %.1f x %.1f px from (%.2f, %.2f), rows staggered by %.2f px a row%s, fades %.3g x %.3g "
-                   "of a cell; lattice %s" % (*g["cell"], *g["origin"], g["shear"], stagger, *g["fade"], lattice))
+                   "of a cell for copies correlated %.2f x %.2f; lattice %s"
+                   % (*g["cell"], *g["origin"], g["shear"], stagger, *g["fade"], *g["correlation"], lattice))
     p = info["palette"]
     if p:
         out.append("  palette        %d colours (scene-linear RGB, by luminance)" % len(p["colours"]))

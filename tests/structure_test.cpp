@@ -175,6 +175,48 @@ TEST(ShiftedStructure, IsMadeOfCrispCopiesOfTheExample) {
     EXPECT_GE(worst, 35.0);
 }
 
+// Eq. M12b: where neighbouring copies cross-fade, the blend has the variance one copy has there.
+// A quilted fabric's copies line up on its lattice (whole tiles), so they nearly agree in the
+// fades (which lie on its seams), and a power-complementary fade (the correlation taken as 0)
+// brightens every seam.
+TEST(ShiftedStructure, FadesKeepTheVarianceOfCorrelatedCopies) {
+    const Model m = analyse(test::bundled_example("textures/fabric_quilted_grey_96.png"), 1.0);
+    ASSERT_TRUE(m.shift.present());
+    ASSERT_EQ(m.shift.lattice_rank, 2U);
+    const Structure& st = m.channels[0].structure;
+    // In the fades of 16 x 16 cells at 4 seeds: the mean square of the blend over that of the
+    // copy of the largest weight alone.
+    auto ratio = [&](const ShiftFrame& f) {
+        double blend = 0, single = 0;
+        for (uint32_t seed = 0; seed < 4; ++seed)
+            for (double y = 0.25; y < 16.0 * f.cell_y; y += 0.5)
+                for (double x = 0.25; x < 16.0 * f.cell_x; x += 0.5) {
+                    const ShiftCells c = shift_cells(f, seed, x, y, false);
+                    int b = c.wy[0] >= c.wy[1] ? 0 : 1;
+                    int a = c.wx[b][0] >= c.wx[b][1] ? 0 : 1;
+                    const float w = c.wy[b] * c.wx[b][a];
+                    if (w >= 1.0f) continue;  // inside a cell
+                    double dx, dy;
+                    shift_displacement(f, seed, c.col[b] + a, c.row + b, c.stagger[b], dx, dy);
+                    const double one = structure_value(st, m.input_width, m.input_height, x + dx, y + dy);
+                    const double v = shifted_structure_value(st, f, seed, x, y);
+                    blend += v * v, single += one * one;
+                }
+        return blend / single;
+    };
+    const ShiftFrame f = shift_frame(m);
+    ShiftFrame decorrelated = f;
+    decorrelated.correlation_x = decorrelated.correlation_y = 0.0f;
+    const double kept = ratio(f), power = ratio(decorrelated);
+    std::printf("[shift] fabric: copies correlated %.2f x %.2f; in the fades, the blend's variance over one "
+                "copy's %.3f (%.3f with a power-complementary fade)\n",
+                double(m.shift.correlation_x), double(m.shift.correlation_y), kept, power);
+    EXPECT_GT(m.shift.correlation_x, 0.5f);
+    EXPECT_GT(m.shift.correlation_y, 0.5f);
+    EXPECT_NEAR(kept, 1.0, 0.1);
+    EXPECT_GT(power, 1.2);  // what the correlation corrects
+}
+
 INSTANTIATE_TEST_SUITE_P(Textures, Periodicity,
                          ::testing::Values(Texture{"gravel", gravel}, Texture{"grass", grass}),
                          [](const auto& info) { return std::string(info.param.name); });

@@ -136,6 +136,18 @@ struct Prepared {
     double table_strength = 1.0, whole_table_cost = 0, table_cost = 0;
 };
 
+// The structure of proportion r of a mean-free channel (eq. M11), as a raster of samples_x x
+// samples_y.
+Structure channel_structure(const std::vector<float>& y0, int w, int h, double r, uint32_t samples_x,
+                            uint32_t samples_y) {
+    StructureSplit split = split_structure(y0, w, h, r);
+    Structure st;
+    st.proportion = float(r);
+    st.region_fraction = float(split.region_fraction);
+    make_structure_raster(split.structure, w, h, samples_x, samples_y, st);
+    return st;
+}
+
 // One scalar channel (docs/method.md, sections 3-11) with the structure of proportion r as a
 // raster of samples_x x samples_y, the random phase modelling the rest with the channel's J
 // cosines. A constant channel (possible for a palette's index or coordinate) keeps only its mean.
@@ -158,10 +170,7 @@ bool analyze_channel(const Prepared& p, const Signal& sig, double r, uint32_t sa
     std::vector<float> residual = y0;
     double shown_var = 0;
     if (r > 0.0) {
-        StructureSplit split = split_structure(y0, w, h, r);
-        ch.structure.proportion = float(r);
-        ch.structure.region_fraction = float(split.region_fraction);
-        make_structure_raster(split.structure, w, h, samples_x, samples_y, ch.structure);
+        ch.structure = channel_structure(y0, w, h, r, samples_x, samples_y);
         const std::vector<float> shown = structure_reconstruction(ch.structure, w, h);
         for (size_t i = 0; i < y0.size(); ++i) residual[i] = y0[i] - shown[i];
         shown_var = shifted_variance(ch.structure, shift, opt.seed, nullptr, 4, 65536);
@@ -295,7 +304,23 @@ bool build_model(const Prepared& p, double r, uint32_t divisor, const AnalysisOp
     const double spacing = std::max(double(p.w) / sx, double(p.h) / sy);
     ShiftFit shift;
     if (r > 0.0) shift = fit_shift(p.y0, p.w, p.h, spacing);
-    const ShiftFrame frame = shift_frame(shift.grid, uint32_t(p.w), uint32_t(p.h), spacing);
+    ShiftFrame frame = shift_frame(shift.grid, uint32_t(p.w), uint32_t(p.h), spacing);
+    if (frame.present() && !p.signals.empty()) {
+        // The fades keep the variance of copies as correlated as those of the first channel (the
+        // luminance, or the palette's index) measure (eq. M12b): copies lined up on a lattice
+        // nearly agree, and a power-complementary fade would brighten every seam.
+        const Signal& sig = p.signals.front();
+        double mean, var;
+        mean_variance(sig.values, mean, var);
+        if (var > 0) {
+            std::vector<float> y0(sig.values.size());
+            for (size_t i = 0; i < y0.size(); ++i) y0[i] = float(sig.values[i] - mean);
+            double rx, ry;
+            fade_correlation(channel_structure(y0, p.w, p.h, r, sx, sy), frame, opt.seed, 4, rx, ry);
+            shift.grid.correlation_x = float(rx), shift.grid.correlation_y = float(ry);
+            frame = shift_frame(shift.grid, uint32_t(p.w), uint32_t(p.h), spacing);
+        }
+    }
     for (const Signal& sig : p.signals) {
         Channel ch;
         if (!analyze_channel(p, sig, r, sx, sy, frame, opt, ch, error)) return false;

@@ -180,6 +180,8 @@ bool validate_shift(const Model& m, std::string& error) {
         return fail(error, "shift: origin, shear or quantum is outside 0..the cell");
     if (!(g.fade_x > 0.0f && g.fade_x <= 1.0f) || !(g.fade_y > 0.0f && g.fade_y <= 1.0f))
         return fail(error, "shift: a fade is outside (0, 1]");
+    if (!within(g.correlation_x, 0.0f, 1.0f) || !within(g.correlation_y, 0.0f, 1.0f))
+        return fail(error, "shift: a correlation of neighbouring copies is outside [0, 1]");
     if (g.lattice_rank > 2) return fail(error, "shift: lattice rank is above 2");
     for (uint32_t v = 0; v < 2; ++v) {
         const double x = g.lattice[2 * v], y = g.lattice[2 * v + 1];

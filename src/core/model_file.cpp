@@ -288,13 +288,15 @@ Structure decode_structure(const json& j, const std::string& where, const std::s
 }
 
 // The shift grid: null (no structure) or {"cell": [x, y], "origin": [x, y], "shear", "quantum",
-// "fade": [x, y], "lattice": [[ax, ay], ...]}.
+// "fade": [x, y], "lattice": [[ax, ay], ...], "correlation": [x, y]} ("correlation" may be absent:
+// 0, as in the first models of this format, whose fades assumed decorrelated copies).
 json encode_shift(const ShiftGrid& g) {
     if (!g.present()) return nullptr;
     json lattice = json::array();
     for (uint32_t v = 0; v < g.lattice_rank; ++v) lattice.push_back({g.lattice[2 * v], g.lattice[2 * v + 1]});
     return {{"cell", {g.cell_x, g.cell_y}}, {"origin", {g.origin_x, g.origin_y}}, {"shear", g.shear},
-            {"quantum", g.quantum},        {"fade", {g.fade_x, g.fade_y}},       {"lattice", lattice}};
+            {"quantum", g.quantum},        {"fade", {g.fade_x, g.fade_y}},       {"lattice", lattice},
+            {"correlation", {g.correlation_x, g.correlation_y}}};
 }
 
 // A JSON pair of numbers.
@@ -313,13 +315,14 @@ ShiftGrid decode_shift(const json& j) {
     ShiftGrid g;
     if (j.is_null()) return g;
     const std::string w = "shift: ";
-    only_keys(j, {"cell", "origin", "shear", "quantum", "fade", "lattice"}, w);
+    only_keys(j, {"cell", "origin", "shear", "quantum", "fade", "lattice", "correlation"}, w);
     get_pair(j, "cell", w, g.cell_x, g.cell_y);
     if (!(g.cell_x > 0)) throw FormatError(w + "\"cell\" is not positive (use null for none)");
     get_pair(j, "origin", w, g.origin_x, g.origin_y);
     g.shear = get_float(j, "shear", w);
     g.quantum = get_float(j, "quantum", w);
     get_pair(j, "fade", w, g.fade_x, g.fade_y);
+    if (j.contains("correlation")) get_pair(j, "correlation", w, g.correlation_x, g.correlation_y);
     const json& l = member(j, "lattice", w);
     if (!l.is_array() || l.size() > 2) throw FormatError(w + "\"lattice\" is not an array of at most 2 vectors");
     g.lattice_rank = uint32_t(l.size());

@@ -146,6 +146,8 @@ TEST(ModelIo, OutOfRangeValuesAreRejectedWithTheirName) {
     EXPECT_NE(with([](Model& m) { m.shift.cell_x = 0; }).find("shift"), std::string::npos);
     EXPECT_NE(with([](Model& m) { m.shift.cell_y = 1e7f; }).find("shift: cell"), std::string::npos);
     EXPECT_NE(with([](Model& m) { m.shift.fade_x = 0; }).find("fade"), std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.shift.correlation_y = 1.5f; }).find("correlation"), std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.shift.correlation_x = -0.1f; }).find("correlation"), std::string::npos);
     EXPECT_NE(with([](Model& m) { m.shift.origin_y = -1; }).find("origin"), std::string::npos);
     EXPECT_NE(with([](Model& m) {
                   m.shift.lattice_rank = 2;

@@ -40,7 +40,8 @@ json model_info(const Model& m, const std::string& file, uint64_t bytes) {
             lattice.push_back({m.shift.lattice[2 * v], m.shift.lattice[2 * v + 1]});
         const ShiftGrid& g = m.shift;
         j["shift"] = {{"cell", {g.cell_x, g.cell_y}}, {"origin", {g.origin_x, g.origin_y}}, {"shear", g.shear},
-                      {"quantum", g.quantum},        {"fade", {g.fade_x, g.fade_y}},       {"lattice", lattice}};
+                      {"quantum", g.quantum},        {"fade", {g.fade_x, g.fade_y}},       {"lattice", lattice},
+                      {"correlation", {g.correlation_x, g.correlation_y}}};
     }
     j["palette"] = nullptr;
     if (m.palette.present()) {
@@ -157,9 +158,10 @@ std::string model_info_text(const Model& model, const std::string& file, uint64_
         else
             std::snprintf(stagger, sizeof stagger, " + a random share of the cell");
         put(out, "  shift cells    %.1f x %.1f px from (%.2f, %.2f), rows staggered by %.2f px a row%s, fades %.3g x %.3g "
-                 "of a cell; lattice %s\n",
+                 "of a cell for copies correlated %.2f x %.2f; lattice %s\n",
             num(g["cell"][0]), num(g["cell"][1]), num(g["origin"][0]), num(g["origin"][1]), num(g["shear"]), stagger,
-            num(g["fade"][0]), num(g["fade"][1]), lattice.empty() ? "none" : lattice.c_str());
+            num(g["fade"][0]), num(g["fade"][1]), num(g["correlation"][0]), num(g["correlation"][1]),
+            lattice.empty() ? "none" : lattice.c_str());
     }
     if (!j["palette"].is_null()) {
         const json& p = j["palette"];

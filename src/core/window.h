@@ -47,11 +47,21 @@ inline void window_pair_derivative(float t, float& near_w, float& far_w, float& 
 // transition of `fade` cells (a share of the cell, 0 < fade <= 1) centred on the border between
 // two shift cells (t = 1/2), weight 1 / 0 elsewhere; `inverse` is 1 / fade, computed once by the
 // caller (the mirrors receive it as the CPU rounds it). The supplement switches copies hard at the
-// border; a narrow power-complementary fade hides that seam while most of each cell shows one
-// copy, crisp (a fade over the whole cell would ghost 2 x 2 copies nearly everywhere, at 4x the
-// cost). kShiftTransition is the share a grid without lattice takes.
+// border; a narrow fade hides that seam while most of each cell shows one copy, crisp (a fade
+// over the whole cell would ghost 2 x 2 copies nearly everywhere, at 4x the cost).
+// kShiftTransition is the share a grid without lattice takes.
 constexpr float kShiftTransition = 0.25f;
-inline void shift_window_pair(float t, float inverse, float& near_w, float& far_w) {
+
+// The fade keeps the variance of copies that correlate by `rho` (the grid's measured correlation
+// of neighbouring copies, in [0, 1]; eq. M12b): the power-complementary pair (n, f), n^2 + f^2 =
+// 1, divided by sqrt(1 + 2 rho n f), so that n^2 + f^2 + 2 rho n f = 1. rho = 0 gives the pair
+// itself (decorrelated copies); rho = 1 gives weights summing to 1 (copies that agree, as
+// copies lined up on a lattice nearly do, keep their values instead of gaining up to sqrt 2).
+inline float shift_fade_gain(float rho, float near_w, float far_w) {
+    return 1.0f / std::sqrt(1.0f + 2.0f * rho * near_w * far_w);
+}
+
+inline void shift_window_pair(float t, float inverse, float rho, float& near_w, float& far_w) {
     const float s = (t - 0.5f) * inverse + 0.5f;
     if (s <= 0.0f) {
         near_w = 1.0f, far_w = 0.0f;
@@ -59,13 +69,15 @@ inline void shift_window_pair(float t, float inverse, float& near_w, float& far_
         near_w = 0.0f, far_w = 1.0f;
     } else {
         window_pair(s, near_w, far_w);
+        const float k = shift_fade_gain(rho, near_w, far_w);
+        near_w *= k, far_w *= k;
     }
 }
 
 // The same and the derivatives with respect to t (0 on the plateaus; ds/dt = 1 / fade in the
-// fade).
-inline void shift_window_pair_derivative(float t, float inverse, float& near_w, float& far_w, float& near_d,
-                                         float& far_d) {
+// fade; with k = (1 + 2 rho n f)^-1/2, k' = -rho (n' f + n f') k^3).
+inline void shift_window_pair_derivative(float t, float inverse, float rho, float& near_w, float& far_w,
+                                         float& near_d, float& far_d) {
     const float s = (t - 0.5f) * inverse + 0.5f;
     if (s <= 0.0f) {
         near_w = 1.0f, far_w = 0.0f, near_d = far_d = 0.0f;
@@ -74,6 +86,10 @@ inline void shift_window_pair_derivative(float t, float inverse, float& near_w, 
     } else {
         window_pair_derivative(s, near_w, far_w, near_d, far_d);
         near_d *= inverse, far_d *= inverse;
+        const float k = shift_fade_gain(rho, near_w, far_w);
+        const float dk = -rho * (near_d * far_w + near_w * far_d) * (k * k * k);
+        near_d = near_d * k + near_w * dk, far_d = far_d * k + far_w * dk;
+        near_w *= k, far_w *= k;
     }
 }
 

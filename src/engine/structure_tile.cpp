@@ -18,7 +18,7 @@ namespace {
 constexpr double kPerPixelShiftCells = 2.0;
 
 // The cells of the shift grid (eq. M12) that touch the tile, row by row of the staggered grid:
-// visit(rx, ry, dx, dy) with the cell's runs (weights: the power-complementary cross-fade, zeros
+// visit(rx, ry, dx, dy) with the cell's runs (weights: the cross-fade of M12b, zeros
 // trimmed; slopes with a gradient) and its displacement, as shift_cells() and
 // shift_displacement() give them for each pixel.
 template <class Visit>
@@ -26,7 +26,7 @@ void for_each_shift_cell(TileScratch& s, const ShiftFrame& f, uint32_t seed, boo
     AxisGrid gy;
     s.sy.resize(s.ys.size());
     for (size_t r = 0; r < s.ys.size(); ++r) s.sy[r] = s.ys[r] - f.origin_y;
-    axis_grid(s.sy, f.cell_y, gy, slopes, f.inverse_fade_y);
+    axis_grid(s.sy, f.cell_y, gy, slopes, f.inverse_fade_y, f.correlation_y);
     Run rx, ry;
     for (int32_t row = gy.k.front(); row <= gy.k.back() + 1; ++row) {
         cell_run(gy, row, float(f.cell_y), ry);
@@ -36,7 +36,7 @@ void for_each_shift_cell(TileScratch& s, const ShiftFrame& f, uint32_t seed, boo
         const double stagger = shift_row_offset(f, seed, row);
         s.sx.resize(s.xs.size());
         for (size_t c = 0; c < s.xs.size(); ++c) s.sx[c] = s.xs[c] - stagger;
-        axis_grid(s.sx, f.cell_x, s.gx, slopes, f.inverse_fade_x);
+        axis_grid(s.sx, f.cell_x, s.gx, slopes, f.inverse_fade_x, f.correlation_x);
         for (int32_t col = s.gx.k.front(); col <= s.gx.k.back() + 1; ++col) {
             cell_run(s.gx, col, float(f.cell_x), rx);
             trim_run(rx);

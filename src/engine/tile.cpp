@@ -8,7 +8,8 @@
 
 namespace lrp {
 
-void axis_grid(const std::vector<double>& pos, double side, AxisGrid& g, bool derivatives, float shift_inverse) {
+void axis_grid(const std::vector<double>& pos, double side, AxisGrid& g, bool derivatives, float shift_inverse,
+               float shift_correlation) {
     const bool shift = shift_inverse > 0.0f;
     const size_t n = pos.size();
     g.k.resize(n), g.t.resize(n), g.w_near.resize(n), g.w_far.resize(n);
@@ -19,13 +20,13 @@ void axis_grid(const std::vector<double>& pos, double side, AxisGrid& g, bool de
         g.k[i] = p.k, g.t[i] = p.t;
         if (!derivatives) {
             if (shift)
-                shift_window_pair(p.t, shift_inverse, g.w_near[i], g.w_far[i]);
+                shift_window_pair(p.t, shift_inverse, shift_correlation, g.w_near[i], g.w_far[i]);
             else
                 window_pair(p.t, g.w_near[i], g.w_far[i]);
             continue;
         }
         if (shift)
-            shift_window_pair_derivative(p.t, shift_inverse, g.w_near[i], g.w_far[i], g.dw_near[i], g.dw_far[i]);
+            shift_window_pair_derivative(p.t, shift_inverse, shift_correlation, g.w_near[i], g.w_far[i], g.dw_near[i], g.dw_far[i]);
         else
             window_pair_derivative(p.t, g.w_near[i], g.w_far[i], g.dw_near[i], g.dw_far[i]);
         g.dw_near[i] *= per_unit, g.dw_far[i] *= per_unit;

@@ -22,9 +22,10 @@ struct AxisGrid {
     std::vector<float> t, w_near, w_far, dw_near, dw_far;
     bool derivatives() const { return !dw_near.empty(); }
 };
-// `shift_inverse` > 0 selects the shift grid's cross-fade (eq. M12) of that inverse fade instead of
-// the window.
-void axis_grid(const std::vector<double>& pos, double side, AxisGrid& g, bool derivatives, float shift_inverse = 0);
+// `shift_inverse` > 0 selects the shift grid's cross-fade (eq. M12, M12b) of that inverse fade and
+// that correlation of neighbouring copies instead of the window.
+void axis_grid(const std::vector<double>& pos, double side, AxisGrid& g, bool derivatives, float shift_inverse = 0,
+               float shift_correlation = 0);
 
 // The pixels of one axis that a cell touches: a run [begin, end) with per-pixel weight, offset
 // from the cell centre and (with derivatives) the weight's slope. Positions are monotone along a

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "eval/grid.h"
 #include "eval/structure_table.h"
 #include "eval/structure_value.h"
 
@@ -63,6 +64,46 @@ double shifted_variance(const Structure& st, const ShiftFrame& f, uint32_t seed,
                 sum += v, sum2 += v * v, n += 1;
             }
     return n > 0 ? std::max(0.0, sum2 / n - (sum / n) * (sum / n)) : 0.0;
+}
+
+void fade_correlation(const Structure& st, const ShiftFrame& f, uint32_t seed, uint32_t seeds, double& rho_x,
+                      double& rho_y, uint32_t points) {
+    rho_x = rho_y = 0.0;
+    if (!st.present() || !f.present()) return;
+    const uint32_t w = uint32_t(f.width), h = uint32_t(f.height);
+    const double side_x = 8.0 * f.cell_x, side_y = 8.0 * f.cell_y;
+    const double step = std::max(1.0, std::floor(std::sqrt(side_x * side_y / points)));
+    // Sums of v0 v1, v0^2, v1^2 per direction.
+    double sx[3] = {}, sy[3] = {};
+    auto copy = [&](uint32_t s, int32_t col, int32_t row, double stagger, double x, double y) {
+        double dx, dy;
+        shift_displacement(f, s, col, row, stagger, dx, dy);
+        return double(structure_value(st, w, h, x + dx, y + dy));
+    };
+    auto add = [](double* sum, double a, double b) { sum[0] += a * b, sum[1] += a * a, sum[2] += b * b; };
+    for (uint32_t s = seed; s < seed + seeds; ++s)
+        for (double y = 0.5; y < side_y; y += step)
+            for (double x = 0.5; x < side_x; x += step) {
+                const ShiftCells c = shift_cells(f, s, x, y, false);
+                double row_copy[2] = {};
+                for (int b = 0; b < 2; ++b) {
+                    if (c.wy[b] == 0.0f) continue;
+                    const int32_t row = neighbour(c.row, b);
+                    const bool both = c.wx[b][0] > 0.0f && c.wx[b][1] > 0.0f;
+                    const int a_main = c.wx[b][0] >= c.wx[b][1] ? 0 : 1;
+                    row_copy[b] = copy(s, neighbour(c.col[b], a_main), row, c.stagger[b], x, y);
+                    if (both) {
+                        const double other = copy(s, neighbour(c.col[b], 1 - a_main), row, c.stagger[b], x, y);
+                        add(sx, row_copy[b], other);
+                    }
+                }
+                if (c.wy[0] > 0.0f && c.wy[1] > 0.0f) add(sy, row_copy[0], row_copy[1]);
+            }
+    auto rho = [](const double* sum) {
+        const double d = std::sqrt(sum[1] * sum[2]);
+        return d > 0.0 ? std::clamp(sum[0] / d, 0.0, 1.0) : 0.0;
+    };
+    rho_x = rho(sx), rho_y = rho(sy);
 }
 
 double table_variance(const StructureTable& t) {

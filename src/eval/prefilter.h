@@ -69,6 +69,14 @@ constexpr uint32_t kStatisticsSeed = 0;
 double shifted_variance(const Structure& st, const ShiftFrame& f, uint32_t seed, const StructureTable* table = nullptr,
                         uint32_t seeds = 1, uint32_t points = 16384);
 
+// The correlation of neighbouring copies where they cross-fade (eq. M12b), across x (cells of a
+// row) and across y (rows), of `st` under `f`: over the fade bands of 8 x 8 cells from the origin
+// at seeds seed .. seed + seeds - 1, sum v0 v1 / sqrt(sum v0^2 sum v1^2) of the two copies' raster
+// values at each of about `points` texel-centre samples a seed, clamped to [0, 1]; 0 where no
+// sample falls in a fade.
+void fade_correlation(const Structure& st, const ShiftFrame& f, uint32_t seed, uint32_t seeds, double& rho_x,
+                      double& rho_y, uint32_t points = 16384);
+
 // The structure as `layer` shows it (shifted, eq. M12, over 8 x 8 cells; unshifted, over one
 // period) at about `points` texel-centre sample points under `seed`: from the raster into `point`,
 // and, where `table` is not null, from it (under `footprint`'s shift frame) at the same points

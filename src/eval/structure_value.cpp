@@ -61,6 +61,7 @@ ShiftFrame shift_frame(const ShiftGrid& g, uint32_t width, uint32_t height, doub
     f.fade_x = std::min(1.0f, std::max(g.fade_x, fp.x / float(f.cell_x)));
     f.fade_y = std::min(1.0f, std::max(g.fade_y, fp.y / float(f.cell_y)));
     f.inverse_fade_x = 1.0f / f.fade_x, f.inverse_fade_y = 1.0f / f.fade_y;
+    f.correlation_x = g.correlation_x, f.correlation_y = g.correlation_y;
     // The reach of a cell: its side and half a fade band each way; beyond it, Catmull-Rom's 2
     // samples (of the coarsest raster) and the rounding to whole texels (half a texel). The
     // range is rounded inwards to steps.
@@ -152,10 +153,10 @@ ShiftCells shift_cells(const ShiftFrame& f, uint32_t seed, double x, double y, b
     c.row = gy.k;
     if (derivatives) {
         const float per_unit = float(1.0 / f.cell_y);
-        shift_window_pair_derivative(gy.t, f.inverse_fade_y, c.wy[0], c.wy[1], c.dwy[0], c.dwy[1]);
+        shift_window_pair_derivative(gy.t, f.inverse_fade_y, f.correlation_y, c.wy[0], c.wy[1], c.dwy[0], c.dwy[1]);
         c.dwy[0] *= per_unit, c.dwy[1] *= per_unit;
     } else {
-        shift_window_pair(gy.t, f.inverse_fade_y, c.wy[0], c.wy[1]);
+        shift_window_pair(gy.t, f.inverse_fade_y, f.correlation_y, c.wy[0], c.wy[1]);
     }
     for (int b = 0; b < 2; ++b) {
         c.stagger[b] = shift_row_offset(f, seed, neighbour(c.row, b));
@@ -163,10 +164,10 @@ ShiftCells shift_cells(const ShiftFrame& f, uint32_t seed, double x, double y, b
         c.col[b] = gx.k;
         if (derivatives) {
             const float per_unit = float(1.0 / f.cell_x);
-            shift_window_pair_derivative(gx.t, f.inverse_fade_x, c.wx[b][0], c.wx[b][1], c.dwx[b][0], c.dwx[b][1]);
+            shift_window_pair_derivative(gx.t, f.inverse_fade_x, f.correlation_x, c.wx[b][0], c.wx[b][1], c.dwx[b][0], c.dwx[b][1]);
             c.dwx[b][0] *= per_unit, c.dwx[b][1] *= per_unit;
         } else {
-            shift_window_pair(gx.t, f.inverse_fade_x, c.wx[b][0], c.wx[b][1]);
+            shift_window_pair(gx.t, f.inverse_fade_x, f.correlation_x, c.wx[b][0], c.wx[b][1]);
         }
     }
     return c;
@@ -177,8 +178,8 @@ float shifted_structure_value(const Structure& st, const ShiftFrame& f, uint32_t
     if (gradient) gradient[0] = gradient[1] = 0.0f;
     if (!st.present()) return 0.0f;
     // Eq. M12: each cell of the staggered grid reads n_R displaced into the example;
-    // neighbouring cells cross-fade with weights whose squares sum to 1, which keeps the variance
-    // of the decorrelated copies. The fade is narrow (shift_window_pair): most points see one copy.
+    // neighbouring cells cross-fade with weights that keep the variance of copies correlated as
+    // the grid measured (M12b). The fade is narrow (shift_window_pair): most points see one copy.
     const ShiftCells c = shift_cells(f, seed, x, y, gradient != nullptr);
     const uint32_t w = uint32_t(f.width), h = uint32_t(f.height);
     float sum = 0.0f;

@@ -31,6 +31,7 @@ struct ShiftFrame {
     uint32_t share_count = 1;
     float fade_x = 1, fade_y = 1;                  // the fades' shares of a cell, widened to the footprint
     float inverse_fade_x = 1, inverse_fade_y = 1;  // their reciprocals (float, as the mirrors get them)
+    float correlation_x = 0, correlation_y = 0;    // the grid's (ShiftGrid)
     double width = 0, height = 0;
     double lo_x = 0, span_x = -1, lo_y = 0, span_y = -1;
     uint32_t rank = 0;            // 0 or 2

@@ -85,6 +85,9 @@ struct ShiftGrid {
     float shear = 0;                   // a row's stagger: row shear (mod cell_x), plus ...
     float quantum = 0;                 // ... a random share of cell_x, in whole multiples of this (0: any)
     float fade_x = 0, fade_y = 0;      // the cross-fade's band, a share of the cell, in (0, 1]
+    // The correlation of neighbouring copies in the fades across x and across y, in [0, 1]: the
+    // cross-fade keeps the variance of copies that correlate this much (eq. M12b).
+    float correlation_x = 0, correlation_y = 0;
     uint32_t lattice_rank = 0;         // 0: none, 1: (ax, ay), 2: (ax, ay) and (bx, by)
     float lattice[4] = {};             // ax, ay, bx, by, texture units
 

@@ -293,20 +293,29 @@ double table_spectrum_cost(const ValueTable& table, const std::vector<double>& t
     return std::sqrt(num / target_sum);
 }
 
-ValueTable weakened_table(const ValueTable& t, double strength) {
-    if (strength >= 1.0) return t;
-    const ValueLookup l = value_lookup(t);
-    // The table's mean and variance under N(0, 1), by the quadrature of hermite_map().
+namespace {
+
+// The mean and standard deviation of a table's values under N(0, 1), by the trapezoidal rule on
+// [-9, 9] (as hermite_map()).
+void table_moments(const ValueLookup& l, double& mean, double& sd) {
     constexpr int kPoints = 4001;
-    double mean = 0, second = 0;
+    double first = 0, second = 0;
     for (int i = 0; i < kPoints; ++i) {
         const double z = -9.0 + 18.0 * i / (kPoints - 1);
         const double w = (i == 0 || i == kPoints - 1 ? 0.5 : 1.0) * 18.0 / (kPoints - 1) * std::exp(-0.5 * z * z) /
                          std::sqrt(2 * M_PI);
         const double f = table_value(l, float(z));
-        mean += w * f, second += w * f * f;
+        first += w * f, second += w * f * f;
     }
-    const double sd = std::sqrt(std::max(0.0, second - mean * mean));
+    mean = first, sd = std::sqrt(std::max(0.0, second - first * first));
+}
+
+}  // namespace
+
+ValueTable weakened_table(const ValueTable& t, double strength) {
+    if (strength >= 1.0) return t;
+    double mean, sd;
+    table_moments(value_lookup(t), mean, sd);
     ValueTable out = t;
     const double step = (double(t.z_hi) - double(t.z_lo)) / double(t.y.size() - 1);
     const double a = std::clamp(strength, 0.0, 1.0);
@@ -318,16 +327,8 @@ ValueTable weakened_table(const ValueTable& t, double strength) {
     // differ: scaled back about the mean. Not clamped to the example's range: a clamp would
     // bend the Gaussian part into a table of its own (a white tile's saturation), and cost the
     // spectrum this is for.
-    double m2 = 0, s2 = 0;
-    const ValueLookup lo = value_lookup(out);
-    for (int i = 0; i < kPoints; ++i) {
-        const double z = -9.0 + 18.0 * i / (kPoints - 1);
-        const double w = (i == 0 || i == kPoints - 1 ? 0.5 : 1.0) * 18.0 / (kPoints - 1) * std::exp(-0.5 * z * z) /
-                         std::sqrt(2 * M_PI);
-        const double f = table_value(lo, float(z));
-        m2 += w * f, s2 += w * f * f;
-    }
-    const double sd2 = std::sqrt(std::max(0.0, s2 - m2 * m2));
+    double m2, sd2;
+    table_moments(value_lookup(out), m2, sd2);
     if (sd2 > 0)
         for (float& y : out.y)
             y = float(m2 + (double(y) - m2) * sd / sd2);

@@ -26,15 +26,6 @@ constexpr double kPeakShare = 0.6, kMinPeriod = 4.0;
 // centre a range of kReadRange of the side (its many offsets: copies differ).
 constexpr double kCellShare = 1.0 / 3.0, kReadRange = 0.25;
 
-int smooth(int m) {
-    for (int n = std::max(m, 1);; ++n) {
-        int r = n;
-        for (int p : {2, 3, 5})
-            while (r % p == 0) r /= p;
-        if (r == 1) return n;
-    }
-}
-
 // Normalised autocorrelation of `v` (mean-free) at lags |dx| <= w / 2, |dy| <= h / 2, unbiased
 // (each lag's sum over its overlap), [ (dy + h/2) * (w + 1... ) ]: a (2 lx + 1) x (2 ly + 1) grid.
 struct Autocorrelation {
@@ -54,7 +45,7 @@ struct Autocorrelation {
 Autocorrelation autocorrelation(const std::vector<float>& v, int w, int h) {
     Autocorrelation out;
     out.lx = w / 2, out.ly = h / 2;
-    const int fw = smooth(w + out.lx + 1), fh = smooth(h + out.ly + 1);
+    const int fw = fft_size(w + out.lx + 1), fh = fft_size(h + out.ly + 1);
     std::vector<Complex> in(size_t(fw) * fh, Complex(0, 0)), spec(in.size()), back(in.size());
     double var = 0;
     for (int y = 0; y < h; ++y)

@@ -17,16 +17,6 @@ constexpr int kOrientations = 4;
 constexpr double kRadialSpread = 1.6;  // ratio of the log-Gabor's radial standard deviation
 constexpr double kAngularSpread = kPiD / kOrientations / 1.2;
 
-// Smallest n >= m whose prime factors are 2, 3 and 5.
-int smooth(int m) {
-    for (int n = std::max(m, 1);; ++n) {
-        int r = n;
-        for (int p : {2, 3, 5})
-            while (r % p == 0) r /= p;
-        if (r == 1) return n;
-    }
-}
-
 // Index i of a signal of n samples extended by mirroring about its end samples (..2 1 | 0 1 2..).
 int mirror(int i, int n) {
     if (n == 1) return 0;
@@ -59,7 +49,7 @@ std::vector<double> autocorrelation(const std::vector<double>& m, int w, int h, 
     const int side = 2 * lag + 1;
     std::vector<double> out(size_t(side) * side, 0.0);
     if (!(var > 0)) return out;
-    const int fw = smooth(w + lag), fh = smooth(h + lag);
+    const int fw = fft_size(w + lag), fh = fft_size(h + lag);
     std::vector<Complex> in(size_t(fw) * fh, Complex(0, 0)), spec(in.size()), back(in.size());
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) in[size_t(y) * fw + x] = Complex(float(m[size_t(y) * w + x] - mean), 0.0f);
@@ -130,7 +120,7 @@ TextureStatistics texture_statistics(const std::vector<float>& grey, int w, int 
     for (float v : grey) var += (v - mean) * (v - mean);
     const double inv_std = var > 0 ? 1.0 / std::sqrt(var / double(grey.size())) : 1.0;
     const int pad = 2 * int(scales.empty() ? 4.0 : scales.back());
-    const int pw = smooth(w + 2 * pad), ph = smooth(h + 2 * pad);
+    const int pw = fft_size(w + 2 * pad), ph = fft_size(h + 2 * pad);
     const int ox = (pw - w) / 2, oy = (ph - h) / 2;
     std::vector<Complex> padded(size_t(pw) * ph), spectrum(padded.size());
     for (int y = 0; y < ph; ++y)

@@ -11,6 +11,17 @@ namespace lrp {
 
 using Complex = std::complex<float>;
 
+// The smallest n >= m whose prime factors are 2, 3 and 5: a size kissfft transforms fast (the
+// padded sizes of the analysis' correlations).
+inline int fft_size(int m) {
+    for (int n = m > 1 ? m : 1;; ++n) {
+        int r = n;
+        for (int p : {2, 3, 5})
+            while (r % p == 0) r /= p;
+        if (r == 1) return n;
+    }
+}
+
 class Fft2d {
   public:
     // n x n transform; `inverse` gives the unnormalised inverse (sum of e^{+i...}).

@@ -30,7 +30,7 @@ if(LRP_BUILD_TESTS)
     add_test(NAME python.${t} COMMAND ${Python3_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.py)
     set_tests_properties(python.${t} PROPERTIES TIMEOUT 300 ENVIRONMENT "${lrp_python_env}")
   endforeach()
-  # Two renders on two Python threads against one: nothing else may share the cores meanwhile.
+  # Whether a second Python thread runs while one renders: nothing else may share the cores meanwhile.
   set_tests_properties(python.threads PROPERTIES RUN_SERIAL ON)
   # `pip install .` into a venv, offline, reusing this build tree.
   add_test(NAME python.pip_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.sh ${PROJECT_SOURCE_DIR}

@@ -1,7 +1,9 @@
 # SPDX-License-Identifier: BSD-3-Clause
-"""python.threads_test: render() and sample() release the GIL: two Python threads, each asking
-for one worker thread, finish two calls faster than one thread does them in turn, and get the
-bits a lone call gets. ctest runs it alone (RUN_SERIAL), on a machine of 2 cores or more.
+"""python.threads_test: render() and sample() release the GIL: while one Python thread is in a
+call, another keeps running Python code (the largest pause it sees inside the call is a small
+share of the call), and calls on two threads get the bits a lone call gets. Nothing is timed
+against a speed: only whether the second thread is held for the whole call. ctest runs it alone
+(RUN_SERIAL).
 
 Run as: python3 -P python/threads_test.py (PYTHONPATH, LRPNOISE, LRP_DATA: see tests/support/python_support.py)
 """
@@ -17,59 +19,66 @@ from python_support import Case, bits, example, main  # noqa: E402
 
 import lrpnoise  # noqa: E402
 
-# With the GIL held the two threads would take as long as the serial calls (1.0); released,
-# about 0.5 on two idle cores. 0.8 leaves room for a busy machine, not for a held GIL.
-MAX_RATIO = 0.8
+# With the GIL held, the other thread stops for the whole call (a pause of 100% of it); released,
+# its pauses are the scheduler's (milliseconds against a call of a quarter second).
+MAX_PAUSE = 0.5
 
 
-def timed_pair(call):
-    """(serial seconds, concurrent seconds, the results of the concurrent pair), best of 3."""
-    serial = concurrent = float("inf")
-    results = [None, None]
+def largest_pause(call):
+    """The longest stretch, as a share of `call`'s own duration, during which the calling
+    thread's neighbour could not run any Python while `call()` ran on a second thread."""
+    span = {}
 
-    def work(k):
-        results[k] = call(k)
+    def work():
+        span["begin"] = time.perf_counter()
+        call()
+        span["end"] = time.perf_counter()
 
-    for _ in range(3):
-        t = time.perf_counter()
-        call(0), call(1)
-        serial = min(serial, time.perf_counter() - t)
-        threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
-        t = time.perf_counter()
-        for th in threads:
-            th.start()
-        for th in threads:
-            th.join()
-        concurrent = min(concurrent, time.perf_counter() - t)
-    return serial, concurrent, results
+    th = threading.Thread(target=work)
+    ticks = []
+    th.start()
+    while th.is_alive():
+        ticks.append(time.perf_counter())
+        for _ in range(200):  # a little Python between ticks
+            pass
+    th.join()
+    begin, end = span["begin"], span["end"]
+    inside = [begin] + [t for t in ticks if begin < t < end] + [end]
+    return max(b - a for a, b in zip(inside, inside[1:])) / (end - begin), end - begin
 
 
 class ReleasesTheGil(Case):
     @classmethod
     def setUpClass(cls):
-        # With its random phase: a render long enough (0.1 s) to time against threads starting.
+        # With its random phase: a call of a quarter second or so.
         cls.model = lrpnoise.analyze(example("fabric_quilted_grey_96.png"), structure=0.3)
 
-    def setUp(self):
-        super().setUp()
-        if (os.cpu_count() or 1) < 2:
-            self.skipTest("one core: nothing can run concurrently")
-
     def check(self, what, call):
-        """`call(k)` on two Python threads against twice in turn: faster, and the same bits."""
-        serial, concurrent, results = timed_pair(call)
-        print("[threads] %s, threads=1: serial %.3f s, on two Python threads %.3f s (%.2fx)"
-              % (what, serial, concurrent, concurrent / serial), file=sys.stderr)
-        self.assertLess(concurrent, MAX_RATIO * serial)
+        """`call(k)` leaves the GIL to other threads, and two threads get a lone call's bits."""
+        pause, seconds = largest_pause(lambda: call(0))
+        print("[threads] %s: the other thread's longest pause %.1f%% of the call (%.3f s)"
+              % (what, 100 * pause, seconds), file=sys.stderr)
+        self.assertLess(pause, MAX_PAUSE)
+        results = [None, None]
+
+        def work(k):
+            results[k] = call(k)
+
+        threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
+        for th in threads:
+            th.start()
+        for th in threads:
+            th.join()
         for k in range(2):
             self.assertTrue(np.array_equal(bits(results[k]), bits(call(k))))
 
-    def test_two_threads_render_concurrently(self):
-        self.check("two 1024^2 renders", lambda k: self.model.render(1024, 1024, origin=(k * 5000, 0), threads=1))
+    def test_render_releases_the_gil(self):
+        self.check("a 2048^2 render", lambda k: self.model.render(2048, 2048, origin=(k * 5000, 0), threads=1))
 
-    def test_two_threads_sample_concurrently(self):
-        points = np.random.default_rng(1).uniform(-1e4, 1e4, (2, 150000, 2))
-        self.check("two samples of 150000 points", lambda k: self.model.sample(points[k], (0.5, 0.5), threads=1))
+    def test_sample_releases_the_gil(self):
+        points = np.random.default_rng(1).uniform(-1e4, 1e4, (2, 300000, 2))
+        self.check("a sample of 300000 points", lambda k: self.model.sample(points[k], (0.5, 0.5), threads=1))
+
 
 if __name__ == "__main__":
     main()

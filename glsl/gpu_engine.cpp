@@ -254,7 +254,7 @@ bool GpuEngine::open(int index, std::string& error) {
     glGenBuffers(4, buffers);
     s->view = buffers[0], s->data = buffers[1], s->output = buffers[2], s->points = buffers[3];
     // Every buffer the shader declares is bound, the points too when a render reads none.
-    const double none[2] = {0.0, 0.0};
+    const float none[4] = {0.0f, 0.0f, 0.0f, 0.0f};
     glBindBuffer(GL_SHADER_STORAGE_BUFFER, s->points);
     glBufferData(GL_SHADER_STORAGE_BUFFER, sizeof none, none, GL_STATIC_DRAW);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, s->points);
@@ -300,8 +300,11 @@ bool dispatch(GLuint program, GLuint view, GLuint data, GLuint output, size_t& o
 bool GpuEngine::render(int64_t x0, int64_t y0, int w, int h, float* out, std::string& error) {
     State& s = *s_;
     glUseProgram(s.program);
-    glUniform2d(glGetUniformLocation(s.program, "lrp_origin"), s.origin[0], s.origin[1]);
-    glUniform2d(glGetUniformLocation(s.program, "lrp_scale"), s.scale[0], s.scale[1]);
+    float origin[4], scale[4];
+    split_position(s.origin[0], origin), split_position(s.origin[1], origin + 2);
+    split_position(s.scale[0], scale), split_position(s.scale[1], scale + 2);
+    glUniform4fv(glGetUniformLocation(s.program, "lrp_origin"), 1, origin);
+    glUniform4fv(glGetUniformLocation(s.program, "lrp_scale"), 1, scale);
     glUniform1i(glGetUniformLocation(s.program, "lrp_aovs"), int(s.aovs));
     glUniform1i(glGetUniformLocation(s.program, "lrp_points_mode"), 0);
     std::vector<float> part;
@@ -328,8 +331,10 @@ bool GpuEngine::evaluate_points(const std::vector<double>& xy, float* out, std::
     glUniform1i(glGetUniformLocation(s.program, "lrp_aovs"), int(s.aovs));
     glUniform1i(glGetUniformLocation(s.program, "lrp_points_mode"), 1);
     glUniform2i(glGetUniformLocation(s.program, "lrp_first"), 0, 0);
+    std::vector<float> pairs(xy.size() * 2);
+    for (size_t i = 0; i < xy.size(); ++i) split_position(xy[i], &pairs[2 * i]);
     glBindBuffer(GL_SHADER_STORAGE_BUFFER, s.points);
-    glBufferData(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(xy.size() * sizeof(double)), xy.data(), GL_STATIC_DRAW);
+    glBufferData(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(pairs.size() * sizeof(float)), pairs.data(), GL_STATIC_DRAW);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, s.points);
     const bool ok = dispatch(s.program, s.view, s.data, s.output, s.output_bytes, count, 1, s.channels, out, error);
     glUniform1i(glGetUniformLocation(s.program, "lrp_points_mode"), 0);

@@ -74,13 +74,13 @@ TEST_P(GoldenGpu, MatchesTheStoredValues) {
 INSTANTIATE_TEST_SUITE_P(Models, GoldenGpu, ::testing::ValuesIn(test::golden_models()),
                          [](const auto& info) { return info.param; });
 
-// Every layer of every golden model, with its turbulence, at 1, 4 and 16 texture units per
-// pixel (filtered: the footprint of eq. M20), 64 x 48 pixels away from the origin, against
-// render_reference(): values and heights within 1e-4 of the texture's standard deviation (issue
-// #15), gradients within kGradientTolerance of their RMS. Measured (docs/glsl.md): values 6.6e-5
-// at most; gradients 9.2e-5, except the shifted structure under turbulence read from its table
-// at 16 units per pixel, 1.7e-4 (the cause is not found yet).
-constexpr double kGradientTolerance = 1e-3;
+// Every layer of every golden model (the stress models too), with turbulence where the model has
+// it, at 1, 4, 16 and 64 texture units per pixel (filtered: the footprint of eq. M20), 64 x 48
+// pixels near the origin and far from it (no fp64 in the shader: positions are two floats),
+// against render_reference(): values within 1e-4 of the texture's standard deviation (issue
+// #15) and heights of the height's (a colour model's index channel), gradients within 1e-4 of their RMS (the contract, issue #27; measured
+// in docs/glsl.md).
+constexpr double kGradientTolerance = 1e-4;
 class GpuRenders : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(GpuRenders, EveryLayerAndFootprintMatchesTheReference) {
@@ -89,8 +89,9 @@ TEST_P(GpuRenders, EveryLayerAndFootprintMatchesTheReference) {
     std::string error;
     ASSERT_TRUE(read_model(std::string(LRP_GOLDEN_DIR) + "/" + GetParam() + ".lrp", m, error)) << error;
     const int w = 64, h = 48;
-    const float sigma_t = GetParam() == "grey_r03_turbulence" ? 5.0f : 0.0f;
+    const float sigma_t = m.turbulence.strata.empty() ? 0.0f : 3.0f;
     double sigma = 0;  // the texture's standard deviation: its largest output channel's
+    double sigma_height = 0;  // the height's (a colour model's index channel)
     {
         View v;
         v.plan = prepare_eval(m, EvalParams{m.seed, Layer::All, 0.0f, {}});
@@ -102,37 +103,49 @@ TEST_P(GpuRenders, EveryLayerAndFootprintMatchesTheReference) {
             const double n = double(ref.size() / m.output_channels());
             sigma = std::max(sigma, std::sqrt(std::max(0.0, s2 / n - (s / n) * (s / n))));
         }
+        sigma_height = m.palette.present() ? std::sqrt(double(m.channels[0].variance)) : sigma;
     }
-    for (Layer layer : {Layer::Noise, Layer::Structure, Layer::StructureShift, Layer::All})
-        for (double scale : {1.0, 4.0, 16.0}) {
-            View v;
-            v.origin_x = 1234.25, v.origin_y = -567.5;
-            v.scale_x = v.scale_y = scale;
-            v.plan = prepare_eval(m, EvalParams{m.seed, layer, sigma_t, pixel_footprint(scale, scale)});
-            v.aovs.height = v.aovs.gradient = true;
-            const uint32_t nc = view_channels(m, v), colours = m.output_channels();
-            std::vector<float> ref(size_t(w) * h * nc), got(ref.size());
-            render_reference(m, v, 0, 0, w, h, ref.data());
-            ASSERT_TRUE(gpu->set_view(m, v, error)) << error;
-            ASSERT_TRUE(gpu->render(0, 0, w, h, got.data(), error)) << error;
-            double worst = 0, sum2 = 0, g2 = 0, gworst = 0;
-            for (size_t p = 0; p < size_t(w) * h; ++p) {
-                for (uint32_t c = 0; c <= colours; ++c) {
-                    const double d = std::fabs(double(got[p * nc + c]) - ref[p * nc + c]) / sigma;
-                    worst = std::max(worst, d), sum2 += d * d;
+    const double origins[3][2] = {{1234.25, -567.5}, {12345.0, 678.0}, {-3.1e6 + 0.125, 2.7e6}};
+    double all_worst = 0, all_gworst = 0;
+    for (const auto& origin : origins)
+        for (Layer layer : {Layer::Noise, Layer::Structure, Layer::StructureShift, Layer::All})
+            for (double scale : {1.0, 4.0, 16.0, 64.0}) {
+                View v;
+                v.origin_x = origin[0], v.origin_y = origin[1];
+                v.scale_x = v.scale_y = scale;
+                v.plan = prepare_eval(m, EvalParams{m.seed, layer, sigma_t, pixel_footprint(scale, scale)});
+                v.aovs.height = v.aovs.gradient = true;
+                const uint32_t nc = view_channels(m, v), colours = m.output_channels();
+                std::vector<float> ref(size_t(w) * h * nc), got(ref.size());
+                render_reference(m, v, 0, 0, w, h, ref.data());
+                ASSERT_TRUE(gpu->set_view(m, v, error)) << error;
+                ASSERT_TRUE(gpu->render(0, 0, w, h, got.data(), error)) << error;
+                double worst = 0, sum2 = 0, g2 = 0, gworst = 0;
+                for (size_t p = 0; p < size_t(w) * h; ++p) {
+                    for (uint32_t c = 0; c <= colours; ++c) {
+                        const double d =
+                            std::fabs(double(got[p * nc + c]) - ref[p * nc + c]) / (c < colours ? sigma : sigma_height);
+                        worst = std::max(worst, d), sum2 += d * d;
+                    }
+                    for (uint32_t c = colours + 1; c < nc; ++c) g2 += double(ref[p * nc + c]) * ref[p * nc + c];
                 }
-                for (uint32_t c = colours + 1; c < nc; ++c) g2 += double(ref[p * nc + c]) * ref[p * nc + c];
+                const double grms = std::sqrt(g2 / (2.0 * w * h)) + 1e-30;
+                for (size_t p = 0; p < size_t(w) * h; ++p)
+                    for (uint32_t c = colours + 1; c < nc; ++c)
+                        gworst = std::max(gworst, std::fabs(double(got[p * nc + c]) - ref[p * nc + c]) / grms);
+                const double rms = std::sqrt(sum2 / (double(w) * h * (colours + 1)));
+                all_worst = std::max(all_worst, worst), all_gworst = std::max(all_gworst, gworst);
+                if (worst > 1e-4 || gworst > kGradientTolerance)
+                    std::printf("gpu %-20s origin %g layer %d scale %4.0f: max %.2e rms %.2e sigma, gradient max "
+                                "%.2e RMS\n",
+                                GetParam().c_str(), origin[0], int(layer), scale, worst, rms, gworst);
+                EXPECT_LE(worst, 1e-4) << GetParam() << " origin " << origin[0] << " layer " << int(layer) << " scale "
+                                       << scale;
+                EXPECT_LE(gworst, kGradientTolerance)
+                    << GetParam() << " origin " << origin[0] << " layer " << int(layer) << " scale " << scale;
             }
-            const double grms = std::sqrt(g2 / (2.0 * w * h)) + 1e-30;
-            for (size_t p = 0; p < size_t(w) * h; ++p)
-                for (uint32_t c = colours + 1; c < nc; ++c)
-                    gworst = std::max(gworst, std::fabs(double(got[p * nc + c]) - ref[p * nc + c]) / grms);
-            const double rms = std::sqrt(sum2 / (double(w) * h * (colours + 1)));
-            std::printf("gpu %-20s layer %d scale %4.0f: max %.2e rms %.2e sigma, gradient max %.2e RMS\n",
-                        GetParam().c_str(), int(layer), scale, worst, rms, gworst);
-            EXPECT_LE(worst, 1e-4) << GetParam() << " layer " << int(layer) << " scale " << scale;
-            EXPECT_LE(gworst, kGradientTolerance) << GetParam() << " layer " << int(layer) << " scale " << scale;
-        }
+    std::printf("gpu %-24s 3 origins x 4 layers x 4 scales: values max %.2e sigma, gradients max %.2e RMS\n",
+                GetParam().c_str(), all_worst, all_gworst);
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, GpuRenders, ::testing::ValuesIn(test::golden_models()),

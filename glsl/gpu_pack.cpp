@@ -58,16 +58,28 @@ bool pack_gpu_view(const Model& model, const EvalPlan& plan, GpuBuffers& out, st
     v.bin_width = model.bin_width();
     v.sigma = p.turbulence;
     v.fp_x = p.footprint.x, v.fp_y = p.footprint.y;
-    v.width = model.input_width, v.height = model.input_height;
+    v.width = float(model.input_width), v.height = float(model.input_height);
     const ShiftFrame f = shift_frame(model, p.footprint);
     v.shift_rank = f.rank;
     v.shift_inverse_fade_x = f.inverse_fade_x, v.shift_inverse_fade_y = f.inverse_fade_y;
     v.shift_correlation_x = f.correlation_x, v.shift_correlation_y = f.correlation_y;
-    v.shift_cell_x = f.cell_x, v.shift_cell_y = f.cell_y, v.shift_origin_x = f.origin_x, v.shift_origin_y = f.origin_y;
-    v.shift_shear = f.shear, v.shift_share_step = f.share_step, v.shift_share_count = f.share_count;
-    v.shift_lo_x = f.lo_x, v.shift_span_x = f.span_x, v.shift_lo_y = f.lo_y, v.shift_span_y = f.span_y;
-    for (int i = 0; i < 2; ++i) v.shift_a[i] = f.a[i], v.shift_b[i] = f.b[i];
-    for (int i = 0; i < 4; ++i) v.shift_inverse[i] = f.inverse[i];
+    // The frame's lengths as the mirror compares them: exact in float, or the view is refused
+    // (a shift decision made on a rounded length could pick another copy than the CPU).
+    bool exact = true;
+    auto exact_float = [&](double d) {
+        const float x = float(d);
+        exact = exact && double(x) == d;
+        return x;
+    };
+    v.shift_cell_x = exact_float(f.cell_x), v.shift_cell_y = exact_float(f.cell_y);
+    v.shift_origin_x = exact_float(f.origin_x), v.shift_origin_y = exact_float(f.origin_y);
+    v.shift_shear = exact_float(f.shear), v.shift_share_step = exact_float(f.share_step);
+    v.shift_share_count = f.share_count;
+    v.shift_lo_x = exact_float(f.lo_x), v.shift_span_x = exact_float(f.span_x);
+    v.shift_lo_y = exact_float(f.lo_y), v.shift_span_y = exact_float(f.span_y);
+    for (int i = 0; i < 2; ++i) v.shift_a[i] = exact_float(f.a[i]), v.shift_b[i] = exact_float(f.b[i]);
+    for (int i = 0; i < 4; ++i) split_position(f.inverse[i], &v.shift_inverse[2 * i]);
+    if (!exact) return error = "the model's shift grid has a length the GPU cannot hold exactly in float", false;
     for (uint32_t c = 0; c < v.channels; ++c) {
         const Channel& ch = model.channels[c];
         GpuChannel& g = v.channel[c];

@@ -1,20 +1,23 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The GLSL mirror of the reference evaluator (src/eval/, docs/method.md; docs/glsl.md): the second
 // of the two sanctioned copies of the evaluator (the other is osl/lrp_eval.h). Each function
-// follows the C++ function its comment names, operation for operation where the result depends
-// on it; tests pin the two together (glsl/gpu_engine_test.cpp). Include it after
-// `#version 430` (or later) and the extension line below; it declares its two buffers:
+// follows the C++ function its "mirrors:" line names, operation for operation where the result
+// depends on it; tests pin the two together (glsl/gpu_engine_test.cpp). Include it after
+// `#version 430` (or later; no extension is needed: no fp64); it declares its two buffers:
 //
 //   binding LRP_VIEW_BINDING (default 0): LrpView, the model's and the view's constants (a
 //       C++ GpuView, glsl/gpu_pack.h), std430
 //   binding LRP_DATA_BINDING (default 1): LrpData, every table, floats, std430
 //
-// both filled by lrp::pack_gpu_view() (glsl/gpu_pack.h). Entry point: lrp_eval(x, y, out height,
-// out gradient) -> vec4 (the output channels; a colour model's R, G, B), x and y in texture units
-// as doubles (cells are found in double, as the C++ finds them, so the texture is right at any
-// position), everything else in float. Integers hash as uint (wrapping, logical shifts); the
-// cosine is this file's polynomial on a phase reduced in cycles (GLSL's trigonometric precision is
-// undefined); `precise` keeps a multiply-add from being fused where the C++ rounds twice.
+// both filled by lrp::pack_gpu_view() (glsl/gpu_pack.h). Entry point: lrp_eval(x, y, grad, out
+// height, out gradient) -> vec4 (the output channels; a colour model's R, G, B), x and y texture
+// positions as two floats each (vec2(hi, lo), the value hi + lo: lrp_position() makes one from an
+// integer texel and a float offset), so that cells are found exactly at any position without
+// fp64, which many GPUs run at 1/32 of float or lack. Integers hash as uint (wrapping, logical
+// shifts); the cosine is the evaluator's polynomial on a phase reduced in cycles (GLSL's
+// trigonometric precision is undefined); `precise` keeps a multiply-add from being fused where
+// the C++ rounds twice. The build pastes in the constants (generated from the C++) and the code
+// both mirrors share (mirror/lrp_shared.h); the installed lrp.glsl is that assembled file.
 
 #ifndef LRP_VIEW_BINDING
 #define LRP_VIEW_BINDING 0
@@ -22,6 +25,9 @@
 #ifndef LRP_DATA_BINDING
 #define LRP_DATA_BINDING 1
 #endif
+
+#define LRP_GLSL 1
+#include "lrp_constants.h"
 
 // One channel as the evaluator reads it (GpuChannel in glsl/gpu_pack.h: the same members, all
 // 4 bytes, in this order). Offsets index LrpData.
@@ -63,17 +69,18 @@ layout(std430, binding = LRP_VIEW_BINDING) readonly buffer LrpView {
     float lrp_sigma;        // turbulence
     float lrp_fp_x;         // the footprint (eq. M17); 0, 0: none
     float lrp_fp_y;
-    double lrp_width;       // the period of n_R: the example's size
-    double lrp_height;
+    float lrp_width;        // the period of n_R: the example's size (whole texels)
+    float lrp_height;
     // The shift grid (eval/structure_value.h ShiftFrame): the fades' reciprocals and the copies'
-    // correlations (M12b), the cells, the rows' origin, shear and share step, the read-centre
-    // ranges, the lattice vectors and the inverse of their matrix.
+    // correlations (M12b); the cells, the rows' origin, shear and share step, the read-centre
+    // ranges and the lattice vectors, each a multiple of 2^-8 texel below 2^15 (exact in float:
+    // pack_gpu_view() checks it); the inverse of the lattice's matrix as (hi, lo) pairs.
     float lrp_shift_inverse_fade_x, lrp_shift_inverse_fade_y;
     float lrp_shift_correlation_x, lrp_shift_correlation_y;
-    double lrp_shift_cell_x, lrp_shift_cell_y, lrp_shift_origin_x, lrp_shift_origin_y, lrp_shift_shear, lrp_shift_share_step;
-    double lrp_shift_lo_x, lrp_shift_span_x, lrp_shift_lo_y, lrp_shift_span_y;
-    double lrp_shift_ax, lrp_shift_ay, lrp_shift_bx, lrp_shift_by;
-    double lrp_shift_i0, lrp_shift_i1, lrp_shift_i2, lrp_shift_i3;
+    float lrp_shift_cell_x, lrp_shift_cell_y, lrp_shift_origin_x, lrp_shift_origin_y, lrp_shift_shear, lrp_shift_share_step;
+    float lrp_shift_lo_x, lrp_shift_span_x, lrp_shift_lo_y, lrp_shift_span_y;
+    float lrp_shift_ax, lrp_shift_ay, lrp_shift_bx, lrp_shift_by;
+    float lrp_shift_inverse[8];
     LrpChannel lrp_channel[5];  // 0 .. channels - 1, and 4: the turbulence's n_T
 };
 
@@ -81,124 +88,145 @@ layout(std430, binding = LRP_DATA_BINDING) readonly buffer LrpData {
     float lrp_data[];
 };
 
-const float LRP_PI = 3.14159265358979323846;
-const float LRP_TWO_PI = 6.28318530717958647692;
+// ---- What the shared code needs of GLSL (mirror/lrp_shared.h)
 
-// ---- Hashing (core/hash.h)
+#define LRP_UINT uint
+#define LRP_SRL(x, n) ((x) >> (n))
+#define LRP_AS_UINT(i) uint(i)
+#define LRP_OUT out
+#define LRP_PRECISE precise
+#define LRP_TRUNC(a) trunc(a)
+#define LRP_EXP_NEG(e) lrp_exp_neg(e)
+#define LRP_TABLE_PARAM
+#define LRP_TABLE_ARG
+#define LRP_TABLE(i) lrp_data[i]
 
-uint lrp_hash(uint v) {
-    uint x = v;
-    x ^= x >> 16u;
-    x *= 0x7feb352du;
-    x ^= x >> 15u;
-    x *= 0x846ca68bu;
-    x ^= x >> 16u;
-    return x;
-}
-float lrp_unit(uint h) { return float(h >> 8u) * (1.0 / 16777216.0); }
-float lrp_unit_high(uint h) { return float(h >> 16u) * (1.0 / 65536.0); }
-float lrp_unit_low(uint h) { return float(h & 0xffffu) * (1.0 / 65536.0); }
-uint lrp_key_base(uint seed, uint stream) { return lrp_hash(lrp_hash(seed ^ 0x5bd1e995u) + stream); }
-uint lrp_key(uint base, int cx, int cy) { return lrp_hash(lrp_hash(base ^ uint(cx)) + uint(cy) * 0x9e3779b9u); }
-
-// ---- Trigonometry (core/trig.h), in cycles
-
-// a in cycles: u = a minus its integer part (exact) is in (-1, 1), w = |u| in [0, 1), and with
-// t = w - 1/2 (exact for w >= 1/4; within 3e-8 below), cos(2 pi a) = -cos(2 pi t) and
-// sin(2 pi a) = -sign(u) sin(2 pi t), t in [-1/2, 1/2]: an even polynomial of degree 12 and an odd
-// one of degree 13 in t (least squares on Chebyshev nodes; errors 1.1e-8 and 1.2e-9), no branch.
-// Reducing the sine's own argument matters: sin(a) as cos(a - 1/4) would round a - 1/4 first.
-float lrp_cos_cycles(float a) {
-    precise float u = a - trunc(a);
-    float w = abs(u);
-    precise float t = w - 0.5;
-    precise float s = t * t;
-    precise float p = 6.5286133689065426;
-    p = p * s - 25.967568453888838;
-    p = p * s + 60.16762307740003;
-    p = p * s - 85.450138612312159;
-    p = p * s + 64.939117412054173;
-    p = p * s - 19.739204498556937;
-    p = p * s + 0.99999998905634946;
-    return -p;
-}
-float lrp_sin_cycles(float a) {
-    precise float u = a - trunc(a);
-    float w = abs(u);
-    precise float t = w - 0.5;
-    precise float s = t * t;
-    precise float p = 3.199319850782286;
-    p = p * s - 14.868308506492342;
-    p = p * s + 42.016071681222641;
-    p = p * s - 76.701537113779239;
-    p = p * s + 81.605023601514517;
-    p = p * s - 41.341697037185568;
-    p = p * s + 6.2831852724400239;
-    precise float v = t * p;
-    return u < 0.0 ? v : -v;
+// mirrors: exp_neg (eval/palette_math.h): exp(-e) for e >= 0, 0 above 80 (2^-n times a degree-8
+// series); GLSL alone has the bit cast it needs (OSL calls exp)
+float lrp_exp_neg(float e) {
+    precise float y = (e < LRP_EXP_NEG_LIMIT ? e : LRP_EXP_NEG_LIMIT) * LRP_LOG2E;
+    float n = roundEven(y);
+    precise float x = (n - y) * LRP_LN2;
+    precise float p = 1.0 / 40320.0;
+    p = p * x + 1.0 / 5040.0;
+    p = p * x + 1.0 / 720.0;
+    p = p * x + 1.0 / 120.0;
+    p = p * x + 1.0 / 24.0;
+    p = p * x + 1.0 / 6.0;
+    p = p * x + 0.5;
+    p = p * x + 1.0;
+    p = p * x + 1.0;
+    float scale = uintBitsToFloat(uint(127 - int(n)) << 23u);
+    return e < LRP_EXP_NEG_LIMIT ? p * scale : 0.0;
 }
 
-// ---- Grids and windows (eval/grid.h, core/window.h; eqs. M1, M2, M21)
+#include "lrp_shared.h"
 
-// grid_point: in double, as the C++.
-void lrp_grid_point(double x, double side, out int k, out float t) {
-    double u = x / side - 0.5;
-    double f = floor(u);
-    k = int(f);
-    t = float(u - f);
+// ---- Positions in two floats (docs/glsl.md, "Positions")
+
+// A position is vec2(hi, lo), the value hi + lo with |lo| at most half an ulp of hi: 48 bits,
+// where the C++ holds 53 in a double. The sums and products below are the error-free
+// transformations (Knuth's two-sum, Dekker's product with Veltkamp's split), `precise` so that
+// no compiler fuses or reorders them: every quantity a shift decision compares (multiples of 2^-8
+// texel below 2^24 texels) is exact in them, as in double, and a cell's offset is found to 2^-46
+// of the position. Only the CPU may hold a double; a mirror never needs one.
+// shader-only: a + b exactly, as (sum, its rounding error).
+vec2 lrp_two_sum(float a, float b) {
+    precise float s = a + b;
+    precise float v = s - a;
+    precise float e = (a - (s - v)) + (b - v);
+    return vec2(s, e);
+}
+// shader-only: a + b exactly where |a| >= |b|.
+vec2 lrp_fast_two_sum(float a, float b) {
+    precise float s = a + b;
+    precise float e = b - (s - a);
+    return vec2(s, e);
+}
+// shader-only: a as two halves of 12 bits, whose products are exact.
+vec2 lrp_split(float a) {
+    precise float c = 4097.0 * a;
+    precise float h = c - (c - a);
+    precise float l = a - h;
+    return vec2(h, l);
+}
+// shader-only: a b exactly, as (product, its rounding error).
+vec2 lrp_two_product(float a, float b) {
+    precise float p = a * b;
+    vec2 x = lrp_split(a), y = lrp_split(b);
+    precise float e = ((x.x * y.x - p) + x.x * y.y + x.y * y.x) + x.y * y.y;
+    return vec2(p, e);
+}
+// shader-only: the sum of two positions.
+vec2 lrp_add(vec2 a, vec2 b) {
+    vec2 s = lrp_two_sum(a.x, b.x);
+    precise float e = s.y + (a.y + b.y);
+    return lrp_fast_two_sum(s.x, e);
+}
+// shader-only: the difference of two positions.
+vec2 lrp_sub(vec2 a, vec2 b) { return lrp_add(a, -b); }
+// shader-only: a position times a float.
+vec2 lrp_mul(vec2 a, float b) {
+    vec2 p = lrp_two_product(a.x, b);
+    precise float e = p.y + a.y * b;
+    return lrp_fast_two_sum(p.x, e);
+}
+// shader-only: the product of two positions.
+vec2 lrp_mul2(vec2 a, vec2 b) {
+    vec2 p = lrp_two_product(a.x, b.x);
+    precise float e = p.y + (a.x * b.y + a.y * b.x);
+    return lrp_fast_two_sum(p.x, e);
+}
+// shader-only: a / b, a first quotient, then its remainder's (GLSL's division need not round
+// correctly; the correction makes up for it).
+vec2 lrp_div(vec2 a, float b) {
+    float q = a.x / b;
+    vec2 r = lrp_sub(a, lrp_two_product(q, b));
+    float c = (r.x + r.y) / b;
+    return lrp_fast_two_sum(q, c);
+}
+// mirrors: floor_exact (eval/grid.h)
+vec2 lrp_floor2(vec2 a) {
+    float h = floor(a.x);
+    float l = h == a.x ? floor(a.y) : 0.0;  // lo moves the floor only where hi is whole
+    return lrp_fast_two_sum(h, l);
+}
+// shader-only: a whole position (|a| < 2^31) as an int.
+int lrp_int(vec2 a) { return int(a.x) + int(a.y); }
+// shader-only: a position rounded to one float (for differences that are small).
+float lrp_float(vec2 a) { return a.x + a.y; }
+// shader-only: a position from an integer texel and an offset from it (|i| < 2^31, any offset).
+vec2 lrp_position(int i, float offset) {
+    float h = float(i);  // rounded above 2^24; the rest is exact
+    return lrp_add(vec2(h, float(i - int(h))), vec2(offset, 0.0));
 }
 
-// window_pair_derivative.
-void lrp_window_pair(float t, out float near, out float far, out float dnear, out float dfar) {
-    float c = lrp_cos_cycles(0.25 * t);
-    precise float q = 0.25 * c * c;
-    near = lrp_sin_cycles(q);
-    far = lrp_cos_cycles(q);
-    float dtheta = -0.25 * LRP_PI * LRP_PI * lrp_sin_cycles(0.5 * t);
-    dnear = far * dtheta;
-    dfar = -near * dtheta;
-}
+// ---- Grids (eval/grid.h; eq. M1)
 
-// shift_window_pair_derivative (M12, M12b).
-void lrp_shift_window_pair(float t, float inverse, float rho, out float near, out float far, out float dnear,
-                           out float dfar) {
-    precise float s = (t - 0.5) * inverse + 0.5;
-    if (s <= 0.0) {
-        near = 1.0; far = 0.0; dnear = 0.0; dfar = 0.0;
-    } else if (s >= 1.0) {
-        near = 0.0; far = 1.0; dnear = 0.0; dfar = 0.0;
-    } else {
-        lrp_window_pair(s, near, far, dnear, dfar);
-        dnear *= inverse;
-        dfar *= inverse;
-        // shift_fade_gain.
-        precise float m = 1.0 + 2.0 * rho * near * far;
-        float k = 1.0 / sqrt(m);
-        precise float dk = -rho * (dnear * far + near * dfar) * (k * k * k);
-        dnear = dnear * k + near * dk;
-        dfar = dfar * k + far * dk;
-        near *= k;
-        far *= k;
-    }
+// mirrors: grid_point (eval/grid.h)
+void lrp_grid_point(vec2 x, float side, out int k, out float t) {
+    vec2 u = lrp_add(lrp_div(x, side), vec2(-0.5, 0.0));
+    vec2 f = lrp_floor2(u);
+    k = lrp_int(f);
+    t = lrp_float(lrp_sub(u, f));
 }
-
-double lrp_wrap(double x, double period) { return x - period * floor(x / period); }
 
 // ---- Random-phase noise (eval/random_phase.cpp, eq. 1; M17 under a footprint)
 
-float lrp_stratum(uint c, uint s, uint stream, double x, double y, bool grad, out vec2 g) {
+// mirrors: stratum_value (eval/random_phase.cpp)
+float lrp_stratum(uint c, uint s, uint stream, vec2 x, vec2 y, bool grad, out vec2 g) {
     LrpChannel ch = lrp_channel[c];
     uint at = ch.strata_at + 4u * s;
     float delta = lrp_data[at];
     uint first = uint(lrp_data[at + 1u]), count = uint(lrp_data[at + 2u]);
     int kx, ky;
     float tx, ty;
-    lrp_grid_point(x, double(delta), kx, tx);
-    lrp_grid_point(y, double(delta), ky, ty);
+    lrp_grid_point(x, delta, kx, tx);
+    lrp_grid_point(y, delta, ky, ty);
     float wx[2], wy[2], dwx[2], dwy[2];
     lrp_window_pair(tx, wx[0], wx[1], dwx[0], dwx[1]);
     lrp_window_pair(ty, wy[0], wy[1], dwy[0], dwy[1]);
-    float inv = float(1.0 / double(delta));
+    float inv = 1.0 / delta;
     for (int i = 0; i < 2; ++i) {
         dwx[i] *= inv;
         dwy[i] *= inv;
@@ -213,7 +241,7 @@ float lrp_stratum(uint c, uint s, uint stream, double x, double y, bool grad, ou
             float local = 0.0, local_x = 0.0, local_y = 0.0;
             for (uint j = 0u; j < count; ++j) {
                 uint k = first + j;
-                uint h1 = lrp_hash(key + (j + 1u) * 0x85ebca6bu), h2 = lrp_hash(h1);
+                uint h1 = lrp_cosine_hash(key, j), h2 = lrp_hash(h1);
                 uint e = shift < 32u ? h1 >> shift : 0u;
                 uint fa = ch.frequency_at + (k * lrp_table_size + e) * 2u;
                 float h = ch.attenuation_at != 0u ? lrp_data[ch.attenuation_at + k * lrp_table_size + e] : 1.0;
@@ -239,8 +267,9 @@ float lrp_stratum(uint c, uint s, uint stream, double x, double y, bool grad, ou
     return sum;
 }
 
-// random_phase_value: channel c (streams of `stream_channel`), the strata not skipped.
-float lrp_random_phase(uint c, uint stream_channel, double x, double y, bool grad, out vec2 g) {
+// mirrors: random_phase_value (eval/random_phase.cpp): channel c (streams of `stream_channel`),
+// the strata not skipped
+float lrp_random_phase(uint c, uint stream_channel, vec2 x, vec2 y, bool grad, out vec2 g) {
     LrpChannel ch = lrp_channel[c];
     float sum = 0.0;
     g = vec2(0.0);
@@ -248,7 +277,7 @@ float lrp_random_phase(uint c, uint stream_channel, double x, double y, bool gra
         uint bit = s < 32u ? (ch.skipped_lo >> s) & 1u : (ch.skipped_hi >> (s - 32u)) & 1u;
         if (bit != 0u) continue;
         vec2 gs;
-        sum += lrp_stratum(c, s, stream_channel * 64u + s, x, y, grad, gs);
+        sum += lrp_stratum(c, s, stream_channel * LRP_STRATA_PER_CHANNEL + s, x, y, grad, gs);
         g += gs;
     }
     return sum;
@@ -256,29 +285,23 @@ float lrp_random_phase(uint c, uint stream_channel, double x, double y, bool gra
 
 // ---- The structure (eval/structure_value.cpp, eval/structure_table.cpp; eqs. M11, M12, M19)
 
-// table_taps (Catmull-Rom): the 4 samples around x of a periodic axis of n samples.
-void lrp_taps(double x, uint n, double period, bool slopes, out int index[4], out float w[4], out float dw[4]) {
-    double dn = double(n);
-    double u = (x - 0.5) * (dn / period);
-    u -= dn * floor(u * (1.0 / dn));
-    u = u < 0.0 ? u + dn : (u >= dn ? u - dn : u);
-    double fu = floor(u);
-    precise float t = float(u - fu), t2 = t * t, t3 = t2 * t;
-    precise float w0 = 0.5 * (-t3 + 2.0 * t2 - t), w1 = 0.5 * (3.0 * t3 - 5.0 * t2 + 2.0);
-    precise float w2 = 0.5 * (-3.0 * t3 + 4.0 * t2 + t), w3 = 0.5 * (t3 - t2);
-    w[0] = w0, w[1] = w1, w[2] = w2, w[3] = w3;
-    float du = float(dn / period);
-    precise float d0 = 0.5 * (-3.0 * t2 + 4.0 * t - 1.0) * du, d1 = 0.5 * (9.0 * t2 - 10.0 * t) * du;
-    precise float d2 = 0.5 * (-9.0 * t2 + 8.0 * t + 1.0) * du, d3 = 0.5 * (3.0 * t2 - 2.0 * t) * du;
-    dw[0] = slopes ? d0 : 0.0;
-    dw[1] = slopes ? d1 : 0.0;
-    dw[2] = slopes ? d2 : 0.0;
-    dw[3] = slopes ? d3 : 0.0;
-    int first = int(fu) - 1;
+// mirrors: table_taps (eval/structure_table.cpp): the 4 samples around x of a periodic axis of n
+// samples over `period` (whole texels), their Catmull-Rom weights and slopes. x is taken modulo
+// the period first (exact), then scaled: the C++ scales, then wraps; the same fraction.
+void lrp_taps(vec2 x, uint n, float period, out int index[4], out float w[4], out float dw[4]) {
+    float dn = float(n);
+    vec2 wrapped = lrp_sub(x, lrp_mul(lrp_floor2(lrp_div(x, period)), period));
+    vec2 u = lrp_mul2(lrp_add(wrapped, vec2(-0.5, 0.0)), lrp_div(vec2(dn, 0.0), period));
+    if (u.x < 0.0) u = lrp_add(u, vec2(dn, 0.0));
+    else if (u.x >= dn) u = lrp_sub(u, vec2(dn, 0.0));
+    vec2 fu = lrp_floor2(u);
+    lrp_catmull_rom(lrp_float(lrp_sub(u, fu)), dn / period, w, dw);
+    int first = lrp_int(fu) - 1;
     if (first < 0) first += int(n);
     for (int a = 0; a < 4; ++a) index[a] = first + a < int(n) ? first + a : first + a - int(n);
 }
 
+// mirrors: table_sum (eval/structure_table.h)
 float lrp_table_sum(LrpChannel ch, int ix[4], float wx[4], int iy[4], float wy[4]) {
     precise float sum = 0.0;
     for (int b = 0; b < 4; ++b) {
@@ -290,55 +313,73 @@ float lrp_table_sum(LrpChannel ch, int ix[4], float wx[4], int iy[4], float wy[4
     return sum;
 }
 
-float lrp_structure_value(uint c, double x, double y, bool grad, out vec2 g) {
+// mirrors: structure_table_value (eval/structure_table.cpp)
+float lrp_structure_value(uint c, vec2 x, vec2 y, bool grad, out vec2 g) {
     LrpChannel ch = lrp_channel[c];
     int ix[4], iy[4];
     float wx[4], wy[4], dwx[4], dwy[4];
-    lrp_taps(x, ch.table_nx, lrp_width, grad, ix, wx, dwx);
-    lrp_taps(y, ch.table_ny, lrp_height, grad, iy, wy, dwy);
+    lrp_taps(x, ch.table_nx, lrp_width, ix, wx, dwx);
+    lrp_taps(y, ch.table_ny, lrp_height, iy, wy, dwy);
     g = grad ? vec2(lrp_table_sum(ch, ix, dwx, iy, wy), lrp_table_sum(ch, ix, wx, iy, dwy)) : vec2(0.0);
     return lrp_table_sum(ch, ix, wx, iy, wy);
 }
 
-// shift_row_offset, shift_displacement (eq. M12): a row's stagger; a cell's read centre in the
-// example, snapped to the lattice (of the nearest point and its neighbours, the one least out of
-// range, then nearest the drawn centre), then to whole texels. Every compared value is a
-// multiple of 2^-8 texel, exact in float as in double.
-double lrp_round_half_up(double v) { return floor(v + 0.5); }
-double lrp_shift_row_offset(int row) {
-    uint k = lrp_hash(lrp_key(lrp_key_base(lrp_seed, 0x40000001u), 0, row)) >> 20u;
-    double sheared = lrp_shift_shear * double(row);
-    sheared -= lrp_shift_cell_x * floor(sheared / lrp_shift_cell_x);
-    if (sheared < 0.0) sheared += lrp_shift_cell_x;
-    else if (sheared >= lrp_shift_cell_x) sheared -= lrp_shift_cell_x;
-    return lrp_shift_origin_x + sheared + lrp_shift_share_step * double((k * lrp_shift_share_count) >> 12u);
+// The shift decisions (eq. M12): a row's stagger; a cell's read centre in the example, snapped
+// to the lattice (of the nearest point and its neighbours, the one least out of range, then
+// nearest the drawn centre), then to whole texels. Every compared value is a multiple of 2^-8
+// texel, exact in two floats as in double; those that stay small (a read centre, a gap) are
+// compared as floats.
+
+// mirrors: round_half_up (eval/structure_value.cpp)
+vec2 lrp_round_half_up(vec2 v) { return lrp_floor2(lrp_add(v, vec2(0.5, 0.0))); }
+
+// mirrors: shift_row_offset (eval/structure_value.cpp): shear * row modulo the cell, exactly, plus
+// the row's random share (small: a float)
+float lrp_shift_row_offset(int row) {
+    uint k = lrp_hash(lrp_key(lrp_key_base(lrp_seed, LRP_STAGGER_STREAM), 0, row)) >> (32u - LRP_STAGGER_BITS);
+    vec2 sheared = lrp_two_product(lrp_shift_shear, float(row));
+    sheared = lrp_sub(sheared, lrp_mul(lrp_floor2(lrp_div(sheared, lrp_shift_cell_x)), lrp_shift_cell_x));
+    float s = lrp_float(sheared);
+    if (s < 0.0) s += lrp_shift_cell_x;
+    else if (s >= lrp_shift_cell_x) s -= lrp_shift_cell_x;
+    precise float offset = lrp_shift_origin_x + s + lrp_shift_share_step * float((k * lrp_shift_share_count) >> LRP_STAGGER_BITS);
+    return offset;
 }
-double lrp_outside(double o, double lo, double span) {
+// mirrors: outside (eval/structure_value.cpp)
+float lrp_outside(float o, float lo, float span) {
     return span < 0.0 ? 0.0 : max(0.0, lo - o) + max(0.0, o - (lo + span));
 }
-double lrp_read_centre(uint h, double lo, double span, double period) {
-    uint k = h >> 21u;
-    return span >= 0.0 ? lo + double((uint(span) * k) >> 11u) : double((uint(period) * k) >> 11u);
+// mirrors: read_centre (eval/structure_value.cpp)
+float lrp_read_centre(uint h, float lo, float span, float period) {
+    uint k = h >> (32u - LRP_READ_CENTRE_BITS);
+    return span >= 0.0 ? lo + float((uint(span) * k) >> LRP_READ_CENTRE_BITS)
+                       : float((uint(period) * k) >> LRP_READ_CENTRE_BITS);
 }
-void lrp_shift_displacement(int col, int row, double stagger, out double dx, out double dy) {
-    uint h1 = lrp_hash(lrp_key(lrp_key_base(lrp_seed, 0x40000000u), col, row)), h2 = lrp_hash(h1);
-    double ox = lrp_read_centre(h1, lrp_shift_lo_x, lrp_shift_span_x, lrp_width);
-    double oy = lrp_read_centre(h2, lrp_shift_lo_y, lrp_shift_span_y, lrp_height);
-    double cx = (double(col) + 0.5) * lrp_shift_cell_x + stagger, cy = lrp_shift_origin_y + (double(row) + 0.5) * lrp_shift_cell_y;
-    dx = ox - cx;
-    dy = oy - cy;
+// mirrors: shift_displacement (eval/structure_value.cpp): whole texels, exact
+void lrp_shift_displacement(int col, int row, float stagger, out vec2 dx, out vec2 dy) {
+    uint h1 = lrp_hash(lrp_key(lrp_key_base(lrp_seed, LRP_SHIFT_STREAM), col, row)), h2 = lrp_hash(h1);
+    float ox = lrp_read_centre(h1, lrp_shift_lo_x, lrp_shift_span_x, lrp_width);
+    float oy = lrp_read_centre(h2, lrp_shift_lo_y, lrp_shift_span_y, lrp_height);
+    vec2 cx = lrp_add(lrp_two_product(float(col) + 0.5, lrp_shift_cell_x), vec2(stagger, 0.0));
+    vec2 cy = lrp_add(vec2(lrp_shift_origin_y, 0.0), lrp_two_product(float(row) + 0.5, lrp_shift_cell_y));
+    dx = lrp_sub(vec2(ox, 0.0), cx);
+    dy = lrp_sub(vec2(oy, 0.0), cy);
     if (lrp_shift_rank > 0u) {
-        double p = lrp_round_half_up(lrp_shift_i0 * dx + lrp_shift_i1 * dy);
-        double q = lrp_round_half_up(lrp_shift_i2 * dx + lrp_shift_i3 * dy);
+        vec2 i0 = vec2(lrp_shift_inverse[0], lrp_shift_inverse[1]), i1 = vec2(lrp_shift_inverse[2], lrp_shift_inverse[3]);
+        vec2 i2 = vec2(lrp_shift_inverse[4], lrp_shift_inverse[5]), i3 = vec2(lrp_shift_inverse[6], lrp_shift_inverse[7]);
+        float p = lrp_float(lrp_round_half_up(lrp_add(lrp_mul2(i0, dx), lrp_mul2(i1, dy))));
+        float q = lrp_float(lrp_round_half_up(lrp_add(lrp_mul2(i2, dx), lrp_mul2(i3, dy))));
         const int steps_i[9] = int[9](0, 1, -1, 0, 0, 1, -1, 1, -1);
         const int steps_j[9] = int[9](0, 0, 0, 1, -1, 1, -1, -1, 1);
-        double best_out = 0.0, best_gap = 0.0, bx = 0.0, by = 0.0;
+        float best_out = 0.0, best_gap = 0.0;
+        vec2 bx = vec2(0.0), by = vec2(0.0);
         for (int s = 0; s < 9; ++s) {
-            double i = p + double(steps_i[s]), j = q + double(steps_j[s]);
-            double tx = i * lrp_shift_ax + j * lrp_shift_bx, ty = i * lrp_shift_ay + j * lrp_shift_by;
-            double e = lrp_outside(cx + tx, lrp_shift_lo_x, lrp_shift_span_x) +
-                       lrp_outside(cy + ty, lrp_shift_lo_y, lrp_shift_span_y);
-            double gap = max(abs(tx - dx), abs(ty - dy));
+            float i = p + float(steps_i[s]), j = q + float(steps_j[s]);
+            vec2 tx = lrp_add(lrp_two_product(i, lrp_shift_ax), lrp_two_product(j, lrp_shift_bx));
+            vec2 ty = lrp_add(lrp_two_product(i, lrp_shift_ay), lrp_two_product(j, lrp_shift_by));
+            precise float e = lrp_outside(lrp_float(lrp_add(cx, tx)), lrp_shift_lo_x, lrp_shift_span_x) +
+                              lrp_outside(lrp_float(lrp_add(cy, ty)), lrp_shift_lo_y, lrp_shift_span_y);
+            float gap = max(abs(lrp_float(lrp_sub(tx, dx))), abs(lrp_float(lrp_sub(ty, dy))));
             if (s == 0 || e < best_out || (e == best_out && gap < best_gap)) {
                 best_out = e;
                 best_gap = gap;
@@ -353,14 +394,15 @@ void lrp_shift_displacement(int col, int row, double stagger, out double dx, out
     dy = lrp_round_half_up(dy);
 }
 
-// shifted_structure_value: rows of cells, each row staggered, each cell showing the raster
-// displaced into the example (M12), cross-faded over the grid's fade bands.
-float lrp_structure_shifted(uint c, double x, double y, bool grad, out vec2 g) {
+// mirrors: shifted_structure_value (eval/structure_value.cpp): rows of cells, each row
+// staggered, each cell showing the raster displaced into the example (M12), cross-faded over
+// the grid's fade bands (shift_cells)
+float lrp_structure_shifted(uint c, vec2 x, vec2 y, bool grad, out vec2 g) {
     g = vec2(0.0);
     int row;
     float ty;
-    lrp_grid_point(y - lrp_shift_origin_y, lrp_shift_cell_y, row, ty);
-    float per_y = float(1.0 / lrp_shift_cell_y), per_x = float(1.0 / lrp_shift_cell_x);
+    lrp_grid_point(lrp_sub(y, vec2(lrp_shift_origin_y, 0.0)), lrp_shift_cell_y, row, ty);
+    float per_y = 1.0 / lrp_shift_cell_y, per_x = 1.0 / lrp_shift_cell_x;
     float wy[2], dwy[2];
     lrp_shift_window_pair(ty, lrp_shift_inverse_fade_y, lrp_shift_correlation_y, wy[0], wy[1], dwy[0], dwy[1]);
     float sum = 0.0;
@@ -368,18 +410,18 @@ float lrp_structure_shifted(uint c, double x, double y, bool grad, out vec2 g) {
         if (wy[b] == 0.0) continue;
         float dy_b = dwy[b] * per_y;
         int r = row + b;
-        double stagger = lrp_shift_row_offset(r);
+        float stagger = lrp_shift_row_offset(r);
         int col;
         float tx;
-        lrp_grid_point(x - stagger, lrp_shift_cell_x, col, tx);
+        lrp_grid_point(lrp_sub(x, vec2(stagger, 0.0)), lrp_shift_cell_x, col, tx);
         float wx[2], dwx[2];
         lrp_shift_window_pair(tx, lrp_shift_inverse_fade_x, lrp_shift_correlation_x, wx[0], wx[1], dwx[0], dwx[1]);
         for (int a = 0; a < 2; ++a) {
             if (wx[a] == 0.0) continue;
-            double dx, dy;
+            vec2 dx, dy;
             lrp_shift_displacement(col + a, r, stagger, dx, dy);
             vec2 gs;
-            float s = lrp_structure_value(c, x + dx, y + dy, grad, gs);
+            float s = lrp_structure_value(c, lrp_add(x, dx), lrp_add(y, dy), grad, gs);
             float weight = wx[a] * wy[b];
             sum += weight * s;
             if (grad) g += vec2(dwx[a] * per_x * wy[b] * s, wx[a] * dy_b * s) + weight * gs;
@@ -390,18 +432,20 @@ float lrp_structure_shifted(uint c, double x, double y, bool grad, out vec2 g) {
 
 // ---- A channel (eval/evaluate.cpp evaluate_channel, eval/turbulence.cpp)
 
-void lrp_turbulence_offset(double x, double y, bool grad, out double ox, out double oy, out vec4 jac) {
-    ox = 0.0;
-    oy = 0.0;
+// mirrors: turbulence_offset (eval/turbulence.cpp): sigma times n_T, exact as the C++'s double
+void lrp_turbulence_offset(vec2 x, vec2 y, bool grad, out vec2 ox, out vec2 oy, out vec4 jac) {
+    ox = vec2(0.0);
+    oy = vec2(0.0);
     jac = vec4(0.0);
     if (!(lrp_sigma > 0.0) || lrp_turbulence == 0u) return;
     vec2 g1, g2;
-    ox = double(lrp_sigma) * double(lrp_random_phase(4u, 16u, x, y, grad, g1));
-    oy = double(lrp_sigma) * double(lrp_random_phase(4u, 17u, x, y, grad, g2));
+    ox = lrp_two_product(lrp_sigma, lrp_random_phase(4u, LRP_TURBULENCE_X, x, y, grad, g1));
+    oy = lrp_two_product(lrp_sigma, lrp_random_phase(4u, LRP_TURBULENCE_Y, x, y, grad, g2));
     if (grad) jac = lrp_sigma * vec4(g1, g2);
 }
 
-float lrp_channel_value(uint c, double x, double y, double ox, double oy, vec4 jac, bool grad, out vec2 g) {
+// mirrors: evaluate_channel (eval/evaluate.cpp)
+float lrp_channel_value(uint c, vec2 x, vec2 y, vec2 ox, vec2 oy, vec4 jac, bool grad, out vec2 g) {
     LrpChannel ch = lrp_channel[c];
     float value = ch.mean;
     g = vec2(0.0);
@@ -412,81 +456,26 @@ float lrp_channel_value(uint c, double x, double y, double ox, double oy, vec4 j
     }
     if (lrp_layer != 0u && ch.structure != 0u) {
         vec2 gs;
-        float s = lrp_layer == 1u ? lrp_structure_value(c, x + ox, y + oy, grad, gs)
-                                  : lrp_structure_shifted(c, x + ox, y + oy, grad, gs);
+        vec2 qx = lrp_add(x, ox), qy = lrp_add(y, oy);
+        float s = lrp_layer == 1u ? lrp_structure_value(c, qx, qy, grad, gs) : lrp_structure_shifted(c, qx, qy, grad, gs);
         value += s;
         if (grad) g += vec2(gs.x * (1.0 + jac.x) + gs.y * jac.z, gs.x * jac.y + gs.y * (1.0 + jac.w));
     }
     return value;
 }
 
-// ---- Value tables (eval/value_table.h, eq. M22)
-
-float lrp_knot_slope(float dl, float dr) {
-    precise float p = dl * dr, s = dl + dr;
-    precise float h = 2.0 * p / (s > 0.0 ? s : 1.0);
-    return p > 0.0 ? h : 0.0;
-}
-
-float lrp_table_value(uint at, int last, float z_lo, float inv_step, float z, out float slope) {
-    precise float u = (z - z_lo) * inv_step;
-    float top = float(last);
-    bool inside = u > 0.0 && u < top;
-    u = u > 0.0 ? u : 0.0;
-    u = u < top ? u : top;
-    int i = int(u);
-    i = i < last - 1 ? i : last - 1;
-    int below = i > 0 ? i - 1 : 0, above = i + 2 < last ? i + 2 : last;
-    precise float f = u - float(i);
-    float y0 = lrp_data[at + uint(i)], y1 = lrp_data[at + uint(i) + 1u];
-    precise float d = y1 - y0, dl = y0 - lrp_data[at + uint(below)], dr = lrp_data[at + uint(above)] - y1;
-    float m0 = i > 0 ? lrp_knot_slope(dl, d) : 0.0, m1 = i + 1 < last ? lrp_knot_slope(d, dr) : 0.0;
-    precise float f2 = f * f, f3 = f2 * f;
-    precise float du = d * (6.0 * f - 6.0 * f2) + m0 * (3.0 * f2 - 4.0 * f + 1.0) + m1 * (3.0 * f2 - 2.0 * f);
-    slope = inside ? du * inv_step : 0.0;
-    precise float v = y0 + d * (3.0 * f2 - 2.0 * f3) + m0 * (f3 - 2.0 * f2 + f) + m1 * (f3 - f2);
-    return v;
-}
-
 // ---- The palette (eval/palette_math.h, eval/palette_eval.cpp; eqs. M16, M18)
 
-// exp_neg: exp(-e) for e >= 0, 0 above 80 (2^-n times a degree-8 series).
-float lrp_exp_neg(float e) {
-    precise float y = (e < 80.0 ? e : 80.0) * 1.44269504088896341;
-    float n = roundEven(y);
-    precise float x = (n - y) * 0.69314718055994531;
-    precise float p = 1.0 / 40320.0;
-    p = p * x + 1.0 / 5040.0;
-    p = p * x + 1.0 / 720.0;
-    p = p * x + 1.0 / 120.0;
-    p = p * x + 1.0 / 24.0;
-    p = p * x + 1.0 / 6.0;
-    p = p * x + 0.5;
-    p = p * x + 1.0;
-    p = p * x + 1.0;
-    float scale = uintBitsToFloat(uint(127 - int(n)) << 23u);
-    return e < 80.0 ? p * scale : 0.0;
-}
-
-void lrp_normal_cdf_pdf(float z, out float cdf, out float pdf) {
-    float g = lrp_exp_neg(0.5 * z * z);
-    precise float t = 1.0 / (1.0 + 0.3275911 * 0.70710678118654752 * abs(z));
-    precise float poly =
-        t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
-    precise float tail = 0.5 * poly * g;
-    cdf = z >= 0.0 ? 1.0 - tail : tail;
-    pdf = 0.39894228040143268 * g;
-}
-
-// Colour k's coordinate: its table at v (eq. M22/M23, already the expectation under a footprint),
-// else v clamped (eq. M16), or under a variance the clamp's expectation (eq. M18).
+// mirrors: palette_coordinate (eval/palette_math.h): colour k's coordinate: its table at v (eq.
+// M22/M23, already the expectation under a footprint), else v clamped (eq. M16), or under a
+// variance the clamp's expectation (eq. M18, expected_colour_term)
 float lrp_coordinate(uint k, float v, float sd_v, bool expected) {
     uint p = lrp_palette_at, K = lrp_colours;
     float lo = lrp_data[p + 6u * K + k], hi = lrp_data[p + 7u * K + k];
     if (lrp_coordinate_tables != 0u) {
         uint d = p + 9u * K + 4u * k;
         float slope;
-        return lrp_table_value(uint(lrp_data[d]), int(lrp_data[d + 1u]), lrp_data[d + 2u], lrp_data[d + 3u], v, slope);
+        return lrp_table_value(LRP_TABLE_ARG int(lrp_data[d]), int(lrp_data[d + 1u]), lrp_data[d + 2u], lrp_data[d + 3u], v, slope);
     }
     if (!expected) return min(max(v, lo), hi);
     float inv = 1.0 / sd_v;
@@ -497,6 +486,7 @@ float lrp_coordinate(uint k, float v, float sd_v, bool expected) {
     return e;
 }
 
+// mirrors: palette_colour (eval/palette_eval.cpp): D_k + c V_k
 vec3 lrp_palette_colour(uint k, float c) {
     uint p = lrp_palette_at, K = lrp_colours;
     vec3 d = vec3(lrp_data[p + 3u * k], lrp_data[p + 3u * k + 1u], lrp_data[p + 3u * k + 2u]);
@@ -505,6 +495,7 @@ vec3 lrp_palette_colour(uint k, float c) {
     return rgb;
 }
 
+// mirrors: expected_palette_colour (eval/palette_eval.cpp)
 vec3 lrp_expected_colour(float i, float v, float var_i, float var_v) {
     uint p = lrp_palette_at, K = lrp_colours;
     if (!(var_i > 0.0) && !(var_v > 0.0)) {
@@ -531,10 +522,10 @@ vec3 lrp_expected_colour(float i, float v, float var_i, float var_v) {
 
 // ---- The texture at (x, y) (eval/evaluate.cpp evaluate)
 
-// The output channels (a colour model's R, G, B; a grey one's value in .x), the height and its
-// gradient per texture unit (with `grad`).
-vec4 lrp_eval(double x, double y, bool grad, out float height, out vec2 gradient) {
-    double ox, oy;
+// mirrors: evaluate (eval/evaluate.cpp): the output channels (a colour model's R, G, B; a grey
+// one's value in .x), the height and its gradient per texture unit (with `grad`)
+vec4 lrp_eval(vec2 x, vec2 y, bool grad, out float height, out vec2 gradient) {
+    vec2 ox, oy;
     vec4 jac;
     lrp_turbulence_offset(x, y, grad, ox, oy, jac);
     vec2 g0;
@@ -548,7 +539,8 @@ vec4 lrp_eval(double x, double y, bool grad, out float height, out vec2 gradient
     }
     LrpChannel ch = lrp_channel[0];
     float slope = 1.0, value = v0;
-    if (ch.value_at != 0u) value = lrp_table_value(ch.value_at, int(ch.value_last), ch.value_z_lo, ch.value_inv_step, v0, slope);
+    if (ch.value_at != 0u)
+        value = lrp_table_value(LRP_TABLE_ARG int(ch.value_at), int(ch.value_last), ch.value_z_lo, ch.value_inv_step, v0, slope);
     height = value;
     gradient = slope * g0;
     return vec4(value, 0.0, 0.0, 1.0);

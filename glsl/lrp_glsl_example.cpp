@@ -30,13 +30,14 @@ void main() {
 // the CLI's: row 0 at the top, gl_FragCoord.y up from the bottom.
 const char* kFragmentHead = "#version 430\n";
 const char* kFragmentMain = R"(
-uniform dvec2 origin;   // texture position of the image's top-left corner
-uniform double scale;   // texture units per pixel
+uniform ivec2 origin;   // texture position of the image's top-left corner (whole texels)
+uniform float scale;    // texture units per pixel
 uniform float rows;     // the image's height in pixels
 out vec4 colour;
 void main() {
-    double x = origin.x + double(gl_FragCoord.x) * scale;
-    double y = origin.y + double(rows - gl_FragCoord.y) * scale;
+    // Positions as lrp.glsl takes them: a whole texel and a float offset from it, as two floats.
+    vec2 x = lrp_position(origin.x, gl_FragCoord.x * scale);
+    vec2 y = lrp_position(origin.y, (rows - gl_FragCoord.y) * scale);
     float height;
     vec2 gradient;
     vec4 v = lrp_eval(x, y, false, height, gradient);
@@ -116,8 +117,8 @@ int main(int argc, char** argv) {
     glBindVertexArray(vao);
     glViewport(0, 0, w, h);
     glUseProgram(program);
-    glUniform2d(glGetUniformLocation(program, "origin"), 0.0, 0.0);
-    glUniform1d(glGetUniformLocation(program, "scale"), scale);
+    glUniform2i(glGetUniformLocation(program, "origin"), 0, 0);
+    glUniform1f(glGetUniformLocation(program, "scale"), float(scale));
     glUniform1f(glGetUniformLocation(program, "rows"), float(h));
     glDrawArrays(GL_TRIANGLES, 0, 3);
     std::vector<float> rgba(size_t(w) * h * 4), rgb(size_t(w) * h * 3);

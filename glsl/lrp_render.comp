@@ -13,11 +13,11 @@ layout(std430, binding = 2) writeonly buffer LrpOut {
     float lrp_out[];
 };
 layout(std430, binding = 3) readonly buffer LrpPoints {
-    double lrp_points[];  // points mode: x, y per point
+    vec4 lrp_points[];  // points mode: per point x and y as two floats each (x hi, x lo, y hi, y lo)
 };
 
-uniform dvec2 lrp_origin;  // View::origin_x, origin_y: texture position of the view's pixel grid
-uniform dvec2 lrp_scale;   // View::scale_x, scale_y
+uniform vec4 lrp_origin;  // View::origin_x, origin_y: texture position of the view's pixel grid (x hi, x lo, y hi, y lo)
+uniform vec4 lrp_scale;   // View::scale_x, scale_y, the same way
 uniform ivec2 lrp_first;   // the block's first pixel (x0, y0), or (0, 0)
 uniform ivec2 lrp_size;    // the block's size; points mode: (count, 1)
 uniform int lrp_aovs;      // bit 0: height, bit 1: gradient
@@ -26,14 +26,14 @@ uniform int lrp_points_mode;
 void main() {
     ivec2 p = ivec2(gl_GlobalInvocationID.xy);
     if (p.x >= lrp_size.x || p.y >= lrp_size.y) return;
-    double x, y;
+    vec2 x, y;
     if (lrp_points_mode != 0) {
-        x = lrp_points[2 * p.x];
-        y = lrp_points[2 * p.x + 1];
+        x = lrp_points[p.x].xy;
+        y = lrp_points[p.x].zw;
     } else {
-        // pixel_to_texture: origin + (i + 1/2) scale, in double.
-        x = lrp_origin.x + (double(lrp_first.x + p.x) + 0.5) * lrp_scale.x;
-        y = lrp_origin.y + (double(lrp_first.y + p.y) + 0.5) * lrp_scale.y;
+        // pixel_to_texture: origin + (i + 1/2) scale, in two floats (i + 1/2 is exact below 2^23).
+        x = lrp_add(lrp_origin.xy, lrp_mul(lrp_scale.xy, float(lrp_first.x + p.x) + 0.5));
+        y = lrp_add(lrp_origin.zw, lrp_mul(lrp_scale.zw, float(lrp_first.y + p.y) + 0.5));
     }
     bool grad = (lrp_aovs & 2) != 0;
     float height;

@@ -1,152 +1,84 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The OSL mirror of the reference evaluator (src/eval/, docs/method.md; docs/osl.md). One of the
 // two sanctioned copies of the evaluator (the other is the GLSL one): every function here follows
-// the C++ function named in its comment, operation for operation where the result depends on it,
-// and tests/osl_test.py pins the two together in Cycles. `lrpnoise export-osl` pastes this file
-// into each exported shader, after the model's #defines and before its tables.
+// the C++ function its "mirrors:" line names, operation for operation where the result depends on
+// it, and tests/osl_test.py pins the two together in Cycles. `lrpnoise export-osl` pastes this
+// file, assembled by the build (the constants generated from the C++ and the code both mirrors
+// share, mirror/lrp_shared.h, pasted in), into each exported shader, after the model's #defines
+// and before its tables.
 //
 // OSL has no unsigned type and no double: the hashes run on signed 32-bit ints (+ and * wrap; >>
 // is arithmetic, so every right shift is masked into a logical one) and positions are floats, so
 // the texture position should stay within about 1e4 texture units of the origin for the 1e-4
-// parity the tests ask (offsets are taken from cell centres, as in the C++).
+// parity the tests ask (offsets are taken from cell centres, as in the C++), and under 2^15 texels
+// for the shift decisions to be exact.
 
-#define LRP_PI 3.14159265358979323846
-#define LRP_TWO_PI 6.28318530717958647692
-// core/hash.h, as signed ints.
-#define LRP_HASH_MUL1 2146121005      // 0x7feb352d
-#define LRP_HASH_MUL2 -2073254261     // 0x846ca68b
-#define LRP_SEED_SALT 1540483477      // 0x5bd1e995
-#define LRP_CELL_ROW_MUL -1640531527  // 0x9e3779b9
-#define LRP_COSINE_MUL -2048144789    // 0x85ebca6b
-#define LRP_SHIFT_STREAM 1073741824   // 0x40000000
-#define LRP_STAGGER_STREAM 1073741825  // 0x40000001
-#define LRP_TURBULENCE_X 16
-#define LRP_TURBULENCE_Y 17
-// eval/prefilter.h: the Gaussian pixel filter's exponent and where a response is negligible.
-#define LRP_FILTER_EXPONENT 1.64493406684822643647  // 2 pi^2 / 12
-#define LRP_NEGLIGIBLE_EXPONENT 6.90775528          // ln(1000)
+#include "lrp_constants.h"
 
-// ---- Hashing (core/hash.h)
+// ---- What the shared code needs of OSL (mirror/lrp_shared.h)
 
-// x >> n as on a uint32 (n in 1..31): OSL's >> is arithmetic.
+// shader-only: x >> n as on a uint32 (n in 1..31); OSL's >> is arithmetic.
 int lrp_srl(int x, int n) { return (x >> n) & ((1 << (32 - n)) - 1); }
 
-// hash_u32: lowbias32.
-int lrp_hash(int v) {
-    int x = v;
-    x = x ^ lrp_srl(x, 16);
-    x = x * LRP_HASH_MUL1;
-    x = x ^ lrp_srl(x, 15);
-    x = x * LRP_HASH_MUL2;
-    x = x ^ lrp_srl(x, 16);
-    return x;
-}
+#define LRP_UINT int
+#define LRP_SRL(x, n) lrp_srl(x, n)
+#define LRP_AS_UINT(i) (i)
+#define LRP_OUT output
+#define LRP_PRECISE
+#define LRP_TRUNC(a) float(int(a))
+#define LRP_EXP_NEG(e) exp(-(e))
+#define LRP_TABLE_PARAM float y[],
+#define LRP_TABLE_ARG y,
+#define LRP_TABLE(i) y[i]
 
-// hash_unit, hash_unit_high, hash_unit_low: exact in float.
-float lrp_unit(int h) { return float(lrp_srl(h, 8)) * (1.0 / 16777216.0); }
-float lrp_unit_high(int h) { return float(lrp_srl(h, 16)) * (1.0 / 65536.0); }
-float lrp_unit_low(int h) { return float(h & 65535) * (1.0 / 65536.0); }
+#include "lrp_shared.h"
 
-// cell_key_base, cell_key_from_base.
-int lrp_key_base(int seed, int stream) { return lrp_hash(lrp_hash(seed ^ LRP_SEED_SALT) + stream); }
-int lrp_key(int base, int cx, int cy) { return lrp_hash(lrp_hash(base ^ cx) + cy * LRP_CELL_ROW_MUL); }
-
-// ---- Trigonometry (core/trig.h): the argument reduced in cycles, then a polynomial, because
-// OSL's cos is fast_cos in most builds (about 4e-7 off, and badly reduced for large arguments).
-
-// a in cycles: u = a minus its integer part (exact) is in (-1, 1), w = |u| in [0, 1), and with
-// t = w - 1/2 (exact for w >= 1/4; within 3e-8 below), cos(2 pi a) = -cos(2 pi t) and
-// sin(2 pi a) = -sign(u) sin(2 pi t), t in [-1/2, 1/2]: an even polynomial of degree 12 and an odd
-// one of degree 13 in t (least squares on Chebyshev nodes; errors 1.1e-8 and 1.2e-9), no branch.
-// Reducing the sine's own argument matters: sin(a) as cos(a - 1/4) would round a - 1/4 first.
-float lrp_cos_cycles(float a) {
-    float u = a - float(int(a));
-    float w = u < 0.0 ? -u : u;
-    float t = w - 0.5;
-    float s = t * t;
-    float p = 6.5286133689065426;
-    p = p * s - 25.967568453888838;
-    p = p * s + 60.16762307740003;
-    p = p * s - 85.450138612312159;
-    p = p * s + 64.939117412054173;
-    p = p * s - 19.739204498556937;
-    p = p * s + 0.99999998905634946;
-    return -p;
-}
-float lrp_sin_cycles(float a) {
-    float u = a - float(int(a));
-    float w = u < 0.0 ? -u : u;
-    float t = w - 0.5;
-    float s = t * t;
-    float p = 3.199319850782286;
-    p = p * s - 14.868308506492342;
-    p = p * s + 42.016071681222641;
-    p = p * s - 76.701537113779239;
-    p = p * s + 81.605023601514517;
-    p = p * s - 41.341697037185568;
-    p = p * s + 6.2831852724400239;
-    float v = t * p;
-    return u < 0.0 ? v : -v;
-}
-
-// floor_exact: a truncation and a correction (OSL's floor may be a call); |x| < 2^31.
+// mirrors: floor_exact (eval/grid.h): a truncation and a correction (OSL's floor may be a call);
+// |x| < 2^31
 float lrp_floor(float x) {
     float t = float(int(x));
     return t > x ? t - 1.0 : t;
 }
 
-// ---- The grid of cells (eval/grid.h, eq. M1) and the window (core/window.h, eq. M2)
+// ---- The grid of cells (eval/grid.h, eq. M1)
 
-// grid_point: cell k and the position t in [0, 1) between the centres of cells k and k + 1.
+// shader-only: a b exactly, as the product p and its rounding error e (Dekker's product with
+// Veltkamp's split into halves of 12 bits, whose products are exact).
+void lrp_two_product(float a, float b, output float p, output float e) {
+    p = a * b;
+    float ca = 4097.0 * a, cb = 4097.0 * b;
+    float ah = ca - (ca - a), bh = cb - (cb - b);
+    float al = a - ah, bl = b - bh;
+    e = ((ah * bh - p) + ah * bl + al * bh) + al * bl;
+}
+
+// mirrors: grid_point (eval/grid.h): cell k and the position t in [0, 1) between the centres of
+// cells k and k + 1. The C++ divides in double; here the cell comes from a float quotient and t
+// from the exact remainder x - (k + 1/2) side, so that t keeps its precision at any |x| (the
+// position itself is a float: its own precision is the limit).
 void lrp_grid_point(float x, float side, output int k, output float t) {
-    float u = x / side - 0.5;
-    float f = lrp_floor(u);
-    k = int(f);
-    t = u - f;
-}
-
-// window_pair and window_pair_derivative: weights sin(theta), cos(theta), theta = pi/2 cos^2(pi t/2),
-// and their derivatives with respect to t (eq. M21).
-void lrp_window_pair(float t, output float near, output float far, output float dnear, output float dfar) {
-    float c = lrp_cos_cycles(0.25 * t);
-    float q = 0.25 * c * c;  // theta in cycles
-    near = lrp_sin_cycles(q);
-    far = lrp_cos_cycles(q);
-    float dtheta = -0.25 * LRP_PI * LRP_PI * lrp_sin_cycles(0.5 * t);
-    dnear = far * dtheta;
-    dfar = -near * dtheta;
-}
-
-// shift_window_pair_derivative: the window squeezed into the fade band of random shifting (M12),
-// `inverse` = 1 / the band's share of a cell, keeping the variance of copies correlated by `rho`
-// (M12b).
-void lrp_shift_window_pair(float t, float inverse, float rho, output float near, output float far,
-                           output float dnear, output float dfar) {
-    float s = (t - 0.5) * inverse + 0.5;
-    if (s <= 0.0) {
-        near = 1.0; far = 0.0; dnear = 0.0; dfar = 0.0;
-    } else if (s >= 1.0) {
-        near = 0.0; far = 1.0; dnear = 0.0; dfar = 0.0;
-    } else {
-        lrp_window_pair(s, near, far, dnear, dfar);
-        dnear *= inverse;
-        dfar *= inverse;
-        // shift_fade_gain.
-        float k = 1.0 / sqrt(1.0 + 2.0 * rho * near * far);
-        float dk = -rho * (dnear * far + near * dfar) * (k * k * k);
-        dnear = dnear * k + near * dk;
-        dfar = dfar * k + far * dk;
-        near *= k;
-        far *= k;
+    float q = lrp_floor(x / side - 0.5);
+    float p, e;
+    lrp_two_product(q + 0.5, side, p, e);
+    float r = (x - p) - e;
+    float u = r / side;
+    if (u < 0.0) {
+        q -= 1.0;
+        u += 1.0;
+    } else if (u >= 1.0) {
+        q += 1.0;
+        u -= 1.0;
     }
+    k = int(q);
+    t = u;
 }
 
-// wrap_period.
+// mirrors: wrap_period (eval/grid.h)
 float lrp_wrap(float x, float period) { return x - period * lrp_floor(x / period); }
 
 // ---- The footprint (eval/prefilter.h, eq. M17)
 
-// footprint_attenuation: exactly 1 without a footprint, exactly 0 where negligible.
+// mirrors: footprint_attenuation (eval/prefilter.h): exactly 1 without a footprint, exactly 0 where negligible.
 float lrp_attenuation(float fpx, float fpy, float fx, float fy) {
     if (!(fpx > 0.0 || fpy > 0.0)) return 1.0;
     float u = fpx * fx, v = fpy * fy;
@@ -157,7 +89,7 @@ float lrp_attenuation(float fpx, float fpy, float fx, float fy) {
 
 // ---- Random-phase noise (eval/random_phase.cpp, eq. 1)
 
-// stratum_value: the 2 x 2 cells of stratum (delta, first, count) around (x, y). `meta` is the
+// mirrors: stratum_value (eval/random_phase.cpp): the 2 x 2 cells of stratum (delta, first, count) around (x, y). `meta` is the
 // channel's table description: table_size, table_bits; `grad` asks for the gradient (M21).
 float lrp_stratum(int seed, int stream, float x, float y, float delta, int first, int count, float amp[],
                   float freq[], int table_size, int table_bits, float bin_width, float fpx, float fpy, int grad,
@@ -219,7 +151,7 @@ float lrp_stratum(int seed, int stream, float x, float y, float delta, int first
     return sum;
 }
 
-// random_phase_value: every stratum whose bit is not set in `skipped` (M17, M19). `strata` holds
+// mirrors: random_phase_value (eval/random_phase.cpp): every stratum whose bit is not set in `skipped` (M17, M19). `strata` holds
 // per stratum (delta, first, count).
 float lrp_random_phase(int seed, int channel, float x, float y, float strata[], float amp[], float freq[],
                        int table_size, int table_bits, float bin_width, float fpx, float fpy, int skipped,
@@ -233,7 +165,7 @@ float lrp_random_phase(int seed, int channel, float x, float y, float strata[], 
         int count = int(strata[3 * s + 2]);
         if (count == 0) continue;
         float a, b;
-        sum += lrp_stratum(seed, channel * 64 + s, x, y, strata[3 * s], int(strata[3 * s + 1]), count, amp, freq,
+        sum += lrp_stratum(seed, channel * LRP_STRATA_PER_CHANNEL + s, x, y, strata[3 * s], int(strata[3 * s + 1]), count, amp, freq,
                            table_size, table_bits, bin_width, fpx, fpy, grad, a, b);
         gx += a;
         gy += b;
@@ -243,30 +175,23 @@ float lrp_random_phase(int seed, int channel, float x, float y, float strata[], 
 
 // ---- The structure (eval/structure_table.cpp, eval/structure_value.cpp; eqs. M11, M12, M19)
 
-// table_taps: the 4 samples around x of a periodic axis of n samples over `period`, their
-// Catmull-Rom weights and, with grad, the weights' slopes per texture unit.
-void lrp_taps(float x, int n, float period, int grad, output int index[4], output float w[4], output float dw[4]) {
+// mirrors: table_taps (eval/structure_table.cpp): the 4 samples around x of a periodic axis of n
+// samples over `period`, their Catmull-Rom weights and their slopes per texture unit
+void lrp_taps(float x, int n, float period, output int index[4], output float w[4], output float dw[4]) {
     float dn = float(n);
-    float u = (x - 0.5) * (dn / period);
-    u -= dn * lrp_floor(u * (1.0 / dn));
+    // x modulo the period first (whole texels: exact), so that u is small wherever x is.
+    float xr = x - period * lrp_floor(x / period);
+    xr = xr < 0.0 ? xr + period : (xr >= period ? xr - period : xr);
+    float u = (xr - 0.5) * (dn / period);
     u = u < 0.0 ? u + dn : (u >= dn ? u - dn : u);
     float fu = lrp_floor(u);
-    float t = u - fu, t2 = t * t, t3 = t2 * t;
-    w[0] = 0.5 * (-t3 + 2.0 * t2 - t);
-    w[1] = 0.5 * (3.0 * t3 - 5.0 * t2 + 2.0);
-    w[2] = 0.5 * (-3.0 * t3 + 4.0 * t2 + t);
-    w[3] = 0.5 * (t3 - t2);
-    float du = dn / period;
-    dw[0] = grad ? 0.5 * (-3.0 * t2 + 4.0 * t - 1.0) * du : 0.0;
-    dw[1] = grad ? 0.5 * (9.0 * t2 - 10.0 * t) * du : 0.0;
-    dw[2] = grad ? 0.5 * (-9.0 * t2 + 8.0 * t + 1.0) * du : 0.0;
-    dw[3] = grad ? 0.5 * (3.0 * t2 - 2.0 * t) * du : 0.0;
+    lrp_catmull_rom(u - fu, dn / period, w, dw);
     int first = int(fu) - 1;
     if (first < 0) first += n;
     for (int a = 0; a < 4; ++a) index[a] = first + a < n ? first + a : first + a - n;
 }
 
-// table_sum: sum_b wy[b] sum_a wx[a] sample(ix[a], iy[b]) of the raster at `at` (nx per row).
+// mirrors: table_sum (eval/structure_table.h): sum_b wy[b] sum_a wx[a] sample(ix[a], iy[b]) of the raster at `at` (nx per row).
 float lrp_raster_sum(float data[], int at, int nx, int ix[4], float wx[4], int iy[4], float wy[4]) {
     float sum = 0.0;
     for (int b = 0; b < 4; ++b) {
@@ -278,19 +203,19 @@ float lrp_raster_sum(float data[], int at, int nx, int ix[4], float wx[4], int i
     return sum;
 }
 
-// structure_table_value: one raster of nx x ny samples at `at`, at (x, y), and its gradient.
+// mirrors: structure_table_value (eval/structure_table.cpp): one raster of nx x ny samples at `at`, at (x, y), and its gradient.
 float lrp_raster_value(float data[], int at, int nx, int ny, float x, float y, int grad, output float gx,
                        output float gy) {
     int ix[4], iy[4];
     float wx[4], wy[4], dwx[4], dwy[4];
-    lrp_taps(x, nx, LRP_WIDTH, grad, ix, wx, dwx);
-    lrp_taps(y, ny, LRP_HEIGHT, grad, iy, wy, dwy);
+    lrp_taps(x, nx, LRP_WIDTH, ix, wx, dwx);
+    lrp_taps(y, ny, LRP_HEIGHT, iy, wy, dwy);
     gx = grad ? lrp_raster_sum(data, at, nx, ix, dwx, iy, wy) : 0.0;
     gy = grad ? lrp_raster_sum(data, at, nx, ix, wx, iy, dwy) : 0.0;
     return lrp_raster_sum(data, at, nx, ix, wx, iy, wy);
 }
 
-// structure_value: the raster (level 0) or, under a footprint, the filtered tables the exporter
+// mirrors: structure_value (eval/structure_value.cpp): the raster (level 0) or, under a footprint, the filtered tables the exporter
 // made where the CPU makes one per view (eq. M19): level k >= 1 at the footprint of a pixel of
 // scale 2^k (eq. M20), `meta` 3 per level (first sample, nx, ny); a footprint between two levels
 // reads both and blends them in the log of its pixel's scale (docs/osl.md).
@@ -313,27 +238,33 @@ float lrp_structure_value(float data[], float meta[], int levels, float fpx, flo
     return v;
 }
 
-// shift_row_offset, shift_displacement (eq. M12): a row's stagger; a cell's read centre in the
+// The shift decisions (eq. M12): a row's stagger; a cell's read centre in the
 // example, snapped to the lattice (of the nearest point and its neighbours, the one least out of
 // range, then nearest the drawn centre), then to whole texels. The shift frame is LRP_SHIFT_*,
 // #defined by the exporter; every compared value is a multiple of 2^-8 texel, exact in float
 // while positions stay under 2^15 texels.
+// mirrors: round_half_up (eval/structure_value.cpp)
 float lrp_round_half_up(float v) { return lrp_floor(v + 0.5); }
+// mirrors: shift_row_offset (eval/structure_value.cpp)
 float lrp_shift_row_offset(int seed, int row) {
-    int k = (lrp_hash(lrp_key(lrp_key_base(seed, LRP_STAGGER_STREAM), 0, row)) >> 20) & 4095;
+    int k = lrp_srl(lrp_hash(lrp_key(lrp_key_base(seed, LRP_STAGGER_STREAM), 0, row)), 32 - LRP_STAGGER_BITS);
     float sheared = LRP_SHIFT_SHEAR * float(row);
     sheared -= LRP_SHIFT_CELL_X * lrp_floor(sheared / LRP_SHIFT_CELL_X);
     if (sheared < 0.0) sheared += LRP_SHIFT_CELL_X;
     else if (sheared >= LRP_SHIFT_CELL_X) sheared -= LRP_SHIFT_CELL_X;
-    return LRP_SHIFT_ORIGIN_X + sheared + LRP_SHIFT_SHARE_STEP * float((k * LRP_SHIFT_SHARE_COUNT) >> 12);
+    return LRP_SHIFT_ORIGIN_X + sheared + LRP_SHIFT_SHARE_STEP * float((k * LRP_SHIFT_SHARE_COUNT) >> LRP_STAGGER_BITS);
 }
+// mirrors: outside (eval/structure_value.cpp)
 float lrp_outside(float o, float lo, float span) {
     return span < 0.0 ? 0.0 : max(0.0, lo - o) + max(0.0, o - (lo + span));
 }
+// mirrors: read_centre (eval/structure_value.cpp)
 float lrp_read_centre(int h, float lo, float span, float period) {
-    int k = (h >> 21) & 2047;
-    return span >= 0.0 ? lo + float((int(span) * k) >> 11) : float((int(period) * k) >> 11);
+    int k = lrp_srl(h, 32 - LRP_READ_CENTRE_BITS);
+    return span >= 0.0 ? lo + float((int(span) * k) >> LRP_READ_CENTRE_BITS)
+                       : float((int(period) * k) >> LRP_READ_CENTRE_BITS);
 }
+// mirrors: shift_displacement (eval/structure_value.cpp)
 void lrp_shift_displacement(int seed, int col, int row, float stagger, output float dx, output float dy) {
     int h1 = lrp_hash(lrp_key(lrp_key_base(seed, LRP_SHIFT_STREAM), col, row));
     int h2 = lrp_hash(h1);
@@ -367,7 +298,7 @@ void lrp_shift_displacement(int seed, int col, int row, float stagger, output fl
     dy = lrp_round_half_up(dy);
 }
 
-// shifted_structure_value: rows of cells, each row staggered, each cell showing the structure
+// mirrors: shifted_structure_value (eval/structure_value.cpp): rows of cells, each row staggered, each cell showing the structure
 // displaced into the example (M12), cross-faded over the grid's fade bands.
 float lrp_structure_shifted(float data[], float meta[], int levels, int seed, float fpx, float fpy, float x, float y,
                             int grad, output float gx, output float gy) {
@@ -411,34 +342,9 @@ float lrp_structure_shifted(float data[], float meta[], int levels, int seed, fl
 
 // ---- Value tables (eval/value_table.h, eq. M22)
 
-// knot_slope: Fritsch and Butland.
-float lrp_knot_slope(float dl, float dr) {
-    float p = dl * dr, s = dl + dr;
-    float h = 2.0 * p / (s > 0.0 ? s : 1.0);
-    return p > 0.0 ? h : 0.0;
-}
+// lrp_knot_slope and lrp_table_value (table_value): mirror/lrp_shared.h.
 
-// table_value: knots y[at .. at + last] at z_lo + i / inv_step, monotone cubic Hermite, flat
-// beyond the ends; `slope` receives the derivative.
-float lrp_table_value(float y[], int at, int last, float z_lo, float inv_step, float z, output float slope) {
-    float u = (z - z_lo) * inv_step;
-    float top = float(last);
-    int inside = u > 0.0 && u < top;
-    u = u > 0.0 ? u : 0.0;
-    u = u < top ? u : top;
-    int i = int(u);
-    i = i < last - 1 ? i : last - 1;
-    int below = i > 0 ? i - 1 : 0, above = i + 2 < last ? i + 2 : last;
-    float f = u - float(i), y0 = y[at + i], y1 = y[at + i + 1];
-    float d = y1 - y0, dl = y0 - y[at + below], dr = y[at + above] - y1;
-    float m0 = i > 0 ? lrp_knot_slope(dl, d) : 0.0, m1 = i + 1 < last ? lrp_knot_slope(d, dr) : 0.0;
-    float f2 = f * f, f3 = f2 * f;
-    float du = d * (6.0 * f - 6.0 * f2) + m0 * (3.0 * f2 - 4.0 * f + 1.0) + m1 * (3.0 * f2 - 2.0 * f);
-    slope = inside ? du * inv_step : 0.0;
-    return y0 + d * (3.0 * f2 - 2.0 * f3) + m0 * (f3 - 2.0 * f2 + f) + m1 * (f3 - f2);
-}
-
-// E[table(Z)], Z ~ N(z, variance) (eq. M23), and its derivative in z. `levels` holds, from level
+// mirrors: smoothed_value_table (eval/value_table.cpp), by quadrature: E[table(Z)], Z ~ N(z, variance) (eq. M23), and its derivative in z. `levels` holds, from level
 // `first` to `first + count - 1`, tables of the expectation at growing variances (level `first`:
 // the table itself, variance 0) as (first knot in y, last index, z_lo, 1 / step, variance); the
 // largest level at or below `variance` is read, and what remains of the variance, at most that
@@ -472,17 +378,9 @@ float lrp_table_expectation(float y[], float levels[], int first, int count, flo
 
 // ---- The palette (eval/palette_eval.cpp, eqs. M16, M18)
 
-// normal_cdf_pdf: Phi(z) and phi(z), Abramowitz & Stegun 7.1.26.
-void lrp_normal_cdf_pdf(float z, output float cdf, output float pdf) {
-    float g = exp(-0.5 * z * z);
-    float t = 1.0 / (1.0 + 0.3275911 * 0.70710678118654752 * abs(z));
-    float poly = t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))));
-    float tail = 0.5 * poly * g;
-    cdf = z >= 0.0 ? 1.0 - tail : tail;
-    pdf = 0.39894228040143268 * g;
-}
+// lrp_normal_cdf_pdf (normal_cdf_pdf): mirror/lrp_shared.h.
 
-// palette_colour and expected_palette_colour (eq. M18): colour k of `colours`
+// mirrors: expected_palette_colour (eval/palette_eval.cpp), with palette_colour (eq. M18): colour k of `colours`
 // where threshold[k-1] < i <= threshold[k], at D_k + c V_k, c the coordinate's table (`tables`:
 // table k at meta[4k..4k+3] = first knot, last index, z_lo, 1 / step) or v clamped to the
 // cluster's range; under variances of the index and the coordinate, the expectation. With tables,

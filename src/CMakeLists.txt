@@ -70,7 +70,7 @@ if(LRP_BUILD_TESTS)
                  eval/prefilter_test.cpp eval/structure_table_test.cpp eval/value_table_test.cpp)
   target_link_libraries(lrp_eval_tests PRIVATE lrp_eval lrp_analysis lrp_test_synthetic GTest::gtest_main TBB::tbb)
   target_compile_definitions(lrp_eval_tests PRIVATE LRP_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/ref")
-  add_executable(lrp_engine_tests engine/fast_engine_test.cpp engine/golden_fast_test.cpp engine/isa_test.cpp
+  add_executable(lrp_engine_tests engine/contract_test.cpp engine/fast_engine_test.cpp engine/golden_fast_test.cpp engine/isa_test.cpp
                  engine/point_engine_test.cpp engine/tile_kernels_test.cpp)
   target_link_libraries(lrp_engine_tests PRIVATE lrp_engine lrp_analysis lrp_test_synthetic GTest::gtest_main TBB::tbb)
   target_compile_definitions(lrp_engine_tests PRIVATE LRP_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/ref")

@@ -35,7 +35,8 @@ REPORT = {}
 REPORT_PATH = None
 
 # The golden-vector models the issue names, and what each render covers.
-MODELS = ["grey_r0", "grey_r03_turbulence", "colour_r03", "grey_hist_auto", "colour_hist_auto", "lattice_r1"]
+MODELS = ["grey_r0", "grey_r03_turbulence", "colour_r03", "grey_hist_auto", "colour_hist_auto", "lattice_r1",
+          "grey_steep_table", "grey_skewed", "colour_tables_turbulence", "shift_large"]
 LAYERS = {"all": 0, "noise": 1, "structure": 2, "structure+shift": 3}
 SIZE = 96          # pixels per side of a render
 UNFILTERED_TOL = 1e-4   # of the texture's standard deviation (issue #14)

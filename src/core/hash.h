@@ -50,7 +50,8 @@ inline uint32_t cell_key(uint32_t seed, uint32_t stream, int32_t cx, int32_t cy)
 // Stream tags of the cell keys: distinct grids draw distinct randomness. Stratum s of channel c
 // is stream 64 c + s (c < 16); the turbulence's two components use channels 16 and 17; the
 // shift grid of random shifting two of its own: the cells' displacements and the rows' stagger.
-inline uint32_t stratum_stream(uint32_t channel, uint32_t stratum) { return channel * 64U + stratum; }
+constexpr uint32_t kStrataPerChannel = 64;
+inline uint32_t stratum_stream(uint32_t channel, uint32_t stratum) { return channel * kStrataPerChannel + stratum; }
 constexpr uint32_t kTurbulenceChannelX = 16, kTurbulenceChannelY = 17;
 constexpr uint32_t kShiftStream = 0x40000000U, kStaggerStream = 0x40000001U;
 

@@ -12,18 +12,22 @@
 
 namespace lrp {
 
+// The polynomials' coefficients, highest degree first (Horner in s = t^2; the sine's times t).
+// The mirrors get them from here (mirror/mirror_constants.cpp writes them into their sources).
+constexpr float kCosCyclesPoly[7] = {6.5286133689065426f,  -25.967568453888838f, 60.16762307740003f,
+                                     -85.450138612312159f, 64.939117412054173f,  -19.739204498556937f,
+                                     0.99999998905634946f};
+constexpr float kSinCyclesPoly[7] = {3.199319850782286f,   -14.868308506492342f, 42.016071681222641f,
+                                     -76.701537113779239f, 81.605023601514517f,  -41.341697037185568f,
+                                     6.2831852724400239f};
+
 inline float cos_cycles(float a) {
     const float u = a - float(int(a));
     const float w = u < 0.0f ? -u : u;
     const float t = w - 0.5f;
     const float s = t * t;
-    float p = 6.5286133689065426f;
-    p = p * s - 25.967568453888838f;
-    p = p * s + 60.16762307740003f;
-    p = p * s - 85.450138612312159f;
-    p = p * s + 64.939117412054173f;
-    p = p * s - 19.739204498556937f;
-    p = p * s + 0.99999998905634946f;
+    float p = kCosCyclesPoly[0];
+    for (int i = 1; i < 7; ++i) p = p * s + kCosCyclesPoly[i];
     return -p;
 }
 
@@ -32,13 +36,8 @@ inline float sin_cycles(float a) {
     const float w = u < 0.0f ? -u : u;
     const float t = w - 0.5f;
     const float s = t * t;
-    float p = 3.199319850782286f;
-    p = p * s - 14.868308506492342f;
-    p = p * s + 42.016071681222641f;
-    p = p * s - 76.701537113779239f;
-    p = p * s + 81.605023601514517f;
-    p = p * s - 41.341697037185568f;
-    p = p * s + 6.2831852724400239f;
+    float p = kSinCyclesPoly[0];
+    for (int i = 1; i < 7; ++i) p = p * s + kSinCyclesPoly[i];
     const float v = t * p;
     return u < 0.0f ? v : -v;
 }

@@ -8,6 +8,7 @@
 
 #include "core/constants.h"
 #include "core/hash.h"
+#include "core/trig.h"
 #include "engine/isa.h"
 
 namespace lrp {
@@ -42,26 +43,9 @@ LRP_INLINE void phasor(float p, float& co, float& si) {
     quarter_phasor(kTwoPi * (r - 0.25f * q), int(q), co, si);
 }
 
-// cos(2 pi p) alone, for the kernels that need no sine: reduction in cycles, folded to
-// [0, 1/4] by the symmetries of the cosine, then one Taylor polynomial to degree 14 on
-// [0, pi/2] (remainder below 7e-9): half the polynomial work of phasor(), no octant selection.
-LRP_INLINE float cos_cycles(float p) {
-    const float r = p - __builtin_nearbyintf(p);  // [-1/2, 1/2]
-    const float a = __builtin_fabsf(r);
-    const float folded = 0.5f - a;
-    const bool flip = a > 0.25f;
-    const float t = kTwoPi * (flip ? folded : a), t2 = t * t;
-    float c = std::fma(t2, -1.0f / 87178291200.0f, 1.0f / 479001600.0f);
-    c = std::fma(t2, c, -1.0f / 3628800.0f), c = std::fma(t2, c, 1.0f / 40320.0f);
-    c = std::fma(t2, c, -1.0f / 720.0f), c = std::fma(t2, c, 1.0f / 24.0f);
-    c = std::fma(t2, c, -0.5f), c = std::fma(t2, c, 1.0f);
-    const float negated = -c;
-    return flip ? negated : c;
-}
-
-// sin(2 pi p) = cos(2 pi (p - 1/4)); p - 1/4 is exact for |p| < 2^21, far above any argument
-// here (offsets from a cell centre times frequencies below 1/2).
-LRP_INLINE float sin_cycles(float p) { return cos_cycles(p - 0.25f); }
+// The direct kernels (a pixel's or a point's terms one by one) use the evaluator's own cosine and
+// sine in cycles (core/trig.h: plain multiplies and adds, so they vectorise at every path and
+// give the reference's bits); only the separable factors above have their own phasor.
 
 // ---- Bodies
 

@@ -14,14 +14,22 @@
 
 namespace lrp {
 
+// The constants of exp_neg() and normal_cdf_pdf(), named once: the mirrors get them from here
+// (mirror/mirror_constants.cpp).
+constexpr float kExpNegLimit = 80.0f;                          // exp(-80) = 1.8e-35
+constexpr float kLog2E = 1.44269504088896341f, kLn2 = 0.69314718055994531f;
+constexpr float kCdfP = 0.3275911f;                            // A&S 7.1.26's p
+constexpr float kCdfA[5] = {0.254829592f, -0.284496736f, 1.421413741f, -1.453152027f, 1.061405429f};
+constexpr float kInvSqrt2 = 0.70710678118654752f, kInvSqrt2Pi = 0.39894228040143268f;
+
 // exp(-e) for e >= 0 in float, exactly 0 above e = 80 (exp(-80) = 1.8e-35: no subnormal ever
 // enters the sums, which some processors compute slowly): 2^-n times 2^(n - y),
 // y = e log2 e, n = nearbyint(y) (floor does not vectorise under IEEE traps), the second factor
 // by its Taylor series to degree 8 on |x| <= ln2 / 2 (relative error below 1e-8).
 __attribute__((always_inline)) inline float exp_neg(float e) {
-    const float y = (e < 80.0f ? e : 80.0f) * 1.44269504088896341f;
+    const float y = (e < kExpNegLimit ? e : kExpNegLimit) * kLog2E;
     const float n = __builtin_nearbyintf(y);  // builtins: <cmath>'s wrappers need not inline
-    const float x = (n - y) * 0.69314718055994531f;
+    const float x = (n - y) * kLn2;
     float p = 1.0f / 40320;
     p = p * x + 1.0f / 5040, p = p * x + 1.0f / 720, p = p * x + 1.0f / 120, p = p * x + 1.0f / 24;
     p = p * x + 1.0f / 6, p = p * x + 0.5f, p = p * x + 1.0f, p = p * x + 1.0f;
@@ -29,7 +37,7 @@ __attribute__((always_inline)) inline float exp_neg(float e) {
     float scale;
     std::memcpy(&scale, &bits, sizeof scale);
     const float value = p * scale;
-    return e < 80.0f ? value : 0.0f;
+    return e < kExpNegLimit ? value : 0.0f;
 }
 
 // Standard normal CDF Phi(z) and density phi(z) together: Abramowitz & Stegun 7.1.26 for the
@@ -37,14 +45,13 @@ __attribute__((always_inline)) inline float exp_neg(float e) {
 // absolute error below 1.5e-7 (measured in palette_eval_test.cpp).
 __attribute__((always_inline)) inline void normal_cdf_pdf(float z, float& cdf, float& pdf) {
     const float g = exp_neg(0.5f * z * z);
-    const float t = 1.0f / (1.0f + 0.3275911f * 0.70710678118654752f * __builtin_fabsf(z));
-    const float poly =
-        t * (0.254829592f + t * (-0.284496736f + t * (1.421413741f + t * (-1.453152027f + t * 1.061405429f))));
+    const float t = 1.0f / (1.0f + kCdfP * kInvSqrt2 * __builtin_fabsf(z));
+    const float poly = t * (kCdfA[0] + t * (kCdfA[1] + t * (kCdfA[2] + t * (kCdfA[3] + t * kCdfA[4]))));
     const float tail = 0.5f * poly * g;  // P(Z > |z|)
     // Both sides computed first: a select, not a branch (FP operations are not speculated).
     const float upper = 1.0f - tail;
     cdf = z >= 0.0f ? upper : tail;
-    pdf = 0.39894228040143268f * g;
+    pdf = kInvSqrt2Pi * g;
 }
 
 // The per-view constants of the expectation: 1 / s_I, s_v and 1 / s_v (both s > 0).

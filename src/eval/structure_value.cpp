@@ -54,10 +54,10 @@ ShiftFrame shift_frame(const ShiftGrid& g, uint32_t width, uint32_t height, doub
     f.cell_x = std::max(kShiftStep, on_step(g.cell_x)), f.cell_y = std::max(kShiftStep, on_step(g.cell_y));
     f.origin_x = on_step(g.origin_x), f.origin_y = on_step(g.origin_y), f.shear = on_step(g.shear);
     // A row's random share of a cell: share_count steps of share_step (the quantum, or 2^-8
-    // texel steps, at most 4096 of them).
+    // texel steps, at most 2^kStaggerBits of them).
     const double quantum = on_step(g.quantum);
-    f.share_step = quantum > 0 ? quantum : std::max(kShiftStep, std::ceil(f.cell_x / 4096.0 / kShiftStep) * kShiftStep);
-    f.share_count = uint32_t(std::clamp(std::floor(f.cell_x / f.share_step + 0.5), 1.0, 4096.0));
+    f.share_step = quantum > 0 ? quantum : std::max(kShiftStep, std::ceil(f.cell_x / double(1U << kStaggerBits) / kShiftStep) * kShiftStep);
+    f.share_count = uint32_t(std::clamp(std::floor(f.cell_x / f.share_step + 0.5), 1.0, double(1U << kStaggerBits)));
     f.fade_x = std::min(1.0f, std::max(g.fade_x, fp.x / float(f.cell_x)));
     f.fade_y = std::min(1.0f, std::max(g.fade_y, fp.y / float(f.cell_y)));
     f.inverse_fade_x = 1.0f / f.fade_x, f.inverse_fade_y = 1.0f / f.fade_y;
@@ -89,14 +89,14 @@ ShiftFrame shift_frame(const ShiftGrid& g, uint32_t width, uint32_t height, doub
 }
 
 double shift_row_offset(const ShiftFrame& f, uint32_t seed, int32_t row) {
-    const uint32_t k = hash_u32(cell_key(seed, kStaggerStream, 0, row)) >> 20;  // 12 random bits
+    const uint32_t k = hash_u32(cell_key(seed, kStaggerStream, 0, row)) >> (32 - kStaggerBits);
     // shear row modulo the cell, exactly: the quotient's floor may be one off in float, the
     // remainder's fix-up puts it back.
     double sheared = f.shear * double(row);
     sheared -= f.cell_x * std::floor(sheared / f.cell_x);
     if (sheared < 0) sheared += f.cell_x;
     else if (sheared >= f.cell_x) sheared -= f.cell_x;
-    const double share = f.share_step * double((k * f.share_count) >> 12);
+    const double share = f.share_step * double((k * f.share_count) >> kStaggerBits);
     return f.origin_x + sheared + share;
 }
 
@@ -108,11 +108,12 @@ inline double outside(double o, double lo, double span) {
     return span < 0 ? 0.0 : std::max(0.0, lo - o) + std::max(0.0, o - (lo + span));
 }
 
-// A read centre from 11 random bits: lo plus whole texels of the span (whole texels of the
+// A read centre from kReadCentreBits random bits: lo plus whole texels of the span (whole texels of the
 // period where the span is negative), each product under 2^31.
 inline double read_centre(uint32_t h, double lo, double span, double period) {
-    const uint32_t k = h >> 21;
-    return span >= 0 ? lo + double((uint32_t(span) * k) >> 11) : double((uint32_t(period) * k) >> 11);
+    const uint32_t k = h >> (32 - kReadCentreBits);
+    return span >= 0 ? lo + double((uint32_t(span) * k) >> kReadCentreBits)
+                     : double((uint32_t(period) * k) >> kReadCentreBits);
 }
 
 }  // namespace

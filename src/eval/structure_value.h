@@ -48,6 +48,11 @@ ShiftFrame shift_frame(const Model& model, Footprint footprint = {});
 ShiftFrame shift_frame(const ShiftGrid& grid, uint32_t width, uint32_t height, double spacing,
                        Footprint footprint = {});
 
+// The random bits of the shift decisions: a row's share of a cell takes kStaggerBits (at most
+// 2^kStaggerBits steps), a read centre kReadCentreBits per axis (whole texels of its span, each
+// product under 2^31).
+constexpr uint32_t kStaggerBits = 12, kReadCentreBits = 11;
+
 // Where row `row` of the shift grid starts its cells along x (texture units): origin_x, plus
 // row shear wrapped to [0, cell_x), plus a random share of a cell (k share_step, k < share_count).
 double shift_row_offset(const ShiftFrame& f, uint32_t seed, int32_t row);

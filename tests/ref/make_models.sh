@@ -23,3 +23,16 @@ crop "$data/textures/tiles_subway_green_160.png" 112x112+8+8 "$tmp/subway.png"
 "$lrp" analyze "$tmp/brick.png" -o "$here/grey_hist_auto.lrp" --seed 7
 "$lrp" analyze "$tmp/colour.png" -o "$here/colour_hist_auto.lrp" --seed 7
 "$lrp" analyze "$tmp/subway.png" -o "$here/lattice_r1.lrp" --structure 1 --seed 7
+# Stress models: a steep table (6 grey levels), a strongly skewed table at r = 0 (a crop cubed:
+# mostly dark, sparse highlights), a palette with coordinate tables, noise and turbulence
+# (r = 0.5), a lattice shift grid of large, unequal cells (r = 1).
+crop "$data/gravel.png" 96x96+300+300 "$tmp/gravel2.png"
+oiiotool "$tmp/gravel2.png" --mulc 0.0196078431 -d uint8 -o "$tmp/levels.png"
+oiiotool "$tmp/levels.png" --mulc 51 -d uint8 -o "$tmp/steps.png"
+oiiotool "$data/brick.png" --cut 96x96+200+200 --origin +0+0 --fullpixels --powc 3 --mulc 2 -d uint8 -o "$tmp/skewed.png"
+crop "$data/textures/marble_dark_veins_128.png" 112x112+8+8 "$tmp/marble.png"
+crop "$data/textures/tiles_mosaic_128.png" 128x128+0+0 "$tmp/mosaic.png"
+"$lrp" analyze "$tmp/steps.png" -o "$here/grey_steep_table.lrp" --structure 0.3 --histogram on --seed 7
+"$lrp" analyze "$tmp/skewed.png" -o "$here/grey_skewed.lrp" --structure 0 --histogram on --seed 7
+"$lrp" analyze "$tmp/marble.png" -o "$here/colour_tables_turbulence.lrp" --structure 0.5 --seed 7
+"$lrp" analyze "$tmp/mosaic.png" -o "$here/shift_large.lrp" --structure 1 --seed 7

@@ -29,8 +29,11 @@ double coordinate(uint32_t index, uint32_t stream) {
 }  // namespace
 
 const std::vector<std::string>& golden_models() {
-    static const std::vector<std::string> names = {"grey_r0", "grey_r03_turbulence", "colour_r03",
-                                                   "grey_hist_auto", "colour_hist_auto", "lattice_r1"};
+    // The first six cover the method; the last four stress the contract (tests/ref/README.md).
+    static const std::vector<std::string> names = {"grey_r0",          "grey_r03_turbulence", "colour_r03",
+                                                   "grey_hist_auto",   "colour_hist_auto",    "lattice_r1",
+                                                   "grey_steep_table", "grey_skewed",         "colour_tables_turbulence",
+                                                   "shift_large"};
     return names;
 }
 

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <string>
 
+#include <lrp/engine.h>
 #include <lrp/model.h>
 
 namespace lrp {
@@ -18,9 +19,12 @@ constexpr size_t kMaxOslTableBytes = size_t(1) << 20;
 
 // The isotropic footprints the exporter tabulates what a view prepares from its footprint (the
 // residual variance, the strata and the structure left out; docs/osl.md, "Filtering"):
-// w = 2^(kOslLevelLog2Min + l / kOslLevelSteps), l = 0 .. kOslLevels - 1.
-constexpr int kOslLevelSteps = 4;
+// w = 2^(kOslLevelLog2Min + l / kOslLevelSteps), l = 0 .. kOslLevels - 1: the point evaluator's
+// levels (lrp/engine.h; its level l + 1 is the exporter's l), between which the shader
+// interpolates where the point evaluator takes the nearest.
+constexpr int kOslLevelSteps = kPointLevelSteps;
 constexpr double kOslLevelLog2Min = -2.0;
+static_assert(kPointLevelBase == 0.25f, "kOslLevelLog2Min is log2(kPointLevelBase)");
 constexpr int kOslLevels = 14 * kOslLevelSteps + 1;  // up to 2^12 texture units
 
 // True if `name` can name a shader: an OSL identifier that is not a keyword or a reserved name.

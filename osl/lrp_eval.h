@@ -53,14 +53,16 @@ void lrp_two_product(float a, float b, output float p, output float e) {
 }
 
 // mirrors: grid_point (eval/grid.h): cell k and the position t in [0, 1) between the centres of
-// cells k and k + 1. The C++ divides in double; here the cell comes from a float quotient and t
-// from the exact remainder x - (k + 1/2) side, so that t keeps its precision at any |x| (the
-// position itself is a float: its own precision is the limit).
-void lrp_grid_point(float x, float side, output int k, output float t) {
-    float q = lrp_floor(x / side - 0.5);
+// cells k and k + 1, of the position x + o (o a small offset: the turbulence's, kept apart so
+// that its bits are not rounded away in a large x). The C++ divides in double; here the cell
+// comes from a float quotient and t from the exact remainder x - (k + 1/2) side, plus o, so that
+// t keeps its precision at any |x| (the position itself is a float: its own precision is the
+// limit).
+void lrp_grid_point(float x, float o, float side, output int k, output float t) {
+    float q = lrp_floor((x + o) / side - 0.5);
     float p, e;
     lrp_two_product(q + 0.5, side, p, e);
-    float r = (x - p) - e;
+    float r = ((x - p) - e) + o;
     float u = r / side;
     if (u < 0.0) {
         q -= 1.0;
@@ -96,8 +98,8 @@ float lrp_stratum(int seed, int stream, float x, float y, float delta, int first
                   output float gx, output float gy) {
     int kx, ky;
     float tx, ty;
-    lrp_grid_point(x, delta, kx, tx);
-    lrp_grid_point(y, delta, ky, ty);
+    lrp_grid_point(x, 0.0, delta, kx, tx);
+    lrp_grid_point(y, 0.0, delta, ky, ty);
     float wx[2], wy[2], dwx[2], dwy[2];
     lrp_window_pair(tx, wx[0], wx[1], dwx[0], dwx[1]);
     lrp_window_pair(ty, wy[0], wy[1], dwy[0], dwy[1]);
@@ -175,12 +177,14 @@ float lrp_random_phase(int seed, int channel, float x, float y, float strata[], 
 
 // ---- The structure (eval/structure_table.cpp, eval/structure_value.cpp; eqs. M11, M12, M19)
 
-// mirrors: table_taps (eval/structure_table.cpp): the 4 samples around x of a periodic axis of n
-// samples over `period`, their Catmull-Rom weights and their slopes per texture unit
-void lrp_taps(float x, int n, float period, output int index[4], output float w[4], output float dw[4]) {
+// mirrors: table_taps (eval/structure_table.cpp): the 4 samples around x + o of a periodic axis of
+// n samples over `period`, their Catmull-Rom weights and their slopes per texture unit
+void lrp_taps(float x, float o, int n, float period, output int index[4], output float w[4], output float dw[4]) {
     float dn = float(n);
-    // x modulo the period first (whole texels: exact), so that u is small wherever x is.
-    float xr = x - period * lrp_floor(x / period);
+    // x modulo the period first (whole texels: exact), so that u is small wherever x is; then
+    // the offset, and the period again.
+    float xr = x - period * lrp_floor(x / period) + o;
+    xr -= period * lrp_floor(xr / period);
     xr = xr < 0.0 ? xr + period : (xr >= period ? xr - period : xr);
     float u = (xr - 0.5) * (dn / period);
     u = u < 0.0 ? u + dn : (u >= dn ? u - dn : u);
@@ -204,12 +208,12 @@ float lrp_raster_sum(float data[], int at, int nx, int ix[4], float wx[4], int i
 }
 
 // mirrors: structure_table_value (eval/structure_table.cpp): one raster of nx x ny samples at `at`, at (x, y), and its gradient.
-float lrp_raster_value(float data[], int at, int nx, int ny, float x, float y, int grad, output float gx,
-                       output float gy) {
+float lrp_raster_value(float data[], int at, int nx, int ny, float x, float ox, float y, float oy, int grad,
+                       output float gx, output float gy) {
     int ix[4], iy[4];
     float wx[4], wy[4], dwx[4], dwy[4];
-    lrp_taps(x, nx, LRP_WIDTH, ix, wx, dwx);
-    lrp_taps(y, ny, LRP_HEIGHT, iy, wy, dwy);
+    lrp_taps(x, ox, nx, LRP_WIDTH, ix, wx, dwx);
+    lrp_taps(y, oy, ny, LRP_HEIGHT, iy, wy, dwy);
     gx = grad ? lrp_raster_sum(data, at, nx, ix, dwx, iy, wy) : 0.0;
     gy = grad ? lrp_raster_sum(data, at, nx, ix, wx, iy, dwy) : 0.0;
     return lrp_raster_sum(data, at, nx, ix, wx, iy, wy);
@@ -219,18 +223,19 @@ float lrp_raster_value(float data[], int at, int nx, int ny, float x, float y, i
 // made where the CPU makes one per view (eq. M19): level k >= 1 at the footprint of a pixel of
 // scale 2^k (eq. M20), `meta` 3 per level (first sample, nx, ny); a footprint between two levels
 // reads both and blends them in the log of its pixel's scale (docs/osl.md).
-float lrp_structure_value(float data[], float meta[], int levels, float fpx, float fpy, float x, float y, int grad,
-                          output float gx, output float gy) {
+float lrp_structure_value(float data[], float meta[], int levels, float fpx, float fpy, float x, float ox, float y,
+                          float oy, int grad, output float gx, output float gy) {
     float w = max(fpx, fpy);
     float p = w > 0.0 ? min(0.5 * log2(1.0 + w * w), float(levels - 1)) : 0.0;
     int k = int(lrp_floor(p));
     float t = p - float(k);
-    float v = lrp_raster_value(data, int(meta[3 * k]), int(meta[3 * k + 1]), int(meta[3 * k + 2]), x, y, grad, gx, gy);
+    float v = lrp_raster_value(data, int(meta[3 * k]), int(meta[3 * k + 1]), int(meta[3 * k + 2]), x, ox, y, oy, grad,
+                               gx, gy);
     if (t > 0.0 && k + 1 < levels) {
         int k1 = k + 1;
         float hx, hy;
-        float v1 = lrp_raster_value(data, int(meta[3 * k1]), int(meta[3 * k1 + 1]), int(meta[3 * k1 + 2]), x, y, grad,
-                                    hx, hy);
+        float v1 = lrp_raster_value(data, int(meta[3 * k1]), int(meta[3 * k1 + 1]), int(meta[3 * k1 + 2]), x, ox, y, oy,
+                                    grad, hx, hy);
         v += t * (v1 - v);
         gx += t * (hx - gx);
         gy += t * (hy - gy);
@@ -300,13 +305,13 @@ void lrp_shift_displacement(int seed, int col, int row, float stagger, output fl
 
 // mirrors: shifted_structure_value (eval/structure_value.cpp): rows of cells, each row staggered, each cell showing the structure
 // displaced into the example (M12), cross-faded over the grid's fade bands.
-float lrp_structure_shifted(float data[], float meta[], int levels, int seed, float fpx, float fpy, float x, float y,
-                            int grad, output float gx, output float gy) {
+float lrp_structure_shifted(float data[], float meta[], int levels, int seed, float fpx, float fpy, float x, float ox,
+                            float y, float oy, int grad, output float gx, output float gy) {
     gx = 0.0;
     gy = 0.0;
     int row;
     float ty;
-    lrp_grid_point(y - LRP_SHIFT_ORIGIN_Y, LRP_SHIFT_CELL_Y, row, ty);
+    lrp_grid_point(y - LRP_SHIFT_ORIGIN_Y, oy, LRP_SHIFT_CELL_Y, row, ty);
     float per_x = 1.0 / LRP_SHIFT_CELL_X, per_y = 1.0 / LRP_SHIFT_CELL_Y;
     // shift_frame(): each fade at least the footprint's width.
     float inverse_x = 1.0 / min(1.0, max(LRP_SHIFT_FADE_X, fpx / LRP_SHIFT_CELL_X));
@@ -320,7 +325,7 @@ float lrp_structure_shifted(float data[], float meta[], int levels, int seed, fl
         float stagger = lrp_shift_row_offset(seed, r);
         int col;
         float tx;
-        lrp_grid_point(x - stagger, LRP_SHIFT_CELL_X, col, tx);
+        lrp_grid_point(x - stagger, ox, LRP_SHIFT_CELL_X, col, tx);
         float wx[2], dwx[2];
         lrp_shift_window_pair(tx, inverse_x, LRP_SHIFT_CORRELATION_X, wx[0], wx[1], dwx[0], dwx[1]);
         for (int a = 0; a < 2; ++a) {
@@ -328,7 +333,7 @@ float lrp_structure_shifted(float data[], float meta[], int levels, int seed, fl
             float dx, dy;
             lrp_shift_displacement(seed, col + a, r, stagger, dx, dy);
             float g0, g1;
-            float s = lrp_structure_value(data, meta, levels, fpx, fpy, x + dx, y + dy, grad, g0, g1);
+            float s = lrp_structure_value(data, meta, levels, fpx, fpy, x + dx, ox, y + dy, oy, grad, g0, g1);
             float weight = wx[a] * wy[b];
             sum += weight * s;
             if (grad) {

@@ -78,7 +78,8 @@ if(LRP_BUILD_OSL)
     set(lrp_bpy ${CMAKE_BINARY_DIR}/bpy-venv/bin/python)
   endif()
   if(lrp_bpy)
-    foreach(t OslShaderFile OslParity.test_unfiltered_every_layer OslParity.test_normal_follows_the_gradient
+    foreach(t OslShaderFile OslParity.test_unfiltered_every_layer OslParity.test_unfiltered_far_from_the_origin
+              OslParity.test_normal_follows_the_gradient
               OslParity.test_normal_through_the_derivatives OslParity.test_filtered_by_the_footprint)
       string(REGEX REPLACE "^.*\\.test_" "" short ${t})
       add_test(NAME osl.${short} COMMAND ${lrp_bpy} ${CMAKE_CURRENT_SOURCE_DIR}/osl_test.py $<TARGET_FILE:lrpnoise>

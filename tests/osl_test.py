@@ -118,9 +118,11 @@ class Host:
 
 
 
-def cli_render(model, out, scale, layer, turbulence, filtered):
+def cli_render(model, out, scale, layer, turbulence, filtered, origin=(0.0, 0.0)):
+    """The reference evaluator's render (the contract's side) of what the shader is asked."""
     r = run("render", model, "-o", out, "--size", "%dx%d" % (SIZE, SIZE), "--scale", scale, "--layer", layer,
-            "--turbulence", turbulence, "--filter", "box" if filtered else "none", "--aov", "height,normal")
+            "--turbulence", turbulence, "--filter", "box" if filtered else "none", "--aov", "height,normal",
+            "--origin=%.17g,%.17g" % origin, "--engine", "reference")
     assert r.returncode == 0, r.stderr
     ch = read_exr(out)
     colour_names = [n for n in ("R", "G", "B") if n in ch] or ["Y"]
@@ -154,12 +156,18 @@ class OslParity(unittest.TestCase):
             with open(REPORT_PATH, "w") as f:
                 json.dump(REPORT, f, indent=1, sort_keys=True)
 
-    def compare(self, name, layer, scale, turbulence, filtered, snap, with_normal=False):
+    def compare(self, name, layer, scale, turbulence, filtered, snap, with_normal=False, origin=(0.0, 0.0)):
         model = os.path.join(REF, name + ".lrp")
         tag = "%s_%s_s%g_t%g_%s" % (name, layer.replace("+", "_"), scale, turbulence, "box" if filtered else "none")
-        ref = cli_render(model, os.path.join(self.tmp.name, tag + "_cli.exr"), scale, layer, turbulence, filtered)
+        if origin != (0.0, 0.0):
+            tag += "_at%g_%g" % origin
+        ref = cli_render(model, os.path.join(self.tmp.name, tag + "_cli.exr"), scale, layer, turbulence, filtered,
+                         origin)
+        # The texture position is (Vector - Origin).xy * Scale: Origin at -origin / Scale puts
+        # the render's top-left corner at texture `origin`.
         inputs = {"Scale": float(scale), "Layer": LAYERS[layer], "Turbulence": float(turbulence),
-                  "Filter": 1 if filtered else 0, "BumpStrength": 1.0}
+                  "Filter": 1 if filtered else 0, "BumpStrength": 1.0,
+                  "Origin": (-origin[0] / scale, -origin[1] / scale, 0.0)}
         out = os.path.join(self.tmp.name, tag + "_osl.exr")
         colour, seconds = self.host.render(self.shaders[name], inputs, snap, out)
         height = self.host.render(self.shaders[name], inputs, snap, out, "Height")[0][..., 0]
@@ -190,6 +198,19 @@ class OslParity(unittest.TestCase):
                 turbulence = 5.0 if name == "grey_r03_turbulence" else 0.0
                 with self.subTest(model=name, layer=layer):
                     e = self.compare(name, layer, 1.0, turbulence, False, True)
+                    self.assertLessEqual(e["max_std"], UNFILTERED_TOL)
+                    self.assertLessEqual(e["height_max_std"], UNFILTERED_TOL)
+
+    def test_unfiltered_far_from_the_origin(self):
+        # Near |P| = 1e4 (the range the OSL mirror promises with float positions): the cells'
+        # offsets are exact remainders, the raster's coordinate is reduced before it is scaled,
+        # and the shift decisions are exact below 2^15 texels.
+        for name in ("grey_r0", "grey_r03_turbulence", "grey_steep_table", "colour_tables_turbulence", "lattice_r1",
+                     "shift_large"):
+            for layer in ("all", "structure+shift"):
+                turbulence = 5.0 if name in ("grey_r03_turbulence", "colour_tables_turbulence") else 0.0
+                with self.subTest(model=name, layer=layer):
+                    e = self.compare(name, layer, 1.0, turbulence, False, True, origin=(9000.0, 9000.0))
                     self.assertLessEqual(e["max_std"], UNFILTERED_TOL)
                     self.assertLessEqual(e["height_max_std"], UNFILTERED_TOL)
 

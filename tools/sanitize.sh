@@ -106,10 +106,11 @@ job_asan() {
 
   # 1. The unit tests of the layers' programs (core, analysis, eval, engine, io: every test of the
   #    gtest programs built here; the placeholders of those not built, the command and plugin
-  #    tests, and the mirrors' tests in their real drivers and hosts (glsl: Mesa, which leaks at
-  #    exit; osl: Blender) left out), every check, leaks included.
+  #    tests, the source checks (layout, mirror), and the mirrors' tests in their real drivers
+  #    and hosts (glsl: Mesa, which leaks at exit; osl: Blender) left out), every check, leaks
+  #    included.
   ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_init_order=1:$common" \
-    run_tests asan "$dir" -E '^(plugin|cli|layout|package|build|glsl|osl)\.|^TextureSystem\.|_NOT_BUILT$'
+    run_tests asan "$dir" -E '^(plugin|cli|layout|mirror|package|build|glsl|osl)\.|^TextureSystem\.|_NOT_BUILT$'
 
   # 2. The plugin in an instrumented C++ host (lrp_texture_system_tests), leaks included. OIIO
   #    2.4's TextureSystem::destroy() deletes its TextureSystemImpl through the base class with the

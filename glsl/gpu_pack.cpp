@@ -94,6 +94,9 @@ bool pack_gpu_view(const Model& model, const EvalPlan& plan, GpuBuffers& out, st
             g.table_at = uint32_t(data.size());
             data.insert(data.end(), r.values, r.values + size_t(r.nx) * r.ny);
             g.table_nx = r.nx, g.table_ny = r.ny;
+            // table_taps' samples per texel, n / period in double as the C++ computes it.
+            split_position(double(r.nx) / double(r.width), g.ratio_x);
+            split_position(double(r.ny) / double(r.height), g.ratio_y);
         }
         if (!colour)
             if (const ValueTable* t = output_table(model, plan, c))

@@ -22,7 +22,8 @@ struct GpuChannel {
     uint32_t table_at = 0, table_nx = 0, table_ny = 0;
     uint32_t value_at = 0, value_last = 0;
     float value_z_lo = 0, value_inv_step = 0, mean = 0, residual = 0;
-    float pad[7] = {0, 0, 0, 0, 0, 0, 0};
+    float ratio_x[2] = {0, 0}, ratio_y[2] = {0, 0};  // table_nx / width, table_ny / height (split_position)
+    float pad[3] = {0, 0, 0};
 };
 static_assert(sizeof(GpuChannel) == 96, "GpuChannel must match LrpChannel in lrp.glsl");
 

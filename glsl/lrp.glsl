@@ -49,7 +49,11 @@ struct LrpChannel {
     float value_inv_step;
     float mean;
     float residual;       // the variance the footprint removes (eq. M18)
-    float pad0, pad1, pad2, pad3, pad4, pad5, pad6;
+    float ratio_x_hi;     // table_nx / width and table_ny / height (samples per texel) as two floats
+    float ratio_x_lo;
+    float ratio_y_hi;
+    float ratio_y_lo;
+    float pad0, pad1, pad2;
 };
 
 layout(std430, binding = LRP_VIEW_BINDING) readonly buffer LrpView {
@@ -286,12 +290,13 @@ float lrp_random_phase(uint c, uint stream_channel, vec2 x, vec2 y, bool grad, o
 // ---- The structure (eval/structure_value.cpp, eval/structure_table.cpp; eqs. M11, M12, M19)
 
 // mirrors: table_taps (eval/structure_table.cpp): the 4 samples around x of a periodic axis of n
-// samples over `period` (whole texels), their Catmull-Rom weights and slopes. x is taken modulo
-// the period first (exact), then scaled: the C++ scales, then wraps; the same fraction.
-void lrp_taps(vec2 x, uint n, float period, out int index[4], out float w[4], out float dw[4]) {
+// samples over `period` (whole texels; `ratio` = n / period as the C++'s double, in two floats),
+// their Catmull-Rom weights and slopes. x is taken modulo the period first (exact), then scaled:
+// the C++ scales, then wraps; the same fraction.
+void lrp_taps(vec2 x, uint n, float period, vec2 ratio, out int index[4], out float w[4], out float dw[4]) {
     float dn = float(n);
     vec2 wrapped = lrp_sub(x, lrp_mul(lrp_floor2(lrp_div(x, period)), period));
-    vec2 u = lrp_mul2(lrp_add(wrapped, vec2(-0.5, 0.0)), lrp_div(vec2(dn, 0.0), period));
+    vec2 u = lrp_mul2(lrp_add(wrapped, vec2(-0.5, 0.0)), ratio);
     if (u.x < 0.0) u = lrp_add(u, vec2(dn, 0.0));
     else if (u.x >= dn) u = lrp_sub(u, vec2(dn, 0.0));
     vec2 fu = lrp_floor2(u);
@@ -318,8 +323,8 @@ float lrp_structure_value(uint c, vec2 x, vec2 y, bool grad, out vec2 g) {
     LrpChannel ch = lrp_channel[c];
     int ix[4], iy[4];
     float wx[4], wy[4], dwx[4], dwy[4];
-    lrp_taps(x, ch.table_nx, lrp_width, ix, wx, dwx);
-    lrp_taps(y, ch.table_ny, lrp_height, iy, wy, dwy);
+    lrp_taps(x, ch.table_nx, lrp_width, vec2(ch.ratio_x_hi, ch.ratio_x_lo), ix, wx, dwx);
+    lrp_taps(y, ch.table_ny, lrp_height, vec2(ch.ratio_y_hi, ch.ratio_y_lo), iy, wy, dwy);
     g = grad ? vec2(lrp_table_sum(ch, ix, dwx, iy, wy), lrp_table_sum(ch, ix, wx, iy, dwy)) : vec2(0.0);
     return lrp_table_sum(ch, ix, wx, iy, wy);
 }
@@ -369,26 +374,31 @@ void lrp_shift_displacement(int col, int row, float stagger, out vec2 dx, out ve
         vec2 i2 = vec2(lrp_shift_inverse[4], lrp_shift_inverse[5]), i3 = vec2(lrp_shift_inverse[6], lrp_shift_inverse[7]);
         float p = lrp_float(lrp_round_half_up(lrp_add(lrp_mul2(i0, dx), lrp_mul2(i1, dy))));
         float q = lrp_float(lrp_round_half_up(lrp_add(lrp_mul2(i2, dx), lrp_mul2(i3, dy))));
+        // The nearest lattice point t0 = p a + q b, in two floats; the candidates are t0 plus
+        // whole steps of a and b, and what they compare (the read centre C + t, the gap t - d)
+        // is small: floats, each exact as the C++'s double.
+        vec2 t0x = lrp_add(lrp_two_product(p, lrp_shift_ax), lrp_two_product(q, lrp_shift_bx));
+        vec2 t0y = lrp_add(lrp_two_product(p, lrp_shift_ay), lrp_two_product(q, lrp_shift_by));
+        float base_x = lrp_float(lrp_add(cx, t0x)), base_y = lrp_float(lrp_add(cy, t0y));
+        float off_x = lrp_float(lrp_sub(t0x, dx)), off_y = lrp_float(lrp_sub(t0y, dy));
         const int steps_i[9] = int[9](0, 1, -1, 0, 0, 1, -1, 1, -1);
         const int steps_j[9] = int[9](0, 0, 0, 1, -1, 1, -1, -1, 1);
-        float best_out = 0.0, best_gap = 0.0;
-        vec2 bx = vec2(0.0), by = vec2(0.0);
+        float best_out = 0.0, best_gap = 0.0, best_x = 0.0, best_y = 0.0;
         for (int s = 0; s < 9; ++s) {
-            float i = p + float(steps_i[s]), j = q + float(steps_j[s]);
-            vec2 tx = lrp_add(lrp_two_product(i, lrp_shift_ax), lrp_two_product(j, lrp_shift_bx));
-            vec2 ty = lrp_add(lrp_two_product(i, lrp_shift_ay), lrp_two_product(j, lrp_shift_by));
-            precise float e = lrp_outside(lrp_float(lrp_add(cx, tx)), lrp_shift_lo_x, lrp_shift_span_x) +
-                              lrp_outside(lrp_float(lrp_add(cy, ty)), lrp_shift_lo_y, lrp_shift_span_y);
-            float gap = max(abs(lrp_float(lrp_sub(tx, dx))), abs(lrp_float(lrp_sub(ty, dy))));
+            precise float sx = float(steps_i[s]) * lrp_shift_ax + float(steps_j[s]) * lrp_shift_bx;
+            precise float sy = float(steps_i[s]) * lrp_shift_ay + float(steps_j[s]) * lrp_shift_by;
+            precise float e = lrp_outside(base_x + sx, lrp_shift_lo_x, lrp_shift_span_x) +
+                              lrp_outside(base_y + sy, lrp_shift_lo_y, lrp_shift_span_y);
+            precise float gap = max(abs(off_x + sx), abs(off_y + sy));
             if (s == 0 || e < best_out || (e == best_out && gap < best_gap)) {
                 best_out = e;
                 best_gap = gap;
-                bx = tx;
-                by = ty;
+                best_x = sx;
+                best_y = sy;
             }
         }
-        dx = bx;
-        dy = by;
+        dx = lrp_add(t0x, vec2(best_x, 0.0));
+        dy = lrp_add(t0y, vec2(best_y, 0.0));
     }
     dx = lrp_round_half_up(dx);
     dy = lrp_round_half_up(dy);

@@ -90,24 +90,10 @@ TEST_P(GpuRenders, EveryLayerAndFootprintMatchesTheReference) {
     ASSERT_TRUE(read_model(std::string(LRP_GOLDEN_DIR) + "/" + GetParam() + ".lrp", m, error)) << error;
     const int w = 64, h = 48;
     const float sigma_t = m.turbulence.strata.empty() ? 0.0f : 3.0f;
-    double sigma = 0;  // the texture's standard deviation: its largest output channel's
-    double sigma_height = 0;  // the height's (a colour model's index channel)
-    {
-        View v;
-        v.plan = prepare_eval(m, EvalParams{m.seed, Layer::All, 0.0f, {}});
-        std::vector<float> ref(size_t(256) * 256 * m.output_channels());
-        render_reference(m, v, 0, 0, 256, 256, ref.data());
-        for (uint32_t c = 0; c < m.output_channels(); ++c) {
-            double s = 0, s2 = 0;
-            for (size_t i = c; i < ref.size(); i += m.output_channels()) s += ref[i], s2 += double(ref[i]) * ref[i];
-            const double n = double(ref.size() / m.output_channels());
-            sigma = std::max(sigma, std::sqrt(std::max(0.0, s2 / n - (s / n) * (s / n))));
-        }
-        sigma_height = m.palette.present() ? std::sqrt(double(m.channels[0].variance)) : sigma;
-    }
-    const double origins[3][2] = {{1234.25, -567.5}, {12345.0, 678.0}, {-3.1e6 + 0.125, 2.7e6}};
+    const test::TextureSigma unit = test::texture_sigma(m, 256);
+    const double sigma = unit.value, sigma_height = unit.height;
     double all_worst = 0, all_gworst = 0;
-    for (const auto& origin : origins)
+    for (const auto& origin : test::kContractOrigins)
         for (Layer layer : {Layer::Noise, Layer::Structure, Layer::StructureShift, Layer::All})
             for (double scale : {1.0, 4.0, 16.0, 64.0}) {
                 View v;

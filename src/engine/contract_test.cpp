@@ -79,23 +79,10 @@ TEST_P(Contract, FastEngineAndPointsMatchTheReference) {
     ASSERT_TRUE(read_model(std::string(LRP_GOLDEN_DIR) + "/" + GetParam() + ".lrp", m, error)) << error;
     const int w = 48, h = 32;
     const float sigma_t = m.turbulence.strata.empty() ? 0.0f : 3.0f;
-    double sigma = 0;
-    {
-        View v;
-        v.plan = prepare_eval(m, EvalParams{m.seed, Layer::All, 0.0f, {}});
-        std::vector<float> ref(size_t(192) * 192 * m.output_channels());
-        render_reference(m, v, 0, 0, 192, 192, ref.data());
-        for (uint32_t c = 0; c < m.output_channels(); ++c) {
-            double s = 0, s2 = 0;
-            for (size_t i = c; i < ref.size(); i += m.output_channels()) s += ref[i], s2 += double(ref[i]) * ref[i];
-            const double n = double(ref.size() / m.output_channels());
-            sigma = std::max(sigma, std::sqrt(std::max(0.0, s2 / n - (s / n) * (s / n))));
-        }
-    }
-    const double sigma_height = m.palette.present() ? std::sqrt(double(m.channels[0].variance)) : sigma;
-    const double origins[3][2] = {{1234.25, -567.5}, {12345.0, 678.0}, {-3.1e6 + 0.125, 2.7e6}};
+    const test::TextureSigma unit = test::texture_sigma(m, 192);
+    const double sigma = unit.value, sigma_height = unit.height;
     Worst fast, points;
-    for (const auto& origin : origins)
+    for (const auto& origin : test::kContractOrigins)
         for (Layer layer : {Layer::Noise, Layer::Structure, Layer::StructureShift, Layer::All})
             for (double scale : {1.0, 4.0, 16.0, 64.0}) {
                 View v;

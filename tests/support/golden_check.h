@@ -96,6 +96,33 @@ inline TableBounds table_bounds(const Model& m, const GoldenFile& f, double valu
     return b;
 }
 
+// The unit of the contract's value tolerance for renders: the standard deviation of the
+// largest output channel of the reference's side x side render at the origin (all layers, no
+// turbulence); and the height's (a colour model's index channel, else the same).
+struct TextureSigma {
+    double value = 0, height = 0;
+};
+inline TextureSigma texture_sigma(const Model& m, int side) {
+    View v;
+    v.plan = prepare_eval(m, EvalParams{m.seed, Layer::All, 0.0f, {}});
+    const uint32_t nc = m.output_channels();
+    std::vector<float> ref(size_t(side) * side * nc);
+    render_reference(m, v, 0, 0, side, side, ref.data());
+    TextureSigma t;
+    for (uint32_t c = 0; c < nc; ++c) {
+        double s = 0, s2 = 0;
+        for (size_t i = c; i < ref.size(); i += nc) s += ref[i], s2 += double(ref[i]) * ref[i];
+        const double n = double(ref.size() / nc);
+        t.value = std::max(t.value, std::sqrt(std::max(0.0, s2 / n - (s / n) * (s / n))));
+    }
+    t.height = m.palette.present() ? std::sqrt(double(m.channels[0].variance)) : t.value;
+    return t;
+}
+
+// The views' origins of the render parity tests (Contract, GpuRenders): near the origin, at
+// (12345, 678), and 3.1e6 away.
+constexpr double kContractOrigins[3][2] = {{1234.25, -567.5}, {12345.0, 678.0}, {-3.1e6 + 0.125, 2.7e6}};
+
 // `got` against the stored points: output values within value_tol * sigma (the largest channel
 // standard deviation), heights within value_tol * sigma of channel 0, gradients within
 // gradient_tol * their RMS, or where a grey model's value table is steeper the bound it implies

@@ -85,6 +85,7 @@ void fast_block(const Model& model, const View& view, int64_t px0, int64_t py0, 
     s.xs.resize(size_t(tw)), s.ys.resize(size_t(th));
     for (int c = 0; c < tw; ++c) s.xs[c] = pixel_to_texture(view.origin_x, view.scale_x, px0 + c);
     for (int r = 0; r < th; ++r) s.ys[r] = pixel_to_texture(view.origin_y, view.scale_y, py0 + r);
+    s.rows = TileRows{py0, view.origin_y, view.scale_y};
     const double pixel = std::max(view.scale_x, view.scale_y);
     // Accumulator rows with slack for the kernels' padded columns.
     const int stride = tw + kAccumulateLanes;

@@ -97,11 +97,16 @@ void per_cell_stratum(const Model& model, const Channel& ch, uint32_t channel, u
     s.draw_phase.resize(st.count);
     // Column runs once per stratum, not once per cell row.
     s.column_runs.resize(size_t(kx1 - kx0 + 1));
-    for (int32_t cx = kx0; cx <= kx1; ++cx) cell_run(s.gx, cx, st.delta, s.column_runs[cx - kx0]);
+    for (int32_t cx = kx0; cx <= kx1; ++cx) {
+        Run& run = s.column_runs[cx - kx0];
+        cell_run(s.gx, cx, st.delta, run);
+        if (!direct) pad_run(run);
+    }
     const uint32_t base = cell_key_base(seed, stratum_stream(channel, si));
     for (int32_t cy = ky0; cy <= ky1; ++cy) {
         cell_run(s.gy, cy, st.delta, s.ry);
         const uint32_t row = cell_row_term(cy);
+        if (!direct) row_segments(s, s.ry, (double(cy) + 0.5) * double(st.delta), s.row_segments);  // centre as grid_point()
         for (int32_t cx = kx0; cx <= kx1; ++cx) {
             const Run& rx = s.column_runs[cx - kx0];
             const uint32_t key = cell_key_from_base(base, cx, row);
@@ -124,7 +129,7 @@ void per_cell_stratum(const Model& model, const Channel& ch, uint32_t channel, u
             if (direct)
                 accumulate_cell_direct(s, p, rx, s.ry, n, s.amp.data(), s.fx.data(), s.fy.data(), s.ph.data());
             else
-                accumulate_cell(s, p, rx, s.ry, n, s.amp.data(), s.fx.data(), s.fy.data(), s.ph.data());
+                accumulate_cell(s, p, rx, s.ry, s.row_segments, n, s.amp.data(), s.fx.data(), s.fy.data(), s.ph.data());
         }
     }
 }

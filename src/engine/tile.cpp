@@ -2,6 +2,7 @@
 #include "engine/tile.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/window.h"
 #include "eval/grid.h"
@@ -62,47 +63,76 @@ void trim_run(Run& run) {
     run.end = run.begin + e, run.begin += b;
 }
 
-namespace {
-
-// A run copied into padded buffers (zero weights and slopes in the padding).
-void pad_run(const Run& r, int n, int pn, std::vector<float>& w, std::vector<float>& o, std::vector<float>& d,
-             bool slopes) {
-    w.assign(size_t(pn), 0.0f), o.assign(size_t(pn), 0.0f);
-    std::copy(r.weight.begin(), r.weight.begin() + n, w.begin());
-    std::copy(r.offset.begin(), r.offset.begin() + n, o.begin());
-    if (slopes) d.assign(size_t(pn), 0.0f), std::copy(r.slope.begin(), r.slope.begin() + n, d.begin());
+void pad_run(Run& run) {
+    const size_t n = size_t(padded(run.end - run.begin));
+    run.weight.resize(n, 0.0f), run.offset.resize(n, 0.0f);
+    if (!run.slope.empty()) run.slope.resize(n, 0.0f);
 }
 
-}  // namespace
+// The anchors of a cell's rows (row_factors). A row at texture position y is row
+// l = floor((y - centre) / scale) of the cell's own grid; rows 8 m + 4 of that grid anchor the
+// rows within 4 before and 3 after them. The anchor is a row of the view (its position computed
+// as the view's rows are), found from y alone, so the same position gives the same factors in any
+// tile and any view of the same scale that holds it.
+void row_segments(const TileScratch& s, const Run& ry, double centre, std::vector<RowSegment>& out) {
+    out.clear();
+    const TileRows& rows = s.rows;
+    const double per_row = 1.0 / rows.scale;
+    for (int r = 0, nr = ry.end - ry.begin; r < nr; ++r) {
+        const int64_t l = int64_t(std::floor((s.ys[size_t(ry.begin + r)] - centre) * per_row));
+        const int64_t anchor_l = (l & ~int64_t(7)) + 4;  // floor to a multiple of 8, negative rows too
+        const int anchor = r - int(l - anchor_l);         // in run rows
+        if (!out.empty() && out.back().anchor == anchor && out.back().end == r) {
+            out.back().end = r + 1;
+            continue;
+        }
+        RowSegment seg;
+        seg.begin = r, seg.end = r + 1, seg.anchor = anchor;
+        const int64_t view_row = rows.first_row + ry.begin + anchor;
+        seg.offset = float(pixel_to_texture(rows.origin, rows.scale, view_row) - centre);
+        out.push_back(seg);
+    }
+}
 
-void accumulate_cell(TileScratch& s, const Planes& p, const Run& rx, const Run& ry, int terms, const float* amp,
-                     const float* fx, const float* fy, const float* ph) {
+void accumulate_cell(TileScratch& s, const Planes& p, const Run& rx, const Run& ry,
+                     const std::vector<RowSegment>& segments, int terms, const float* amp, const float* fx,
+                     const float* fy, const float* ph) {
     const int nc = rx.end - rx.begin, nr = ry.end - ry.begin;
     if (nc <= 0 || nr <= 0 || terms <= 0) return;
-    // Both runs padded with zero weights (their factors are 0): columns to whole vectors of
-    // accumulate_terms (the slack columns of the accumulator receive + 0), rows to kFactorLanes,
-    // which covers its whole row blocks.
-    static_assert(kFactorLanes % kAccumulateRows == 0, "padded rows cover whole row blocks");
-    const int pc = padded(nc), pr = (nr + kFactorLanes - 1) / kFactorLanes * kFactorLanes;
+    // Columns padded with zero weights to whole vectors of accumulate_terms (pad_run: their
+    // factors are 0, the slack columns of the accumulator receive + 0); rows to whole row blocks
+    // (their sums are dropped) and the terms of a row to whole chunks of row_factors.
+    const int pc = padded(nc), pr = (nr + kAccumulateRows - 1) / kAccumulateRows * kAccumulateRows;
+    const int jstride = padded(terms);
     const bool gradient = p.gradient();
-    pad_run(rx, nc, pc, s.wx, s.ox, s.sx_, gradient);
-    pad_run(ry, nr, pr, s.wy, s.oy, s.sy_, gradient);
+    s.fy_padded.resize(size_t(jstride));
+    std::copy(fy, fy + terms, s.fy_padded.begin());
+    std::fill(s.fy_padded.begin() + terms, s.fy_padded.end(), 0.0f);
+    const int nseg = int(segments.size());
+    const float step = float(s.rows.scale);
     s.ar.resize(size_t(terms) * pc), s.ai.resize(s.ar.size());
-    s.br.resize(size_t(terms) * pr), s.bi.resize(s.br.size());
+    // row_factors writes the run's rows; those past it are read by whole row blocks: zero.
+    const size_t written = size_t(nr) * jstride, size = size_t(pr) * jstride;
+    s.br.resize(size), s.bi.resize(size);
+    std::fill(s.br.begin() + written, s.br.end(), 0.0f), std::fill(s.bi.begin() + written, s.bi.end(), 0.0f);
     const size_t at = size_t(ry.begin) * p.stride + rx.begin;
     if (!gradient) {
-        cell_factors(terms, pc, amp, fx, ph, s.wx.data(), s.ox.data(), s.ar.data(), s.ai.data());
-        cell_factors(terms, pr, nullptr, fy, nullptr, s.wy.data(), s.oy.data(), s.br.data(), s.bi.data());
-        accumulate_terms(p.value + at, p.stride, nr, pc, terms, s.ar.data(), s.ai.data(), s.br.data(), s.bi.data(), pr);
+        cell_factors(terms, pc, amp, fx, ph, rx.weight.data(), rx.offset.data(), s.ar.data(), s.ai.data());
+        row_factors(terms, jstride, s.fy_padded.data(), step, nseg, segments.data(), ry.weight.data(), nullptr,
+                    s.br.data(), s.bi.data(), nullptr, nullptr);
+        accumulate_terms(p.value + at, p.stride, nr, pc, terms, s.ar.data(), s.ai.data(), s.br.data(), s.bi.data(),
+                         jstride);
         return;
     }
-    s.axr.resize(s.ar.size()), s.axi.resize(s.ar.size()), s.byr.resize(s.br.size()), s.byi.resize(s.br.size());
-    cell_factors_slope(terms, pc, amp, fx, ph, s.wx.data(), s.sx_.data(), s.ox.data(), s.ar.data(), s.ai.data(),
-                       s.axr.data(), s.axi.data());
-    cell_factors_slope(terms, pr, nullptr, fy, nullptr, s.wy.data(), s.sy_.data(), s.oy.data(), s.br.data(),
-                       s.bi.data(), s.byr.data(), s.byi.data());
+    s.axr.resize(s.ar.size()), s.axi.resize(s.ar.size());
+    s.byr.resize(size), s.byi.resize(size);
+    std::fill(s.byr.begin() + written, s.byr.end(), 0.0f), std::fill(s.byi.begin() + written, s.byi.end(), 0.0f);
+    cell_factors_slope(terms, pc, amp, fx, ph, rx.weight.data(), rx.slope.data(), rx.offset.data(), s.ar.data(),
+                       s.ai.data(), s.axr.data(), s.axi.data());
+    row_factors(terms, jstride, s.fy_padded.data(), step, nseg, segments.data(), ry.weight.data(), ry.slope.data(),
+                s.br.data(), s.bi.data(), s.byr.data(), s.byi.data());
     const TermFactors f{s.ar.data(), s.ai.data(), s.axr.data(), s.axi.data(),
-                        s.br.data(), s.bi.data(), s.byr.data(), s.byi.data(), pr};
+                        s.br.data(), s.bi.data(), s.byr.data(), s.byi.data(), jstride};
     accumulate_terms_gradient(p.value + at, p.dx + at, p.dy + at, p.stride, nr, pc, terms, f);
 }
 

@@ -55,14 +55,25 @@ struct Planes {
     Planes offset(size_t at) const { return {value + at, dx ? dx + at : nullptr, dy ? dy + at : nullptr, stride}; }
 };
 
+// Where a tile's rows sit in its view: row r is the view's row first_row + r, at texture position
+// pixel_to_texture(origin, scale, first_row + r). Row factors anchor at rows of the view
+// (row_factors), which keeps a pixel's value independent of the tiling.
+struct TileRows {
+    int64_t first_row = 0;
+    double origin = 0, scale = 1;
+};
+
 // Scratch space for one tile, reused across tiles of a thread.
 struct TileScratch {
     std::vector<double> xs, ys, sx, sy;  // texture positions of the tile's columns and rows
+    TileRows rows;                       // and where its rows are in the view
     AxisGrid gx, gy;
     Run ry;
     std::vector<Run> column_runs;
     // One cell's padded runs and factors (and their derivatives).
     std::vector<float> wx, sx_, ox, wy, sy_, oy, ar, ai, br, bi, axr, axi, byr, byi;
+    std::vector<float> fy_padded;          // one cell's row frequencies, padded for row_factors
+    std::vector<RowSegment> row_segments;  // one cell's row anchors
     std::vector<float> amp, fx, fy, ph;  // one cell's terms
     std::vector<uint32_t> draw_table;    // one cell's draws (cosine_draws)
     std::vector<float> draw_jx, draw_jy, draw_phase;
@@ -75,11 +86,21 @@ struct TileScratch {
     std::vector<TableTaps> column_taps, row_taps;               // the structure raster
 };
 
+// Pads a run's weights, offsets and slopes with zeros to padded(its length) (zero weights make
+// zero factors), as accumulate_cell reads its columns.
+void pad_run(Run& run);
+
+// The anchors of the rows of run `ry` of a cell whose centre is at texture position `centre`
+// (row_factors): the same for every cell of a row of cells.
+void row_segments(const TileScratch& s, const Run& ry, double centre, std::vector<RowSegment>& out);
+
 // Terms of one local noise, accumulated into `p` (eq. M1-M4): term j has
-// amplitude amp[j], frequency (fx[j], fy[j]) and phase ph[j] (cycles), on the columns and rows
-// runs: by the separable factors (2 FMAs per term and pixel, 6 with the gradient).
-void accumulate_cell(TileScratch& s, const Planes& p, const Run& rx, const Run& ry, int terms, const float* amp,
-                     const float* fx, const float* fy, const float* ph);
+// amplitude amp[j], frequency (fx[j], fy[j]) and phase ph[j] (cycles), on the columns run `rx`
+// (padded by pad_run) and the rows run `ry` with its row_segments(): by the separable factors
+// (2 FMAs per term and pixel, 6 with the gradient), the row factors by row_factors.
+void accumulate_cell(TileScratch& s, const Planes& p, const Run& rx, const Run& ry,
+                     const std::vector<RowSegment>& segments, int terms, const float* amp, const float* fx,
+                     const float* fy, const float* ph);
 
 // The same for a small cell, evaluated directly (cell_direct), times the window weights.
 void accumulate_cell_direct(TileScratch& s, const Planes& p, const Run& rx, const Run& ry, int terms,

@@ -17,35 +17,25 @@ namespace {
 
 // ---- Trigonometry in cycles
 
-// cos and sin of t radians, |t| <= pi/4, turned by k quarter turns: Taylor to t^9 / t^8 (error
-// below 4e-9 before rounding), Horner steps as explicit FMAs (half the instructions, and every
-// path rounds alike).
-LRP_INLINE void quarter_phasor(float t, int k, float& co, float& si) {
-    const float t2 = t * t;
-    const float s = t * std::fma(t2, std::fma(t2, std::fma(t2, std::fma(t2, 1.0f / 362880, -1.0f / 5040),
-                                                           1.0f / 120),
-                                              -1.0f / 6),
-                                 1.0f);
-    const float c = std::fma(t2, std::fma(t2, std::fma(t2, std::fma(t2, 1.0f / 40320, -1.0f / 720), 1.0f / 24),
-                                          -0.5f),
-                             1.0f);
-    k &= 3;
-    co = k == 0 ? c : k == 1 ? -s : k == 2 ? -c : s;
-    si = k == 0 ? s : k == 1 ? c : k == 2 ? -s : -c;
-}
-
-// cos(2 pi p), sin(2 pi p): reduction in cycles, then octant polynomials.
+// cos(2 pi p) and sin(2 pi p) from core/trig.h's polynomials in cycles (the reduction of
+// cos_cycles() and sin_cycles(), shared by the pair), Horner steps as explicit FMAs so every path
+// rounds alike: no octant selects; within 1.1e-8 of the true values before float rounding and
+// 3.7e-7 after it (tile_kernels_test.cpp). The
+// separable factors and the row recurrence (row_factors) use it; the direct kernels use trig.h's
+// own functions, which give the reference's bits.
 LRP_INLINE void phasor(float p, float& co, float& si) {
-    // Cycles: r in [-1/2, 1/2]; octant q = round(4 r); s in [-1/8, 1/8]; theta = 2 pi s.
-    const float r = p - __builtin_nearbyintf(p);
-    const float q = __builtin_nearbyintf(4.0f * r);
-    // Rotated by q quarter turns (q in -2..2).
-    quarter_phasor(kTwoPi * (r - 0.25f * q), int(q), co, si);
+    const float u = p - __builtin_truncf(p);  // float(int(p)) for the arguments here, in one instruction
+    const float w = __builtin_fabsf(u);
+    const float t = w - 0.5f;
+    const float s = t * t;
+    constexpr const float* kc = kCosCyclesPoly;
+    constexpr const float* ks = kSinCyclesPoly;
+    const float c = std::fma(std::fma(std::fma(std::fma(std::fma(std::fma(kc[0], s, kc[1]), s, kc[2]), s, kc[3]), s, kc[4]), s, kc[5]), s, kc[6]);
+    const float n = std::fma(std::fma(std::fma(std::fma(std::fma(std::fma(ks[0], s, ks[1]), s, ks[2]), s, ks[3]), s, ks[4]), s, ks[5]), s, ks[6]);
+    const float v = t * n;
+    co = -c;
+    si = u < 0.0f ? v : -v;
 }
-
-// The direct kernels (a pixel's or a point's terms one by one) use the evaluator's own cosine and
-// sine in cycles (core/trig.h: plain multiplies and adds, so they vectorise at every path and
-// give the reference's bits); only the separable factors above have their own phasor.
 
 // ---- Bodies
 
@@ -110,6 +100,64 @@ LRP_INLINE void cell_factors_body(int terms, int stride, const float* amp, const
         cell_factors_terms<kSlope, true>(terms, stride, amp, freq, phase, weight, slope, offset, re, im, dre, dim);
     else
         cell_factors_terms<kSlope, false>(terms, stride, amp, freq, phase, weight, slope, offset, re, im, dre, dim);
+}
+
+// One row of row_factors: kChunk terms' rotated values z times the row's weight, and their
+// derivatives (slope + 2 pi i f w) z.
+template <bool kSlope, int kChunk>
+LRP_INLINE void store_row_factors(float w, float ds, const float* spin, const float* zr, const float* zi,
+                                  float* __restrict re, float* __restrict im, float* __restrict dre,
+                                  float* __restrict dim) {
+    for (int k = 0; k < kChunk; ++k) {
+        re[k] = w * zr[k], im[k] = w * zi[k];
+        if (kSlope) {
+            const float dw = spin[k] * w;
+            dre[k] = ds * zr[k] - dw * zi[k], dim[k] = ds * zi[k] + dw * zr[k];
+        }
+    }
+}
+
+// z e^{+-i theta}, lane by lane: forwards (kBack false) or backwards.
+template <bool kBack, int kChunk>
+LRP_INLINE void turn(float* zr, float* zi, const float* sr, const float* si) {
+    for (int k = 0; k < kChunk; ++k) {
+        const float a = zr[k], b = zi[k];
+        zr[k] = kBack ? std::fma(a, sr[k], b * si[k]) : std::fma(a, sr[k], -(b * si[k]));
+        zi[k] = kBack ? std::fma(b, sr[k], -(a * si[k])) : std::fma(a, si[k], b * sr[k]);
+    }
+}
+
+// One chunk of terms at a time, its rotations kept in registers across a segment's rows.
+template <bool kSlope>
+LRP_INLINE void row_factors_body(int terms, int jstride, const float* __restrict freq, float step, int segments,
+                                 const RowSegment* segment, const float* weight, const float* slope, float* re,
+                                 float* im, float* dre, float* dim) {
+    constexpr int kChunk = kAccumulateLanes;
+    for (int j0 = 0; j0 < terms; j0 += kChunk) {
+        float sr[kChunk], si[kChunk], spin[kChunk];  // the turn per row; d/dx of the phase, radians
+        for (int k = 0; k < kChunk; ++k) phasor(freq[j0 + k] * step, sr[k], si[k]), spin[k] = kTwoPi * freq[j0 + k];
+        for (int g = 0; g < segments; ++g) {
+            const RowSegment& a = segment[g];
+            float ar[kChunk], ai[kChunk], zr[kChunk], zi[kChunk];
+            for (int k = 0; k < kChunk; ++k) phasor(freq[j0 + k] * a.offset, ar[k], ai[k]);
+            for (int k = 0; k < kChunk; ++k) zr[k] = ar[k], zi[k] = ai[k];
+            for (int r = a.anchor; r < a.end; ++r) {
+                if (r > a.anchor) turn<false, kChunk>(zr, zi, sr, si);
+                if (r < a.begin) continue;
+                const size_t at = size_t(r) * jstride + j0;
+                store_row_factors<kSlope, kChunk>(weight[r], kSlope ? slope[r] : 0.0f, spin, zr, zi, re + at, im + at,
+                                                  kSlope ? dre + at : nullptr, kSlope ? dim + at : nullptr);
+            }
+            for (int k = 0; k < kChunk; ++k) zr[k] = ar[k], zi[k] = ai[k];
+            for (int r = a.anchor - 1; r >= a.begin; --r) {
+                turn<true, kChunk>(zr, zi, sr, si);
+                if (r >= a.end) continue;
+                const size_t at = size_t(r) * jstride + j0;
+                store_row_factors<kSlope, kChunk>(weight[r], kSlope ? slope[r] : 0.0f, spin, zr, zi, re + at, im + at,
+                                                  kSlope ? dre + at : nullptr, kSlope ? dim + at : nullptr);
+            }
+        }
+    }
 }
 
 template <bool kGradient>
@@ -303,17 +351,18 @@ LRP_INLINE void accumulate_block(float* acc, float* acc_x, float* acc_y, int str
         const float *dxr = kGradient ? f.axr + col : nullptr, *dxi = kGradient ? f.axi + col : nullptr;
         // The block's rows of the row factors: whole blocks are readable (the rows past `rows`
         // pad the factors; their sums are never stored), so no row is selected here.
-        const size_t row = size_t(j) * f.bstride + size_t(r0);
-        const float *vr = f.br + row, *vi = f.bi + row;
-        const float *dvr = kGradient ? f.byr + row : nullptr, *dvi = kGradient ? f.byi + row : nullptr;
-        for (int q = 0; q < kRows; ++q)
+        for (int q = 0; q < kRows; ++q) {
+            const size_t row = size_t(r0 + q) * f.bstride + size_t(j);
+            const float vr = f.br[row], vi = f.bi[row];
+            const float dvr = kGradient ? f.byr[row] : 0.0f, dvi = kGradient ? f.byi[row] : 0.0f;
             for (int k = 0; k < kCols; ++k) {
-                v[q][k] = std::fma(xr[k], vr[q], std::fma(-xi[k], vi[q], v[q][k]));
+                v[q][k] = std::fma(xr[k], vr, std::fma(-xi[k], vi, v[q][k]));
                 if (kGradient) {
-                    vx[q][k] = std::fma(dxr[k], vr[q], std::fma(-dxi[k], vi[q], vx[q][k]));
-                    vy[q][k] = std::fma(xr[k], dvr[q], std::fma(-xi[k], dvi[q], vy[q][k]));
+                    vx[q][k] = std::fma(dxr[k], vr, std::fma(-dxi[k], vi, vx[q][k]));
+                    vy[q][k] = std::fma(xr[k], dvr, std::fma(-xi[k], dvi, vy[q][k]));
                 }
             }
+        }
     }
     for (int q = 0; q < nr; ++q)
         for (int k = 0; k < kCols; ++k) {
@@ -343,6 +392,11 @@ LRP_PATHS(cell_factors_path,
            const float* slope, const float* offset, float* re, float* im, float* dre, float* dim),
           if (slope) cell_factors_body<true>(terms, stride, amp, freq, phase, weight, slope, offset, re, im, dre, dim);
           else cell_factors_body<false>(terms, stride, amp, freq, phase, weight, slope, offset, re, im, dre, dim))
+LRP_PATHS(row_factors_path,
+          (int terms, int jstride, const float* freq, float step, int segments, const RowSegment* segment,
+           const float* weight, const float* slope, float* re, float* im, float* dre, float* dim),
+          if (slope) row_factors_body<true>(terms, jstride, freq, step, segments, segment, weight, slope, re, im, dre, dim);
+          else row_factors_body<false>(terms, jstride, freq, step, segments, segment, weight, slope, re, im, dre, dim))
 LRP_PATHS(cosine_draws_path, (uint32_t key, uint32_t count, uint32_t* table, float* jx, float* jy, float* phase),
           cosine_draws_body(key, count, table, jx, jy, phase))
 LRP_PATHS(cell_direct_path,
@@ -387,6 +441,7 @@ LRP_ROW_PATHS(stratum_points_path, RowColumns, LaneRows)
 struct Kernels {
     decltype(&phasors_path_sse2) phasors;
     decltype(&cell_factors_path_sse2) cell_factors;
+    decltype(&row_factors_path_sse2) row_factors;
     decltype(&cosine_draws_path_sse2) cosine_draws;
     decltype(&cell_direct_path_sse2) cell_direct;
     decltype(&accumulate_path_sse2) accumulate;
@@ -394,7 +449,7 @@ struct Kernels {
     decltype(&stratum_points_path_sse2) stratum_points;
 };
 #define LRP_KERNELS(isa) \
-    {phasors_path_##isa, cell_factors_path_##isa, cosine_draws_path_##isa, cell_direct_path_##isa, accumulate_path_##isa, stratum_row_path_##isa, \
+    {phasors_path_##isa, cell_factors_path_##isa, row_factors_path_##isa, cosine_draws_path_##isa, cell_direct_path_##isa, accumulate_path_##isa, stratum_row_path_##isa, \
      stratum_points_path_##isa}
 const Kernels kKernels[3] = {LRP_KERNELS(sse2), LRP_KERNELS(avx2), LRP_KERNELS(avx512)};
 
@@ -413,6 +468,11 @@ void cell_factors_slope(int terms, int stride, const float* amp, const float* fr
                         const float* weight, const float* slope, const float* offset, float* re, float* im,
                         float* dre, float* dim) {
     kernels().cell_factors(terms, stride, amp, freq, phase, weight, slope, offset, re, im, dre, dim);
+}
+
+void row_factors(int terms, int jstride, const float* freq, float step, int segments, const RowSegment* segment,
+                 const float* weight, const float* slope, float* re, float* im, float* dre, float* dim) {
+    kernels().row_factors(terms, jstride, freq, step, segments, segment, weight, slope, re, im, dre, dim);
 }
 
 void cosine_draws(uint32_t key, uint32_t count, uint32_t* table, float* jx, float* jy, float* phase) {

@@ -14,12 +14,11 @@ namespace lrp {
 constexpr int kAccumulateLanes = 16;
 // accumulate_terms' row blocks (row factors are read a whole block at a time).
 constexpr int kAccumulateRows = 4;
-// What cell_factors' strides are multiples of (one AVX2 vector): a cell's row factors, read one
-// row at a time, are padded to it rather than to kAccumulateLanes (a run of 17 to 24 rows to 24).
+// What cell_factors' strides must be multiples of (one AVX2 vector).
 constexpr int kFactorLanes = 8;
 
-// cos(2 pi p[i]) and sin(2 pi p[i]) for n values: reduction in cycles, then octant polynomials
-// (max error 1e-7 absolute, measured in tile_kernels_test.cpp).
+// cos(2 pi p[i]) and sin(2 pi p[i]) for n values: core/trig.h's reduction and polynomials in
+// cycles, fused (max error 3.7e-7 absolute, measured in tile_kernels_test.cpp).
 void phasors(const float* p, float* cos_out, float* sin_out, int n);
 
 // The separable factors of a cell's terms (docs/engine.md): for term j < terms and c < stride,
@@ -35,6 +34,23 @@ void cell_factors(int terms, int stride, const float* amp, const float* freq, co
 void cell_factors_slope(int terms, int stride, const float* amp, const float* freq, const float* phase,
                         const float* weight, const float* slope, const float* offset, float* re, float* im,
                         float* dre, float* dim);
+
+// The row factors of a cell's terms by a rotation along its rows (docs/engine.md, "Row
+// factors"): for run row r < rows and term j < terms,
+//   re + i im [r * jstride + j] = weight[r] e^{2 pi i freq[j] (offset_a + (r - anchor_a) step)}
+// with a the segment holding row r. Each segment's anchor value is a phasor, the other rows of the
+// segment are the anchor's turned by e^{+-2 pi i freq step} once per row, forwards and backwards
+// (segments of at most 4 rows either side keep the error within a few roundings). Callers place
+// anchors at rows fixed by the view, not the tile, so a row's factors do not depend on the tiling.
+// With slope (not null): their derivatives along the axis as cell_factors_slope's, amp 1.
+// `jstride` must be a multiple of kAccumulateLanes and freq readable up to it (padding 0).
+struct RowSegment {
+    int begin = 0, end = 0;  // run rows [begin, end)
+    int anchor = 0;          // the anchor's row (may lie outside the run)
+    float offset = 0;        // the anchor row's offset from the cell centre
+};
+void row_factors(int terms, int jstride, const float* freq, float step, int segments, const RowSegment* segment,
+                 const float* weight, const float* slope, float* re, float* im, float* dre, float* dim);
 
 // A small cell evaluated directly: for each of its pixels p < n (n a multiple of
 // kAccumulateLanes; padding entries compute values nobody reads),
@@ -100,7 +116,8 @@ void stratum_points_gradient(const StratumRow& s, int n, const RowColumns& x, co
 
 // Rank-J complex update of a rows x cols block of `acc` (row stride `stride`):
 //   acc[r][c] += sum_j (ar[j][c] br[j][r] - ai[j][c] bi[j][r])
-// with a* laid out [j * cols + c] and b* laid out [j * bstride + r]. 2 FMAs per term and pixel.
+// with a* laid out [j * cols + c] and b* laid out [r * bstride + j] (row_factors). 2 FMAs per term
+// and pixel.
 // `cols` must be a multiple of kAccumulateLanes; padded columns must hold a* = 0, and each
 // accumulator row must have room for them (they receive + 0). The rows of b* are read in whole
 // blocks: rows up to `rows` rounded up to a multiple of kAccumulateRows must be readable (their
@@ -113,7 +130,7 @@ void accumulate_terms(float* acc, int stride, int rows, int cols, int terms, con
 // with ax* the column factors' derivatives and by* the row factors' (cell_factors_slope).
 struct TermFactors {
     const float *ar, *ai, *axr, *axi;  // columns, [j * cols + c]
-    const float *br, *bi, *byr, *byi;  // rows, [j * bstride + r]
+    const float *br, *bi, *byr, *byi;  // rows, [r * bstride + j]
     int bstride;
 };
 void accumulate_terms_gradient(float* acc, float* acc_x, float* acc_y, int stride, int rows, int cols, int terms,

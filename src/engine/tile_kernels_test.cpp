@@ -94,6 +94,52 @@ TEST(TileKernels, FactorSlopesAreTheDerivative) {
     });
 }
 
+// row_factors: each row's factor is weight e^{2 pi i f (offset_a + (r - anchor_a) step)} within a
+// few roundings (double reference), the slope variant keeps the values bit for bit, and every
+// path gives the same bits. Segments as row_segments() makes them: anchors inside, before and
+// after their rows, 4 rows back and 3 forward at most.
+TEST(TileKernels, RowFactorsAreTheTurnedAnchors) {
+    const int terms = 21, jstride = 32, rows = 19;
+    const float step = 0.75f;
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    std::vector<float> freq(jstride, 0.0f), w(rows), dw(rows);
+    for (int j = 0; j < terms; ++j) freq[j] = 0.5f * u(rng);
+    for (int r = 0; r < rows; ++r) w[r] = 0.5f + 0.5f * u(rng), dw[r] = u(rng);
+    // Rows 0-1 step from an anchor 2 rows before the run; 2-9 from 6; 10-17 from 14; 18 from 22.
+    std::vector<RowSegment> seg = {{0, 2, -2, 0}, {2, 10, 6, 0}, {10, 18, 14, 0}, {18, 19, 22, 0}};
+    for (RowSegment& a : seg) a.offset = -7.3f + step * float(a.anchor) + 1e-3f * u(rng);
+    const size_t n = size_t(rows) * jstride;
+    std::vector<float> first_re, first_dre;
+    for_each_isa([&](Isa isa) {
+        std::vector<float> re(n), im(n), re2(n), im2(n), dre(n), dim(n);
+        row_factors(terms, jstride, freq.data(), step, int(seg.size()), seg.data(), w.data(), nullptr, re.data(),
+                    im.data(), nullptr, nullptr);
+        row_factors(terms, jstride, freq.data(), step, int(seg.size()), seg.data(), w.data(), dw.data(), re2.data(),
+                    im2.data(), dre.data(), dim.data());
+        EXPECT_EQ(re, re2) << isa_name(isa);
+        EXPECT_EQ(im, im2) << isa_name(isa);
+        double worst = 0, worst_slope = 0;
+        for (const RowSegment& a : seg)
+            for (int r = a.begin; r < a.end; ++r)
+                for (int j = 0; j < terms; ++j) {
+                    const double o = double(a.offset) + double(r - a.anchor) * step;
+                    const std::complex<double> z = std::polar(1.0, kTwoPiD * freq[j] * o);
+                    const size_t at = size_t(r) * jstride + j;
+                    worst = std::max(worst, std::abs(double(w[r]) * z - std::complex<double>(re[at], im[at])));
+                    const std::complex<double> d = std::complex<double>(dw[r], kTwoPiD * freq[j] * w[r]) * z;
+                    worst_slope = std::max(worst_slope, std::abs(d - std::complex<double>(dre[at], dim[at])));
+                }
+        std::printf("[kernels] %s: row factors max error %.3g, slopes %.3g\n", isa_name(isa), worst, worst_slope);
+        // The arguments reach 4.5 cycles, whose float rounding alone is 1.5e-6 radians.
+        EXPECT_LT(worst, 3e-6);
+        EXPECT_LT(worst_slope, 2e-5);
+        if (first_re.empty()) first_re = re, first_dre = dre;
+        EXPECT_EQ(re, first_re) << isa_name(isa) << ": the paths differ";
+        EXPECT_EQ(dre, first_dre) << isa_name(isa) << ": the paths differ";
+    });
+}
+
 // cell_direct_gradient: the sum of cell_direct bit for bit, and its derivatives in double.
 TEST(TileKernels, DirectGradientIsTheDerivative) {
     const int terms = 7, n = 48;
@@ -133,8 +179,8 @@ TEST(TileKernels, AccumulateGradientKeepsTheValue) {
         return v;
     };
     const std::vector<float> ar = fill(terms * cols), ai = fill(terms * cols), axr = fill(terms * cols),
-                             axi = fill(terms * cols), br = fill(terms * bstride), bi = fill(terms * bstride),
-                             byr = fill(terms * bstride), byi = fill(terms * bstride);
+                             axi = fill(terms * cols), br = fill(8 * bstride), bi = fill(8 * bstride),
+                             byr = fill(8 * bstride), byi = fill(8 * bstride);
     for_each_isa([&](Isa) {
         std::vector<float> v1(size_t(stride) * rows, 0.5f), v2 = v1, gx(v1.size(), 0.0f), gy(v1.size(), 0.0f);
         accumulate_terms(v1.data(), stride, rows, cols, terms, ar.data(), ai.data(), br.data(), bi.data(), bstride);
@@ -146,8 +192,8 @@ TEST(TileKernels, AccumulateGradientKeepsTheValue) {
             for (int c = 0; c < cols; ++c) {
                 double ex = 0, ey = 0;
                 for (int j = 0; j < terms; ++j) {
-                    ex += double(axr[j * cols + c]) * br[j * bstride + r] - double(axi[j * cols + c]) * bi[j * bstride + r];
-                    ey += double(ar[j * cols + c]) * byr[j * bstride + r] - double(ai[j * cols + c]) * byi[j * bstride + r];
+                    ex += double(axr[j * cols + c]) * br[r * bstride + j] - double(axi[j * cols + c]) * bi[r * bstride + j];
+                    ey += double(ar[j * cols + c]) * byr[r * bstride + j] - double(ai[j * cols + c]) * byi[r * bstride + j];
                 }
                 worst = std::max({worst, std::fabs(ex - gx[r * stride + c]), std::fabs(ey - gy[r * stride + c])});
             }

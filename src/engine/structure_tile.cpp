@@ -48,32 +48,113 @@ void for_each_shift_cell(TileScratch& s, const ShiftFrame& f, uint32_t seed, boo
     }
 }
 
+// The inner sums of table_sum() (sum_a wx[a] value[row][ix[a]], in its order) along a
+// rectangle's columns, for the few raster rows its tile rows read: a raster row serves every tile
+// row whose taps hold it (4 of them where the raster has a sample per pixel), so each is summed
+// once per rectangle instead of once per tile row. The values are table_sum's bits.
+class RasterRows {
+  public:
+    static constexpr int kSlots = 8;  // a tile row reads 4; the rest are kept for the next rows
+
+    RasterRows(const RasterRef& t, const TileScratch& s, int c0, int c1, bool slopes, std::vector<float>& store)
+        : t_(t), s_(s), c0_(c0), n_(c1 - c0), slopes_(slopes), store_(store) {
+        store_.resize(size_t(kSlots) * n_ * (slopes ? 2 : 1));
+    }
+
+    // The slots of the 4 rows of `ty`, summed where they are not yet (a slot another of the 4
+    // holds is never taken).
+    void find(const TableTaps& ty, int* slot) {
+        for (int b = 0; b < 4; ++b) slot[b] = -1;
+        for (int b = 0; b < 4; ++b)
+            for (int k = 0; k < used_; ++k)
+                if (row_[k] == ty.index[b]) slot[b] = k;
+        for (int b = 0; b < 4; ++b) {
+            if (slot[b] >= 0) continue;
+            int k = used_ < kSlots ? used_++ : -1;
+            while (k < 0) {
+                const int candidate = next_;
+                next_ = (next_ + 1) % kSlots;
+                bool pinned = false;
+                for (int e = 0; e < 4; ++e) pinned = pinned || slot[e] == candidate;
+                if (!pinned) k = candidate;
+            }
+            row_[k] = ty.index[b];
+            sum(ty.index[b], k);
+            for (int e = b; e < 4; ++e)
+                if (ty.index[e] == ty.index[b]) slot[e] = k;
+        }
+    }
+    const float* value(int slot) const { return &store_[size_t(slot) * n_]; }
+    const float* slope(int slot) const { return &store_[(size_t(kSlots) + slot) * n_]; }
+
+  private:
+    void sum(uint32_t row_index, int slot) {
+        const float* row = &t_.values[size_t(row_index) * t_.nx];
+        float* v = &store_[size_t(slot) * n_];
+        float* d = slopes_ ? &store_[(size_t(kSlots) + slot) * n_] : nullptr;
+        for (int c = 0; c < n_; ++c) {
+            const TableTaps& tx = s_.column_taps[c0_ + c];
+            float across = 0.0f;
+            for (int a = 0; a < 4; ++a) across += tx.weight[a] * row[tx.index[a]];
+            v[c] = across;
+            if (!d) continue;
+            float along = 0.0f;
+            for (int a = 0; a < 4; ++a) along += tx.slope[a] * row[tx.index[a]];
+            d[c] = along;
+        }
+    }
+
+    const RasterRef& t_;
+    const TileScratch& s_;
+    int c0_, n_;
+    bool slopes_;
+    std::vector<float>& store_;
+    uint32_t row_[kSlots] = {};
+    int used_ = 0, next_ = 0;
+};
+
 // The raster over the rectangle of a copy: per pixel the 4 x 4 interpolation at its column's and
-// row's taps (taps indexed by tile column and row), times the copy's separable weight (wx, wy
-// from index c0, r0; null: 1) and, with a gradient, its slopes by the product rule.
-void raster_rect(const RasterRef& t, const TileScratch& s, int c0, int c1, int r0, int r1, const float* wx,
+// row's taps (taps indexed by tile column and row; table_value()'s and table_gradient()'s bits
+// through RasterRows), times the copy's separable weight (wx, wy from index c0, r0; null: 1) and,
+// with a gradient, its slopes by the product rule.
+void raster_rect(const RasterRef& t, TileScratch& s, int c0, int c1, int r0, int r1, const float* wx,
                  const float* dwx, const float* wy, const float* dwy, const Planes& p) {
+    RasterRows rows(t, s, c0, c1, p.gradient(), s.raster_rows);
+    const int n = c1 - c0;
     for (int r = r0; r < r1; ++r) {
         const TableTaps& ty = s.row_taps[r];
+        int slot[4];
+        rows.find(ty, slot);
+        const float *h0 = rows.value(slot[0]), *h1 = rows.value(slot[1]), *h2 = rows.value(slot[2]),
+                    *h3 = rows.value(slot[3]);
         const float y = wy ? wy[r - r0] : 1.0f;
-        float* v = p.value + size_t(r) * p.stride;
+        float* v = p.value + size_t(r) * p.stride + c0;
+        // table_sum's outer sum, b = 0 to 3 from 0.
+        auto value = [&](int c) {
+            float sum = 0.0f;
+            sum += ty.weight[0] * h0[c], sum += ty.weight[1] * h1[c];
+            sum += ty.weight[2] * h2[c], sum += ty.weight[3] * h3[c];
+            return sum;
+        };
         if (!p.gradient()) {
             if (wx)
-                for (int c = c0; c < c1; ++c) v[c] += wx[c - c0] * y * table_value(t, s.column_taps[c], ty);
+                for (int c = 0; c < n; ++c) v[c] += wx[c] * y * value(c);
             else
-                for (int c = c0; c < c1; ++c) v[c] += table_value(t, s.column_taps[c], ty);
+                for (int c = 0; c < n; ++c) v[c] += value(c);
             continue;
         }
-        float *vx = p.dx + size_t(r) * p.stride, *vy = p.dy + size_t(r) * p.stride;
+        const float *d0 = rows.slope(slot[0]), *d1 = rows.slope(slot[1]), *d2 = rows.slope(slot[2]),
+                    *d3 = rows.slope(slot[3]);
+        float *vx = p.dx + size_t(r) * p.stride + c0, *vy = p.dy + size_t(r) * p.stride + c0;
         const float dy = dwy ? dwy[r - r0] : 0.0f;
-        for (int c = c0; c < c1; ++c) {
-            const TableTaps& tx = s.column_taps[c];
-            const float x = wx ? wx[c - c0] : 1.0f, dx = dwx ? dwx[c - c0] : 0.0f, w = x * y;
-            const float value = table_value(t, tx, ty);
-            float g[2];
-            table_gradient(t, tx, ty, g);
-            v[c] += w * value;
-            vx[c] += dx * y * value + w * g[0], vy[c] += x * dy * value + w * g[1];
+        for (int c = 0; c < n; ++c) {
+            const float x = wx ? wx[c] : 1.0f, dx = dwx ? dwx[c] : 0.0f, w = x * y;
+            const float val = value(c);
+            float gx = 0.0f, gy = 0.0f;  // table_gradient(): x slopes across, y slopes along
+            gx += ty.weight[0] * d0[c], gx += ty.weight[1] * d1[c], gx += ty.weight[2] * d2[c], gx += ty.weight[3] * d3[c];
+            gy += ty.slope[0] * h0[c], gy += ty.slope[1] * h1[c], gy += ty.slope[2] * h2[c], gy += ty.slope[3] * h3[c];
+            v[c] += w * val;
+            vx[c] += dx * y * val + w * gx, vy[c] += x * dy * val + w * gy;
         }
     }
 }

@@ -84,6 +84,7 @@ struct TileScratch {
     std::vector<float> plane[kMaxChannels], plane_x, plane_y;  // the accumulators
     std::vector<float> index, coord, red, green, blue;          // one row of a colour model
     std::vector<TableTaps> column_taps, row_taps;               // the structure raster
+    std::vector<float> raster_rows;                             // its rows' sums (structure_tile.cpp)
 };
 
 // Pads a run's weights, offsets and slopes with zeros to padded(its length) (zero weights make

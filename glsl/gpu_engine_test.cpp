@@ -93,43 +93,38 @@ TEST_P(GpuRenders, EveryLayerAndFootprintMatchesTheReference) {
     const test::TextureSigma unit = test::texture_sigma(m, 256);
     const double sigma = unit.value, sigma_height = unit.height;
     double all_worst = 0, all_gworst = 0;
-    for (const auto& origin : test::kContractOrigins)
-        for (Layer layer : {Layer::Noise, Layer::Structure, Layer::StructureShift, Layer::All})
-            for (double scale : {1.0, 4.0, 16.0, 64.0}) {
-                View v;
-                v.origin_x = origin[0], v.origin_y = origin[1];
-                v.scale_x = v.scale_y = scale;
-                v.plan = prepare_eval(m, EvalParams{m.seed, layer, sigma_t, pixel_footprint(scale, scale)});
-                v.aovs.height = v.aovs.gradient = true;
-                const uint32_t nc = view_channels(m, v), colours = m.output_channels();
-                std::vector<float> ref(size_t(w) * h * nc), got(ref.size());
-                render_reference(m, v, 0, 0, w, h, ref.data());
-                ASSERT_TRUE(gpu->set_view(m, v, error)) << error;
-                ASSERT_TRUE(gpu->render(0, 0, w, h, got.data(), error)) << error;
-                double worst = 0, sum2 = 0, g2 = 0, gworst = 0;
-                for (size_t p = 0; p < size_t(w) * h; ++p) {
-                    for (uint32_t c = 0; c <= colours; ++c) {
-                        const double d =
-                            std::fabs(double(got[p * nc + c]) - ref[p * nc + c]) / (c < colours ? sigma : sigma_height);
-                        worst = std::max(worst, d), sum2 += d * d;
-                    }
-                    for (uint32_t c = colours + 1; c < nc; ++c) g2 += double(ref[p * nc + c]) * ref[p * nc + c];
-                }
-                const double grms = std::sqrt(g2 / (2.0 * w * h)) + 1e-30;
-                for (size_t p = 0; p < size_t(w) * h; ++p)
-                    for (uint32_t c = colours + 1; c < nc; ++c)
-                        gworst = std::max(gworst, std::fabs(double(got[p * nc + c]) - ref[p * nc + c]) / grms);
-                const double rms = std::sqrt(sum2 / (double(w) * h * (colours + 1)));
-                all_worst = std::max(all_worst, worst), all_gworst = std::max(all_gworst, gworst);
-                if (worst > 1e-4 || gworst > kGradientTolerance)
-                    std::printf("gpu %-20s origin %g layer %d scale %4.0f: max %.2e rms %.2e sigma, gradient max "
-                                "%.2e RMS\n",
-                                GetParam().c_str(), origin[0], int(layer), scale, worst, rms, gworst);
-                EXPECT_LE(worst, 1e-4) << GetParam() << " origin " << origin[0] << " layer " << int(layer) << " scale "
-                                       << scale;
-                EXPECT_LE(gworst, kGradientTolerance)
-                    << GetParam() << " origin " << origin[0] << " layer " << int(layer) << " scale " << scale;
+    for (const View& v : test::contract_views(m, sigma_t)) {
+        const Layer layer = v.plan.params.layer;
+        const double scale = v.scale_x, origin = v.origin_x;
+        const uint32_t nc = view_channels(m, v), colours = m.output_channels();
+        std::vector<float> ref(size_t(w) * h * nc), got(ref.size());
+        render_reference(m, v, 0, 0, w, h, ref.data());
+        ASSERT_TRUE(gpu->set_view(m, v, error)) << error;
+        ASSERT_TRUE(gpu->render(0, 0, w, h, got.data(), error)) << error;
+        double worst = 0, sum2 = 0, g2 = 0, gworst = 0;
+        for (size_t p = 0; p < size_t(w) * h; ++p) {
+            for (uint32_t c = 0; c <= colours; ++c) {
+                const double d =
+                    std::fabs(double(got[p * nc + c]) - ref[p * nc + c]) / (c < colours ? sigma : sigma_height);
+                worst = std::max(worst, d), sum2 += d * d;
             }
+            for (uint32_t c = colours + 1; c < nc; ++c) g2 += double(ref[p * nc + c]) * ref[p * nc + c];
+        }
+        const double grms = std::sqrt(g2 / (2.0 * w * h)) + 1e-30;
+        for (size_t p = 0; p < size_t(w) * h; ++p)
+            for (uint32_t c = colours + 1; c < nc; ++c)
+                gworst = std::max(gworst, std::fabs(double(got[p * nc + c]) - ref[p * nc + c]) / grms);
+        const double rms = std::sqrt(sum2 / (double(w) * h * (colours + 1)));
+        all_worst = std::max(all_worst, worst), all_gworst = std::max(all_gworst, gworst);
+        if (worst > 1e-4 || gworst > kGradientTolerance)
+            std::printf("gpu %-20s origin %g layer %d scale %4.0f: max %.2e rms %.2e sigma, gradient max "
+                        "%.2e RMS\n",
+                        GetParam().c_str(), origin, int(layer), scale, worst, rms, gworst);
+        EXPECT_LE(worst, 1e-4) << GetParam() << " origin " << origin << " layer " << int(layer) << " scale "
+                               << scale;
+        EXPECT_LE(gworst, kGradientTolerance)
+            << GetParam() << " origin " << origin << " layer " << int(layer) << " scale " << scale;
+    }
     std::printf("gpu %-24s 3 origins x 4 layers x 4 scales: values max %.2e sigma, gradients max %.2e RMS\n",
                 GetParam().c_str(), all_worst, all_gworst);
 }

@@ -82,42 +82,37 @@ TEST_P(Contract, FastEngineAndPointsMatchTheReference) {
     const test::TextureSigma unit = test::texture_sigma(m, 192);
     const double sigma = unit.value, sigma_height = unit.height;
     Worst fast, points;
-    for (const auto& origin : test::kContractOrigins)
-        for (Layer layer : {Layer::Noise, Layer::Structure, Layer::StructureShift, Layer::All})
-            for (double scale : {1.0, 4.0, 16.0, 64.0}) {
-                View v;
-                v.origin_x = origin[0], v.origin_y = origin[1];
-                v.scale_x = v.scale_y = scale;
-                v.plan = prepare_eval(m, EvalParams{m.seed, layer, sigma_t, pixel_footprint(scale, scale)});
-                v.aovs.height = v.aovs.gradient = true;
-                const uint32_t nc = view_channels(m, v);
-                std::vector<float> ref(size_t(w) * h * nc), got(ref.size());
-                render_reference(m, v, 0, 0, w, h, ref.data());
-                render_fast(m, v, 0, 0, w, h, got.data());
-                compare(m, v.plan, v, w, h, ref, got, sigma, sigma_height, fast);
-                // The point evaluator at the pixel centres, against evaluate() under its level's plan.
-                const PointEvaluator pe(m, EvalParams{m.seed, layer, sigma_t, {}});
-                const Footprint fp = pixel_footprint(scale, scale);
-                const EvalPlan& level = pe.plan(point_footprint_level(fp));
-                View lv = v;
-                lv.plan = level;
-                std::vector<double> xy;
-                std::vector<Footprint> fps(size_t(w) * h, fp);
-                for (int j = 0; j < h; ++j)
-                    for (int i = 0; i < w; ++i)
-                        xy.insert(xy.end(), {v.origin_x + (i + 0.5) * scale, v.origin_y + (j + 0.5) * scale});
-                const uint32_t colours = m.output_channels();
-                std::vector<float> out(size_t(w) * h * colours);
-                std::vector<HeightSample> hs(size_t(w) * h);
-                pe.evaluate(size_t(w) * h, xy.data(), fps.data(), out.data(), hs.data());
-                render_reference(m, lv, 0, 0, w, h, ref.data());
-                for (size_t p = 0; p < size_t(w) * h; ++p) {
-                    for (uint32_t c = 0; c < colours; ++c) got[p * nc + c] = out[p * colours + c];
-                    got[p * nc + colours] = hs[p].height, got[p * nc + colours + 1] = hs[p].dx;
-                    got[p * nc + colours + 2] = hs[p].dy;
-                }
-                compare(m, level, lv, w, h, ref, got, sigma, sigma_height, points);
-            }
+    for (const View& v : test::contract_views(m, sigma_t)) {
+        const Layer layer = v.plan.params.layer;
+        const double scale = v.scale_x;
+        const uint32_t nc = view_channels(m, v);
+        std::vector<float> ref(size_t(w) * h * nc), got(ref.size());
+        render_reference(m, v, 0, 0, w, h, ref.data());
+        render_fast(m, v, 0, 0, w, h, got.data());
+        compare(m, v.plan, v, w, h, ref, got, sigma, sigma_height, fast);
+        // The point evaluator at the pixel centres, against evaluate() under its level's plan.
+        const PointEvaluator pe(m, EvalParams{m.seed, layer, sigma_t, {}});
+        const Footprint fp = pixel_footprint(scale, scale);
+        const EvalPlan& level = pe.plan(point_footprint_level(fp));
+        View lv = v;
+        lv.plan = level;
+        std::vector<double> xy;
+        std::vector<Footprint> fps(size_t(w) * h, fp);
+        for (int j = 0; j < h; ++j)
+            for (int i = 0; i < w; ++i)
+                xy.insert(xy.end(), {v.origin_x + (i + 0.5) * scale, v.origin_y + (j + 0.5) * scale});
+        const uint32_t colours = m.output_channels();
+        std::vector<float> out(size_t(w) * h * colours);
+        std::vector<HeightSample> hs(size_t(w) * h);
+        pe.evaluate(size_t(w) * h, xy.data(), fps.data(), out.data(), hs.data());
+        render_reference(m, lv, 0, 0, w, h, ref.data());
+        for (size_t p = 0; p < size_t(w) * h; ++p) {
+            for (uint32_t c = 0; c < colours; ++c) got[p * nc + c] = out[p * colours + c];
+            got[p * nc + colours] = hs[p].height, got[p * nc + colours + 1] = hs[p].dx;
+            got[p * nc + colours + 2] = hs[p].dy;
+        }
+        compare(m, level, lv, w, h, ref, got, sigma, sigma_height, points);
+    }
     std::printf("[contract] %-24s fast: values %.2e sigma, gradients %.2e RMS (%.3g, %.3g of the tolerance); "
                 "points: %.2e, %.2e (%.3g, %.3g)\n",
                 GetParam().c_str(), fast.value_sigma, fast.gradient_rms, fast.value, fast.gradient, points.value_sigma,

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -119,9 +120,24 @@ inline TextureSigma texture_sigma(const Model& m, int side) {
     return t;
 }
 
-// The views' origins of the render parity tests (Contract, GpuRenders): near the origin, at
-// (12345, 678), and 3.1e6 away.
-constexpr double kContractOrigins[3][2] = {{1234.25, -567.5}, {12345.0, 678.0}, {-3.1e6 + 0.125, 2.7e6}};
+// The views of the render parity tests (Contract, GpuRenders): 3 origins (near the origin, at
+// (12345, 678), and 3.1e6 away) x every layer x 1, 4, 16 and 64 texture units per pixel, each
+// prepared under its pixel's footprint with turbulence sigma_t, height and gradient AOVs on.
+inline std::vector<View> contract_views(const Model& m, float sigma_t) {
+    constexpr double kOrigins[3][2] = {{1234.25, -567.5}, {12345.0, 678.0}, {-3.1e6 + 0.125, 2.7e6}};
+    std::vector<View> views;
+    for (const auto& origin : kOrigins)
+        for (Layer layer : {Layer::Noise, Layer::Structure, Layer::StructureShift, Layer::All})
+            for (double scale : {1.0, 4.0, 16.0, 64.0}) {
+                View v;
+                v.origin_x = origin[0], v.origin_y = origin[1];
+                v.scale_x = v.scale_y = scale;
+                v.plan = prepare_eval(m, EvalParams{m.seed, layer, sigma_t, pixel_footprint(scale, scale)});
+                v.aovs.height = v.aovs.gradient = true;
+                views.push_back(std::move(v));
+            }
+    return views;
+}
 
 // `got` against the stored points: output values within value_tol * sigma (the largest channel
 // standard deviation), heights within value_tol * sigma of channel 0, gradients within

@@ -92,7 +92,8 @@ void per_cell_stratum(const Model& model, const Channel& ch, uint32_t channel, u
     const float bw = model.bin_width();
     const int32_t kx0 = s.gx.k.front(), kx1 = s.gx.k.back() + 1;
     const int32_t ky0 = s.gy.k.front(), ky1 = s.gy.k.back() + 1;
-    s.amp.resize(st.count), s.fx.resize(st.count), s.fy.resize(st.count), s.ph.resize(st.count);
+    // fy to whole chunks of row_factors (the lanes past a cell's terms compute factors nobody reads).
+    s.amp.resize(st.count), s.fx.resize(st.count), s.fy.resize(size_t(padded(int(st.count)))), s.ph.resize(st.count);
     s.draw_table.resize(st.count), s.draw_jx.resize(st.count), s.draw_jy.resize(st.count);
     s.draw_phase.resize(st.count);
     // Column runs once per stratum, not once per cell row.

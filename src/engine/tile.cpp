@@ -101,13 +101,11 @@ void accumulate_cell(TileScratch& s, const Planes& p, const Run& rx, const Run& 
     if (nc <= 0 || nr <= 0 || terms <= 0) return;
     // Columns padded with zero weights to whole vectors of accumulate_terms (pad_run: their
     // factors are 0, the slack columns of the accumulator receive + 0); rows to whole row blocks
-    // (their sums are dropped) and the terms of a row to whole chunks of row_factors.
+    // (their sums are dropped) and the terms of a row to whole chunks of row_factors (fy is
+    // readable that far).
     const int pc = padded(nc), pr = (nr + kAccumulateRows - 1) / kAccumulateRows * kAccumulateRows;
     const int jstride = padded(terms);
     const bool gradient = p.gradient();
-    s.fy_padded.resize(size_t(jstride));
-    std::copy(fy, fy + terms, s.fy_padded.begin());
-    std::fill(s.fy_padded.begin() + terms, s.fy_padded.end(), 0.0f);
     const int nseg = int(segments.size());
     const float step = float(s.rows.scale);
     s.ar.resize(size_t(terms) * pc), s.ai.resize(s.ar.size());
@@ -118,7 +116,7 @@ void accumulate_cell(TileScratch& s, const Planes& p, const Run& rx, const Run& 
     const size_t at = size_t(ry.begin) * p.stride + rx.begin;
     if (!gradient) {
         cell_factors(terms, pc, amp, fx, ph, rx.weight.data(), rx.offset.data(), s.ar.data(), s.ai.data());
-        row_factors(terms, jstride, s.fy_padded.data(), step, nseg, segments.data(), ry.weight.data(), nullptr,
+        row_factors(terms, jstride, fy, step, nseg, segments.data(), ry.weight.data(), nullptr,
                     s.br.data(), s.bi.data(), nullptr, nullptr);
         accumulate_terms(p.value + at, p.stride, nr, pc, terms, s.ar.data(), s.ai.data(), s.br.data(), s.bi.data(),
                          jstride);
@@ -129,7 +127,7 @@ void accumulate_cell(TileScratch& s, const Planes& p, const Run& rx, const Run& 
     std::fill(s.byr.begin() + written, s.byr.end(), 0.0f), std::fill(s.byi.begin() + written, s.byi.end(), 0.0f);
     cell_factors_slope(terms, pc, amp, fx, ph, rx.weight.data(), rx.slope.data(), rx.offset.data(), s.ar.data(),
                        s.ai.data(), s.axr.data(), s.axi.data());
-    row_factors(terms, jstride, s.fy_padded.data(), step, nseg, segments.data(), ry.weight.data(), ry.slope.data(),
+    row_factors(terms, jstride, fy, step, nseg, segments.data(), ry.weight.data(), ry.slope.data(),
                 s.br.data(), s.bi.data(), s.byr.data(), s.byi.data());
     const TermFactors f{s.ar.data(), s.ai.data(), s.axr.data(), s.axi.data(),
                         s.br.data(), s.bi.data(), s.byr.data(), s.byi.data(), jstride};

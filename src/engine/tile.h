@@ -72,7 +72,6 @@ struct TileScratch {
     std::vector<Run> column_runs;
     // One cell's padded runs and factors (and their derivatives).
     std::vector<float> wx, sx_, ox, wy, sy_, oy, ar, ai, br, bi, axr, axi, byr, byi;
-    std::vector<float> fy_padded;          // one cell's row frequencies, padded for row_factors
     std::vector<RowSegment> row_segments;  // one cell's row anchors
     std::vector<float> amp, fx, fy, ph;  // one cell's terms
     std::vector<uint32_t> draw_table;    // one cell's draws (cosine_draws)
@@ -97,7 +96,8 @@ void row_segments(const TileScratch& s, const Run& ry, double centre, std::vecto
 
 // Terms of one local noise, accumulated into `p` (eq. M1-M4): term j has
 // amplitude amp[j], frequency (fx[j], fy[j]) and phase ph[j] (cycles), on the columns run `rx`
-// (padded by pad_run) and the rows run `ry` with its row_segments(): by the separable factors
+// (padded by pad_run) and the rows run `ry` with its row_segments() (fy readable, any finite
+// values, up to padded(terms)): by the separable factors
 // (2 FMAs per term and pixel, 6 with the gradient), the row factors by row_factors.
 void accumulate_cell(TileScratch& s, const Planes& p, const Run& rx, const Run& ry,
                      const std::vector<RowSegment>& segments, int terms, const float* amp, const float* fx,

@@ -43,7 +43,8 @@ void cell_factors_slope(int terms, int stride, const float* amp, const float* fr
 // (segments of at most 4 rows either side keep the error within a few roundings). Callers place
 // anchors at rows fixed by the view, not the tile, so a row's factors do not depend on the tiling.
 // With slope (not null): their derivatives along the axis as cell_factors_slope's, amp 1.
-// `jstride` must be a multiple of kAccumulateLanes and freq readable up to it (padding 0).
+// `jstride` must be a multiple of kAccumulateLanes and freq readable (finite) up to it; the
+// padding lanes' factors are written, not meaningful.
 struct RowSegment {
     int begin = 0, end = 0;  // run rows [begin, end)
     int anchor = 0;          // the anchor's row (may lie outside the run)

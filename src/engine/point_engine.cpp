@@ -1,15 +1,18 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The point evaluator (lrp/engine.h, docs/engine.md "Points"): batches of points in any order,
-// grouped by footprint level, 16 points to a vector. The random-phase noise (eq. 1) goes through
-// stratum_points(): each lane draws its own 2 x 2 cells' cosines, in the reference's order. The
-// structure's raster (M11, M19), its shifted copies (M12) and turbulence (M13), the palette (M16,
-// M18) and the value tables (M22, M23) are the reference's own functions per point.
+// grouped by footprint level. The random-phase noise (eq. 1) goes cell by cell over batches of
+// points: a cell that many of them share is drawn once (cell_direct()), the others one per lane
+// (cell_lanes()), each summed in the reference's order. The structure's raster (M11, M19), its
+// shifted copies (M12) and turbulence (M13), the palette (M16, M18) and the value tables (M22,
+// M23) are the reference's own functions per point, 16 points to a vector; what the channels
+// share (turbulence, shift cells, Catmull-Rom taps) is made once per point.
 #include <lrp/engine.h>
 
 #include <algorithm>
 #include <cmath>
 #include <mutex>
 
+#include "core/hash.h"
 #include "engine/tile.h"
 #include "eval/grid.h"
 #include "eval/palette_eval.h"
@@ -38,9 +41,11 @@ Footprint point_level_footprint(int level) {
 
 namespace {
 
-// What the point path prepares from a plan: per channel and stratum, the stratum_points() setup.
+// What the point path prepares from a plan: per channel its K table (M17; null: none) and per
+// stratum the cell_lanes() setup.
 struct PointPlan {
     const EvalPlan* plan = nullptr;
+    const float* attenuation[kMaxChannels] = {};
     std::vector<StratumRow> rows[kMaxChannels];
     std::vector<std::vector<float>> split[kMaxChannels];  // StratumRow::split, where it fits
     ShiftFrame shift;                                      // shift_frame() of the model and footprint
@@ -52,6 +57,7 @@ void prepare_points(const Model& model, const EvalPlan& plan, PointPlan& out) {
     for (uint32_t c = 0; c < model.channels.size(); ++c) {
         const Channel& ch = model.channels[c];
         const float* kt = plan.entry_attenuation[c] ? plan.entry_attenuation[c]->data() : nullptr;
+        out.attenuation[c] = kt;
         out.rows[c].resize(ch.strata.size());
         out.split[c].resize(ch.strata.size());
         for (uint32_t si = 0; si < ch.strata.size(); ++si) {
@@ -99,104 +105,340 @@ namespace {
 
 constexpr int kLanes = kAccumulateLanes;
 
-// Per-lane grid data of one stratum (eqs. M1, M2, M21), for stratum_points().
-struct LaneGrid {
-    alignas(64) int32_t kx[kLanes], ky[kLanes];
-    alignas(64) float tx[kLanes], ty[kLanes], wxn[kLanes], wxf[kLanes], wyn[kLanes], wyf[kLanes];
-    alignas(64) float dxn[kLanes], dxf[kLanes], dyn[kLanes], dyf[kLanes];
+// ---- The random-phase noise of a batch (eq. 1), cell by cell
+
+// A batch's points visit 4 cells each per stratum (M1, M2). Where they crowd (a ray tracer's
+// tile: the cells their box spans are at most kCrowdedCells per visit), a cell that at least
+// kSharedVisits of the visits share is drawn once for them (cell_terms()) and its cosines summed
+// at each visit by cell_direct(): about a third of a lane's work per visit and term, in vectors
+// of 16 visits. The other visits, and all of a scattered batch's (where the bookkeeping would
+// cost more than it saves), go one cell per lane through cell_lanes(), each drawing its cell.
+// Both sum a cell's terms as the reference does, so the grouping changes no bit: a point's value
+// does not depend on its batch.
+constexpr int kSharedVisits = 8;
+constexpr double kCrowdedCells = 0.25;
+
+// The points a batch goes through the noise in at a time (its scratch grows with it).
+constexpr size_t kNoiseBatch = 4096;
+
+struct NoiseScratch {
+    AxisGrid gx, gy;  // per point: its grid on the stratum and window weights
+    // Per visit v = 4 i + 2 b + a (point i, cell (kx + a, ky + b)): its sum and gradient (in
+    // planes: local[(2 b + a) n + i], for a vectorised window), and in a crowded batch its cell
+    // (its index in the box) and the visits by cell.
+    std::vector<float> local, local_x, local_y;
+    std::vector<int32_t> cell, cell_first, by_cell;
+    // Lanes: cell_lanes()'s inputs and outputs, and cell_direct()'s.
+    std::vector<int32_t> lane_visit;
+    std::vector<uint32_t> key;
+    std::vector<float> dx, dy, out, out_x, out_y;
+    CellTerms terms;
 };
 
-// n_R of channel c as the layers read it (structure_layer(): turbulence, M13; shifting, M12;
-// the raster or the view's table, M11, M19) at the lanes' points, without the mean: the
-// reference's arithmetic in its order.
-void structure_lanes(const Model& model, const PointPlan& l, uint32_t c, int n, const double* px, const double* py,
-                     bool gradient, float* value, float* gx, float* gy) {
-    const EvalPlan& plan = *l.plan;
-    const EvalParams& p = plan.params;
-    const RasterRef raster = structure_raster(model.channels[c].structure, model.input_width, model.input_height,
-                                              plan.structure_table[c].get());
+// Stratum `si` of channel `c` at the n points, its value added to noise[i] (its gradient to
+// noise_x, noise_y where not null): random_phase_value()'s sums in their order.
+void stratum_noise(const Model& model, const PointPlan& l, uint32_t c, uint32_t si, size_t n,
+                   const std::vector<double>& px, const std::vector<double>& py, float* noise, float* noise_x,
+                   float* noise_y, NoiseScratch& s) {
+    const Channel& ch = model.channels[c];
+    const Stratum& st = ch.strata[si];
+    const StratumRow& row = l.rows[c][si];
+    const bool gradient = noise_x != nullptr;
+    const double delta = st.delta;
+    // The points' grids on the stratum (M1) and window weights (M2; M21), as neighbourhood(). The
+    // positions come padded to whole vectors for stratum_points (repeating the last point).
+    const size_t pn = px.size();
+    axis_grid(px, delta, s.gx, gradient);
+    axis_grid(py, delta, s.gy, gradient);
+    // The box of the cells visited (unwrapped: k + 1 may pass 2^31).
+    int64_t x0 = INT64_MAX, x1 = INT64_MIN, y0 = INT64_MAX, y1 = INT64_MIN;
+    for (size_t i = 0; i < n; ++i) {
+        x0 = std::min<int64_t>(x0, s.gx.k[i]), x1 = std::max<int64_t>(x1, int64_t(s.gx.k[i]) + 1);
+        y0 = std::min<int64_t>(y0, s.gy.k[i]), y1 = std::max<int64_t>(y1, int64_t(s.gy.k[i]) + 1);
+    }
+    const size_t visits = 4 * n;
+    // In double: a batch spread over the whole int32 grid overflows int64.
+    const int64_t width = x1 - x0 + 1;
+    if (double(width) * double(y1 - y0 + 1) > kCrowdedCells * double(visits)) {
+        // Scattered: each lane a point, drawing its 2 x 2 cells (the kernel sums from 0).
+        const RowColumns x{s.gx.k.data(), s.gx.t.data(), s.gx.w_near.data(), s.gx.w_far.data(), s.gx.dw_near.data(),
+                           s.gx.dw_far.data()};
+        const RowColumns y{s.gy.k.data(), s.gy.t.data(), s.gy.w_near.data(), s.gy.w_far.data(), s.gy.dw_near.data(),
+                           s.gy.dw_far.data()};
+        s.out.assign(pn, 0.0f);
+        if (gradient) {
+            s.out_x.assign(pn, 0.0f), s.out_y.assign(pn, 0.0f);
+            stratum_points_gradient(row, int(pn), x, y, s.out.data(), s.out_x.data(), s.out_y.data());
+        } else {
+            stratum_points(row, int(pn), x, y, s.out.data());
+        }
+        for (size_t i = 0; i < n; ++i) {
+            noise[i] += s.out[i];
+            if (gradient) noise_x[i] += s.out_x[i], noise_y[i] += s.out_y[i];
+        }
+        return;
+    }
+    s.local.resize(visits), s.local_x.resize(gradient ? visits : 0), s.local_y.resize(gradient ? visits : 0);
+    auto plane = [n](size_t v) { return (v & 3) * n + (v >> 2); };
+    const float d = row.delta;
+    auto offset = [&](size_t v, float& ox, float& oy) {
+        const size_t i = v >> 2;
+        ox = (s.gx.t[i] - float(v & 1)) * d, oy = (s.gy.t[i] - float((v >> 1) & 1)) * d;
+    };
+    auto cell_key = [&](size_t v) {
+        const size_t i = v >> 2;
+        return cell_key_from_base(row.key_base, neighbour(s.gx.k[i], int(v & 1)),
+                                  cell_row_term(neighbour(s.gy.k[i], int((v >> 1) & 1))));
+    };
+    const size_t box = size_t(width * (y1 - y0 + 1));
+    s.lane_visit.clear();
+    {
+        // Visits by cell (a counting sort over the box).
+        s.cell.resize(visits), s.cell_first.assign(box + 1, 0), s.by_cell.resize(visits);
+        for (size_t v = 0; v < visits; ++v) {
+            const size_t i = v >> 2;
+            const int64_t at = (int64_t(s.gy.k[i]) + int64_t((v >> 1) & 1) - y0) * width + int64_t(s.gx.k[i]) + int64_t(v & 1) - x0;
+            s.cell[v] = int32_t(at);
+            ++s.cell_first[size_t(at) + 1];
+        }
+        for (size_t k = 0; k < box; ++k) s.cell_first[k + 1] += s.cell_first[k];
+        {
+            std::vector<int32_t>& next = s.lane_visit;  // each cell's fill position, for a moment
+            next.assign(s.cell_first.begin(), s.cell_first.end() - 1);
+            for (size_t v = 0; v < visits; ++v) s.by_cell[size_t(next[size_t(s.cell[v])]++)] = int32_t(v);
+            next.clear();
+        }
+        // Shared cells: drawn once, summed at their visits; the others' visits to the lanes.
+        for (size_t k = 0; k < box; ++k) {
+            const int32_t first = s.cell_first[k], m = s.cell_first[k + 1] - first;
+            if (m < kSharedVisits) {
+                for (int32_t q = 0; q < m; ++q) s.lane_visit.push_back(s.by_cell[size_t(first + q)]);
+                continue;
+            }
+            cell_terms(model, ch, st, cell_key(size_t(s.by_cell[size_t(first)])), l.attenuation[c], s.terms);
+            const int pm = padded(m);
+            s.dx.assign(size_t(pm), 0.0f), s.dy.assign(size_t(pm), 0.0f);
+            s.out.resize(size_t(pm)), s.out_x.resize(size_t(pm)), s.out_y.resize(size_t(pm));
+            for (int32_t q = 0; q < m; ++q) offset(size_t(s.by_cell[size_t(first + q)]), s.dx[size_t(q)], s.dy[size_t(q)]);
+            const CellTerms& t = s.terms;
+            if (gradient)
+                cell_direct_gradient(t.count, pm, t.amp.data(), t.fx.data(), t.fy.data(), t.ph.data(), s.dx.data(),
+                                     s.dy.data(), s.out.data(), s.out_x.data(), s.out_y.data());
+            else
+                cell_direct(t.count, pm, t.amp.data(), t.fx.data(), t.fy.data(), t.ph.data(), s.dx.data(),
+                            s.dy.data(), s.out.data());
+            for (int32_t q = 0; q < m; ++q) {
+                const size_t v = plane(size_t(s.by_cell[size_t(first + q)]));
+                s.local[v] = s.out[size_t(q)];
+                if (gradient) s.local_x[v] = s.out_x[size_t(q)], s.local_y[v] = s.out_y[size_t(q)];
+            }
+        }
+    }
+    // The other visits one cell per lane (padding lanes repeat the last visit; nobody reads them).
+    const size_t lanes = s.lane_visit.size();
+    if (lanes > 0) {
+        const size_t pl = size_t(padded(int(lanes)));
+        s.key.resize(pl), s.dx.resize(pl), s.dy.resize(pl), s.out.resize(pl), s.out_x.resize(pl), s.out_y.resize(pl);
+        for (size_t q = 0; q < pl; ++q) {
+            const size_t at = q < lanes ? q : lanes - 1;
+            const size_t v = size_t(s.lane_visit[at]);
+            s.key[q] = cell_key(v);
+            offset(v, s.dx[q], s.dy[q]);
+        }
+        cell_lanes(row, int(pl), s.key.data(), s.dx.data(), s.dy.data(), s.out.data(),
+                   gradient ? s.out_x.data() : nullptr, gradient ? s.out_y.data() : nullptr);
+        for (size_t q = 0; q < lanes; ++q) {
+            const size_t v = plane(size_t(s.lane_visit[q]));
+            s.local[v] = s.out[q];
+            if (gradient) s.local_x[v] = s.out_x[q], s.local_y[v] = s.out_y[q];
+        }
+    }
+    // The window (M1, M2) over the 4 cells, in the reference's order; stratum_value() sums from 0
+    // and random_phase_value() adds each stratum in turn.
+    const AxisGrid &gx = s.gx, &gy = s.gy;
+    const float *l00 = s.local.data(), *l01 = l00 + n, *l10 = l01 + n, *l11 = l10 + n;
+    if (!gradient) {
+        for (size_t i = 0; i < n; ++i) {
+            float sum = 0.0f;
+            sum = sum + gx.w_near[i] * gy.w_near[i] * l00[i];
+            sum = sum + gx.w_far[i] * gy.w_near[i] * l01[i];
+            sum = sum + gx.w_near[i] * gy.w_far[i] * l10[i];
+            sum = sum + gx.w_far[i] * gy.w_far[i] * l11[i];
+            noise[i] += 0.0f + sum;
+        }
+        return;
+    }
+    const float *x00 = s.local_x.data(), *x01 = x00 + n, *x10 = x01 + n, *x11 = x10 + n;
+    const float *y00 = s.local_y.data(), *y01 = y00 + n, *y10 = y01 + n, *y11 = y10 + n;
+    for (size_t i = 0; i < n; ++i) {
+        float sum = 0.0f, sum_x = 0.0f, sum_y = 0.0f;
+        const float* w[2] = {&gx.w_near[i], &gx.w_far[i]};
+        const float* dw[2] = {&gx.dw_near[i], &gx.dw_far[i]};
+        const float wy[2] = {gy.w_near[i], gy.w_far[i]}, dwy[2] = {gy.dw_near[i], gy.dw_far[i]};
+        const float lv[4] = {l00[i], l01[i], l10[i], l11[i]};
+        const float lx[4] = {x00[i], x01[i], x10[i], x11[i]}, ly[4] = {y00[i], y01[i], y10[i], y11[i]};
+        for (int b = 0; b < 2; ++b)
+            for (int a = 0; a < 2; ++a) {
+                const int v = 2 * b + a;
+                const float wa = *w[a], dwa = *dw[a];
+                sum = sum + wa * wy[b] * lv[v];
+                sum_x = sum_x + (dwa * wy[b] * lv[v] + wa * wy[b] * lx[v]);
+                sum_y = sum_y + (wa * dwy[b] * lv[v] + wa * wy[b] * ly[v]);
+            }
+        noise[i] += 0.0f + sum;
+        noise_x[i] += 0.0f + sum_x, noise_y[i] += 0.0f + sum_y;
+    }
+}
+
+// Where every channel's structure is read at a lane's point (structure_layer() up to the raster):
+// the position turbulence moves it to (M13) and its Jacobian, and the shifted copies over it (M12)
+// in shifted_structure_value()'s order, with their weights and the weights' derivatives. The
+// channels share one turbulence and one shift grid, so this is made once per point, not once per
+// channel.
+struct StructureSite {
+    double qx, qy;
+    float jac[4];
+    int copies;  // -1: unshifted (Layer::Structure), n_R read at q itself
+    double dx[4], dy[4];
+    float weight[4], weight_x[4], weight_y[4];  // wx wy, (dwx) wy, wx (dwy)
+};
+
+// What a run's points share of the shift grid (M12): the staggers of its rows and the
+// displacements of its cells, each computed once (direct-mapped caches of shift_row_offset() and
+// shift_displacement(), so the same values).
+class ShiftCache {
+public:
+    double stagger(const ShiftFrame& f, uint32_t seed, int32_t row) {
+        Row& r = rows_[uint32_t(row) % kRows];
+        if (!r.valid || r.row != row) r = {row, true, shift_row_offset(f, seed, row)};
+        return r.stagger;
+    }
+    void displacement(const ShiftFrame& f, uint32_t seed, int32_t col, int32_t row, double stagger, double& dx,
+                      double& dy) {
+        Cell& c = cells_[(uint32_t(col) * 31U + uint32_t(row) * 0x9E3779B1U) >> (32 - kCellBits)];
+        if (!c.valid || c.col != col || c.row != row) {
+            c.col = col, c.row = row, c.valid = true;
+            shift_displacement(f, seed, col, row, stagger, c.dx, c.dy);
+        }
+        dx = c.dx, dy = c.dy;
+    }
+
+private:
+    static constexpr uint32_t kRows = 64, kCellBits = 8;
+    struct Row {
+        int32_t row = 0;
+        bool valid = false;
+        double stagger = 0;
+    } rows_[kRows];
+    struct Cell {
+        int32_t col = 0, row = 0;
+        bool valid = false;
+        double dx = 0, dy = 0;
+    } cells_[1U << kCellBits];
+};
+
+void structure_sites(const Model& model, const PointPlan& l, int n, const double* px, const double* py,
+                     bool gradient, ShiftCache& cache, StructureSite* site) {
+    const EvalParams& p = l.plan->params;
     const bool shifted = p.layer != Layer::Structure;
     for (int k = 0; k < n; ++k) {
+        StructureSite& s = site[k];
         double tx, ty;
-        float jac[4], g[2] = {0.0f, 0.0f};
-        turbulence_offset(model, p.seed, p.turbulence, px[k], py[k], tx, ty, gradient ? jac : nullptr);
-        const double qx = px[k] + tx, qy = py[k] + ty;
-        float v = 0.0f;
-        if (!shifted) {
-            v = structure_table_value(raster, qx, qy, gradient ? g : nullptr);
+        turbulence_offset(model, p.seed, p.turbulence, px[k], py[k], tx, ty, gradient ? s.jac : nullptr);
+        s.qx = px[k] + tx, s.qy = py[k] + ty;
+        s.copies = -1;
+        if (!shifted) continue;
+        // Eq. M12 as shifted_structure_value(): the cells about the point. The weights are the
+        // same bits with or without their derivatives (window_pair_derivative() calls window_pair()).
+        const ShiftCells sc = shift_cells_with(l.shift, s.qx, s.qy, gradient,
+                                               [&](int32_t row) { return cache.stagger(l.shift, p.seed, row); });
+        s.copies = 0;
+        for (int b = 0; b < 2; ++b) {
+            if (sc.wy[b] == 0.0f) continue;  // a plateau
+            const int32_t row = neighbour(sc.row, b);
+            for (int a = 0; a < 2; ++a) {
+                if (sc.wx[b][a] == 0.0f) continue;
+                const int i = s.copies++;
+                cache.displacement(l.shift, p.seed, neighbour(sc.col[b], a), row, sc.stagger[b], s.dx[i], s.dy[i]);
+                s.weight[i] = sc.wx[b][a] * sc.wy[b];
+                if (gradient) s.weight_x[i] = sc.dwx[b][a] * sc.wy[b], s.weight_y[i] = sc.wx[b][a] * sc.dwy[b];
+            }
+        }
+    }
+}
+
+// The Catmull-Rom taps of a site's reads (table_taps() of each copy's position): the same for
+// every channel whose raster has the same grid, so the channels after the first reuse them.
+struct SiteTaps {
+    uint32_t nx = 0, ny = 0;  // the grid they are for (nx 0: none yet)
+    double width = 0, height = 0;
+    bool slopes = false;
+    TableTaps x[4], y[4];
+};
+
+// n_R of channel c at the lanes' sites, without the mean: the reference's arithmetic in its
+// order (structure_layer(); the raster or the view's table, M11, M19, as structure_table_value()).
+void structure_lanes(const Model& model, const PointPlan& l, uint32_t c, int n, const StructureSite* site,
+                     SiteTaps* taps, bool gradient, float* value, float* gx, float* gy) {
+    const RasterRef raster = structure_raster(model.channels[c].structure, model.input_width, model.input_height,
+                                              l.plan->structure_table[c].get());
+    for (int k = 0; k < n; ++k) {
+        const StructureSite& s = site[k];
+        SiteTaps& t = taps[k];
+        const int copies = s.copies < 0 ? 1 : s.copies;
+        if (t.nx != raster.nx || t.ny != raster.ny || t.width != raster.width || t.height != raster.height ||
+            (gradient && !t.slopes)) {
+            // Taps with slopes have the same weights as those without (table_taps()).
+            t.nx = raster.nx, t.ny = raster.ny, t.width = raster.width, t.height = raster.height, t.slopes = gradient;
+            for (int i = 0; i < copies; ++i) {
+                const double x = s.copies < 0 ? s.qx : s.qx + s.dx[i], y = s.copies < 0 ? s.qy : s.qy + s.dy[i];
+                t.x[i] = table_taps(x, raster.nx, raster.width, gradient);
+                t.y[i] = table_taps(y, raster.ny, raster.height, gradient);
+            }
+        }
+        float v = 0.0f, g[2] = {0.0f, 0.0f};
+        if (s.copies < 0) {
+            if (gradient) table_gradient(raster, t.x[0], t.y[0], g);
+            v = table_value(raster, t.x[0], t.y[0]);
         } else {
-            // Eq. M12 as shifted_structure_value(): the cells about the point.
-            const ShiftCells sc = shift_cells(l.shift, p.seed, qx, qy, gradient);
-            for (int b = 0; b < 2; ++b) {
-                if (sc.wy[b] == 0.0f) continue;  // a plateau
-                const int32_t row = neighbour(sc.row, b);
-                for (int a = 0; a < 2; ++a) {
-                    if (sc.wx[b][a] == 0.0f) continue;
-                    double dx, dy;
-                    shift_displacement(l.shift, p.seed, neighbour(sc.col[b], a), row, sc.stagger[b], dx, dy);
-                    float r[2];
-                    const float s = structure_table_value(raster, qx + dx, qy + dy, gradient ? r : nullptr);
-                    const float weight = sc.wx[b][a] * sc.wy[b];
-                    v += weight * s;
-                    if (gradient) {
-                        g[0] += sc.dwx[b][a] * sc.wy[b] * s + weight * r[0];
-                        g[1] += sc.wx[b][a] * sc.dwy[b] * s + weight * r[1];
-                    }
+            for (int i = 0; i < s.copies; ++i) {
+                float r[2];
+                if (gradient) table_gradient(raster, t.x[i], t.y[i], r);
+                const float sv = table_value(raster, t.x[i], t.y[i]);
+                v += s.weight[i] * sv;
+                if (gradient) {
+                    g[0] += s.weight_x[i] * sv + s.weight[i] * r[0];
+                    g[1] += s.weight_y[i] * sv + s.weight[i] * r[1];
                 }
             }
         }
         value[k] = v;
         if (gradient) {
             // grad n_R(q(x)) = J_q^T (grad n_R)(q), q(x) = x + sigma n_T(x).
-            gx[k] = g[0] * (1.0f + jac[0]) + g[1] * jac[2];
-            gy[k] = g[0] * jac[1] + g[1] * (1.0f + jac[3]);
+            gx[k] = g[0] * (1.0f + s.jac[0]) + g[1] * s.jac[2];
+            gy[k] = g[0] * s.jac[1] + g[1] * (1.0f + s.jac[3]);
         }
     }
 }
 
+// The noise of the lanes' points per channel (the run's arrays at the lanes' first point; null
+// where the layer has none), its gradient for channel 0 when asked.
+struct LaneNoise {
+    const float* value[kMaxChannels] = {};
+    const float *dx = nullptr, *dy = nullptr;
+};
+
 // Channel `c` at the lanes' points, mean included (evaluate_channel()'s sums in its order).
-void channel_lanes(const Model& model, const PointPlan& l, uint32_t c, int n, const double* px,
-                   const double* py, bool gradient, float* value, float* gx, float* gy) {
+void channel_lanes(const Model& model, const PointPlan& l, uint32_t c, int n, const LaneNoise& noise,
+                   const StructureSite* site, SiteTaps* taps, bool gradient, float* value, float* gx, float* gy) {
     const EvalPlan& plan = *l.plan;
-    const EvalParams& p = plan.params;
     const Channel& ch = model.channels[c];
-    alignas(64) float noise[kLanes] = {}, nx[kLanes] = {}, ny[kLanes] = {};
-    if (p.layer == Layer::Noise || p.layer == Layer::All) {
-        LaneGrid g;
-        for (uint32_t si = 0; si < ch.strata.size(); ++si) {
-            if ((plan.skipped_strata[c] >> si) & 1U) continue;  // negligible (M17) or unresolved (M19)
-            const double delta = ch.strata[si].delta;
-            for (int k = 0; k < kLanes; ++k) {
-                // Padding lanes repeat the last point; nobody reads them. The window weights are
-                // libm's, as the reference's: a polynomial one ulp off in cos(pi t / 2) moves
-                // theta by 2e-7 near pi/2 (the window is ill-conditioned there), which a value
-                // table's slope carries past 1e-5 of sigma.
-                const int at = k < n ? k : n - 1;
-                const Neighbourhood nb = neighbourhood(px[at], py[at], delta, delta, gradient);
-                g.kx[k] = nb.gx.k, g.tx[k] = nb.gx.t, g.ky[k] = nb.gy.k, g.ty[k] = nb.gy.t;
-                g.wxn[k] = nb.wx[0], g.wxf[k] = nb.wx[1], g.wyn[k] = nb.wy[0], g.wyf[k] = nb.wy[1];
-                g.dxn[k] = nb.dwx[0], g.dxf[k] = nb.dwx[1], g.dyn[k] = nb.dwy[0], g.dyf[k] = nb.dwy[1];
-            }
-            const RowColumns x{g.kx, g.tx, g.wxn, g.wxf, g.dxn, g.dxf};
-            const RowColumns y{g.ky, g.ty, g.wyn, g.wyf, g.dyn, g.dyf};
-            // stratum_value() sums from 0 and random_phase_value() adds each stratum in turn:
-            // the kernel adds the stratum's sum to `noise`, the same operations.
-            alignas(64) float s[kLanes] = {}, sx[kLanes] = {}, sy[kLanes] = {};
-            if (gradient)
-                stratum_points_gradient(l.rows[c][si], kLanes, x, y, s, sx, sy);
-            else
-                stratum_points(l.rows[c][si], kLanes, x, y, s);
-            for (int k = 0; k < kLanes; ++k) {
-                noise[k] += s[k];
-                if (gradient) nx[k] += sx[k], ny[k] += sy[k];
-            }
-        }
-    }
-    const bool structure = p.layer != Layer::Noise && ch.structure.present() && !plan.structure_left_out[c];
+    const bool structure = plan.params.layer != Layer::Noise && ch.structure.present() && !plan.structure_left_out[c];
     float st[kLanes], sx[kLanes], sy[kLanes];
-    if (structure) structure_lanes(model, l, c, n, px, py, gradient, st, sx, sy);
+    if (structure) structure_lanes(model, l, c, n, site, taps, gradient, st, sx, sy);
     for (int k = 0; k < n; ++k) {
-        float v = ch.mean + noise[k], g0 = nx[k], g1 = ny[k];
+        float v = ch.mean + (noise.value[c] ? noise.value[c][k] : 0.0f);
+        float g0 = gradient && noise.dx ? noise.dx[k] : 0.0f, g1 = gradient && noise.dy ? noise.dy[k] : 0.0f;
         if (structure) {
             v += st[k];
             if (gradient) g0 += sx[k], g1 += sy[k];
@@ -208,15 +450,21 @@ void channel_lanes(const Model& model, const PointPlan& l, uint32_t c, int n, co
 
 // Up to kLanes points of one level: evaluate()'s outputs.
 void evaluate_lanes(const Model& model, const PointPlan& l, int n, const double* px, const double* py,
-                    float* const* out, HeightSample* const* height) {
+                    const LaneNoise& noise, ShiftCache& cache, float* const* out, HeightSample* const* height) {
     const EvalPlan& plan = *l.plan;
     const bool gradient = height[0] != nullptr;
+    StructureSite site[kLanes];
+    SiteTaps taps[kLanes];
+    bool structure = false;
+    for (uint32_t c = 0; c < model.channels.size(); ++c)
+        structure = structure || (model.channels[c].structure.present() && !plan.structure_left_out[c]);
+    if (structure && plan.params.layer != Layer::Noise) structure_sites(model, l, n, px, py, gradient, cache, site);
     float v0[kLanes], g0[kLanes], g1[kLanes];
-    channel_lanes(model, l, 0, n, px, py, gradient, v0, g0, g1);
+    channel_lanes(model, l, 0, n, noise, site, taps, gradient, v0, g0, g1);
     if (model.palette.present()) {
         // Eq. M16 (M18 under a footprint), as evaluate(): the index is the height.
         float v1[kLanes];
-        channel_lanes(model, l, 1, n, px, py, false, v1, nullptr, nullptr);
+        channel_lanes(model, l, 1, n, noise, site, taps, false, v1, nullptr, nullptr);
         const CoordinateLookups tables = coordinate_lookups(model, plan);
         for (int k = 0; k < n; ++k) {
             expected_palette_colour(model.palette, tables, v0[k], v1[k], plan.residual_variance[0],
@@ -227,7 +475,7 @@ void evaluate_lanes(const Model& model, const PointPlan& l, int n, const double*
     }
     float vc[kLanes];
     for (uint32_t c = 0; c < model.channels.size(); ++c) {
-        if (c > 0) channel_lanes(model, l, c, n, px, py, false, vc, nullptr, nullptr);
+        if (c > 0) channel_lanes(model, l, c, n, noise, site, taps, false, vc, nullptr, nullptr);
         const float* v = c == 0 ? v0 : vc;
         const ValueTable* table = output_table(model, plan, c);
         const ValueLookup lookup = table ? value_lookup(*table) : ValueLookup{};
@@ -240,22 +488,51 @@ void evaluate_lanes(const Model& model, const PointPlan& l, int n, const double*
     }
 }
 
-// Points order[begin .. end) (order null: the indices themselves) of one plan, kLanes at a time.
+// Points order[begin .. end) (order null: the indices themselves) of one plan: kNoiseBatch at a
+// time through the noise, then kLanes at a time through the rest.
 void evaluate_run(const Model& model, const PointPlan& l, const uint32_t* order, size_t begin, size_t end,
                   const double* xy, float* out, HeightSample* height) {
+    const EvalPlan& plan = *l.plan;
     const uint32_t channels = model.output_channels();
-    for (size_t b = begin; b < end; b += kLanes) {
-        const int m = int(std::min<size_t>(kLanes, end - b));
-        double px[kLanes], py[kLanes];
-        float* o[kLanes];
-        HeightSample* h[kLanes];
-        for (int k = 0; k < m; ++k) {
-            const size_t i = order ? order[b + k] : b + k;
+    const bool noise_layer = plan.params.layer == Layer::Noise || plan.params.layer == Layer::All;
+    NoiseScratch scratch;
+    ShiftCache shift_cache;
+    std::vector<double> px, py;
+    std::vector<float> noise[kMaxChannels], noise_x, noise_y;
+    for (size_t b0 = begin; b0 < end; b0 += kNoiseBatch) {
+        const size_t n = std::min(kNoiseBatch, end - b0);
+        // Padded to whole vectors, repeating the last point.
+        const size_t pn = size_t(padded(int(n)));
+        px.resize(pn), py.resize(pn);
+        for (size_t k = 0; k < pn; ++k) {
+            const size_t i = order ? order[b0 + (k < n ? k : n - 1)] : b0 + (k < n ? k : n - 1);
             px[k] = xy[2 * i], py[k] = xy[2 * i + 1];
-            o[k] = out + i * channels;
-            h[k] = height ? height + i : nullptr;
         }
-        evaluate_lanes(model, l, m, px, py, o, h);
+        // The noise of every channel (eq. 1), its gradient for the height channel 0.
+        for (uint32_t c = 0; noise_layer && c < model.channels.size(); ++c) {
+            const bool gradient = c == 0 && height;
+            noise[c].assign(n, 0.0f);
+            if (gradient) noise_x.assign(n, 0.0f), noise_y.assign(n, 0.0f);
+            for (uint32_t si = 0; si < model.channels[c].strata.size(); ++si) {
+                if ((plan.skipped_strata[c] >> si) & 1U) continue;  // negligible (M17) or unresolved (M19)
+                stratum_noise(model, l, c, si, n, px, py, noise[c].data(),
+                              gradient ? noise_x.data() : nullptr, gradient ? noise_y.data() : nullptr, scratch);
+            }
+        }
+        for (size_t k0 = 0; k0 < n; k0 += kLanes) {
+            const int m = int(std::min<size_t>(kLanes, n - k0));
+            float* o[kLanes];
+            HeightSample* h[kLanes];
+            for (int k = 0; k < m; ++k) {
+                const size_t i = order ? order[b0 + k0 + size_t(k)] : b0 + k0 + size_t(k);
+                o[k] = out + i * channels;
+                h[k] = height ? height + i : nullptr;
+            }
+            LaneNoise lanes;
+            for (uint32_t c = 0; noise_layer && c < model.channels.size(); ++c) lanes.value[c] = noise[c].data() + k0;
+            if (noise_layer && height) lanes.dx = noise_x.data() + k0, lanes.dy = noise_y.data() + k0;
+            evaluate_lanes(model, l, m, px.data() + k0, py.data() + k0, lanes, shift_cache, o, h);
+        }
     }
 }
 

@@ -99,6 +99,14 @@ TEST_P(PointEngine, SameBitsWhateverTheBatch) {
     std::vector<double> xy;
     std::vector<Footprint> fps;
     scatter(333, 11, xy, fps);
+    // And a cluster, as a ray tracer's tile sends them: its cells are shared by many points, so
+    // they are drawn once for the batch, while one point at a time draws its own.
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int k = 0; k < 400; ++k) {
+        xy.push_back(-37.0 + 14.0 * u(rng)), xy.push_back(51.0 + 14.0 * u(rng));
+        fps.push_back(k % 2 ? Footprint{} : Footprint{0.7f, 0.7f});
+    }
     const size_t n = fps.size();
     const EvalParams params{5, Layer::All, 2.0f, {}};
     PointEvaluator a(m, params);

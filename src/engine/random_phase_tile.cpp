@@ -34,6 +34,31 @@ StratumRow stratum_row_setup(const Model& model, uint32_t channel, uint32_t si, 
     return row;
 }
 
+void cell_terms(const Model& model, const Channel& ch, const Stratum& st, uint32_t key, const float* kt,
+                CellTerms& t) {
+    const uint32_t shift = 32U - model.table_bits();
+    const float bw = model.bin_width();
+    // fy to whole chunks of row_factors (the lanes past a cell's terms compute factors nobody reads).
+    t.amp.resize(st.count), t.fx.resize(st.count), t.fy.resize(size_t(padded(int(st.count)))), t.ph.resize(st.count);
+    t.draw_table.resize(st.count), t.draw_jx.resize(st.count), t.draw_jy.resize(st.count);
+    t.draw_phase.resize(st.count);
+    cosine_draws(key, st.count, t.draw_table.data(), t.draw_jx.data(), t.draw_jy.data(), t.draw_phase.data());
+    int n = 0;
+    for (uint32_t j = 0; j < st.count; ++j) {
+        const uint32_t k = st.first + j;
+        const size_t entry = size_t(k) * model.table_size + (shift < 32U ? t.draw_table[j] >> shift : 0U);
+        const float h = kt ? kt[entry] : 1.0f;
+        if (h == 0.0f) continue;
+        const float* f = &ch.frequency[entry * 2];
+        t.fx[n] = f[0] + (t.draw_jx[j] - 0.5f) * bw;
+        t.fy[n] = f[1] + (t.draw_jy[j] - 0.5f) * bw;
+        t.ph[n] = t.draw_phase[j];
+        t.amp[n] = kt ? ch.amplitude[k] * h : ch.amplitude[k];
+        ++n;
+    }
+    t.count = n;
+}
+
 namespace {
 
 // Cells at most this many pixels wide go through cell_direct, and cells at most kPerPixelCells
@@ -88,14 +113,8 @@ void per_pixel_stratum(const Model& model, uint32_t channel, uint32_t si, uint32
 void per_cell_stratum(const Model& model, const Channel& ch, uint32_t channel, uint32_t si, uint32_t seed,
                       const float* kt, bool direct, TileScratch& s, const Planes& p) {
     const Stratum& st = ch.strata[si];
-    const uint32_t shift = 32U - model.table_bits();
-    const float bw = model.bin_width();
     const int32_t kx0 = s.gx.k.front(), kx1 = s.gx.k.back() + 1;
     const int32_t ky0 = s.gy.k.front(), ky1 = s.gy.k.back() + 1;
-    // fy to whole chunks of row_factors (the lanes past a cell's terms compute factors nobody reads).
-    s.amp.resize(st.count), s.fx.resize(st.count), s.fy.resize(size_t(padded(int(st.count)))), s.ph.resize(st.count);
-    s.draw_table.resize(st.count), s.draw_jx.resize(st.count), s.draw_jy.resize(st.count);
-    s.draw_phase.resize(st.count);
     // Column runs once per stratum, not once per cell row.
     s.column_runs.resize(size_t(kx1 - kx0 + 1));
     for (int32_t cx = kx0; cx <= kx1; ++cx) {
@@ -111,26 +130,13 @@ void per_cell_stratum(const Model& model, const Channel& ch, uint32_t channel, u
         for (int32_t cx = kx0; cx <= kx1; ++cx) {
             const Run& rx = s.column_runs[cx - kx0];
             const uint32_t key = cell_key_from_base(base, cx, row);
-            // The cell's draws (hashed for all its cosines at once), under a footprint attenuated
-            // by their entries' K (M17), the negligible ones left out (the others keep their order).
-            cosine_draws(key, st.count, s.draw_table.data(), s.draw_jx.data(), s.draw_jy.data(), s.draw_phase.data());
-            int n = 0;
-            for (uint32_t j = 0; j < st.count; ++j) {
-                const uint32_t k = st.first + j;
-                const size_t entry = size_t(k) * model.table_size + (shift < 32U ? s.draw_table[j] >> shift : 0U);
-                const float h = kt ? kt[entry] : 1.0f;
-                if (h == 0.0f) continue;
-                const float* f = &ch.frequency[entry * 2];
-                s.fx[n] = f[0] + (s.draw_jx[j] - 0.5f) * bw;
-                s.fy[n] = f[1] + (s.draw_jy[j] - 0.5f) * bw;
-                s.ph[n] = s.draw_phase[j];
-                s.amp[n] = kt ? ch.amplitude[k] * h : ch.amplitude[k];
-                ++n;
-            }
+            cell_terms(model, ch, st, key, kt, s.terms);
+            const CellTerms& t = s.terms;
             if (direct)
-                accumulate_cell_direct(s, p, rx, s.ry, n, s.amp.data(), s.fx.data(), s.fy.data(), s.ph.data());
+                accumulate_cell_direct(s, p, rx, s.ry, t.count, t.amp.data(), t.fx.data(), t.fy.data(), t.ph.data());
             else
-                accumulate_cell(s, p, rx, s.ry, s.row_segments, n, s.amp.data(), s.fx.data(), s.fy.data(), s.ph.data());
+                accumulate_cell(s, p, rx, s.ry, s.row_segments, t.count, t.amp.data(), t.fx.data(), t.fy.data(),
+                                t.ph.data());
         }
     }
 }

@@ -16,6 +16,17 @@ void axis_grid(const std::vector<double>& pos, double side, AxisGrid& g, bool de
     g.k.resize(n), g.t.resize(n), g.w_near.resize(n), g.w_far.resize(n);
     g.dw_near.resize(derivatives ? n : 0), g.dw_far.resize(derivatives ? n : 0);
     const float per_unit = float(1.0 / side);  // d/dx = d/dt / side, as neighbourhood()
+    if (!shift) {
+        // The window vectorised, where every cell index fits an int32 (window_grid).
+        const double limit = 2.0e9 * side;
+        bool fits = true;
+        for (size_t i = 0; i < n; ++i) fits = fits && std::fabs(pos[i]) < limit;
+        if (fits) {
+            window_grid(int(n), pos.data(), side, per_unit, g.k.data(), g.t.data(), g.w_near.data(), g.w_far.data(),
+                        derivatives ? g.dw_near.data() : nullptr, derivatives ? g.dw_far.data() : nullptr);
+            return;
+        }
+    }
     for (size_t i = 0; i < n; ++i) {
         const GridPoint p = grid_point(pos[i], side);
         g.k[i] = p.k, g.t[i] = p.t;

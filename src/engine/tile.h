@@ -63,6 +63,22 @@ struct TileRows {
     double origin = 0, scale = 1;
 };
 
+// One cell's terms of a stratum (eq. 1): cosine_draws()'s draws, then the terms kept, amplitude,
+// frequency and phase.
+struct CellTerms {
+    std::vector<uint32_t> draw_table;
+    std::vector<float> draw_jx, draw_jy, draw_phase;
+    std::vector<float> amp, fx, fy, ph;  // fy padded to padded(count) (row_factors reads chunks)
+    int count = 0;                       // the terms kept
+};
+// The terms of the cell with key `key` (cell_key()) of stratum `st` of channel `ch`, its draws
+// hashed for all the stratum's cosines at once: each frequency its table entry's, jittered in its
+// bin; under the K table `kt` (null: none; eq. M17) attenuated by the entry's K and the negligible
+// ones (K = 0) left out, the others in their order (a left-out term adds 0 to the reference's sum,
+// so the sums keep the reference's bits).
+void cell_terms(const Model& model, const Channel& ch, const Stratum& st, uint32_t key, const float* kt,
+                CellTerms& t);
+
 // Scratch space for one tile, reused across tiles of a thread.
 struct TileScratch {
     std::vector<double> xs, ys, sx, sy;  // texture positions of the tile's columns and rows
@@ -73,9 +89,7 @@ struct TileScratch {
     // One cell's padded runs and factors (and their derivatives).
     std::vector<float> wx, sx_, ox, wy, sy_, oy, ar, ai, br, bi, axr, axi, byr, byi;
     std::vector<RowSegment> row_segments;  // one cell's row anchors
-    std::vector<float> amp, fx, fy, ph;  // one cell's terms
-    std::vector<uint32_t> draw_table;    // one cell's draws (cosine_draws)
-    std::vector<float> draw_jx, draw_jy, draw_phase;
+    CellTerms terms;                       // one cell's terms
     // stratum_row's padded column grid and row outputs.
     std::vector<int32_t> kx;
     std::vector<float> tx, wn, wf, dwn, dwf, row, row_x, row_y;

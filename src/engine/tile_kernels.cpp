@@ -9,6 +9,7 @@
 #include "core/constants.h"
 #include "core/hash.h"
 #include "core/trig.h"
+#include "core/window.h"
 #include "engine/isa.h"
 
 namespace lrp {
@@ -196,6 +197,31 @@ LRP_INLINE void cosine_draws_body(uint32_t key, uint32_t count, uint32_t* __rest
     }
 }
 
+// grid_point() and window_pair() (window_pair_derivative()) of each position, in one loop the
+// compiler vectorises: floor() is floor_exact() and the int32 conversion int32_t(int64_t()) for
+// the cells callers pass (|cell| < 2^31); the window's cosines are trig.h's (branch-free).
+template <bool kDerivatives>
+LRP_INLINE void window_grid_body(int n, const double* __restrict pos, double side, float per_unit,
+                                 int32_t* __restrict k, float* __restrict t, float* __restrict w_near,
+                                 float* __restrict w_far, float* __restrict dw_near, float* __restrict dw_far) {
+    for (int i = 0; i < n; ++i) {
+        const double u = pos[i] / side - 0.5;
+        const double f = std::floor(u);
+        k[i] = int32_t(f);
+        const float ti = float(u - f);
+        t[i] = ti;
+        float near_w, far_w;
+        window_pair(ti, near_w, far_w);
+        w_near[i] = near_w, w_far[i] = far_w;
+        if (kDerivatives) {
+            // window_pair_derivative(), then d/dx = d/dt / side.
+            const float dtheta = -0.25f * kPi * kPi * sin_cycles(0.5f * ti);
+            dw_near[i] = far_w * dtheta * per_unit;
+            dw_far[i] = -near_w * dtheta * per_unit;
+        }
+    }
+}
+
 // Table lookups lane by lane: one load per lane.
 struct LaneLoads {
     const StratumRow& s;
@@ -251,6 +277,51 @@ struct LaneRows {
     LRP_INLINE float dw(int b, int c) const { return b ? y.dw_far[c] : y.dw_near[c]; }
 };
 
+// One cell per lane: the sums over the stratum's cosines of the cell with key key[k] at offset
+// (dx[k], dy[k]) from its centre (eq. 1 before the window, cosine_draw() lane-wise, the
+// reference's order), from 0, and with kGradient their gradient.
+template <bool kFiltered, bool kGradient, class Lookup>
+LRP_INLINE void cell_sums(const StratumRow& s, const uint32_t* key, const float* dx, const float* dy, float* out,
+                          float* out_x, float* out_y, const Lookup& lookup) {
+    constexpr int kLanes = kAccumulateLanes;
+    // The sums in arrays of their own (registers), stored once: the outputs might alias the inputs.
+    float local[kLanes] = {}, local_x[kLanes] = {}, local_y[kLanes] = {}, ox[kLanes], oy[kLanes];
+    uint32_t keys[kLanes];
+    for (int k = 0; k < kLanes; ++k) keys[k] = key[k], ox[k] = dx[k], oy[k] = dy[k];
+    for (uint32_t j = 0; j < s.count; ++j) {
+        const uint32_t cosine = s.first + j;
+        const float amp = s.amplitude[cosine];
+        // cosine_draw(key, j), lane-wise: the hashes (vectorised)...
+        uint32_t entry[kLanes];
+        float phase[kLanes], jx[kLanes], jy[kLanes], fx[kLanes], fy[kLanes], att[kLanes];
+        for (int k = 0; k < kLanes; ++k) {
+            const uint32_t h1 = cosine_hash(keys[k], j), h2 = hash_u32(h1);
+            entry[k] = h1;
+            jx[k] = hash_unit_low(h1);
+            phase[k] = hash_unit_high(h2);
+            jy[k] = hash_unit_low(h2);
+        }
+        // ... the table entries and their K (M17) ...
+        lookup(cosine, entry, fx, fy, att);
+        // ... and the cosines (vectorised).
+        for (int k = 0; k < kLanes; ++k) {
+            const float f = fx[k] + (jx[k] - 0.5f) * s.bin_width;
+            const float g = fy[k] + (jy[k] - 0.5f) * s.bin_width;
+            const float arg = f * ox[k] + g * oy[k] + phase[k];
+            const float a_k = kFiltered ? amp * att[k] : amp;
+            local[k] = local[k] + a_k * cos_cycles(arg);
+            if (kGradient) {
+                const float slope = kTwoPi * a_k * sin_cycles(arg);
+                local_x[k] = local_x[k] - f * slope, local_y[k] = local_y[k] - g * slope;
+            }
+        }
+    }
+    for (int k = 0; k < kLanes; ++k) {
+        out[k] = local[k];
+        if (kGradient) out_x[k] = local_x[k], out_y[k] = local_y[k];
+    }
+}
+
 template <bool kFiltered, bool kGradient, class Rows, class Lookup>
 LRP_INLINE void stratum_row_lanes(const StratumRow& s, int n, const RowColumns& x, const Rows& y, float* out,
                                   float* out_x, float* out_y, const Lookup& lookup) {
@@ -266,36 +337,8 @@ LRP_INLINE void stratum_row_lanes(const StratumRow& s, int n, const RowColumns& 
                     key[k] = cell_key_from_base(s.key_base, int32_t(uint32_t(x.k[c0 + k]) + uint32_t(a)), row_key);
                     dx[k] = (x.t[c0 + k] - float(a)) * s.delta;
                     dy[k] = (y.t(c0 + k) - float(b)) * s.delta;
-                    local[k] = local_x[k] = local_y[k] = 0.0f;
                 }
-                for (uint32_t j = 0; j < s.count; ++j) {
-                    const uint32_t cosine = s.first + j;
-                    const float amp = s.amplitude[cosine];
-                    // cosine_draw(key, j), lane-wise: the hashes (vectorised)...
-                    uint32_t entry[kLanes];
-                    float phase[kLanes], jx[kLanes], jy[kLanes], fx[kLanes], fy[kLanes], att[kLanes];
-                    for (int k = 0; k < kLanes; ++k) {
-                        const uint32_t h1 = cosine_hash(key[k], j), h2 = hash_u32(h1);
-                        entry[k] = h1;
-                        jx[k] = hash_unit_low(h1);
-                        phase[k] = hash_unit_high(h2);
-                        jy[k] = hash_unit_low(h2);
-                    }
-                    // ... the table entries and their K (M17) ...
-                    lookup(cosine, entry, fx, fy, att);
-                    // ... and the cosines (vectorised).
-                    for (int k = 0; k < kLanes; ++k) {
-                        const float f = fx[k] + (jx[k] - 0.5f) * s.bin_width;
-                        const float g = fy[k] + (jy[k] - 0.5f) * s.bin_width;
-                        const float arg = f * dx[k] + g * dy[k] + phase[k];
-                        const float a_k = kFiltered ? amp * att[k] : amp;
-                        local[k] = local[k] + a_k * cos_cycles(arg);
-                        if (kGradient) {
-                            const float slope = kTwoPi * a_k * sin_cycles(arg);
-                            local_x[k] = local_x[k] - f * slope, local_y[k] = local_y[k] - g * slope;
-                        }
-                    }
-                }
+                cell_sums<kFiltered, kGradient>(s, key, dx, dy, local, local_x, local_y, lookup);
                 const float* w = a ? x.w_far : x.w_near;
                 const float* dw = a ? x.dw_far : x.dw_near;
                 for (int k = 0; k < kLanes; ++k) {
@@ -323,6 +366,23 @@ LRP_INLINE void stratum_row_body(const StratumRow& s, int n, const RowColumns& x
         stratum_row_lanes<true, kGradient>(s, n, x, y, out, out_x, out_y, lookup);
     else
         stratum_row_lanes<false, kGradient>(s, n, x, y, out, out_x, out_y, lookup);
+}
+
+template <bool kFiltered, bool kGradient, class Lookup>
+LRP_INLINE void cell_lanes_filtered(const StratumRow& s, int n, const uint32_t* key, const float* dx, const float* dy,
+                                    float* local, float* local_x, float* local_y, const Lookup& lookup) {
+    for (int c0 = 0; c0 < n; c0 += kAccumulateLanes)
+        cell_sums<kFiltered, kGradient>(s, key + c0, dx + c0, dy + c0, local + c0, kGradient ? local_x + c0 : nullptr,
+                                        kGradient ? local_y + c0 : nullptr, lookup);
+}
+
+template <bool kGradient, class Lookup>
+LRP_INLINE void cell_lanes_body(const StratumRow& s, int n, const uint32_t* key, const float* dx, const float* dy,
+                                float* local, float* local_x, float* local_y, const Lookup& lookup) {
+    if (s.attenuation)
+        cell_lanes_filtered<true, kGradient>(s, n, key, dx, dy, local, local_x, local_y, lookup);
+    else
+        cell_lanes_filtered<false, kGradient>(s, n, key, dx, dy, local, local_x, local_y, lookup);
 }
 
 
@@ -397,6 +457,11 @@ LRP_PATHS(row_factors_path,
            const float* weight, const float* slope, float* re, float* im, float* dre, float* dim),
           if (slope) row_factors_body<true>(terms, jstride, freq, step, segments, segment, weight, slope, re, im, dre, dim);
           else row_factors_body<false>(terms, jstride, freq, step, segments, segment, weight, slope, re, im, dre, dim))
+LRP_PATHS(window_grid_path,
+          (int n, const double* pos, double side, float per_unit, int32_t* k, float* t, float* w_near, float* w_far,
+           float* dw_near, float* dw_far),
+          if (dw_near) window_grid_body<true>(n, pos, side, per_unit, k, t, w_near, w_far, dw_near, dw_far);
+          else window_grid_body<false>(n, pos, side, per_unit, k, t, w_near, w_far, dw_near, dw_far))
 LRP_PATHS(cosine_draws_path, (uint32_t key, uint32_t count, uint32_t* table, float* jx, float* jy, float* phase),
           cosine_draws_body(key, count, table, jx, jy, phase))
 LRP_PATHS(cell_direct_path,
@@ -409,48 +474,61 @@ LRP_PATHS(accumulate_path,
           if (acc_x) accumulate_body<true, 2>(acc, acc_x, acc_y, stride, rows, cols, terms, f);
           else accumulate_body<false, kAccumulateRows>(acc, acc_x, acc_y, stride, rows, cols, terms, f))
 
-// stratum_row: the AVX-512 path looks its table up with permutes when the stratum has a split
-// table; the lookup only moves data, so every path computes the same values.
-#define LRP_ROW_PATHS(name, rows_type, wrap)                                                          \
-    LRP_TARGET_AVX512 void name##_avx512(const StratumRow& s, int n, const RowColumns& x, const rows_type& y, \
-                                         float* out, float* ox, float* oy) {                              \
-        if (s.split && s.table_size <= kRowTable) {                                                       \
-            LRP_ROW_BODY(wrap, PermuteLookup);                                                            \
-        } else {                                                                                          \
-            LRP_ROW_BODY(wrap, LaneLoads);                                                                \
-        }                                                                                                 \
-    }                                                                                                     \
-    LRP_TARGET_AVX2 void name##_avx2(const StratumRow& s, int n, const RowColumns& x, const rows_type& y,     \
-                                     float* out, float* ox, float* oy) {                                  \
-        LRP_ROW_BODY(wrap, LaneLoads);                                                                    \
-    }                                                                                                     \
-    void name##_sse2(const StratumRow& s, int n, const RowColumns& x, const rows_type& y, float* out,       \
-                     float* ox, float* oy) {                                                              \
-        LRP_ROW_BODY(wrap, LaneLoads);                                                                    \
-    }
-#define LRP_ROW_BODY(wrap, lookup)                                          \
-    if (ox)                                                                 \
-        stratum_row_body<true>(s, n, x, wrap{y}, out, ox, oy, lookup{s});   \
-    else                                                                    \
-        stratum_row_body<false>(s, n, x, wrap{y}, out, ox, oy, lookup{s})
-// stratum_row: one row for the lanes; stratum_points: a row per lane.
-LRP_ROW_PATHS(stratum_row_path, RowLine, LineRows)
-LRP_ROW_PATHS(stratum_points_path, RowColumns, LaneRows)
+// stratum_row, stratum_points and cell_lanes: the AVX-512 path looks its table up with permutes when the stratum
+// has a split table; the lookup only moves data, so every path computes the same values.
+#define LRP_LOOKUP_PATHS(name, params, body)                                       \
+    LRP_TARGET_AVX512 void name##_avx512 params {                                  \
+        if (s.split && s.table_size <= kRowTable) {                                \
+            body(PermuteLookup);                                                   \
+        } else {                                                                   \
+            body(LaneLoads);                                                       \
+        }                                                                          \
+    }                                                                              \
+    LRP_TARGET_AVX2 void name##_avx2 params { body(LaneLoads); }                   \
+    void name##_sse2 params { body(LaneLoads); }
+#define LRP_ROW_BODY(lookup)                                                 \
+    if (ox)                                                                  \
+        stratum_row_body<true>(s, n, x, LineRows{y}, out, ox, oy, lookup{s}); \
+    else                                                                     \
+        stratum_row_body<false>(s, n, x, LineRows{y}, out, ox, oy, lookup{s})
+#define LRP_POINTS_BODY(lookup)                                              \
+    if (ox)                                                                  \
+        stratum_row_body<true>(s, n, x, LaneRows{y}, out, ox, oy, lookup{s}); \
+    else                                                                     \
+        stratum_row_body<false>(s, n, x, LaneRows{y}, out, ox, oy, lookup{s})
+#define LRP_CELL_LANES_BODY(lookup)                                                 \
+    if (local_x)                                                                    \
+        cell_lanes_body<true>(s, n, key, dx, dy, local, local_x, local_y, lookup{s}); \
+    else                                                                            \
+        cell_lanes_body<false>(s, n, key, dx, dy, local, local_x, local_y, lookup{s})
+LRP_LOOKUP_PATHS(stratum_row_path,
+                 (const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out, float* ox, float* oy),
+                 LRP_ROW_BODY)
+LRP_LOOKUP_PATHS(stratum_points_path,
+                 (const StratumRow& s, int n, const RowColumns& x, const RowColumns& y, float* out, float* ox,
+                  float* oy),
+                 LRP_POINTS_BODY)
+LRP_LOOKUP_PATHS(cell_lanes_path,
+                 (const StratumRow& s, int n, const uint32_t* key, const float* dx, const float* dy, float* local,
+                  float* local_x, float* local_y),
+                 LRP_CELL_LANES_BODY)
 
 // The paths' tables, indexed by active_isa_index().
 struct Kernels {
     decltype(&phasors_path_sse2) phasors;
     decltype(&cell_factors_path_sse2) cell_factors;
     decltype(&row_factors_path_sse2) row_factors;
+    decltype(&window_grid_path_sse2) window_grid;
     decltype(&cosine_draws_path_sse2) cosine_draws;
     decltype(&cell_direct_path_sse2) cell_direct;
     decltype(&accumulate_path_sse2) accumulate;
     decltype(&stratum_row_path_sse2) stratum_row;
     decltype(&stratum_points_path_sse2) stratum_points;
+    decltype(&cell_lanes_path_sse2) cell_lanes;
 };
 #define LRP_KERNELS(isa) \
-    {phasors_path_##isa, cell_factors_path_##isa, row_factors_path_##isa, cosine_draws_path_##isa, cell_direct_path_##isa, accumulate_path_##isa, stratum_row_path_##isa, \
-     stratum_points_path_##isa}
+    {phasors_path_##isa, cell_factors_path_##isa, row_factors_path_##isa, window_grid_path_##isa, cosine_draws_path_##isa, cell_direct_path_##isa, accumulate_path_##isa, stratum_row_path_##isa, \
+     stratum_points_path_##isa, cell_lanes_path_##isa}
 const Kernels kKernels[3] = {LRP_KERNELS(sse2), LRP_KERNELS(avx2), LRP_KERNELS(avx512)};
 
 const Kernels& kernels() { return kKernels[active_isa_index()]; }
@@ -473,6 +551,11 @@ void cell_factors_slope(int terms, int stride, const float* amp, const float* fr
 void row_factors(int terms, int jstride, const float* freq, float step, int segments, const RowSegment* segment,
                  const float* weight, const float* slope, float* re, float* im, float* dre, float* dim) {
     kernels().row_factors(terms, jstride, freq, step, segments, segment, weight, slope, re, im, dre, dim);
+}
+
+void window_grid(int n, const double* pos, double side, float per_unit, int32_t* k, float* t, float* w_near,
+                 float* w_far, float* dw_near, float* dw_far) {
+    kernels().window_grid(n, pos, side, per_unit, k, t, w_near, w_far, dw_near, dw_far);
 }
 
 void cosine_draws(uint32_t key, uint32_t count, uint32_t* table, float* jx, float* jy, float* phase) {
@@ -505,6 +588,11 @@ void stratum_points(const StratumRow& s, int n, const RowColumns& x, const RowCo
 void stratum_points_gradient(const StratumRow& s, int n, const RowColumns& x, const RowColumns& y, float* out,
                              float* out_x, float* out_y) {
     kernels().stratum_points(s, n, x, y, out, out_x, out_y);
+}
+
+void cell_lanes(const StratumRow& s, int n, const uint32_t* key, const float* dx, const float* dy, float* local,
+                float* local_x, float* local_y) {
+    kernels().cell_lanes(s, n, key, dx, dy, local, local_x, local_y);
 }
 
 void accumulate_terms(float* acc, int stride, int rows, int cols, int terms, const float* ar, const float* ai,

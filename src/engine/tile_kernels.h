@@ -64,6 +64,13 @@ void cell_direct(int terms, int n, const float* amp, const float* fx, const floa
 void cell_direct_gradient(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph,
                           const float* ox, const float* oy, float* out, float* out_x, float* out_y);
 
+// Positions pos[i] (texture units) on a grid of cells of side `side` (eq. M1, M2): grid_point()'s
+// cell k[i] and fraction t[i], window_pair()'s weights and, with dw_near not null,
+// window_pair_derivative()'s derivatives times per_unit (= float(1 / side): per texture unit).
+// Bit for bit those functions' values, for cells |k| < 2^31 only (callers check).
+void window_grid(int n, const double* pos, double side, float per_unit, int32_t* k, float* t, float* w_near,
+                 float* w_far, float* dw_near, float* dw_far);
+
 // The draws of cosines j < count of the cell with key `key` (core/hash.h's cosine_draw(), equal to
 // it bit for bit), vectorised over the cosines: table[j] the draw that picks the table entry,
 // jx, jy the jitters, phase the phase.
@@ -108,12 +115,21 @@ void stratum_row(const StratumRow& s, int n, const RowColumns& x, const RowLine&
 void stratum_row_gradient(const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out,
                           float* out_x, float* out_y);
 
-// The same with a row per lane (points in any order: the point evaluator, point_engine.h): lane
-// c is the point (x column c, y column c), its 2 x 2 cells and their cosines as the reference
-// evaluates them. y's arrays are read like x's.
+// The same with a row per lane (points in any order: the point evaluator's scattered batches,
+// point_engine.cpp): lane c is the point (x column c, y column c), its 2 x 2 cells and their
+// cosines as the reference evaluates them. y's arrays are read like x's.
 void stratum_points(const StratumRow& s, int n, const RowColumns& x, const RowColumns& y, float* out);
 void stratum_points_gradient(const StratumRow& s, int n, const RowColumns& x, const RowColumns& y, float* out,
                              float* out_x, float* out_y);
+
+// One cell per lane (the point evaluator's cells that few points of a crowded batch share):
+// lane c sums the stratum's cosines of the cell with key key[c] (cell_key()) at offset (dx[c],
+// dy[c]) from the cell's centre, from 0, as the reference does before the window (eq. 1):
+// local[c] = sum_j a_j cos(2 pi (f_j . d + phi_j)), with a_j under K (M17) where the row has it;
+// with local_x (and local_y) not null, also its gradient. The cosines in order, so local is
+// stratum_row()'s per-cell sum bit for bit. n a multiple of kAccumulateLanes; pad the inputs.
+void cell_lanes(const StratumRow& s, int n, const uint32_t* key, const float* dx, const float* dy, float* local,
+                float* local_x = nullptr, float* local_y = nullptr);
 
 // Rank-J complex update of a rows x cols block of `acc` (row stride `stride`):
 //   acc[r][c] += sum_j (ar[j][c] br[j][r] - ai[j][c] bi[j][r])

@@ -13,6 +13,7 @@
 
 #include "core/constants.h"
 #include "core/hash.h"
+#include "eval/grid.h"
 
 namespace lrp {
 namespace {
@@ -47,6 +48,40 @@ TEST(TileKernels, DrawsEqualTheScalarDraw) {
             }
         }
     });
+}
+
+// window_grid: eval/grid.h's neighbourhood() per axis bit for bit (cell, fraction, weights and
+// their derivatives per texture unit), on every path, for positions near and far from the origin,
+// on either side of it, on cell centres and borders.
+TEST(TileKernels, WindowGridIsTheNeighbourhood) {
+    std::mt19937 rng(8);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (double side : {1.0, 5.263, 12.129, 37.5}) {
+        std::vector<double> pos;
+        for (double base : {0.0, -3.0e3, 7.1e5, -4.0e7})
+            for (int i = 0; i < 40; ++i) pos.push_back(base + 60.0 * u(rng));
+        for (int i = -3; i <= 3; ++i) pos.push_back(side * (i + 0.5)), pos.push_back(side * i);  // centres, borders
+        const int n = int(pos.size());
+        for_each_isa([&](Isa isa) {
+            for (bool slopes : {false, true}) {
+                std::vector<int32_t> k(n);
+                std::vector<float> t(n), wn(n), wf(n), dn(n), df(n);
+                window_grid(n, pos.data(), side, float(1.0 / side), k.data(), t.data(), wn.data(), wf.data(),
+                            slopes ? dn.data() : nullptr, slopes ? df.data() : nullptr);
+                for (int i = 0; i < n; ++i) {
+                    const Neighbourhood nb = neighbourhood(pos[i], 0.0, side, side, slopes);
+                    ASSERT_EQ(nb.gx.k, k[i]) << isa_name(isa) << " " << pos[i];
+                    ASSERT_EQ(nb.gx.t, t[i]) << isa_name(isa) << " " << pos[i];
+                    ASSERT_EQ(nb.wx[0], wn[i]) << isa_name(isa) << " " << pos[i];
+                    ASSERT_EQ(nb.wx[1], wf[i]) << isa_name(isa) << " " << pos[i];
+                    if (slopes) {
+                        ASSERT_EQ(nb.dwx[0], dn[i]) << isa_name(isa) << " " << pos[i];
+                        ASSERT_EQ(nb.dwx[1], df[i]) << isa_name(isa) << " " << pos[i];
+                    }
+                }
+            }
+        });
+    }
 }
 
 TEST(TileKernels, PhasorsMatchLibm) {

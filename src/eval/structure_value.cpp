@@ -149,29 +149,7 @@ void shift_displacement(const ShiftFrame& f, uint32_t seed, int32_t col, int32_t
 }
 
 ShiftCells shift_cells(const ShiftFrame& f, uint32_t seed, double x, double y, bool derivatives) {
-    ShiftCells c{};
-    const GridPoint gy = grid_point(y - f.origin_y, f.cell_y);
-    c.row = gy.k;
-    if (derivatives) {
-        const float per_unit = float(1.0 / f.cell_y);
-        shift_window_pair_derivative(gy.t, f.inverse_fade_y, f.correlation_y, c.wy[0], c.wy[1], c.dwy[0], c.dwy[1]);
-        c.dwy[0] *= per_unit, c.dwy[1] *= per_unit;
-    } else {
-        shift_window_pair(gy.t, f.inverse_fade_y, f.correlation_y, c.wy[0], c.wy[1]);
-    }
-    for (int b = 0; b < 2; ++b) {
-        c.stagger[b] = shift_row_offset(f, seed, neighbour(c.row, b));
-        const GridPoint gx = grid_point(x - c.stagger[b], f.cell_x);
-        c.col[b] = gx.k;
-        if (derivatives) {
-            const float per_unit = float(1.0 / f.cell_x);
-            shift_window_pair_derivative(gx.t, f.inverse_fade_x, f.correlation_x, c.wx[b][0], c.wx[b][1], c.dwx[b][0], c.dwx[b][1]);
-            c.dwx[b][0] *= per_unit, c.dwx[b][1] *= per_unit;
-        } else {
-            shift_window_pair(gx.t, f.inverse_fade_x, f.correlation_x, c.wx[b][0], c.wx[b][1]);
-        }
-    }
-    return c;
+    return shift_cells_with(f, x, y, derivatives, [&](int32_t row) { return shift_row_offset(f, seed, row); });
 }
 
 float shifted_structure_value(const Structure& st, const ShiftFrame& f, uint32_t seed, double x, double y,

@@ -9,6 +9,8 @@
 
 #include <lrp/evaluate.h>
 
+#include "core/window.h"
+#include "eval/grid.h"
 #include "eval/structure_table.h"
 
 namespace lrp {
@@ -77,6 +79,10 @@ struct ShiftCells {
     float wx[2][2], dwx[2][2];
 };
 ShiftCells shift_cells(const ShiftFrame& f, uint32_t seed, double x, double y, bool derivatives);
+// The same with each row's stagger from stagger(row) (shift_row_offset() of the frame and seed,
+// or a cache of it: the point evaluator's).
+template <class Stagger>
+ShiftCells shift_cells_with(const ShiftFrame& f, double x, double y, bool derivatives, const Stagger& stagger);
 
 // n_R with random shifting (eq. M12): each cell sees n_R displaced, cross-faded with the
 // power-complementary window.
@@ -88,5 +94,34 @@ float shifted_structure_value(const Structure& st, const ShiftFrame& f, uint32_t
 // the warp by the chain rule (eq. M21). `table` as for structure_value().
 float structure_layer(const Model& model, const EvalParams& params, const Structure& st, const StructureTable* table,
                       double x, double y, float* gradient = nullptr);
+
+// ---- Implementation
+
+template <class Stagger>
+ShiftCells shift_cells_with(const ShiftFrame& f, double x, double y, bool derivatives, const Stagger& stagger) {
+    ShiftCells c{};
+    const GridPoint gy = grid_point(y - f.origin_y, f.cell_y);
+    c.row = gy.k;
+    if (derivatives) {
+        const float per_unit = float(1.0 / f.cell_y);
+        shift_window_pair_derivative(gy.t, f.inverse_fade_y, f.correlation_y, c.wy[0], c.wy[1], c.dwy[0], c.dwy[1]);
+        c.dwy[0] *= per_unit, c.dwy[1] *= per_unit;
+    } else {
+        shift_window_pair(gy.t, f.inverse_fade_y, f.correlation_y, c.wy[0], c.wy[1]);
+    }
+    for (int b = 0; b < 2; ++b) {
+        c.stagger[b] = stagger(neighbour(c.row, b));
+        const GridPoint gx = grid_point(x - c.stagger[b], f.cell_x);
+        c.col[b] = gx.k;
+        if (derivatives) {
+            const float per_unit = float(1.0 / f.cell_x);
+            shift_window_pair_derivative(gx.t, f.inverse_fade_x, f.correlation_x, c.wx[b][0], c.wx[b][1], c.dwx[b][0], c.dwx[b][1]);
+            c.dwx[b][0] *= per_unit, c.dwx[b][1] *= per_unit;
+        } else {
+            shift_window_pair(gx.t, f.inverse_fade_x, f.correlation_x, c.wx[b][0], c.wx[b][1]);
+        }
+    }
+    return c;
+}
 
 }  // namespace lrp

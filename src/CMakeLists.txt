@@ -30,7 +30,7 @@ lrp_layer(lrp_analysis analysis/analysis.cpp analysis/example_file.cpp analysis/
 
 # engine: the fast engine, its SIMD kernels and the ISA dispatcher.
 lrp_layer(lrp_engine engine/fast_engine.cpp engine/isa.cpp engine/palette_kernels.cpp engine/point_engine.cpp engine/random_phase_tile.cpp
-          engine/structure_tile.cpp engine/tile.cpp engine/tile_kernels.cpp engine/value_kernels.cpp)
+          engine/structure_sites.cpp engine/structure_tile.cpp engine/tile.cpp engine/tile_kernels.cpp engine/value_kernels.cpp)
 target_link_libraries(lrp_engine PUBLIC lrp_eval PRIVATE TBB::tbb)
 # analysis renders its candidate models with the fast engine (`--structure auto`).
 target_link_libraries(lrp_analysis PUBLIC lrp_eval PRIVATE lrp_engine TBB::tbb)

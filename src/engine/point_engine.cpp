@@ -13,6 +13,7 @@
 #include <mutex>
 
 #include "core/hash.h"
+#include "engine/structure_sites.h"
 #include "engine/tile.h"
 #include "eval/grid.h"
 #include "eval/palette_eval.h"
@@ -290,137 +291,6 @@ void stratum_noise(const Model& model, const PointPlan& l, uint32_t c, uint32_t 
     }
 }
 
-// Where every channel's structure is read at a lane's point (structure_layer() up to the raster):
-// the position turbulence moves it to (M13) and its Jacobian, and the shifted copies over it (M12)
-// in shifted_structure_value()'s order, with their weights and the weights' derivatives. The
-// channels share one turbulence and one shift grid, so this is made once per point, not once per
-// channel.
-struct StructureSite {
-    double qx, qy;
-    float jac[4];
-    int copies;  // -1: unshifted (Layer::Structure), n_R read at q itself
-    double dx[4], dy[4];
-    float weight[4], weight_x[4], weight_y[4];  // wx wy, (dwx) wy, wx (dwy)
-};
-
-// What a run's points share of the shift grid (M12): the staggers of its rows and the
-// displacements of its cells, each computed once (direct-mapped caches of shift_row_offset() and
-// shift_displacement(), so the same values).
-class ShiftCache {
-public:
-    double stagger(const ShiftFrame& f, uint32_t seed, int32_t row) {
-        Row& r = rows_[uint32_t(row) % kRows];
-        if (!r.valid || r.row != row) r = {row, true, shift_row_offset(f, seed, row)};
-        return r.stagger;
-    }
-    void displacement(const ShiftFrame& f, uint32_t seed, int32_t col, int32_t row, double stagger, double& dx,
-                      double& dy) {
-        Cell& c = cells_[(uint32_t(col) * 31U + uint32_t(row) * 0x9E3779B1U) >> (32 - kCellBits)];
-        if (!c.valid || c.col != col || c.row != row) {
-            c.col = col, c.row = row, c.valid = true;
-            shift_displacement(f, seed, col, row, stagger, c.dx, c.dy);
-        }
-        dx = c.dx, dy = c.dy;
-    }
-
-private:
-    static constexpr uint32_t kRows = 64, kCellBits = 8;
-    struct Row {
-        int32_t row = 0;
-        bool valid = false;
-        double stagger = 0;
-    } rows_[kRows];
-    struct Cell {
-        int32_t col = 0, row = 0;
-        bool valid = false;
-        double dx = 0, dy = 0;
-    } cells_[1U << kCellBits];
-};
-
-void structure_sites(const Model& model, const PointPlan& l, int n, const double* px, const double* py,
-                     bool gradient, ShiftCache& cache, StructureSite* site) {
-    const EvalParams& p = l.plan->params;
-    const bool shifted = p.layer != Layer::Structure;
-    for (int k = 0; k < n; ++k) {
-        StructureSite& s = site[k];
-        double tx, ty;
-        turbulence_offset(model, p.seed, p.turbulence, px[k], py[k], tx, ty, gradient ? s.jac : nullptr);
-        s.qx = px[k] + tx, s.qy = py[k] + ty;
-        s.copies = -1;
-        if (!shifted) continue;
-        // Eq. M12 as shifted_structure_value(): the cells about the point. The weights are the
-        // same bits with or without their derivatives (window_pair_derivative() calls window_pair()).
-        const ShiftCells sc = shift_cells_with(l.shift, s.qx, s.qy, gradient,
-                                               [&](int32_t row) { return cache.stagger(l.shift, p.seed, row); });
-        s.copies = 0;
-        for (int b = 0; b < 2; ++b) {
-            if (sc.wy[b] == 0.0f) continue;  // a plateau
-            const int32_t row = neighbour(sc.row, b);
-            for (int a = 0; a < 2; ++a) {
-                if (sc.wx[b][a] == 0.0f) continue;
-                const int i = s.copies++;
-                cache.displacement(l.shift, p.seed, neighbour(sc.col[b], a), row, sc.stagger[b], s.dx[i], s.dy[i]);
-                s.weight[i] = sc.wx[b][a] * sc.wy[b];
-                if (gradient) s.weight_x[i] = sc.dwx[b][a] * sc.wy[b], s.weight_y[i] = sc.wx[b][a] * sc.dwy[b];
-            }
-        }
-    }
-}
-
-// The Catmull-Rom taps of a site's reads (table_taps() of each copy's position): the same for
-// every channel whose raster has the same grid, so the channels after the first reuse them.
-struct SiteTaps {
-    uint32_t nx = 0, ny = 0;  // the grid they are for (nx 0: none yet)
-    double width = 0, height = 0;
-    bool slopes = false;
-    TableTaps x[4], y[4];
-};
-
-// n_R of channel c at the lanes' sites, without the mean: the reference's arithmetic in its
-// order (structure_layer(); the raster or the view's table, M11, M19, as structure_table_value()).
-void structure_lanes(const Model& model, const PointPlan& l, uint32_t c, int n, const StructureSite* site,
-                     SiteTaps* taps, bool gradient, float* value, float* gx, float* gy) {
-    const RasterRef raster = structure_raster(model.channels[c].structure, model.input_width, model.input_height,
-                                              l.plan->structure_table[c].get());
-    for (int k = 0; k < n; ++k) {
-        const StructureSite& s = site[k];
-        SiteTaps& t = taps[k];
-        const int copies = s.copies < 0 ? 1 : s.copies;
-        if (t.nx != raster.nx || t.ny != raster.ny || t.width != raster.width || t.height != raster.height ||
-            (gradient && !t.slopes)) {
-            // Taps with slopes have the same weights as those without (table_taps()).
-            t.nx = raster.nx, t.ny = raster.ny, t.width = raster.width, t.height = raster.height, t.slopes = gradient;
-            for (int i = 0; i < copies; ++i) {
-                const double x = s.copies < 0 ? s.qx : s.qx + s.dx[i], y = s.copies < 0 ? s.qy : s.qy + s.dy[i];
-                t.x[i] = table_taps(x, raster.nx, raster.width, gradient);
-                t.y[i] = table_taps(y, raster.ny, raster.height, gradient);
-            }
-        }
-        float v = 0.0f, g[2] = {0.0f, 0.0f};
-        if (s.copies < 0) {
-            if (gradient) table_gradient(raster, t.x[0], t.y[0], g);
-            v = table_value(raster, t.x[0], t.y[0]);
-        } else {
-            for (int i = 0; i < s.copies; ++i) {
-                float r[2];
-                if (gradient) table_gradient(raster, t.x[i], t.y[i], r);
-                const float sv = table_value(raster, t.x[i], t.y[i]);
-                v += s.weight[i] * sv;
-                if (gradient) {
-                    g[0] += s.weight_x[i] * sv + s.weight[i] * r[0];
-                    g[1] += s.weight_y[i] * sv + s.weight[i] * r[1];
-                }
-            }
-        }
-        value[k] = v;
-        if (gradient) {
-            // grad n_R(q(x)) = J_q^T (grad n_R)(q), q(x) = x + sigma n_T(x).
-            gx[k] = g[0] * (1.0f + s.jac[0]) + g[1] * s.jac[2];
-            gy[k] = g[0] * s.jac[1] + g[1] * (1.0f + s.jac[3]);
-        }
-    }
-}
-
 // The noise of the lanes' points per channel (the run's arrays at the lanes' first point; null
 // where the layer has none), its gradient for channel 0 when asked.
 struct LaneNoise {
@@ -435,7 +305,7 @@ void channel_lanes(const Model& model, const PointPlan& l, uint32_t c, int n, co
     const Channel& ch = model.channels[c];
     const bool structure = plan.params.layer != Layer::Noise && ch.structure.present() && !plan.structure_left_out[c];
     float st[kLanes], sx[kLanes], sy[kLanes];
-    if (structure) structure_lanes(model, l, c, n, site, taps, gradient, st, sx, sy);
+    if (structure) structure_at_sites(model, plan, c, n, site, taps, gradient, st, sx, sy);
     for (int k = 0; k < n; ++k) {
         float v = ch.mean + (noise.value[c] ? noise.value[c][k] : 0.0f);
         float g0 = gradient && noise.dx ? noise.dx[k] : 0.0f, g1 = gradient && noise.dy ? noise.dy[k] : 0.0f;
@@ -458,7 +328,7 @@ void evaluate_lanes(const Model& model, const PointPlan& l, int n, const double*
     bool structure = false;
     for (uint32_t c = 0; c < model.channels.size(); ++c)
         structure = structure || (model.channels[c].structure.present() && !plan.structure_left_out[c]);
-    if (structure && plan.params.layer != Layer::Noise) structure_sites(model, l, n, px, py, gradient, cache, site);
+    if (structure && plan.params.layer != Layer::Noise) structure_sites(model, plan.params, l.shift, n, px, py, gradient, cache, site);
     float v0[kLanes], g0[kLanes], g1[kLanes];
     channel_lanes(model, l, 0, n, noise, site, taps, gradient, v0, g0, g1);
     if (model.palette.present()) {

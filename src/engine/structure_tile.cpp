@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The structure n_R over a tile: the raster (eq. M11; a view's filtered table under a footprint,
-// M19), on the rectangle each shifted copy's cross-fade covers (M12), or per pixel through the
-// reference where the read position is not separable (turbulence, M13) or the shift cells are
+// M19), on the rectangle each shifted copy's cross-fade covers (M12), or per pixel (structure_sites.h)
+// where the read position is not separable (turbulence, M13) or the shift cells are
 // finer than 2 pixels.
 #include <algorithm>
 #include <cmath>
 
+#include "engine/structure_sites.h"
 #include "engine/tile.h"
 #include "eval/grid.h"
 #include "eval/structure_value.h"
@@ -181,18 +182,31 @@ void raster_tile(const RasterRef& t, bool plain, const ShiftFrame& f, uint32_t s
     });
 }
 
-// Per pixel, with the reference's structure_layer().
-void per_pixel_tile(const Model& model, const Channel& ch, const EvalPlan& plan, const StructureTable* table,
+// Per pixel, structure_layer()'s values through the point evaluator's sites (structure_sites.h):
+// the frame made once, and the tile's shift rows and cells drawn once for its pixels.
+void per_pixel_tile(const Model& model, uint32_t channel, const EvalPlan& plan, const ShiftFrame& f,
                     TileScratch& s, const Planes& p) {
+    constexpr int kRun = 16;
     const int tw = int(s.xs.size()), th = int(s.ys.size());
-    for (int r = 0; r < th; ++r)
-        for (int k = 0; k < tw; ++k) {
-            float g[2];
-            const size_t at = size_t(r) * p.stride + k;
-            p.value[at] += structure_layer(model, plan.params, ch.structure, table, s.xs[k], s.ys[r],
-                                           p.gradient() ? g : nullptr);
-            if (p.gradient()) p.dx[at] += g[0], p.dy[at] += g[1];
+    const bool gradient = p.gradient();
+    ShiftCache cache;
+    StructureSite site[kRun];
+    double py[kRun];
+    float v[kRun], gx[kRun], gy[kRun];
+    for (int r = 0; r < th; ++r) {
+        for (double& y : py) y = s.ys[r];
+        for (int k0 = 0; k0 < tw; k0 += kRun) {
+            const int n = std::min(kRun, tw - k0);
+            SiteTaps taps[kRun];
+            structure_sites(model, plan.params, f, n, &s.xs[k0], py, gradient, cache, site);
+            structure_at_sites(model, plan, channel, n, site, taps, gradient, v, gx, gy);
+            for (int k = 0; k < n; ++k) {
+                const size_t at = size_t(r) * p.stride + size_t(k0 + k);
+                p.value[at] += v[k];
+                if (gradient) p.dx[at] += gx[k], p.dy[at] += gy[k];
+            }
         }
+    }
 }
 
 }  // namespace
@@ -211,7 +225,7 @@ void structure_tile(const Model& model, uint32_t channel, const EvalPlan& plan, 
         params.layer != Layer::Structure && std::min(f.cell_x, f.cell_y) < kPerPixelShiftCells * pixel;
     if (turbulent || fine_shift) {
         // Turbulence makes the read position non-separable.
-        per_pixel_tile(model, ch, plan, table, s, p);
+        per_pixel_tile(model, channel, plan, f, s, p);
         return;
     }
     raster_tile(structure_raster(ch.structure, model.input_width, model.input_height, table),

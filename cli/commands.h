@@ -33,6 +33,9 @@ struct RenderArgs {
     std::string out_colorspace, preview;
     std::string engine = "fast";
     int gpu_device = -1;  // --gpu-device N; -1: the first usable (hardware first)
+    std::string udim;     // --udim LIST: a UDIM set (io/udim.h), one EXR per tile
+    long long texels = 0;  // --texels N: a tile's texels per UV unit
+    bool resume = false;   // --resume: keep the set's tiles already complete
 };
 
 struct BenchArgs {
@@ -83,6 +86,8 @@ int run_info(const InfoArgs& args);
 // "lrpnoise: error: MESSAGE" on stderr, MESSAGE escaped onto one line; returns the exit
 // status for errors (1).
 int report_error(const std::string& message);
+// The same for a usage error (options that do not go together): exit status 2, as the parser's.
+int report_usage(const std::string& message);
 
 // Checks on an option's text before CLI11 converts it, with the spellings of view_text.h:
 // CLI11 alone would take "0x10", " 5", "1e3" as integers and "nan" or "inf" as numbers.

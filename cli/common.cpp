@@ -14,6 +14,11 @@ int report_error(const std::string& message) {
     return 1;
 }
 
+int report_usage(const std::string& message) {
+    report_error(message);
+    return 2;
+}
+
 CLI::Validator decimal_integer() {
     return CLI::Validator(
         [](std::string& text) {

@@ -17,6 +17,7 @@
 #include "gpu_run.h"
 #include "io/colour_spaces.h"
 #include "io/image_output.h"
+#include "io/udim.h"
 #include "io/view_spec.h"
 #include "progress.h"
 #include "signals.h"
@@ -55,10 +56,22 @@ bool render_request(const RenderArgs& a, ViewRequest& r, AovRequest& aov, std::s
 void add_render(CLI::App& app, RenderArgs& a) {
     CLI::App* c = app.add_subcommand("render", "Render a model to a tiled float EXR");
     c->add_option("model", a.model, "Model file (.lrp)")->required();
-    c->add_option("-o,--output", a.output, "EXR file to write")->required();
-    c->add_option("--size", a.options.size, "Image size WxH in pixels (each side 1..1048576)")->required();
-    c->add_option("--origin", a.options.origin, "Texture position X,Y of the image's top-left corner (texture units)")
-        ->capture_default_str();
+    c->add_option("-o,--output", a.output, "EXR file to write; with --udim, <UDIM> is replaced by each tile's number")
+        ->required();
+    CLI::Option* size = c->add_option("--size", a.options.size, "Image size WxH in pixels (each side 1..1048576)");
+    CLI::Option* origin =
+        c->add_option("--origin", a.options.origin, "Texture position X,Y of the image's top-left corner (texture units)")
+            ->capture_default_str();
+    CLI::Option* udim = c->add_option("--udim", a.udim,
+                                      "A UDIM set instead of one image: tiles 1001-1010, or a list such as 1001,1002,1011 "
+                                      "(docs/udim.md); one EXR per tile")
+                            ->excludes(size)
+                            ->excludes(origin);
+    c->add_option("--texels", a.texels, "With --udim: texels per UV unit, each tile's EXR N x N (1..65536)")
+        ->check(decimal_integer())
+        ->check(CLI::Range(1LL, 65536LL))
+        ->needs(udim);
+    c->add_flag("--resume", a.resume, "With --udim: keep the tiles whose file is complete (the same render's)")->needs(udim);
     c->add_option("--scale", a.options.scale, "Texture units per pixel (> 0)")->check(finite_number())->capture_default_str();
     c->add_option("--filter", a.options.filter,
                   "box: each pixel shows the texture filtered over its footprint (anti-aliased when "
@@ -186,7 +199,141 @@ bool render_bands(const Model& model, const View& view, const AovRequest& aov, c
 
 }  // namespace
 
+namespace {
+
+// One image of `request` to `output` (and its preview, where named): the EXR written then renamed,
+// nothing left at either path on failure or interruption. `extra` joins the header.
+int render_image(const RenderArgs& a, const Model& model, const ViewRequest& request, const AovRequest& aov,
+                 const std::string& output, const std::string& preview, const ColourSpaces& spaces,
+                 const std::string& out_cs, const OIIO::ParamValueList& extra) {
+    std::string error;
+    Outputs out;
+    out.spaces = &spaces;
+    out.out_cs = out_cs;
+    const View view = make_render_view(model, request, aov);
+    std::vector<std::string> names;
+    if (!channel_names(model, aov, names, error)) return report_error(error);
+    const int w = int(request.width), h = int(request.height);
+    // The GPU opens before the output does: no device, no file.
+    std::unique_ptr<GpuRun> gpu;
+    if (a.engine == "gpu" && !(gpu = gpu_open(a.gpu_device, model, view, error))) return report_error(error);
+    OIIO::ParamValueList attrs =
+        exr_attributes(model, request, view, out.out_cs, spaces.config_path(),
+                       gpu ? "gpu (" + gpu->renderer + ")" : a.engine, aov);
+    for (const OIIO::ParamValue& p : extra) attrs.add_or_replace(p);
+    if (!out.exr.open_tiled_exr(output, w, h, names, kTile, attrs, error)) return report_error(error);
+    out.with_preview = !preview.empty();
+    if (out.with_preview && !out.preview.open_preview(preview, w, h, int(model.output_channels()), error))
+        return report_error(error);
+
+    const std::atomic<bool>* cancel = begin_cancellable();
+    const bool rendered = render_bands(model, view, aov, a, w, h, int(names.size()), out, cancel, gpu.get(), error);
+    end_cancellable();
+    if (!rendered) {
+        out.exr.abandon();
+        out.preview.abandon();
+        if (!interrupted()) return report_error(error);
+        return report_error(output + ": interrupted; no file written") + 129;
+    }
+    if (!out.exr.finish(error)) return report_error(error);
+    if (out.with_preview && !out.preview.finish(error)) return report_error(error);
+    return 0;
+}
+
+// The colourspaces and the output's, checked.
+bool output_colourspace(const RenderArgs& a, ColourSpaces& spaces, std::string& out_cs, std::string& error) {
+    if (!spaces.load(error)) return false;
+    out_cs = a.out_colorspace.empty() ? spaces.scene_linear() : a.out_colorspace;
+    if (!spaces.has(out_cs))
+        return error = "--out-colorspace \"" + out_cs + "\" is not in the OCIO config " + spaces.config_path(), false;
+    return true;
+}
+
+std::string exact(double v) {
+    char text[40];
+    std::snprintf(text, sizeof text, "%.17g", v);
+    return text;
+}
+
+// Everything a UDIM tile's pixels depend on but its number: written into each tile's header, and
+// what --resume compares a finished tile with.
+std::string udim_fingerprint(const RenderArgs& a, const Model& model, const std::string& out_cs) {
+    std::string aovs;
+    for (const std::string& v : a.options.aovs) aovs += (aovs.empty() ? "" : ",") + v;
+    return "model " + model_identity(model) + "; engine " + a.engine + "; seed " + std::to_string(a.options.seed) +
+           "; layer " + a.options.layer + "; turbulence " + exact(a.options.turbulence) + "; filter " +
+           a.options.filter + "; scale " + exact(a.options.scale) + "; texels " + std::to_string(a.texels) +
+           "; aov " + aovs + "; bump " + exact(a.options.bump_scale) + "; colorspace " + out_cs;
+}
+
+// True if `path` is a finished tile of this very set: its size, channels, number and fingerprint,
+// and every pixel readable (a file cut short is not complete).
+bool udim_tile_complete(const std::string& path, long long texels, int channels, int number, const std::string& print) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) {
+        (void)OIIO::geterror();
+        return false;
+    }
+    const OIIO::ImageSpec& spec = in->spec();
+    bool same = spec.width == texels && spec.height == texels && spec.nchannels == channels &&
+                spec.get_int_attribute("lrp:udim", -1) == number && spec.get_string_attribute("lrp:render") == print;
+    if (same) {
+        std::vector<float> pixels(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
+        same = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, pixels.data());
+    }
+    in->close();
+    (void)in->geterror();
+    return same;
+}
+
+// render --udim: one tiled EXR per tile of the set (io/udim.h), each its own view.
+int run_udim_render(const RenderArgs& a) {
+    std::string error;
+    std::vector<UdimTile> tiles;
+    if (!parse_udims(a.udim, tiles, error)) return report_usage(error);
+    if (a.texels < 1) return report_usage("--udim needs --texels N (texels per UV unit)");
+    if (!a.preview.empty()) return report_usage("--preview writes one image; it cannot be used with --udim");
+    std::vector<std::string> paths(tiles.size());
+    for (size_t k = 0; k < tiles.size(); ++k) {
+        if (!udim_path(a.output, tiles[k], paths[k], error)) return report_usage(error);
+        if (!check_output_path(paths[k], {a.model}, error)) return report_error(error);
+    }
+    // Every tile's view checked before the first is written.
+    std::vector<ViewRequest> requests(tiles.size());
+    AovRequest aov;
+    for (size_t k = 0; k < tiles.size(); ++k) {
+        RenderArgs b = a;
+        double x = 0, y = 0;
+        udim_origin(tiles[k], a.texels, a.options.scale, x, y);
+        b.options.size = std::to_string(a.texels) + "x" + std::to_string(a.texels);
+        b.options.origin = exact(x) + "," + exact(y);
+        if (!render_request(b, requests[k], aov, error)) return report_error(error);
+    }
+    ColourSpaces spaces;
+    std::string out_cs;
+    if (!output_colourspace(a, spaces, out_cs, error)) return report_error(error);
+    Model model;
+    if (!read_model(a.model, model, error)) return report_error(error);
+    std::vector<std::string> names;
+    if (!channel_names(model, aov, names, error)) return report_error(error);
+    const std::string print = udim_fingerprint(a, model, out_cs);
+    for (size_t k = 0; k < tiles.size(); ++k) {
+        if (a.resume && udim_tile_complete(paths[k], a.texels, int(names.size()), tiles[k].number, print)) continue;
+        OIIO::ParamValueList extra;
+        extra.attribute("lrp:udim", tiles[k].number);
+        extra.attribute("lrp:texels", int(a.texels));
+        extra.attribute("lrp:render", print);
+        const int rc = render_image(a, model, requests[k], aov, paths[k], "", spaces, out_cs, extra);
+        if (rc != 0) return rc;
+    }
+    return 0;
+}
+
+}  // namespace
+
 int run_render(const RenderArgs& a) {
+    if (!a.udim.empty()) return run_udim_render(a);
+    if (a.options.size.empty()) return report_usage("render needs --size WxH (or --udim with --texels)");
     ViewRequest request;
     AovRequest aov;
     std::string error;
@@ -195,50 +342,15 @@ int run_render(const RenderArgs& a) {
     if (!check_output_path(a.output, {a.model}, error)) return report_error(error);
     if (!render_request(a, request, aov, error)) return report_error(error);
     ColourSpaces spaces;
-    if (!spaces.load(error)) return report_error(error);
-    Outputs out;
-    out.spaces = &spaces;
-    out.out_cs = a.out_colorspace.empty() ? spaces.scene_linear() : a.out_colorspace;
-    if (!spaces.has(out.out_cs))
-        return report_error("--out-colorspace \"" + out.out_cs + "\" is not in the OCIO config " + spaces.config_path());
+    std::string out_cs;
+    if (!output_colourspace(a, spaces, out_cs, error)) return report_error(error);
     if (!a.preview.empty()) {
         if (!check_output_path(a.preview, {a.model, a.output}, error)) return report_error(error);
         if (same_target(a.preview, a.output)) return report_error("--preview must not be the output file");
     }
-
     Model model;
     if (!read_model(a.model, model, error)) return report_error(error);
-    const View view = make_render_view(model, request, aov);
-    std::vector<std::string> names;
-    if (!channel_names(model, aov, names, error)) return report_error(error);
-    const int w = int(request.width), h = int(request.height);
-    // The GPU opens before the output does: no device, no file.
-    std::unique_ptr<GpuRun> gpu;
-    if (a.engine == "gpu" && !(gpu = gpu_open(a.gpu_device, model, view, error))) return report_error(error);
-    const OIIO::ParamValueList attrs =
-        exr_attributes(model, request, view, out.out_cs, spaces.config_path(),
-                       gpu ? "gpu (" + gpu->renderer + ")" : a.engine, aov);
-    if (!out.exr.open_tiled_exr(a.output, w, h, names, kTile, attrs, error)) return report_error(error);
-    out.with_preview = !a.preview.empty();
-    if (out.with_preview && !out.preview.open_preview(a.preview, w, h, int(model.output_channels()), error))
-        return report_error(error);
-
-    const std::atomic<bool>* cancel = begin_cancellable();
-    const bool rendered = render_bands(model, view, aov, a, w, h, int(names.size()), out, cancel, gpu.get(), error);
-    end_cancellable();
-    if (!rendered) {
-        if (!interrupted()) {
-            out.exr.abandon();
-            out.preview.abandon();
-            return report_error(error);
-        }
-        out.exr.abandon();
-        out.preview.abandon();
-        return report_error(a.output + ": interrupted; no file written") + 129;
-    }
-    if (!out.exr.finish(error)) return report_error(error);
-    if (out.with_preview && !out.preview.finish(error)) return report_error(error);
-    return 0;
+    return render_image(a, model, request, aov, a.output, a.preview, spaces, out_cs, {});
 }
 
 }  // namespace lrp::cli

@@ -51,7 +51,7 @@ install(DIRECTORY include/lrp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # io: image input and output, colourspaces, the view shared by the CLI and the plugin.
 if(LRP_WITH_OIIO)
-  lrp_layer(lrp_io io/colour_spaces.cpp io/image_input.cpp io/image_output.cpp io/render_options.cpp io/rest_arguments.cpp
+  lrp_layer(lrp_io io/colour_spaces.cpp io/image_input.cpp io/image_output.cpp io/render_options.cpp io/rest_arguments.cpp io/udim.cpp
             io/view_spec.cpp io/view_text.cpp)
   target_link_libraries(lrp_io PUBLIC lrp_eval PkgConfig::OIIO)
   target_compile_definitions(lrp_io PRIVATE LRP_SOURCE_OCIO_CONFIG="${PROJECT_SOURCE_DIR}/data/ocio/config.ocio")
@@ -76,7 +76,7 @@ if(LRP_BUILD_TESTS)
   target_compile_definitions(lrp_engine_tests PRIVATE LRP_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/ref")
   set(lrp_layer_tests lrp_core_tests lrp_analysis_tests lrp_eval_tests lrp_engine_tests)
   if(LRP_WITH_OIIO)
-    add_executable(lrp_io_tests io/rest_arguments_test.cpp)
+    add_executable(lrp_io_tests io/rest_arguments_test.cpp io/udim_test.cpp)
     target_link_libraries(lrp_io_tests PRIVATE lrp_io GTest::gtest_main)
     list(APPEND lrp_layer_tests lrp_io_tests)
   endif()

@@ -635,6 +635,104 @@ def central_differences(model, path, args, channel, h=0.01):
     return (at(h, 0) - at(-h, 0)) / (2 * h), (at(0, h) - at(0, -h)) / (2 * h)
 
 
+class Udim(Case):
+    """render --udim: one tiled EXR per tile of a UDIM set (docs/udim.md)."""
+
+    def render_set(self, model, tiles, texels, *extra, name="s"):
+        r = run("render", model, "--udim", tiles, "--texels", texels, "-o", self.path(name + ".<UDIM>.exr"), *extra)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        numbers = set()
+        for item in tiles.split(","):
+            a, _, b = item.partition("-")
+            numbers.update(range(int(a), int(b or a) + 1))
+        return {n: read_pixels(self.path("%s.%d.exr" % (name, n))) for n in sorted(numbers)}
+
+    def test_tiles_are_regions_of_one_texture_across_their_borders(self):
+        m = self.model()
+        for scale in ("1", "0.5"):
+            n = 48
+            tiles = self.render_set(m, "1001,1002,1011", n, "--scale", scale)
+            side = n * float(scale)
+            # A render spanning the three: v up, so 1011 sits above 1001 and 1002 to its right.
+            r = run("render", m, "--origin", "0,%g" % (-2 * side), "--size", "%dx%d" % (2 * n, 2 * n), "--scale", scale,
+                    "-o", self.path("span.exr"))
+            self.assertEqual(r.returncode, 0, r.stderr)
+            span, _ = read_pixels(self.path("span.exr"))
+            self.assertTrue(np.array_equal(tiles[1001][0], span[n:, :n]), scale)
+            self.assertTrue(np.array_equal(tiles[1002][0], span[n:, n:]), scale)
+            self.assertTrue(np.array_equal(tiles[1011][0], span[:n, :n]), scale)
+            # The 2-texel bands across 1001|1002 and 1001/1011, bit for bit.
+            band = np.concatenate([tiles[1001][0][:, -1:], tiles[1002][0][:, :1]], axis=1)
+            self.assertTrue(np.array_equal(band, span[n:, n - 1:n + 1]))
+            band = np.concatenate([tiles[1011][0][-1:, :], tiles[1001][0][:1, :]], axis=0)
+            self.assertTrue(np.array_equal(band, span[n - 1:n + 1, :n]))
+            px, spec = tiles[1002]
+            self.assertEqual((spec.width, spec.height, spec.tile_width), (n, n, 64))
+            self.assertEqual(spec.get_int_attribute("lrp:udim"), 1002)
+            self.assertEqual(spec.get_int_attribute("lrp:texels"), n)
+            self.assertIn("texels %d" % n, spec.get_string_attribute("lrp:render"))
+            # Not a tiling: neighbouring tiles differ.
+            self.assertFalse(np.array_equal(tiles[1001][0], tiles[1002][0]))
+
+    def test_texture_system_reads_the_set_through_its_udim_pattern(self):
+        m = self.model()
+        n = 40
+        tiles = self.render_set(m, "1001-1002,1011", n)
+        ts = oiio.TextureSystem(False)
+        opt = oiio.TextureOpt()
+        opt.interpmode = oiio.InterpMode.Closest
+        opt.mipmode = oiio.MipMode.NoMIP
+        channels = tiles[1002][1].nchannels
+        # (u, v) = (1.5, 0.25), at its texel's centre: tile 1002. OIIO numbers a tile's rows down from
+        # t = floor(t), so a v-up set is looked up at t = floor(v) + 1 - frac(v) (docs/udim.md).
+        for u, v, tile in ((1.5, 0.25, 1002), (0.1, 0.9, 1001), (0.7, 1.3, 1011), (1.96, 0.01, 1002)):
+            u += 0.5 / n
+            v += 0.5 / n
+            t = np.floor(v) + 1.0 - (v - np.floor(v))
+            got = ts.texture(self.path("s.<UDIM>.exr"), opt, u, t, 0, 0, 0, 0, channels)
+            i = int((u - np.floor(u)) * n)
+            j = int((np.floor(v) + 1.0 - v) * n)
+            want = tiles[tile][0][j, i, :]
+            self.assertTrue(np.array_equal(np.array(got, dtype=np.float32), want), (u, v, tile, got, want))
+        self.assertEqual(ts.geterror(), "")
+
+    def test_resume_keeps_complete_tiles_and_redoes_the_others(self):
+        m = self.model()
+        first = self.render_set(m, "1001-1003", 32)
+        keep = os.stat(self.path("s.1001.exr"))
+        # 1002 cut to half its length (a farm's killed task), 1003 gone.
+        with open(self.path("s.1002.exr"), "r+b") as f:
+            f.truncate(os.path.getsize(self.path("s.1002.exr")) // 2)
+        os.remove(self.path("s.1003.exr"))
+        again = self.render_set(m, "1001-1003", 32, "--resume")
+        self.assertEqual(os.stat(self.path("s.1001.exr")).st_mtime_ns, keep.st_mtime_ns)
+        for n in (1001, 1002, 1003):
+            self.assertTrue(np.array_equal(first[n][0], again[n][0]), n)
+        # Another seed is another render: --resume redoes every tile.
+        other = self.render_set(m, "1001-1003", 32, "--resume", "--seed", "9")
+        self.assertNotEqual(os.stat(self.path("s.1001.exr")).st_mtime_ns, keep.st_mtime_ns)
+        self.assertFalse(np.array_equal(other[1001][0], first[1001][0]))
+
+    def test_bad_udim_options(self):
+        m = self.model()
+        out = self.path("x.<UDIM>.exr")
+        for args, words, status in (
+                (("--udim", "1001"), ("--udim", "--texels"), 2),
+                (("--udim", "999", "--texels", "8"), ("--udim", "999"), 2),
+                (("--udim", "1003-1001", "--texels", "8"), ("1003-1001",), 2),
+                (("--udim", "1001", "--texels", "0"), ("--texels",), 2),
+                (("--udim", "1001", "--texels", "8", "--size", "8x8"), ("--size", "--udim"), 2),
+                (("--udim", "1001", "--texels", "8", "--preview", self.path("p.png")), ("--preview",), 2),
+                (("--texels", "8",), ("--texels", "--udim"), 2),
+                ((), ("--size",), 2)):
+            r = run("render", m, "-o", out, *args)
+            self.assertFails(r, *words)
+            self.assertEqual(r.returncode, status, args)
+            self.assertEqual([f for f in os.listdir(self.dir) if f.endswith(".exr")], [], args)
+        r = run("render", m, "--udim", "1001", "--texels", "8", "-o", self.path("x.exr"))
+        self.assertFails(r, "<UDIM>")
+
+
 class Aov(Case):
     def check(self, model, colours, step=0.01):
         out = self.path("aov.exr")

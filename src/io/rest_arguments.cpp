@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cctype>
 
+#include "io/udim.h"
+
 
 namespace lrp {
 
@@ -53,9 +55,19 @@ bool parse_value(const std::string& key, const std::string& value, PluginView& a
             return bad("a number in 0..1e6 (texture units)");
     } else if (k == "FILTER") {
         if (!parse_filter(value, v.filter)) return bad("box or none");
+    } else if (k == "UDIM") {
+        std::vector<UdimTile> tiles;
+        std::string ignored;
+        if (!parse_udims(value, tiles, ignored) || tiles.size() != 1 || std::to_string(tiles[0].number) != value)
+            return bad("one UDIM tile in 1001..1999");
+        args.udim = tiles[0];
+        args.has_udim = true;
+    } else if (k == "TEXELS") {
+        if (!parse_int(value, args.texels) || args.texels < 1 || args.texels > kMaxSide)
+            return bad("a tile's texels per UV unit in 1..1048576");
     } else {
         error = "unknown argument \"" + key +
-                "\" (known: RES, TILE, SEED, SCALE, ORIGIN, LAYER, TURBULENCE, FILTER)";
+                "\" (known: RES, TILE, SEED, SCALE, ORIGIN, LAYER, TURBULENCE, FILTER, UDIM, TEXELS)";
         return false;
     }
     return true;
@@ -91,6 +103,16 @@ bool parse_plugin_name(const std::string& name, std::string& path, PluginView& a
             error = path + ": " + error;
             return false;
         }
+    }
+    // A UDIM tile as a view (io/udim.h): TEXELS x TEXELS at its origin, RES and ORIGIN its own.
+    const auto has = [&](const char* k) { return std::find(seen.begin(), seen.end(), k) != seen.end(); };
+    if (args.has_udim || has("TEXELS")) {
+        if (!args.has_udim || !has("TEXELS"))
+            return error = path + ": UDIM and TEXELS go together (a tile and its texels per UV unit)", false;
+        if (has("RES") || has("ORIGIN"))
+            return error = path + ": UDIM sets the view's RES and ORIGIN; give neither with it", false;
+        args.view.width = args.view.height = args.texels;
+        udim_origin(args.udim, args.texels, args.view.scale, args.view.origin_x, args.view.origin_y);
     }
     const ViewRequest& v = args.view;
     if (mip_chain_tiles(v.width, v.height, args.tile) > kMaxViewTiles) {

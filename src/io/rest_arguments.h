@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The OIIO plugin's file name, `model.lrp?RES=WxH&TILE=N&SEED=N&SCALE=S&ORIGIN=X,Y&LAYER=L&
 // TURBULENCE=T&FILTER=F` (docs/plugin.md): the same view, limits and spellings as `lrpnoise
-// render` (view_spec.h, view_text.h), and the tile side. Keys are case-insensitive; each may be
+// render` (view_spec.h, view_text.h), and the tile side; `UDIM=1002&TEXELS=N` (with SCALE) is
+// the view of a UDIM tile as `render --udim` renders it (io/udim.h), instead of RES and ORIGIN. Keys are case-insensitive; each may be
 // given once.
 #pragma once
 
@@ -9,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "io/udim.h"
 #include "io/view_spec.h"
 
 namespace lrp {
@@ -16,6 +18,9 @@ namespace lrp {
 struct PluginView {
     ViewRequest view;
     long long tile = 64;
+    bool has_udim = false;  // UDIM=N&TEXELS=T: the view of tile N of a set (io/udim.h)
+    UdimTile udim;
+    long long texels = 0;
     PluginView() { view.width = view.height = 4096; }
 };
 

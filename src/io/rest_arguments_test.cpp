@@ -84,5 +84,27 @@ TEST(ExampleChannels, SizeIsDecidedFromTheHeader) {
     EXPECT_FALSE(example_channels(l, kDefaultMaxExamplePixels, kept, error));
 }
 
+// UDIM=N&TEXELS=T is the view `render --udim` renders for tile N: T x T at the tile's origin.
+TEST(RestArguments, AUdimTileIsItsView) {
+    std::string path, error;
+    PluginView v;
+    ASSERT_TRUE(parse_plugin_name("m.lrp?UDIM=1012&TEXELS=64&SCALE=0.5", path, v, error)) << error;
+    EXPECT_EQ(v.view.width, 64);
+    EXPECT_EQ(v.view.height, 64);
+    double x = 0, y = 0;
+    udim_origin({1012, 1, 1}, 64, 0.5, x, y);
+    EXPECT_EQ(v.view.origin_x, x);
+    EXPECT_EQ(v.view.origin_y, y);
+    EXPECT_EQ(x, 32.0);
+    EXPECT_EQ(y, -64.0);
+    EXPECT_NE(parse_error("m.lrp?UDIM=1002").find("UDIM and TEXELS go together"), std::string::npos);
+    EXPECT_NE(parse_error("m.lrp?TEXELS=8").find("UDIM and TEXELS go together"), std::string::npos);
+    EXPECT_NE(parse_error("m.lrp?UDIM=1002&TEXELS=8&RES=8x8").find("give neither"), std::string::npos);
+    EXPECT_NE(parse_error("m.lrp?UDIM=1002&TEXELS=8&ORIGIN=0,0").find("give neither"), std::string::npos);
+    for (const char* bad : {"m.lrp?UDIM=1000&TEXELS=8", "m.lrp?UDIM=1001-1002&TEXELS=8", "m.lrp?UDIM=01002&TEXELS=8"})
+        EXPECT_NE(parse_error(bad).find("is not one UDIM tile"), std::string::npos) << bad;
+    EXPECT_NE(parse_error("m.lrp?UDIM=1001&TEXELS=0").find("TEXELS=0 is not"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace lrp

@@ -166,6 +166,18 @@ class Pixels(Case):
         self.check_level0(Models.grey, "?RES=128x96&TURBULENCE=6",
                           ["--size", "128x96", "--turbulence", "6"])
 
+    def test_a_udim_tile_is_the_tile_render_writes(self):
+        pattern = self.path("u.<UDIM>.exr")
+        r = run(LRPNOISE, "render", Models.grey, "--udim", "1012", "--texels", "96", "--scale", "0.5", "-o", pattern)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        ref = self.path("u.1012.exr")
+        got = self.path("got.exr")
+        r = run("oiiotool", Models.grey + "?UDIM=1012&TEXELS=96&SCALE=0.5", "-d", "float", "-o", got)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        px = oiio.ImageBuf(ref).get_pixels(oiio.FLOAT)
+        self.assertEqual(oiio.ImageBuf(got).spec().width, 96)
+        self.idiff(ref, got, "%g" % (1e-5 * px.std()))
+
     def test_filter_maps_like_render(self):
         # Level 0 is filtered as `lrpnoise render` is: by default (box) over each pixel's
         # footprint beyond the example's pixel (eq. M20), point samples with FILTER=none.
@@ -352,6 +364,9 @@ class Errors(Case):
         self.check_fails(g + "?RES=64x64&res=32x32", "argument RES is given twice")
         self.check_fails(g + "?TURBULENCE=1e7", "TURBULENCE=1e7 is not a number in 0..1e6")
         self.check_fails(g + "?SCALE=0x1p3", "SCALE=0x1p3 is not a number")
+        self.check_fails(g + "?UDIM=1002", "UDIM and TEXELS go together")
+        self.check_fails(g + "?UDIM=999&TEXELS=8", "UDIM=999 is not one UDIM tile")
+        self.check_fails(g + "?UDIM=1002&TEXELS=8&RES=8x8", "give neither")
 
     def test_bad_model_files_fail_open(self):
         with open(Models.grey, "rb") as f:

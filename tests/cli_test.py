@@ -654,7 +654,7 @@ class Udim(Case):
             tiles = self.render_set(m, "1001,1002,1011", n, "--scale", scale)
             side = n * float(scale)
             # A render spanning the three: v up, so 1011 sits above 1001 and 1002 to its right.
-            r = run("render", m, "--origin", "0,%g" % (-2 * side), "--size", "%dx%d" % (2 * n, 2 * n), "--scale", scale,
+            r = run("render", m, "--origin", "0,%g" % (-side), "--size", "%dx%d" % (2 * n, 2 * n), "--scale", scale,
                     "-o", self.path("span.exr"))
             self.assertEqual(r.returncode, 0, r.stderr)
             span, _ = read_pixels(self.path("span.exr"))
@@ -671,6 +671,10 @@ class Udim(Case):
             self.assertEqual(spec.get_int_attribute("lrp:udim"), 1002)
             self.assertEqual(spec.get_int_attribute("lrp:texels"), n)
             self.assertIn("texels %d" % n, spec.get_string_attribute("lrp:render"))
+            # Tile 1001 is the render at the origin (x, y) = N s (u, 1 - v).
+            r = run("render", m, "--size", "%dx%d" % (n, n), "--scale", scale, "-o", self.path("origin.exr"))
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertTrue(np.array_equal(read_pixels(self.path("origin.exr"))[0], tiles[1001][0]))
             # Not a tiling: neighbouring tiles differ.
             self.assertFalse(np.array_equal(tiles[1001][0], tiles[1002][0]))
 

@@ -96,7 +96,7 @@ TEST(RestArguments, AUdimTileIsItsView) {
     EXPECT_EQ(v.view.origin_x, x);
     EXPECT_EQ(v.view.origin_y, y);
     EXPECT_EQ(x, 32.0);
-    EXPECT_EQ(y, -64.0);
+    EXPECT_EQ(y, -32.0);
     EXPECT_NE(parse_error("m.lrp?UDIM=1002").find("UDIM and TEXELS go together"), std::string::npos);
     EXPECT_NE(parse_error("m.lrp?TEXELS=8").find("UDIM and TEXELS go together"), std::string::npos);
     EXPECT_NE(parse_error("m.lrp?UDIM=1002&TEXELS=8&RES=8x8").find("give neither"), std::string::npos);

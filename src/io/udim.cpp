@@ -50,7 +50,7 @@ bool parse_udims(const std::string& text, std::vector<UdimTile>& tiles, std::str
 void udim_origin(const UdimTile& tile, long long texels, double scale, double& x, double& y) {
     const double side = double(texels) * scale;  // a tile's side in texture units
     x = double(tile.column) * side;
-    y = -double(tile.row + 1) * side;
+    y = -double(tile.row) * side;
 }
 
 bool udim_path(const std::string& pattern, const UdimTile& tile, std::string& path, std::string& error) {

@@ -44,10 +44,10 @@ TEST(Udim, OriginsAndPaths) {
     double x = 0, y = 0;
     udim_origin({1002, 1, 0}, 64, 1.0, x, y);
     EXPECT_EQ(x, 64.0);
-    EXPECT_EQ(y, -64.0);
+    EXPECT_EQ(y, 0.0);
     udim_origin({1011, 0, 1}, 64, 0.5, x, y);
     EXPECT_EQ(x, 0.0);
-    EXPECT_EQ(y, -64.0);
+    EXPECT_EQ(y, -32.0);
     std::string path, error;
     ASSERT_TRUE(udim_path("out/brick.<UDIM>.exr", {1012, 1, 1}, path, error));
     EXPECT_EQ(path, "out/brick.1012.exr");

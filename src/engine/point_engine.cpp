@@ -111,11 +111,11 @@ constexpr int kLanes = kAccumulateLanes;
 // A batch's points visit 4 cells each per stratum (M1, M2). Where they crowd (a ray tracer's
 // tile: the cells their box spans are at most kCrowdedCells per visit), a cell that at least
 // kSharedVisits of the visits share is drawn once for them (cell_terms()) and its cosines summed
-// at each visit by cell_direct(): about a third of a lane's work per visit and term, in vectors
-// of 16 visits. The other visits, and all of a scattered batch's (where the bookkeeping would
-// cost more than it saves), go one cell per lane through cell_lanes(), each drawing its cell.
-// Both sum a cell's terms as the reference does, so the grouping changes no bit: a point's value
-// does not depend on its batch.
+// at each visit by cell_direct(), in vectors of 16 visits, without the hashes and table loads
+// per visit; the crowded batch's other visits go one cell per lane through cell_lanes(), each
+// drawing its cell. A scattered batch, where the sort would cost more than it saves (a shuffled
+// bench: 0.30 against 0.42 Mpix/s), goes a point per lane through stratum_points(). Every path
+// sums a cell's terms as the reference does, so a point's value does not depend on its batch.
 constexpr int kSharedVisits = 8;
 constexpr double kCrowdedCells = 0.25;
 

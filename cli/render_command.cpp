@@ -266,26 +266,6 @@ std::string udim_fingerprint(const RenderArgs& a, const Model& model, const std:
            "; aov " + aovs + "; bump " + exact(a.options.bump_scale) + "; colorspace " + out_cs;
 }
 
-// True if `path` is a finished tile of this very set: its size, channels, number and fingerprint,
-// and every pixel readable (a file cut short is not complete).
-bool udim_tile_complete(const std::string& path, long long texels, int channels, int number, const std::string& print) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) {
-        (void)OIIO::geterror();
-        return false;
-    }
-    const OIIO::ImageSpec& spec = in->spec();
-    bool same = spec.width == texels && spec.height == texels && spec.nchannels == channels &&
-                spec.get_int_attribute("lrp:udim", -1) == number && spec.get_string_attribute("lrp:render") == print;
-    if (same) {
-        std::vector<float> pixels(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
-        same = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, pixels.data());
-    }
-    in->close();
-    (void)in->geterror();
-    return same;
-}
-
 // render --udim: one tiled EXR per tile of the set (io/udim.h), each its own view.
 int run_udim_render(const RenderArgs& a) {
     std::string error;
@@ -318,7 +298,10 @@ int run_udim_render(const RenderArgs& a) {
     if (!channel_names(model, aov, names, error)) return report_error(error);
     const std::string print = udim_fingerprint(a, model, out_cs);
     for (size_t k = 0; k < tiles.size(); ++k) {
-        if (a.resume && udim_tile_complete(paths[k], a.texels, int(names.size()), tiles[k].number, print)) continue;
+        // A tile cut short by a killed task is redone: every pixel must read back.
+        if (a.resume && finished_output(paths[k], int(a.texels), int(a.texels), int(names.size()), "lrp:udim",
+                                        tiles[k].number, "lrp:render", print, true))
+            continue;
         OIIO::ParamValueList extra;
         extra.attribute("lrp:udim", tiles[k].number);
         extra.attribute("lrp:texels", int(a.texels));

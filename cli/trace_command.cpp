@@ -95,22 +95,6 @@ std::string fingerprint(const TraceArgs& a, const std::string& model_id, const t
     return s.str();
 }
 
-// True if `path` is a finished frame of this very render (the same size, channels, frame
-// number and fingerprint).
-bool frame_complete(const std::string& path, int width, int height, int channels, int frame, const std::string& print) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) {
-        (void)OIIO::geterror();
-        return false;
-    }
-    const OIIO::ImageSpec& spec = in->spec();
-    const bool same = spec.width == width && spec.height == height && spec.nchannels == channels &&
-                      spec.get_int_attribute("lrp:frame", -1) == frame &&
-                      spec.get_string_attribute("lrp:trace") == print;
-    in->close();
-    return same;
-}
-
 }  // namespace
 
 void add_trace(CLI::App& app, TraceArgs& a) {
@@ -277,7 +261,9 @@ int run_trace(const TraceArgs& a) {
     std::vector<float> pixels, display;
     for (int f = first; f <= last; ++f) {
         const std::string path = frame_path(a.output, f);
-        if (a.resume && frame_complete(path, o.width, o.height, channels, f, print)) continue;
+        // The header only, so far: a frame cut short is kept (issue #31 asks for the whole file).
+        if (a.resume && finished_output(path, o.width, o.height, channels, "lrp:frame", f, "lrp:trace", print, false))
+            continue;
         o.frame = f;
         trace::TraceStats stats;
         const uint64_t frame_pixels = uint64_t(o.width) * uint64_t(o.height);

@@ -50,11 +50,15 @@ struct PointPlan {
     std::vector<StratumRow> rows[kMaxChannels];
     std::vector<std::vector<float>> split[kMaxChannels];  // StratumRow::split, where it fits
     ShiftFrame shift;                                      // shift_frame() of the model and footprint
+    bool structure = false;  // whether some channel reads the structure (its sites are wanted)
 };
 
 void prepare_points(const Model& model, const EvalPlan& plan, PointPlan& out) {
     out.plan = &plan;
     out.shift = shift_frame(model, plan.params.footprint);
+    for (uint32_t c = 0; c < model.channels.size(); ++c)
+        out.structure = out.structure || (plan.params.layer != Layer::Noise && model.channels[c].structure.present() &&
+                                          !plan.structure_left_out[c]);
     for (uint32_t c = 0; c < model.channels.size(); ++c) {
         const Channel& ch = model.channels[c];
         const float* kt = plan.entry_attenuation[c] ? plan.entry_attenuation[c]->data() : nullptr;
@@ -128,7 +132,7 @@ struct NoiseScratch {
     // planes: local[(2 b + a) n + i], for a vectorised window), and in a crowded batch its cell
     // (its index in the box) and the visits by cell.
     std::vector<float> local, local_x, local_y;
-    std::vector<int32_t> cell, cell_first, by_cell;
+    std::vector<int32_t> cell, cell_first, fill, by_cell;
     // Lanes: cell_lanes()'s inputs and outputs, and cell_direct()'s.
     std::vector<int32_t> lane_visit;
     std::vector<uint32_t> key;
@@ -191,48 +195,42 @@ void stratum_noise(const Model& model, const PointPlan& l, uint32_t c, uint32_t 
         return cell_key_from_base(row.key_base, neighbour(s.gx.k[i], int(v & 1)),
                                   cell_row_term(neighbour(s.gy.k[i], int((v >> 1) & 1))));
     };
+    // Visits by cell (a counting sort over the box).
     const size_t box = size_t(width * (y1 - y0 + 1));
+    s.cell.resize(visits), s.cell_first.assign(box + 1, 0), s.by_cell.resize(visits);
+    for (size_t v = 0; v < visits; ++v) {
+        const size_t i = v >> 2;
+        const int64_t at = (int64_t(s.gy.k[i]) + int64_t((v >> 1) & 1) - y0) * width + int64_t(s.gx.k[i]) + int64_t(v & 1) - x0;
+        s.cell[v] = int32_t(at);
+        ++s.cell_first[size_t(at) + 1];
+    }
+    for (size_t k = 0; k < box; ++k) s.cell_first[k + 1] += s.cell_first[k];
+    s.fill.assign(s.cell_first.begin(), s.cell_first.end() - 1);
+    for (size_t v = 0; v < visits; ++v) s.by_cell[size_t(s.fill[size_t(s.cell[v])]++)] = int32_t(v);
+    // Shared cells: drawn once, summed at their visits; the others' visits to the lanes.
     s.lane_visit.clear();
-    {
-        // Visits by cell (a counting sort over the box).
-        s.cell.resize(visits), s.cell_first.assign(box + 1, 0), s.by_cell.resize(visits);
-        for (size_t v = 0; v < visits; ++v) {
-            const size_t i = v >> 2;
-            const int64_t at = (int64_t(s.gy.k[i]) + int64_t((v >> 1) & 1) - y0) * width + int64_t(s.gx.k[i]) + int64_t(v & 1) - x0;
-            s.cell[v] = int32_t(at);
-            ++s.cell_first[size_t(at) + 1];
+    for (size_t k = 0; k < box; ++k) {
+        const int32_t first = s.cell_first[k], m = s.cell_first[k + 1] - first;
+        if (m < kSharedVisits) {
+            for (int32_t q = 0; q < m; ++q) s.lane_visit.push_back(s.by_cell[size_t(first + q)]);
+            continue;
         }
-        for (size_t k = 0; k < box; ++k) s.cell_first[k + 1] += s.cell_first[k];
-        {
-            std::vector<int32_t>& next = s.lane_visit;  // each cell's fill position, for a moment
-            next.assign(s.cell_first.begin(), s.cell_first.end() - 1);
-            for (size_t v = 0; v < visits; ++v) s.by_cell[size_t(next[size_t(s.cell[v])]++)] = int32_t(v);
-            next.clear();
-        }
-        // Shared cells: drawn once, summed at their visits; the others' visits to the lanes.
-        for (size_t k = 0; k < box; ++k) {
-            const int32_t first = s.cell_first[k], m = s.cell_first[k + 1] - first;
-            if (m < kSharedVisits) {
-                for (int32_t q = 0; q < m; ++q) s.lane_visit.push_back(s.by_cell[size_t(first + q)]);
-                continue;
-            }
-            cell_terms(model, ch, st, cell_key(size_t(s.by_cell[size_t(first)])), l.attenuation[c], s.terms);
-            const int pm = padded(m);
-            s.dx.assign(size_t(pm), 0.0f), s.dy.assign(size_t(pm), 0.0f);
-            s.out.resize(size_t(pm)), s.out_x.resize(size_t(pm)), s.out_y.resize(size_t(pm));
-            for (int32_t q = 0; q < m; ++q) offset(size_t(s.by_cell[size_t(first + q)]), s.dx[size_t(q)], s.dy[size_t(q)]);
-            const CellTerms& t = s.terms;
-            if (gradient)
-                cell_direct_gradient(t.count, pm, t.amp.data(), t.fx.data(), t.fy.data(), t.ph.data(), s.dx.data(),
-                                     s.dy.data(), s.out.data(), s.out_x.data(), s.out_y.data());
-            else
-                cell_direct(t.count, pm, t.amp.data(), t.fx.data(), t.fy.data(), t.ph.data(), s.dx.data(),
-                            s.dy.data(), s.out.data());
-            for (int32_t q = 0; q < m; ++q) {
-                const size_t v = plane(size_t(s.by_cell[size_t(first + q)]));
-                s.local[v] = s.out[size_t(q)];
-                if (gradient) s.local_x[v] = s.out_x[size_t(q)], s.local_y[v] = s.out_y[size_t(q)];
-            }
+        cell_terms(model, ch, st, cell_key(size_t(s.by_cell[size_t(first)])), l.attenuation[c], s.terms);
+        const int pm = padded(m);
+        s.dx.assign(size_t(pm), 0.0f), s.dy.assign(size_t(pm), 0.0f);
+        s.out.resize(size_t(pm)), s.out_x.resize(size_t(pm)), s.out_y.resize(size_t(pm));
+        for (int32_t q = 0; q < m; ++q) offset(size_t(s.by_cell[size_t(first + q)]), s.dx[size_t(q)], s.dy[size_t(q)]);
+        const CellTerms& t = s.terms;
+        if (gradient)
+            cell_direct_gradient(t.count, pm, t.amp.data(), t.fx.data(), t.fy.data(), t.ph.data(), s.dx.data(),
+                                 s.dy.data(), s.out.data(), s.out_x.data(), s.out_y.data());
+        else
+            cell_direct(t.count, pm, t.amp.data(), t.fx.data(), t.fy.data(), t.ph.data(), s.dx.data(), s.dy.data(),
+                        s.out.data());
+        for (int32_t q = 0; q < m; ++q) {
+            const size_t v = plane(size_t(s.by_cell[size_t(first + q)]));
+            s.local[v] = s.out[size_t(q)];
+            if (gradient) s.local_x[v] = s.out_x[size_t(q)], s.local_y[v] = s.out_y[size_t(q)];
         }
     }
     // The other visits one cell per lane (padding lanes repeat the last visit; nobody reads them).
@@ -273,18 +271,16 @@ void stratum_noise(const Model& model, const PointPlan& l, uint32_t c, uint32_t 
     const float *y00 = s.local_y.data(), *y01 = y00 + n, *y10 = y01 + n, *y11 = y10 + n;
     for (size_t i = 0; i < n; ++i) {
         float sum = 0.0f, sum_x = 0.0f, sum_y = 0.0f;
-        const float* w[2] = {&gx.w_near[i], &gx.w_far[i]};
-        const float* dw[2] = {&gx.dw_near[i], &gx.dw_far[i]};
+        const float w[2] = {gx.w_near[i], gx.w_far[i]}, dw[2] = {gx.dw_near[i], gx.dw_far[i]};
         const float wy[2] = {gy.w_near[i], gy.w_far[i]}, dwy[2] = {gy.dw_near[i], gy.dw_far[i]};
         const float lv[4] = {l00[i], l01[i], l10[i], l11[i]};
         const float lx[4] = {x00[i], x01[i], x10[i], x11[i]}, ly[4] = {y00[i], y01[i], y10[i], y11[i]};
         for (int b = 0; b < 2; ++b)
             for (int a = 0; a < 2; ++a) {
                 const int v = 2 * b + a;
-                const float wa = *w[a], dwa = *dw[a];
-                sum = sum + wa * wy[b] * lv[v];
-                sum_x = sum_x + (dwa * wy[b] * lv[v] + wa * wy[b] * lx[v]);
-                sum_y = sum_y + (wa * dwy[b] * lv[v] + wa * wy[b] * ly[v]);
+                sum = sum + w[a] * wy[b] * lv[v];
+                sum_x = sum_x + (dw[a] * wy[b] * lv[v] + w[a] * wy[b] * lx[v]);
+                sum_y = sum_y + (w[a] * dwy[b] * lv[v] + w[a] * wy[b] * ly[v]);
             }
         noise[i] += 0.0f + sum;
         noise_x[i] += 0.0f + sum_x, noise_y[i] += 0.0f + sum_y;
@@ -325,10 +321,7 @@ void evaluate_lanes(const Model& model, const PointPlan& l, int n, const double*
     const bool gradient = height[0] != nullptr;
     StructureSite site[kLanes];
     SiteTaps taps[kLanes];
-    bool structure = false;
-    for (uint32_t c = 0; c < model.channels.size(); ++c)
-        structure = structure || (model.channels[c].structure.present() && !plan.structure_left_out[c]);
-    if (structure && plan.params.layer != Layer::Noise) structure_sites(model, plan.params, l.shift, n, px, py, gradient, cache, site);
+    if (l.structure) structure_sites(model, plan.params, l.shift, n, px, py, gradient, cache, site);
     float v0[kLanes], g0[kLanes], g1[kLanes];
     channel_lanes(model, l, 0, n, noise, site, taps, gradient, v0, g0, g1);
     if (model.palette.present()) {
@@ -375,7 +368,8 @@ void evaluate_run(const Model& model, const PointPlan& l, const uint32_t* order,
         const size_t pn = size_t(padded(int(n)));
         px.resize(pn), py.resize(pn);
         for (size_t k = 0; k < pn; ++k) {
-            const size_t i = order ? order[b0 + (k < n ? k : n - 1)] : b0 + (k < n ? k : n - 1);
+            const size_t at = b0 + std::min(k, n - 1);
+            const size_t i = order ? order[at] : at;
             px[k] = xy[2 * i], py[k] = xy[2 * i + 1];
         }
         // The noise of every channel (eq. 1), its gradient for the height channel 0.

@@ -210,15 +210,13 @@ LRP_INLINE void window_grid_body(int n, const double* __restrict pos, double sid
         k[i] = int32_t(f);
         const float ti = float(u - f);
         t[i] = ti;
-        float near_w, far_w;
-        window_pair(ti, near_w, far_w);
-        w_near[i] = near_w, w_far[i] = far_w;
-        if (kDerivatives) {
-            // window_pair_derivative(), then d/dx = d/dt / side.
-            const float dtheta = -0.25f * kPi * kPi * sin_cycles(0.5f * ti);
-            dw_near[i] = far_w * dtheta * per_unit;
-            dw_far[i] = -near_w * dtheta * per_unit;
+        if (!kDerivatives) {
+            window_pair(ti, w_near[i], w_far[i]);
+            continue;
         }
+        float near_d, far_d;
+        window_pair_derivative(ti, w_near[i], w_far[i], near_d, far_d);
+        dw_near[i] = near_d * per_unit, dw_far[i] = far_d * per_unit;  // d/dx = d/dt / side
     }
 }
 

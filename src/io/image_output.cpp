@@ -75,4 +75,23 @@ void BandedImageWriter::abandon() {
     if (pending_) pending_->discard();
 }
 
+bool finished_output(const std::string& path, int width, int height, int channels, const char* id_name, int id,
+                     const char* print_name, const std::string& print, bool whole) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) {
+        (void)OIIO::geterror();
+        return false;
+    }
+    const OIIO::ImageSpec& spec = in->spec();
+    bool same = spec.width == width && spec.height == height && spec.nchannels == channels &&
+                spec.get_int_attribute(id_name, -1) == id && spec.get_string_attribute(print_name) == print;
+    if (same && whole) {
+        std::vector<float> pixels(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
+        same = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, pixels.data());
+    }
+    in->close();
+    (void)in->geterror();
+    return same;
+}
+
 }  // namespace lrp

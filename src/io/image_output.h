@@ -46,4 +46,11 @@ class BandedImageWriter {
     bool tiled_ = false;
 };
 
+// Whether `path` is a finished output of this very render, for --resume: an image of width x
+// height with `channels` channels whose int attribute `id_name` is `id` (a frame's or tile's
+// number) and string attribute `print_name` is `print` (what its pixels depend on); with
+// `whole`, every pixel must also read back (a file cut short is not finished).
+bool finished_output(const std::string& path, int width, int height, int channels, const char* id_name, int id,
+                     const char* print_name, const std::string& print, bool whole);
+
 }  // namespace lrp

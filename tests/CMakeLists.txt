@@ -73,10 +73,6 @@ gtest_discover_tests(lrp_colour_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60
 # The OSL mirror in a host (tests/osl_test.py): exported shaders compiled and rendered by Blender's
 # Cycles, from the bpy wheel in a venv (tools/quickstart.sh makes <build>/bpy-venv).
 if(LRP_BUILD_OSL)
-  set(lrp_bpy "${LRP_BPY_PYTHON}")
-  if(NOT lrp_bpy AND EXISTS ${CMAKE_BINARY_DIR}/bpy-venv/bin/python)
-    set(lrp_bpy ${CMAKE_BINARY_DIR}/bpy-venv/bin/python)
-  endif()
   if(lrp_bpy)
     foreach(t OslShaderFile OslParity.test_unfiltered_every_layer OslParity.test_unfiltered_far_from_the_origin
               OslParity.test_normal_follows_the_gradient

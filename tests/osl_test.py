@@ -80,19 +80,7 @@ class Host:
             nt.links.new(vector, centre.inputs["In"])
             vector = centre.outputs["Out"]
         elif snap:
-            split = nt.nodes.new("ShaderNodeSeparateXYZ")
-            join = nt.nodes.new("ShaderNodeCombineXYZ")
-            nt.links.new(vector, split.inputs[0])
-            for k in range(2):
-                floor = nt.nodes.new("ShaderNodeMath")
-                floor.operation = "FLOOR"
-                nt.links.new(split.outputs[k], floor.inputs[0])
-                half = nt.nodes.new("ShaderNodeMath")
-                half.operation = "ADD"
-                half.inputs[1].default_value = 0.5
-                nt.links.new(floor.outputs[0], half.inputs[0])
-                nt.links.new(half.outputs[0], join.inputs[k])
-            vector = join.outputs[0]
+            vector = cycles_scene.snap_to_pixel_centres(nt, vector)
         nt.links.new(vector, script.inputs["Vector"])
         for name, value in inputs.items():
             script.inputs[name].default_value = value

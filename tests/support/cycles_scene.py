@@ -3,7 +3,7 @@
 
 Importing this module imports bpy and puts the wheel's bundled site-packages (oslquery, which
 cycles.osl needs, and OpenImageIO) on sys.path. plane_scene() builds the scene the OSL tests and
-the benchmark share: an orthographic camera over a square plane of `units` object units seen by
+the benchmark share (and snap_to_pixel_centres() the unfiltered reads): an orthographic camera over a square plane of `units` object units seen by
 `pixels` x `pixels` pixels, one Emission material, Cycles on the CPU with OSL, one sample.
 """
 import glob
@@ -65,6 +65,25 @@ def plane_scene(pixels, units, threads, out, filter_width=None):
     nt.links.new(emission.outputs[0], output.inputs["Surface"])
     plane.data.materials.append(mat)
     return nt, emission
+
+
+def snap_to_pixel_centres(nt, vector):
+    """Vector's x and y snapped to floor(.) + 1/2 with Math nodes: the pixel centres of a plane
+    whose object units are pixels, without derivatives (so an exported shader reads it
+    unfiltered). Returns the snapped socket."""
+    split = nt.nodes.new("ShaderNodeSeparateXYZ")
+    join = nt.nodes.new("ShaderNodeCombineXYZ")
+    nt.links.new(vector, split.inputs[0])
+    for k in range(2):
+        floor = nt.nodes.new("ShaderNodeMath")
+        floor.operation = "FLOOR"
+        nt.links.new(split.outputs[k], floor.inputs[0])
+        half = nt.nodes.new("ShaderNodeMath")
+        half.operation = "ADD"
+        half.inputs[1].default_value = 0.5
+        nt.links.new(floor.outputs[0], half.inputs[0])
+        nt.links.new(half.outputs[0], join.inputs[k])
+    return join.outputs[0]
 
 
 def script_node(nt, shader):

@@ -3,7 +3,7 @@ add_executable(lrpnoise main.cpp common.cpp analyze_command.cpp report.cpp rende
                info_command.cpp bench_command.cpp gpu_run.cpp progress.cpp signals.cpp)
 target_link_libraries(lrpnoise PRIVATE lrp::lrp lrp_io CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 if(LRP_BUILD_OSL)
-  target_sources(lrpnoise PRIVATE export_osl_command.cpp)
+  target_sources(lrpnoise PRIVATE export_osl_command.cpp export_mtlx_command.cpp)
   target_link_libraries(lrpnoise PRIVATE lrp_osl)
   target_compile_definitions(lrpnoise PRIVATE LRP_HAVE_OSL)
 endif()

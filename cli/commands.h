@@ -57,6 +57,13 @@ struct ExportOslArgs {
 void add_export_osl(CLI::App& app, ExportOslArgs& args);
 int run_export_osl(const ExportOslArgs& args);
 
+struct ExportMtlxArgs {
+    std::string model, output, node_name;
+    bool named = false;  // --node-name given (even empty)
+};
+void add_export_mtlx(CLI::App& app, ExportMtlxArgs& args);
+int run_export_mtlx(const ExportMtlxArgs& args);
+
 struct TraceArgs {
     std::string model, mesh, output, shape = "sphere", size = "960x540", mapping = "uv", projection = "perspective";
     std::string aovs, preview, frames, material = "lambert", environment = "sky", filter = "box", orbit = "object";

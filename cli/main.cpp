@@ -14,7 +14,7 @@ namespace {
 // the one-line error and exit status 1, never as std::terminate.
 int run(CLI::App& app, const lrp::cli::AnalyzeArgs& analyze, const lrp::cli::RenderArgs& render,
         const lrp::cli::InfoArgs& info, const lrp::cli::BenchArgs& bench, const lrp::cli::ExportOslArgs& osl,
-        const lrp::cli::TraceArgs& trace) {
+        const lrp::cli::ExportMtlxArgs& mtlx, const lrp::cli::TraceArgs& trace) {
     try {
         if (app.got_subcommand("analyze")) return lrp::cli::run_analyze(analyze);
         if (app.got_subcommand("render")) return lrp::cli::run_render(render);
@@ -22,6 +22,7 @@ int run(CLI::App& app, const lrp::cli::AnalyzeArgs& analyze, const lrp::cli::Ren
         if (app.got_subcommand("bench")) return lrp::cli::run_bench(bench);
 #ifdef LRP_HAVE_OSL
         if (app.got_subcommand("export-osl")) return lrp::cli::run_export_osl(osl);
+        if (app.got_subcommand("export-mtlx")) return lrp::cli::run_export_mtlx(mtlx);
 #endif
 #ifdef LRP_HAVE_TRACE
         if (app.got_subcommand("trace")) return lrp::cli::run_trace(trace);
@@ -53,8 +54,10 @@ int main(int argc, char** argv) {
     lrp::cli::add_info(app, info);
     lrp::cli::add_bench(app, bench);
     lrp::cli::ExportOslArgs osl;
+    lrp::cli::ExportMtlxArgs mtlx;
 #ifdef LRP_HAVE_OSL
     lrp::cli::add_export_osl(app, osl);
+    lrp::cli::add_export_mtlx(app, mtlx);
 #endif
     lrp::cli::TraceArgs trace;
 #ifdef LRP_HAVE_TRACE
@@ -79,5 +82,5 @@ int main(int argc, char** argv) {
         std::cerr << "lrpnoise: error: " << isa_error << "\n";
         return 2;
     }
-    return run(app, analyze, render, info, bench, osl, trace);
+    return run(app, analyze, render, info, bench, osl, mtlx, trace);
 }

@@ -47,38 +47,44 @@ std::string literal(float v) {
     return s;
 }
 
-// The writer of the parameters and #defines.
+// The writer of the tables and #defines. A table is written twice: as a hidden parameter with its
+// values as the default (the shader) and as a local array (the MaterialX function, which has no
+// parameters of its own to carry them).
 struct Writer {
-    std::string defines, tables;
+    std::string defines, tables, locals;
     size_t bytes = 0;
 
     void define(const std::string& name, const std::string& value) { defines += "#define " + name + " " + value + "\n"; }
     void define(const std::string& name, int value) { define(name, std::to_string(value)); }
     void define_float(const std::string& name, float value) { define(name, literal(value)); }
 
-    // A hidden array parameter with its values as the default, padded with 0 to two elements:
-    // OSL has no empty arrays, and Cycles takes an array of one for a scalar (and fails on it).
+    // Padded with 0 to two elements: OSL has no empty arrays, and Cycles takes an array of one for
+    // a scalar (and fails on it).
     void floats(const std::string& name, std::vector<float> values) {
         values.resize(std::max<size_t>(values.size(), 2), 0.0f);
-        bytes += values.size() * 4;
-        tables += "    float " + name + "[" + std::to_string(values.size()) + "] = {";
+        std::string list;
         for (size_t i = 0; i < values.size(); ++i) {
-            if (i % 8 == 0) tables += "\n        ";
-            tables += literal(values[i]);
-            if (i + 1 < values.size()) tables += ", ";
+            if (i % 8 == 0) list += "\n        ";
+            list += literal(values[i]);
+            if (i + 1 < values.size()) list += ", ";
         }
-        tables += "}\n        [[ string widget = \"null\", int lockgeom = 1 ]],\n";
+        table("float", name, values.size(), list);
     }
     void ints(const std::string& name, std::vector<int32_t> values) {
         values.resize(std::max<size_t>(values.size(), 2), 0);
-        bytes += values.size() * 4;
-        tables += "    int " + name + "[" + std::to_string(values.size()) + "] = {";
+        std::string list;
         for (size_t i = 0; i < values.size(); ++i) {
-            if (i % 12 == 0) tables += "\n        ";
-            tables += std::to_string(values[i]);
-            if (i + 1 < values.size()) tables += ", ";
+            if (i % 12 == 0) list += "\n        ";
+            list += std::to_string(values[i]);
+            if (i + 1 < values.size()) list += ", ";
         }
-        tables += "}\n        [[ string widget = \"null\", int lockgeom = 1 ]],\n";
+        table("int", name, values.size(), list);
+    }
+    void table(const char* type, const std::string& name, size_t n, const std::string& list) {
+        bytes += n * 4;
+        const std::string head = std::string("    ") + type + " " + name + "[" + std::to_string(n) + "] = {";
+        tables += head + list + "}\n        [[ string widget = \"null\", int lockgeom = 1 ]],\n";
+        locals += head + list + "};\n";
     }
 };
 
@@ -253,7 +259,8 @@ std::string shader_name_from(const std::string& stem) {
     return s;
 }
 
-bool export_osl(const Model& model, const std::string& name, OslShader& shader, std::string& error) {
+bool export_osl(const Model& model, const std::string& name, OslShader& shader, std::string& error, OslForm form) {
+    const bool function = form == OslForm::kMaterialXFunction;
     const bool colour = model.palette.present();
     if (!valid_shader_name(name))
         return error = "\"" + name + "\" cannot name a shader (a letter or _, then letters, digits or _; not an OSL keyword, not starting lrp_)", false;
@@ -269,6 +276,7 @@ bool export_osl(const Model& model, const std::string& name, OslShader& shader, 
     if (model.turbulence.strata.size() > 16) return error = "the turbulence has more than 16 strata", false;
 
     Writer w;
+    w.define("LRP_MATERIALX", function ? 1 : 0);
     w.define("LRP_CHANNELS", int(model.channels.size()));
     w.define("LRP_COLOUR", colour ? 1 : 0);
     w.define_float("LRP_WIDTH", float(model.input_width));
@@ -332,11 +340,17 @@ bool export_osl(const Model& model, const std::string& name, OslShader& shader, 
     std::string body = osl_shader_template();
     replace(body, "@NAME@", name);
     replace(body, "@SEED@", std::to_string(int32_t(model.seed)));
-    replace(body, "@TABLES@\n", w.tables);
-    shader.source = "// SPDX-License-Identifier: BSD-3-Clause\n"
-                    "// Written by lrpnoise export-osl (docs/osl.md) from " +
-                    (model.source.empty() ? std::string("a model") : "a model of " + printable(model.source)) + " (identity " +
-                    model_identity(model) + "). Self-contained: compile it with oslc or a host's Script node.\n\n" +
+    replace(body, "@TABLES@\n", function ? std::string() : w.tables);
+    replace(body, "@LOCAL_TABLES@\n", function ? w.locals : std::string());
+    const std::string of =
+        (model.source.empty() ? std::string("a model") : "a model of " + printable(model.source)) + " (identity " +
+        model_identity(model) + ")";
+    shader.source = "// SPDX-License-Identifier: BSD-3-Clause\n" +
+                    (function ? "// Written by lrpnoise export-mtlx (docs/materialx.md) from " + of +
+                                    ": the genosl implementation of its MaterialX node, a function that MaterialX's OSL "
+                                    "generator pastes into the shaders it writes.\n\n"
+                              : "// Written by lrpnoise export-osl (docs/osl.md) from " + of +
+                                    ". Self-contained: compile it with oslc or a host's Script node.\n\n") +
                     w.defines + "\n" + osl_eval_source() + "\n" + body;
     shader.table_bytes = w.bytes;
     return true;

@@ -39,9 +39,16 @@ struct OslShader {
     size_t table_bytes = 0;   // bytes of the tables it carries
 };
 
-// The shader of `model` (which must validate) named `name` (valid_shader_name). False and a
-// one-sentence `error` for a model the shader cannot carry: other than one grey channel or a
-// palette of two, more than 16 strata a channel, or more than kMaxOslTableBytes of tables.
-bool export_osl(const Model& model, const std::string& name, OslShader& shader, std::string& error);
+// What export_osl() writes: the shader of `lrpnoise export-osl`, or the function that a MaterialX
+// nodedef's genosl implementation names (`lrpnoise export-mtlx`, docs/materialx.md): the same body
+// with the nodedef's inputs and outputs as arguments and the tables as local arrays.
+enum class OslForm { kShader, kMaterialXFunction };
+
+// The shader (or function) of `model` (which must validate) named `name` (valid_shader_name).
+// False and a one-sentence `error` for a model the shader cannot carry: other than one grey
+// channel or a palette of two, more than 16 strata a channel, or more than kMaxOslTableBytes of
+// tables.
+bool export_osl(const Model& model, const std::string& name, OslShader& shader, std::string& error,
+                OslForm form = OslForm::kShader);
 
 }  // namespace lrp

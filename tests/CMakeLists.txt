@@ -43,7 +43,7 @@ gtest_discover_tests(lrp_fidelity_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 
 # Command tests: the real executable on real files.
 set(lrp_cli_suites AnalyzeErrors RenderErrors Render Udim Colour Aov Isa Hardening Histogram Report)
 if(LRP_BUILD_OSL)
-  list(APPEND lrp_cli_suites ExportOsl)
+  list(APPEND lrp_cli_suites ExportOsl ExportMtlx)
 endif()
 if(LRP_BUILD_GLSL)
   list(APPEND lrp_cli_suites Gpu)

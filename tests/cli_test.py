@@ -916,6 +916,59 @@ class ExportOsl(Case):
         self.assertFails(run("export-osl", model, "-o", out), "KB", "--max-kb", output=out)
 
 
+class ExportMtlx(Case):
+    """`lrpnoise export-mtlx`: the MaterialX node's document and its genosl implementation
+    (osl/materialx_test.py validates them with MaterialX and renders them in Cycles)."""
+
+    REF = ExportOsl.REF
+
+    def test_document_and_implementation(self):
+        for name in ("grey_r0", "colour_hist_auto"):
+            with self.subTest(model=name):
+                model, out = os.path.join(self.REF, name + ".lrp"), self.path(name + ".mtlx")
+                r = run("export-mtlx", model, "-o", out)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                self.assertIn("node lrpnoise_" + name, r.stdout)
+                with open(out) as f:
+                    doc = f.read()
+                with open(self.path(name + "_genosl.osl")) as f:
+                    osl = f.read()
+                self.assertIn('<nodedef name="ND_lrpnoise_%s" node="lrpnoise_%s"' % (name, name), doc)
+                self.assertIn('file="%s_genosl.osl" function="mx_lrpnoise_%s"' % (name, name), doc)
+                self.assertIn('<input name="seed" type="integer" value="7"', doc)
+                self.assertTrue("void mx_lrpnoise_%s(vector2 texcoord" % name in osl)
+                self.assertTrue("#define LRP_MATERIALX 1" in osl)
+                self.assertEqual(re.findall(r"@[A-Z_]+@", osl), [], "placeholders left")
+                # Same model, same bytes; and export-osl's shader is unchanged by the function form.
+                os.makedirs(self.path("again"), exist_ok=True)
+                self.assertEqual(run("export-mtlx", model, "-o", self.path("again/" + name + ".mtlx")).returncode, 0)
+                with open(self.path("again/" + name + "_genosl.osl")) as f:
+                    self.assertTrue(f.read() == osl)
+                r = run("export-osl", model, "-o", self.path(name + ".osl"))
+                with open(self.path(name + ".osl")) as f:
+                    self.assertIn("#define LRP_MATERIALX 0", f.read())
+
+    def test_bad_input(self):
+        model = os.path.join(self.REF, "grey_r0.lrp")
+        out = self.path("n.mtlx")
+        implementation = self.path("n_genosl.osl")
+        for bad in ("2stone", "float", "lrp_x"):
+            with self.subTest(name=bad):
+                r = run("export-mtlx", model, "-o", out, "--node-name", bad)
+                self.assertEqual(r.returncode, 2, r.stderr)
+                self.assertFails(r, "--node-name", output=out)
+                self.assertFalse(os.path.exists(implementation))
+        r = run("export-mtlx", model, "-o", self.path("n.xml"))
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertFails(r, ".mtlx", output=self.path("n.xml"))
+        self.assertFails(run("export-mtlx", self.path("missing.lrp"), "-o", out), "missing.lrp", output=out)
+        self.assertFalse(os.path.exists(implementation))
+        self.assertFails(run("export-mtlx", model, "-o", self.path("no/such/o.mtlx")), "o.mtlx")
+        big = self.model("brick.png", "--structure", "1")
+        self.assertFails(run("export-mtlx", big, "-o", out), "KB", "--max-kb", output=out)
+        self.assertFalse(os.path.exists(implementation))
+
+
 class Gpu(Case):
     """`--engine gpu` (the GLSL mirror through headless EGL; Mesa's llvmpipe where there is no GPU)."""
 

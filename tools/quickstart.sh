@@ -3,8 +3,9 @@
 # Set-up, build and run on Debian 12 (bookworm).
 #   bash tools/quickstart.sh demo   install what is missing, build (Release), analyse the bundled
 #                                   example and render an EXR into out/
-#   bash tools/quickstart.sh test   install what is missing (and Blender's Cycles, the bpy wheel, into
-#                                   a venv of the build folder for the OSL tests), build, run the
+#   bash tools/quickstart.sh test   install what is missing (and Blender's Cycles, the bpy wheel, with
+#                                   MaterialX's Python package, into a venv of the build folder for
+#                                   the OSL, add-on and MaterialX tests), build, run the
 #                                   whole test suite: the
 #                                   tests (ctest), the sanitizer jobs (tools/sanitize.sh all: ASan +
 #                                   UBSan and TSan builds beside the build folder) and the fuzzers
@@ -65,6 +66,14 @@ if [ "$mode" = test ]; then
     /usr/bin/python3 -m venv "$venv"
     "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "bpy==$bpy_version"
     echo "quickstart: bpy install: $((SECONDS - t0)) s"
+  fi
+  # MaterialX's Python package (its validator and OSL generator) for the MaterialX test
+  # (docs/materialx.md), pinned, into the same venv.
+  materialx_version=1.39.5
+  if ! "$venv/bin/python" -c "import MaterialX, sys; sys.exit(MaterialX.getVersionString() != '$materialx_version')" \
+      >/dev/null 2>&1; then
+    echo "quickstart: installing materialx==$materialx_version into $venv"
+    "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "materialx==$materialx_version"
   fi
 fi
 

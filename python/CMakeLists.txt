@@ -13,12 +13,16 @@ target_link_libraries(lrpnoise_python PRIVATE lrp::lrp lrp_io TBB::tbb)
 target_link_options(lrpnoise_python PRIVATE -Wl,--exclude-libs,ALL)
 
 # The pure-Python files, copied at build time so that an edit reaches the build tree's package.
-set(lrp_python_files __init__.py __init__.pyi py.typed)
+set(lrp_python_files __init__.py __init__.pyi py.typed farm.py)
+set(lrp_python_copies)
 foreach(f ${lrp_python_files})
-  add_custom_command(TARGET lrpnoise_python POST_BUILD
-                     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/lrpnoise/${f}
-                             ${lrp_python_package}/${f})
+  add_custom_command(OUTPUT ${lrp_python_package}/${f}
+                     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/lrpnoise/${f} ${lrp_python_package}/${f}
+                     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lrpnoise/${f})
+  list(APPEND lrp_python_copies ${lrp_python_package}/${f})
 endforeach()
+add_custom_target(lrpnoise_python_files ALL DEPENDS ${lrp_python_copies})
+add_dependencies(lrpnoise_python lrpnoise_python_files)
 
 if(LRP_BUILD_TESTS)
   # One ctest test per file, run by Debian's python3 (Python3_EXECUTABLE: numpy and OIIO's
@@ -32,6 +36,15 @@ if(LRP_BUILD_TESTS)
   endforeach()
   # Whether a second Python thread runs while one renders: nothing else may share the cores meanwhile.
   set_tests_properties(python.threads PROPERTIES RUN_SERIAL ON)
+  # lrpnoise.farm against pyoutline (python/farm-requirements.txt, in the venv tools/quickstart.sh
+  # makes beside the build tree's package).
+  if(EXISTS ${CMAKE_BINARY_DIR}/farm-venv/bin/python)
+    add_test(NAME python.farm COMMAND ${CMAKE_BINARY_DIR}/farm-venv/bin/python -P ${CMAKE_CURRENT_SOURCE_DIR}/farm_test.py)
+    set_tests_properties(python.farm PROPERTIES TIMEOUT 600 PROCESSORS 2
+                         ENVIRONMENT "${lrp_python_env};LRP_REF=${PROJECT_SOURCE_DIR}/tests/ref")
+  else()
+    message(STATUS "lrpnoise: no <build>/farm-venv (tools/quickstart.sh test makes it): the farm test is off")
+  endif()
   # `pip install .` into a venv, offline, reusing this build tree.
   add_test(NAME python.pip_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.sh ${PROJECT_SOURCE_DIR}
                                            ${CMAKE_BINARY_DIR} ${Python3_EXECUTABLE})

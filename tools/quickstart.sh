@@ -75,6 +75,16 @@ if [ "$mode" = test ]; then
     echo "quickstart: installing materialx==$materialx_version into $venv"
     "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "materialx==$materialx_version"
   fi
+  # pyoutline (OpenCue's job writer) for lrpnoise.farm's test, pinned (python/farm-requirements.txt),
+  # into a venv that also sees Debian's numpy and OpenImageIO.
+  farm_venv="$build/farm-venv"
+  if ! "$farm_venv/bin/python" -c "import importlib.metadata as m, sys; sys.exit(m.version('opencue-pyoutline') != '1.37.0')" \
+      >/dev/null 2>&1; then
+    echo "quickstart: installing pyoutline (python/farm-requirements.txt) into $farm_venv"
+    mkdir -p "$build"
+    /usr/bin/python3 -m venv --system-site-packages "$farm_venv"
+    "$farm_venv/bin/python" -m pip install --quiet --disable-pip-version-check -r "$root/python/farm-requirements.txt"
+  fi
 fi
 
 # Debian's python3 carries numpy and OpenImageIO's bindings, which the command tests use.

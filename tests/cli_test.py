@@ -1061,6 +1061,35 @@ class Trace(Case):
                 self.assertLessEqual(err, 1e-5 if engine == "reference" else 1e-4)
                 self.assertLess(((ref <= 0) | (ref >= 1)).mean(), 0.05)  # few values clamped
 
+    def test_uvs_over_udim_tiles_read_the_tiles_texels(self):
+        # A mesh whose UVs span tiles 1001 and 1002 (u in [0, 2]), traced at --texture-scale
+        # N (the texels per UV unit of render --udim ... --texels N at scale 1: docs/udim.md),
+        # shows each tile's texels: pixel (i, j) of a 2N x N orthographic view is UV
+        # ((i + 0.5) / N, 1 - (j + 0.5) / N), texel (i mod N, j) of tile 1001 + i div N.
+        n = 32
+        obj = self.path("two_tiles.obj")
+        with open(obj, "w") as f:
+            f.write("v -2 0 1\nv 2 0 1\nv 2 0 -1\nv -2 0 -1\nvt 0 0\nvt 2 0\nvt 2 1\nvt 0 1\n"
+                    "vn 0 1 0\nf 1/1/1 2/2/1 3/3/1 4/4/1\n")
+        model = self.colour_model()
+        out = self.path("tiles_traced.exr")
+        r = run("trace", "--model", model, obj, "--mapping", "uv", "--projection", "orthographic",
+                "--elevation", 90, "--azimuth", 0, "--ortho-height", 2, "--size", f"{2 * n}x{n}", "--spp", 1,
+                "--texture-scale", n, "--filter", "none", "--aov", "albedo,uv", "-o", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        c = read_channels(out)[0]
+        self.assertTrue((c["A"] == 1).all())
+        self.assertLess(np.abs(c["uv.U"][0, [0, n, 2 * n - 1]] - np.array([0.5, n + 0.5, 2 * n - 0.5]) / n).max(), 1e-5)
+        albedo = np.stack([c["albedo.R"], c["albedo.G"], c["albedo.B"]], -1)
+        r = run("render", model, "--udim", "1001,1002", "--texels", n, "--filter", "none", "--engine", "reference",
+                "-o", self.path("set.<UDIM>.exr"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        tiles = [read_pixels(self.path("set.%d.exr" % t))[0][:, :, :3] for t in (1001, 1002)]
+        ref = np.concatenate(tiles, axis=1)
+        err = np.abs(albedo - np.clip(ref, 0, 1)).max() / ref.std()
+        print(f"[trace] UVs over tiles 1001|1002 against render --udim: max {err:.3g} sigma", file=sys.stderr)
+        self.assertLessEqual(err, 1e-5)
+
     def test_bump_normal_follows_the_height(self):
         # The normal AOV against central differences of the height AOV (no finite differences in
         # the renderer: the analytic gradient), on the plane at 1/16 texture unit per pixel.

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// lrpnoise: analyse an example texture into a model, render the model to EXR, inspect a model.
+// lrpnoise: the command (docs/cli.md): analyze, render, info, bench, export-osl, export-mtlx and
+// trace, one file per subcommand; this file parses and dispatches.
 #include <exception>
 #include <iostream>
 

@@ -41,7 +41,7 @@ target_link_libraries(lrp_fidelity_tests PRIVATE lrp_test_support GTest::gtest_m
 gtest_discover_tests(lrp_fidelity_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Command tests: the real executable on real files.
-set(lrp_cli_suites AnalyzeErrors RenderErrors Render Udim Colour Aov Isa Hardening Histogram Report)
+set(lrp_cli_suites AnalyzeErrors RenderErrors Render Udim Colour Aov Isa Hardening Histogram Report CliReference)
 if(LRP_BUILD_OSL)
   list(APPEND lrp_cli_suites ExportOsl ExportMtlx)
 endif()

@@ -916,6 +916,38 @@ class ExportOsl(Case):
         self.assertFails(run("export-osl", model, "-o", out), "KB", "--max-kb", output=out)
 
 
+class CliReference(Case):
+    """docs/cli.md is the command reference: every command and option of `--help` is in it, and
+    nothing else."""
+
+    DOC = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs", "cli.md")
+
+    @staticmethod
+    def help_options(text):
+        options = set()
+        for m in re.finditer(r"^  ((?:-[A-Za-z],)?--[a-z0-9-]+)", text.split("Options:", 1)[-1], re.M):
+            options.update(m.group(1).split(","))
+        return options - {"-h", "--help"}
+
+    def test_every_command_and_option_is_documented(self):
+        with open(self.DOC) as f:
+            doc = f.read()
+        sections = dict(re.findall(r"^## lrpnoise ([a-z-]+)\n(.*?)(?=^## |\Z)", doc, re.M | re.S))
+        r = run("--help")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        commands = re.findall(r"^  ([a-z-]+) {2,}", r.stdout.split("Subcommands:", 1)[1], re.M)
+        self.assertGreaterEqual(len(commands), 5)
+        for command in commands:
+            with self.subTest(command=command):
+                self.assertIn(command, sections, "docs/cli.md has no section for " + command)
+                h = run(command, "--help")
+                self.assertEqual(h.returncode, 0, h.stderr)
+                documented = set()
+                for cell in re.findall(r"^\| ((?:`-[^`]+`(?:, )?)+) \|", sections[command], re.M):
+                    documented.update(re.findall(r"`(-[^`]+)`", cell))
+                self.assertEqual(documented, self.help_options(h.stdout))
+
+
 class ExportMtlx(Case):
     """`lrpnoise export-mtlx`: the MaterialX node's document and its genosl implementation
     (osl/materialx_test.py validates them with MaterialX and renders them in Cycles)."""

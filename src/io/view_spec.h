@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The view a render asks for, shared by `lrpnoise render` (options) and the OIIO plugin (REST
 // arguments): one set of limits, one mapping to the evaluator's View, one set of `lrp:*`
-// attributes in the image header (docs/plugin.md, README). Spellings are in view_text.h.
+// attributes in the image header (docs/plugin.md, docs/cli.md). Spellings are in view_text.h.
 #pragma once
 
 #include <OpenImageIO/paramlist.h>

@@ -62,13 +62,73 @@ find_package(ZLIB REQUIRED)
 pkg_check_modules(KISSFFT REQUIRED IMPORTED_TARGET kissfft-float)
 find_package(Python3 COMPONENTS Interpreter OPTIONAL_COMPONENTS Development.Module NumPy)
 
+# Optional parts are built where what they need is found. An option that is on but whose
+# dependency is missing is turned off for this configure (a plain variable over the cache's
+# option, so a later configure finds the package once it is installed), and the summary at the
+# end names the package to install.
+set(lrp_left_out "")
+macro(lrp_leave_out option what packages)
+  set(${option} OFF)
+  list(APPEND lrp_left_out "${what}: install ${packages}")
+endmacro()
+
 if(LRP_WITH_OIIO)
-  find_package(CLI11 CONFIG REQUIRED)
+  find_package(CLI11 CONFIG QUIET)
   # OpenImageIO's CMake target lists /usr/include/opencv4, absent without libopencv-dev, and the
   # generate step fails on it: use pkg-config instead (see docs/layout.md).
-  pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
-else()
+  pkg_check_modules(OIIO QUIET IMPORTED_TARGET OpenImageIO>=2.4)
+  if(NOT (OIIO_FOUND AND CLI11_FOUND))
+    lrp_leave_out(LRP_WITH_OIIO "io/, the CLI, the plugin and the command tests (LRP_WITH_OIIO)"
+                  "libopenimageio-dev libopencolorio-dev libcli11-dev")
+  endif()
+endif()
+if(NOT LRP_WITH_OIIO)
   set(LRP_BUILD_OIIO_PLUGIN OFF)
+endif()
+if(LRP_BUILD_GLSL)
+  pkg_check_modules(EPOXY QUIET IMPORTED_TARGET epoxy)
+  if(NOT EPOXY_FOUND)
+    lrp_leave_out(LRP_BUILD_GLSL "the GPU engine and the GLSL mirror (LRP_BUILD_GLSL)" "libepoxy-dev")
+  endif()
+endif()
+if(LRP_BUILD_TRACE)
+  find_package(embree 3 CONFIG QUIET)
+  find_package(assimp CONFIG QUIET)
+  if(NOT (embree_FOUND AND assimp_FOUND))
+    lrp_leave_out(LRP_BUILD_TRACE "lrpnoise trace (LRP_BUILD_TRACE)" "libembree-dev libassimp-dev")
+  endif()
+endif()
+if(LRP_BUILD_TESTS)
+  find_package(GTest QUIET)
+  if(NOT GTest_FOUND)
+    lrp_leave_out(LRP_BUILD_TESTS "the tests (LRP_BUILD_TESTS)" "libgtest-dev")
+  endif()
+endif()
+if(LRP_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(NOT benchmark_FOUND)
+    lrp_leave_out(LRP_BUILD_BENCHMARKS "the kernel benchmarks (LRP_BUILD_BENCHMARKS)" "libbenchmark-dev")
+  endif()
+endif()
+
+# The script tests (command, plugin) run a Python with numpy and OpenImageIO's bindings: the one
+# CMake found, else Debian's /usr/bin/python3 (where python3-numpy and python3-openimageio go);
+# without one they are left out.
+set(LRP_TEST_PYTHON "" CACHE FILEPATH "A Python with numpy and OpenImageIO for the command and plugin tests; empty: found")
+set(lrp_test_python "")
+if(LRP_BUILD_TESTS AND LRP_WITH_OIIO)
+  foreach(candidate ${LRP_TEST_PYTHON} ${Python3_EXECUTABLE} /usr/bin/python3)
+    if(NOT lrp_test_python AND EXISTS ${candidate})
+      execute_process(COMMAND ${candidate} -c "import numpy, OpenImageIO" RESULT_VARIABLE lrp_rc OUTPUT_QUIET ERROR_QUIET)
+      if(lrp_rc EQUAL 0)
+        set(lrp_test_python ${candidate})
+      endif()
+    endif()
+  endforeach()
+  if(NOT lrp_test_python)
+    list(APPEND lrp_left_out
+         "the command and plugin tests (no Python with numpy and OpenImageIO): install python3-numpy python3-openimageio, or set LRP_TEST_PYTHON")
+  endif()
 endif()
 
 # The Python module (python/, docs/python.md): on by default where it can be built and loaded
@@ -90,7 +150,6 @@ endif()
 
 if(LRP_BUILD_TESTS)
   enable_testing()
-  find_package(GTest REQUIRED)
   add_subdirectory(tests/support)
   # The tests in Blender (OSL in Cycles, the add-on): a Python with the bpy wheel, given or in the
   # venv tools/quickstart.sh makes.
@@ -155,7 +214,6 @@ if(LRP_BUILD_BENCHMARKS)
   if(NOT LRP_BUILD_TESTS)
     message(FATAL_ERROR "LRP_BUILD_BENCHMARKS needs LRP_BUILD_TESTS (it uses the test support)")
   endif()
-  find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
 
@@ -168,3 +226,27 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/lrpnoiseConfigVersi
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lrpnoiseConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/lrpnoiseConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lrpnoise)
+
+# What this configure builds, and what it left out and why.
+set(lrp_built "the core library")
+foreach(pair "LRP_WITH_OIIO;io/ and the CLI" "LRP_BUILD_OIIO_PLUGIN;the OpenImageIO plugin" "LRP_BUILD_OSL;the OSL and MaterialX exporters"
+             "LRP_BUILD_GLSL;the GPU engine" "LRP_BUILD_TRACE;lrpnoise trace" "LRP_BUILD_PYTHON;the Python module"
+             "LRP_BUILD_TESTS;the tests" "LRP_BUILD_BENCHMARKS;the kernel benchmarks")
+  list(GET pair 0 option)
+  list(GET pair 1 what)
+  if(${option})
+    string(APPEND lrp_built ", ${what}")
+  endif()
+endforeach()
+if(NOT LRP_BUILD_PYTHON AND NOT LRP_SANITIZE AND NOT LRP_BUILD_FUZZERS)
+  list(APPEND lrp_left_out
+       "the Python module (LRP_BUILD_PYTHON, for ${Python3_EXECUTABLE}): install python3-dev python3-numpy pybind11-dev, or pass -DPython3_EXECUTABLE=/usr/bin/python3")
+endif()
+if(LRP_BUILD_TESTS AND NOT lrp_bpy)
+  list(APPEND lrp_left_out
+       "the tests in Blender's Cycles (OSL, MaterialX, the add-on): bash tools/quickstart.sh test makes <build>/bpy-venv, or set LRP_BPY_PYTHON")
+endif()
+message(STATUS "lrpnoise: building ${lrp_built}")
+foreach(line ${lrp_left_out})
+  message(STATUS "lrpnoise: left out ${line}")
+endforeach()

@@ -30,7 +30,7 @@ function(lrp_assemble_mirror)
                      VERBATIM)
 endfunction()
 
-if(LRP_BUILD_TESTS)
+if(LRP_BUILD_TESTS AND Python3_Interpreter_FOUND)
   # Every mirror function names a live C++ counterpart, no mirror retypes a constant.
   add_test(NAME mirror.counterparts
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_mirrors.py ${PROJECT_SOURCE_DIR}

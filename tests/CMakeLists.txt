@@ -3,8 +3,10 @@ include(GoogleTest)
 
 # The layering of src/ (docs/layout.md): each layer includes only the layers below it, and no
 # header cycle exists; tools/check_layers.py fails otherwise.
-add_test(NAME layout.layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
-                                    ${PROJECT_SOURCE_DIR})
+if(Python3_Interpreter_FOUND)
+  add_test(NAME layout.layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
+                                      ${PROJECT_SOURCE_DIR})
+endif()
 
 # The golden vectors' writer (tests/ref/README.md): lrp_golden write|check DIR.
 add_executable(lrp_golden golden_tool.cpp)
@@ -24,15 +26,6 @@ add_test(NAME build.without_oiio COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_
                                          ${PROJECT_SOURCE_DIR} ${Python3_EXECUTABLE})
 set_tests_properties(build.without_oiio PROPERTIES TIMEOUT 900 PROCESSORS 2)
 
-# The command and plugin tests run Python with numpy and OpenImageIO's bindings.
-execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy, OpenImageIO" RESULT_VARIABLE lrp_python_ok
-                OUTPUT_QUIET ERROR_QUIET)
-if(NOT lrp_python_ok EQUAL 0)
-  message(FATAL_ERROR "The command tests need a Python 3 with numpy and OpenImageIO (Debian: python3-numpy "
-                      "python3-openimageio, in /usr/bin/python3); ${Python3_EXECUTABLE} lacks them: pass "
-                      "-DPython3_EXECUTABLE=... or -DLRP_BUILD_TESTS=OFF")
-endif()
-
 add_executable(lrp_fidelity_report fidelity_report.cpp)
 target_link_libraries(lrp_fidelity_report PRIVATE lrp_test_support)
 
@@ -51,9 +44,13 @@ endif()
 if(LRP_BUILD_TRACE)
   list(APPEND lrp_cli_suites Trace)
 endif()
+# Run by a Python with numpy and OpenImageIO's bindings (lrp_test_python, CMakeLists.txt).
+if(NOT lrp_test_python)
+  set(lrp_cli_suites "")
+endif()
 foreach(suite ${lrp_cli_suites})
   add_test(NAME cli.${suite}
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:lrpnoise>
+           COMMAND ${lrp_test_python} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:lrpnoise>
                    ${PROJECT_SOURCE_DIR}/data ${suite})
   set_tests_properties(cli.${suite} PROPERTIES TIMEOUT 600
                        ENVIRONMENT "LRP_TEST_CACHE=${CMAKE_BINARY_DIR}/tests/model_cache")
@@ -82,7 +79,5 @@ if(LRP_BUILD_OSL)
                                           ${CMAKE_CURRENT_SOURCE_DIR}/ref ${t})
       set_tests_properties(osl.${short} PROPERTIES TIMEOUT 900 PROCESSORS 2)
     endforeach()
-  else()
-    message(STATUS "lrpnoise: no Python with bpy (LRP_BPY_PYTHON, <build>/bpy-venv): the OSL tests in Cycles are off")
   endif()
 endif()

@@ -1,8 +1,12 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # The plugin in real clients (iinfo, oiiotool, maketx, idiff, TextureSystem from Python and C++).
-foreach(suite Info Pixels Mip Cut Maketx TextureLookups Errors)
+set(lrp_plugin_suites Info Pixels Mip Cut Maketx TextureLookups Errors)
+if(NOT lrp_test_python)
+  set(lrp_plugin_suites "")  # no Python with numpy and OpenImageIO (CMakeLists.txt's summary)
+endif()
+foreach(suite ${lrp_plugin_suites})
   add_test(NAME plugin.${suite}
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.py $<TARGET_FILE:lrpnoise>
+           COMMAND ${lrp_test_python} ${CMAKE_CURRENT_SOURCE_DIR}/plugin_test.py $<TARGET_FILE:lrpnoise>
                    $<TARGET_FILE_DIR:lrp_oiio_plugin> ${PROJECT_SOURCE_DIR}/data ${suite})
   set_tests_properties(plugin.${suite} PROPERTIES TIMEOUT 600
                        ENVIRONMENT "LRP_TEST_CACHE=${CMAKE_BINARY_DIR}/tests/model_cache")

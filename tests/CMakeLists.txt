@@ -21,6 +21,18 @@ if(NOT LRP_WITH_OIIO)
   return()
 endif()
 
+# Other CPUs: every source of the core, io/, the CLI and the plugin through the aarch64 cross
+# compiler's front end (tests/aarch64_syntax.sh).
+find_program(LRP_AARCH64_CXX aarch64-linux-gnu-g++)
+if(LRP_AARCH64_CXX)
+  add_test(NAME build.aarch64_syntax COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/aarch64_syntax.sh ${PROJECT_SOURCE_DIR}
+                                             ${CMAKE_BINARY_DIR} ${LRP_AARCH64_CXX})
+  set_tests_properties(build.aarch64_syntax PROPERTIES TIMEOUT 600)
+else()
+  set(lrp_left_out ${lrp_left_out} "the aarch64 compile check (build.aarch64_syntax): install g++-aarch64-linux-gnu"
+      PARENT_SCOPE)
+endif()
+
 # The core library and its eval tests, configured and built without OpenImageIO (2 cores).
 add_test(NAME build.without_oiio COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_without_oiio.sh
                                          ${PROJECT_SOURCE_DIR} ${Python3_EXECUTABLE})

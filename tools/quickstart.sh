@@ -30,6 +30,7 @@ packages=(
   fonts-dejavu-core
   python3-venv libx11-6 libxrender1 libxfixes3 libxi6 libxkbcommon0 libxext6 libsm6 libice6 libgl1
   libepoxy-dev libegl-dev libopengl-dev libgl1-mesa-dri glslang-tools
+  g++-aarch64-linux-gnu
 )
 # The sixth line: the Python module's headers and binding library (pybind11), and what
 # `pip install --no-build-isolation --no-index .` installs and builds with (pip, setuptools, wheel;
@@ -37,7 +38,7 @@ packages=(
 # The second last line: a venv, and the X and GL client libraries the bpy wheel (Blender as a
 # Python module, for the OSL tests in Cycles) loads. The last: the GPU engine's EGL and OpenGL
 # (libepoxy opens them), Mesa's drivers (llvmpipe: OpenGL 4.5 on the CPU, where the GPU tests run
-# without a GPU) and glslangValidator.
+# without a GPU) and glslangValidator; then the aarch64 cross compiler (build.aarch64_syntax).
 # The sanitizer runtimes (libasan8, libubsan1, libtsan2) come with g++ (libgcc-12-dev).
 
 missing=()

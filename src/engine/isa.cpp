@@ -10,12 +10,20 @@ namespace lrp {
 namespace {
 
 Isa detect() {
+#if defined(__x86_64__)
     __builtin_cpu_init();
     // By feature level, not by CPU model: what the path's code may use.
     if (__builtin_cpu_supports("x86-64-v4")) return Isa::Avx512;
     if (__builtin_cpu_supports("x86-64-v3")) return Isa::Avx2;
-    return Isa::Sse2;
+#endif
+    return Isa::Sse2;  // the baseline: SSE2 on x86-64, the portable path elsewhere (isa.h)
 }
+
+#if defined(__x86_64__)
+constexpr const char* kBaseline = "sse2";
+#else
+constexpr const char* kBaseline = "portable";
+#endif
 
 // Resolved at first use, not at load (a plugin's static initialisation must be cheap), then
 // changed only by set_kernel_isa(); relaxed atomics: a render reads it once per kernel call.
@@ -28,11 +36,11 @@ std::atomic<int>& active() {
 
 const char* isa_name(Isa isa) {
     switch (isa) {
-        case Isa::Sse2: return "sse2";
+        case Isa::Sse2: return kBaseline;
         case Isa::Avx2: return "avx2";
         case Isa::Avx512: return "avx512";
     }
-    return "sse2";
+    return kBaseline;
 }
 
 Isa best_isa() {
@@ -69,8 +77,8 @@ bool apply_isa_environment(std::string& error) {
     bool ok = true;
     if (name == "avx512") isa = Isa::Avx512;
     else if (name == "avx2") isa = Isa::Avx2;
-    else if (name == "sse2") isa = Isa::Sse2;
-    else if (!name.empty()) ok = false, error = "LRP_ISA=" + name + " is not one of avx512, avx2, sse2";
+    else if (name == kBaseline) isa = Isa::Sse2;
+    else if (!name.empty()) ok = false, error = "LRP_ISA=" + name + " is not one of avx512, avx2, " + kBaseline;
     if (ok && int(isa) > int(best_isa())) {
         ok = false;
         error = "LRP_ISA=" + name + ": this CPU cannot run the " + name + " path (the best it runs is " +

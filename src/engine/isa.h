@@ -9,8 +9,16 @@
 
 // The target attributes of the paths: x86-64-v4 (AVX-512 F/BW/CD/DQ/VL) and x86-64-v3 (AVX2,
 // FMA, BMI); the SSE2 path is the build's baseline (x86-64), where std::fma is exact in software.
+// Elsewhere (aarch64, ...) there is one path, the baseline, compiled for the build's target as
+// the portable path (the kernels are GCC vector extensions, which every target lowers); the other
+// two names are compiled alike and never chosen.
+#if defined(__x86_64__)
 #define LRP_TARGET_AVX512 __attribute__((target("arch=x86-64-v4")))
 #define LRP_TARGET_AVX2 __attribute__((target("arch=x86-64-v3")))
+#else
+#define LRP_TARGET_AVX512
+#define LRP_TARGET_AVX2
+#endif
 
 // The kernels' bodies are always inlined into each path's function.
 #define LRP_INLINE __attribute__((always_inline)) inline

@@ -75,7 +75,7 @@ void structure_at_sites(const Model& model, const EvalPlan& plan, uint32_t c, in
             v = table_value(raster, t.x[0], t.y[0]);
         } else {
             for (int i = 0; i < s.copies; ++i) {
-                float r[2];
+                float r[2] = {0.0f, 0.0f};
                 if (gradient) table_gradient(raster, t.x[i], t.y[i], r);
                 const float sv = table_value(raster, t.x[i], t.y[i]);
                 v += s.weight[i] * sv;

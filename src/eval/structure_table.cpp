@@ -108,7 +108,9 @@ std::vector<StructureTable> make_structure_tables(const Structure& st, uint32_t 
 // Per pixel and shifted copy of a coarse view: cloned by GCC for x86-64-v3 (one rounding
 // instruction per floor, where the baseline calls libm), resolved by CPU feature level. A scalar
 // function of exact operations: every clone computes the same bits.
+#if defined(__x86_64__)
 __attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
 TableTaps table_taps(double x, uint32_t samples, double period, bool slopes) {
     // Sample coordinate, wrapped to the period: sample s sits at 0.5 + s period / samples. The
     // wrap subtracts a whole number of periods, exact in double, so the fraction is unchanged.

@@ -91,9 +91,10 @@ void evaluate_points(const Model& model, const EvalPlan& plan, size_t n, const d
 
 // ---- Instruction sets. The kernels exist for each; one explicit dispatcher picks the best the
 // CPU has (by feature: AVX-512 = x86-64-v4, AVX2 = x86-64-v3 with FMA, SSE2 = the x86-64
-// baseline), or the one LRP_ISA names. Every path computes the same bits.
+// baseline), or the one LRP_ISA names. Every path computes the same bits. On other CPUs
+// (aarch64, ...) Sse2 is the one path there is, the portable baseline, named "portable".
 enum class Isa { Sse2, Avx2, Avx512 };
-const char* isa_name(Isa isa);  // "sse2", "avx2", "avx512"
+const char* isa_name(Isa isa);  // "sse2" (elsewhere "portable"), "avx2", "avx512"
 Isa best_isa();                 // the best this CPU runs
 Isa kernel_isa();               // the path renders use now
 // Forces a path (tests, benchmarks). False, and nothing changes, if the CPU cannot run it.

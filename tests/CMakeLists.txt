@@ -21,8 +21,8 @@ if(NOT LRP_WITH_OIIO)
   return()
 endif()
 
-# Other CPUs: every source of the core, io/, the CLI and the plugin through the aarch64 cross
-# compiler's front end (tests/aarch64_syntax.sh).
+# Other CPUs: the sources of the core, io/, the plugin and the CLI's per-ISA code through the
+# aarch64 cross compiler's front end (tests/aarch64_syntax.sh).
 find_program(LRP_AARCH64_CXX aarch64-linux-gnu-g++)
 if(LRP_AARCH64_CXX)
   add_test(NAME build.aarch64_syntax COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/aarch64_syntax.sh ${PROJECT_SOURCE_DIR}

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
 # Usage: aarch64_syntax.sh SOURCE_DIR BUILD_DIR CXX
-# Every C++ source of the core library, io/, the CLI and the plugin (not their tests: GoogleTest's
-# templates would double the time), compiled for aarch64 by Debian's cross compiler (g++-aarch64-linux-gnu) as far as the front end
+# Every C++ source of the core library, io/ and the plugin, and the CLI's per-ISA code (not their
+# tests: GoogleTest's templates would double the time), compiled for aarch64 by Debian's cross compiler (g++-aarch64-linux-gnu) as far as the front end
 # goes (-fsyntax-only: no link, no aarch64 libraries needed; the packages' headers are the host's,
 # which are the same on every architecture). It fails on x86-only code outside guarded paths
 # (intrinsics, target attributes, CPU feature builtins): docs/building.md, "Other CPUs".
@@ -10,7 +10,9 @@ set -euo pipefail
 src="$1" build="$2" cxx="$3"
 cd "$src"
 shopt -s nullglob
-files=(src/core/*.cpp src/eval/*.cpp src/analysis/*.cpp src/engine/*.cpp src/io/*.cpp cli/*.cpp
+# Of the CLI, the one file with per-ISA code (bench's FMA micro-benchmark); its other files are
+# option plumbing whose CLI11 headers take half the time.
+files=(src/core/*.cpp src/eval/*.cpp src/analysis/*.cpp src/engine/*.cpp src/io/*.cpp cli/bench_command.cpp
        plugins/lrp.imageio/lrpinput.cpp)
 flags=(-std=c++17 -fsyntax-only -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers
        -ffp-contract=off -Isrc/include -Isrc -I"$build/src" -Iosl -I"$build/osl" -Iglsl -I"$build/glsl" -I.

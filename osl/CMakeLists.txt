@@ -28,6 +28,6 @@ if(LRP_BUILD_TESTS AND LRP_WITH_OIIO AND lrp_bpy)
   else()
     add_test(NAME osl.materialx COMMAND ${lrp_bpy} ${CMAKE_CURRENT_SOURCE_DIR}/materialx_test.py $<TARGET_FILE:lrpnoise>
                                         ${PROJECT_SOURCE_DIR}/tests/ref --artifacts ${CMAKE_BINARY_DIR}/test_artifacts/materialx)
-    set_tests_properties(osl.materialx PROPERTIES TIMEOUT 600 PROCESSORS 2)
+    set_tests_properties(osl.materialx PROPERTIES TIMEOUT 600)
   endif()
 endif()

@@ -153,7 +153,7 @@ def main_tests():
 
     def render(shader, output, work, tag, snap=False, inputs=None):
         """The shader's `output` emitted on the plane, SIZE x SIZE, rows flipped to texture y."""
-        nt, emission = cycles_scene.plane_scene(SIZE, SIZE, 2, os.path.join(work, tag + ".exr"), filter_width=0.01)
+        nt, emission = cycles_scene.plane_scene(SIZE, SIZE, 1, os.path.join(work, tag + ".exr"), filter_width=0.01)
         script = cycles_scene.script_node(nt, shader)
         if "Vector" in script.inputs:
             vector = nt.nodes.new("ShaderNodeTexCoord").outputs["Object"]

@@ -40,7 +40,7 @@ if(LRP_BUILD_TESTS)
   # makes beside the build tree's package).
   if(EXISTS ${CMAKE_BINARY_DIR}/farm-venv/bin/python)
     add_test(NAME python.farm COMMAND ${CMAKE_BINARY_DIR}/farm-venv/bin/python -P ${CMAKE_CURRENT_SOURCE_DIR}/farm_test.py)
-    set_tests_properties(python.farm PROPERTIES TIMEOUT 600 PROCESSORS 2
+    set_tests_properties(python.farm PROPERTIES TIMEOUT 600
                          ENVIRONMENT "${lrp_python_env};LRP_REF=${PROJECT_SOURCE_DIR}/tests/ref")
   else()
     message(STATUS "lrpnoise: no <build>/farm-venv (tools/quickstart.sh test makes it): the farm test is off")

@@ -233,7 +233,8 @@ class Turntable(unittest.TestCase):
 class UdimSet(unittest.TestCase):
     def test_tiles_give_the_one_machine_set(self):
         with tempfile.TemporaryDirectory(prefix="lrp_farm_udim_") as d:
-            render = ["render", MODEL, "--texels", "40"]
+            # A grey model: its tiles have one channel, Y, and the sheet must show it.
+            render = ["render", os.path.join(os.environ["LRP_REF"], "grey_hist_auto.lrp"), "--texels", "40"]
             r = subprocess.run([LRPNOISE, *render, "--udim", "1001,1002,1011", "-o", os.path.join(d, "one.<UDIM>.exr")],
                                capture_output=True, text=True, timeout=300)
             self.assertEqual(r.returncode, 0, r.stderr)
@@ -258,7 +259,33 @@ class UdimSet(unittest.TestCase):
                 b, attrs_b = pixels(os.path.join(d, "one.%d.exr" % tile))
                 self.assertTrue(np.array_equal(a, b), "tile %d differs" % tile)
                 self.assertEqual(attrs_a["lrp:udim"], tile)
-            self.assertTrue(os.path.isfile(os.path.join(d, "set.sheet.exr")))
+            sheet, _ = pixels(os.path.join(d, "set.sheet.exr"))
+            self.assertGreater(float(sheet.std()), 1e-3, "a flat contact sheet")
+
+
+class Plans(unittest.TestCase):
+    def test_relative_paths_become_absolute(self):
+        with tempfile.TemporaryDirectory(prefix="lrp_farm_rel_") as d:
+            cwd = os.getcwd()
+            os.chdir(d)
+            try:
+                open("m.lrp", "wb").close()
+                p = farm.plan(["trace", "--model", "m.lrp", "--turntable", "2", "-oframes/tt.##.exr"])
+                cmd = shlex.split(p.layers[0].task([1, 2]))
+                self.assertEqual(cmd[cmd.index("--model") + 1], os.path.join(d, "m.lrp"))
+                self.assertIn("-o" + os.path.join(d, "frames", "tt.##.exr"), cmd)
+                self.assertEqual(p.files, [os.path.join(d, "frames", "tt.01.exr"), os.path.join(d, "frames", "tt.02.exr")])
+                self.assertEqual(p.sheet_path, os.path.join(d, "frames", "tt.sheet.exr"))
+            finally:
+                os.chdir(cwd)
+
+    def test_the_sheet_shows_at_most_64_frames(self):
+        p = farm.plan(["trace", "--model", MODEL, "--turntable", "1000", "-o", "/f/tt.####.exr"])
+        words = shlex.split(p.sheet.command.split(" && ")[0])
+        inputs = [w for w in words if w.startswith("/f/tt.")][:-1]  # the last is the output
+        self.assertEqual(len(inputs), 64)
+        self.assertEqual((inputs[0], inputs[-1]), ("/f/tt.0001.exr", "/f/tt.1000.exr"))
+        self.assertIn("8x8", words)
 
 
 class Errors(unittest.TestCase):

@@ -80,7 +80,9 @@ target_link_libraries(lrp_colour_tests PRIVATE lrp_test_support lrp_engine GTest
 gtest_discover_tests(lrp_colour_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # The OSL mirror in a host (tests/osl_test.py): exported shaders compiled and rendered by Blender's
-# Cycles, from the bpy wheel in a venv (tools/quickstart.sh makes <build>/bpy-venv).
+# Cycles, from the bpy wheel in a venv (tools/quickstart.sh makes <build>/bpy-venv). One Cycles
+# thread each: a 96 px frame of one sample is mostly serial set-up (measured: 2 threads gain 10%),
+# so two suites share the cores instead of one holding both.
 if(LRP_BUILD_OSL)
   if(lrp_bpy)
     foreach(t OslShaderFile OslParity.test_unfiltered_every_layer OslParity.test_unfiltered_far_from_the_origin
@@ -89,7 +91,8 @@ if(LRP_BUILD_OSL)
       string(REGEX REPLACE "^.*\\.test_" "" short ${t})
       add_test(NAME osl.${short} COMMAND ${lrp_bpy} ${CMAKE_CURRENT_SOURCE_DIR}/osl_test.py $<TARGET_FILE:lrpnoise>
                                           ${CMAKE_CURRENT_SOURCE_DIR}/ref ${t})
-      set_tests_properties(osl.${short} PROPERTIES TIMEOUT 900 PROCESSORS 2)
+      set_tests_properties(osl.${short} PROPERTIES TIMEOUT 900
+                           ENVIRONMENT "LRP_TEST_CACHE=${CMAKE_BINARY_DIR}/tests/model_cache")
     endforeach()
   endif()
 endif()

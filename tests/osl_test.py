@@ -26,6 +26,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "support"))
 import cycles_scene  # noqa: E402  (bpy, and the wheel's bundled site-packages on sys.path)
+import model_cache  # noqa: E402
 from cycles_scene import _cycles  # noqa: E402
 import OpenImageIO as oiio  # noqa: E402
 
@@ -71,7 +72,7 @@ class Host:
         """One output of the shader (Color, Height or Normal) as H x W x 3, and Cycles' seconds.
         snap: True, Vector at the pixel centre without derivatives; "centre", at the pixel centre
         with its derivatives; False, where Cycles' sample falls."""
-        nt, emission = cycles_scene.plane_scene(SIZE, SIZE, 2, out, filter_width=0.01)
+        nt, emission = cycles_scene.plane_scene(SIZE, SIZE, 1, out, filter_width=0.01)
         coords = nt.nodes.new("ShaderNodeTexCoord")
         script = cycles_scene.script_node(nt, shader)
         vector = coords.outputs["Object"]
@@ -106,12 +107,21 @@ class Host:
 
 
 
+def exported(model, out):
+    """`lrpnoise export-osl model -o out`, made once per build (the six suites share them)."""
+    r = model_cache.produced(LRPNOISE, ["export-osl", model, "-o", "{out}", "--shader-name",
+                                        os.path.splitext(os.path.basename(out))[0]], out, [model])
+    assert r is None or r.returncode == 0, r.stderr
+
+
 def cli_render(model, out, scale, layer, turbulence, filtered, origin=(0.0, 0.0)):
-    """The reference evaluator's render (the contract's side) of what the shader is asked."""
-    r = run("render", model, "-o", out, "--size", "%dx%d" % (SIZE, SIZE), "--scale", scale, "--layer", layer,
-            "--turbulence", turbulence, "--filter", "box" if filtered else "none", "--aov", "height,normal",
-            "--origin=%.17g,%.17g" % origin, "--engine", "reference")
-    assert r.returncode == 0, r.stderr
+    """The reference evaluator's render (the contract's side) of what the shader is asked, made
+    once per build (the suites and their tests ask for some renders again)."""
+    r = model_cache.produced(LRPNOISE, ["render", model, "-o", "{out}", "--size", "%dx%d" % (SIZE, SIZE), "--scale",
+                                        scale, "--layer", layer, "--turbulence", turbulence, "--filter",
+                                        "box" if filtered else "none", "--aov", "height,normal",
+                                        "--origin=%.17g,%.17g" % origin, "--engine", "reference"], out, [model])
+    assert r is None or r.returncode == 0, r.stderr
     ch = read_exr(out)
     colour_names = [n for n in ("R", "G", "B") if n in ch] or ["Y"]
     colour = np.stack([ch[n] for n in colour_names], axis=-1)
@@ -128,8 +138,7 @@ class OslParity(unittest.TestCase):
         cls.shaders, cls.std, cls.height_std = {}, {}, {}
         for name in MODELS:
             path = os.path.join(cls.tmp.name, name + ".osl")
-            r = run("export-osl", os.path.join(REF, name + ".lrp"), "-o", path)
-            assert r.returncode == 0, r.stderr
+            exported(os.path.join(REF, name + ".lrp"), path)
             cls.shaders[name] = path
             # The texture's standard deviation per channel: the unit of every tolerance.
             ref = cli_render(os.path.join(REF, name + ".lrp"), os.path.join(cls.tmp.name, name + "_std.exr"), 1.0,

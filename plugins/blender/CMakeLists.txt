@@ -15,6 +15,6 @@ if(lrp_bpy)
   if(LRP_BUILD_TESTS)
     add_test(NAME blender.addon COMMAND ${lrp_bpy} ${CMAKE_CURRENT_SOURCE_DIR}/test/addon_test.py
                                         $<TARGET_FILE:lrpnoise> --artifacts ${CMAKE_BINARY_DIR}/test_artifacts/blender)
-    set_tests_properties(blender.addon PROPERTIES TIMEOUT 600 PROCESSORS 2)
+    set_tests_properties(blender.addon PROPERTIES TIMEOUT 600)
   endif()
 endif()

@@ -70,7 +70,8 @@ def frame_spec(frames):
 # Reading the CLI's own arguments -----------------------------------------------------------------
 
 def _option(args, names):
-    """(index, value) of the last of `names` in `args` (as "--x v" or "--x=v"), or (None, None)."""
+    """(index, value) of the last of `names` in `args` (as "--x v", "--x=v" or, for a short
+    name, "-xv" as CLI11 reads it), or (None, None)."""
     found = (None, None)
     for i, a in enumerate(args):
         for n in names:
@@ -78,7 +79,25 @@ def _option(args, names):
                 found = (i, args[i + 1])
             elif a.startswith(n + "=") and n.startswith("--"):
                 found = (i, a[len(n) + 1:])
+            elif len(n) == 2 and a.startswith(n) and len(a) > 2 and not a.startswith("--"):
+                found = (i, a[2:])
     return found
+
+
+def _absolute(args):
+    """`args` with -o's pattern and every argument that names an existing file made absolute:
+    a farm's hosts run tasks in folders of their own."""
+    out = []
+    for i, a in enumerate(args):
+        prev = args[i - 1] if i else ""
+        if prev in ("-o", "--output") or (not a.startswith("-") and os.path.exists(a)):
+            a = os.path.abspath(a)
+        elif a.startswith("--output="):
+            a = "--output=" + os.path.abspath(a[len("--output="):])
+        elif a.startswith("-o") and len(a) > 2 and not a.startswith("--"):
+            a = "-o" + os.path.abspath(a[2:])
+        out.append(a)
+    return out
 
 
 def _without(args, names, flags=()):
@@ -152,7 +171,7 @@ def plan(command, chunk=1, cores=None, lrpnoise="lrpnoise", oiiotool="oiiotool",
     command = [str(a) for a in command]
     if not command or command[0] not in ("trace", "render"):
         raise ValueError("the command must be trace ... or render ..., not %r" % (" ".join(command) or "nothing"))
-    kind, args = command[0], command[1:]
+    kind, args = command[0], _absolute(command[1:])
     chunk = _positive(chunk, "--chunk")
     if cores is not None:
         cores = _positive(cores, "--cores")
@@ -207,17 +226,21 @@ def plan(command, chunk=1, cores=None, lrpnoise="lrpnoise", oiiotool="oiiotool",
     files = [_frame_path(output, f) for f in frames]
     sheet_layer, sheet_path = None, None
     if sheet is not None:
-        sheet_path = sheet or _sheet_default(output)
-        columns = max(1, math.ceil(math.sqrt(len(files))))
-        rows = math.ceil(len(files) / columns)
+        sheet_path = os.path.abspath(sheet or _sheet_default(output))
+        # At most 64 frames, evenly spaced, so that the sheet and its command stay small.
+        shown = files if len(files) <= 64 else [files[round(i * (len(files) - 1) / 63)] for i in range(64)]
+        columns = max(1, math.ceil(math.sqrt(len(shown))))
+        rows = math.ceil(len(shown) / columns)
         ops = [oiiotool]
-        for f in files:
-            ops += [f, "--ch", "R,G,B", "--fit", "%dx%d" % sheet_size]
+        for f in shown:
+            # A frame's colour is R, G, B (and A, AOVs); a UDIM tile's is R, G, B or a grey
+            # model's Y (with its AOVs): its channels stay as they are.
+            ops += [f] + (["--ch", "R,G,B"] if kind == "trace" else []) + ["--fit", "%dx%d" % sheet_size]
         base, ext = os.path.splitext(sheet_path)
         partial = base + ".partial" + ext
         ops += ["--mosaic", "%dx%d" % (columns, rows), "-o", partial]
         # Written then renamed, as the frames are.
-        sheet_cmd = shlex.join(ops) + " && " + shlex.join(["mv", "-f", partial, sheet_path])
+        sheet_cmd = shlex.join(ops) + " && " + shlex.join(["mv", "-f", "--", partial, sheet_path])
         sheet_layer = FarmLayer("sheet", [frames[0]], 1, sheet_cmd, None)
     return FarmPlan(kind, layers, sheet_layer, files, sheet_path)
 
@@ -238,6 +261,7 @@ def opencue_job(command, output=None, name=None, show="lrpnoise", shot="assets",
     """The OpenCue job spec (cjsl XML, as pyoutline writes it) of plan(command, ...): a layer per
     run of frames or tiles with `chunk`, `cores`, `memory` and `service`, and the contact sheet's
     layer depending on all of them. Written to `output` (then renamed) when given; returned."""
+    command = [str(a) for a in command]
     p = plan(command, chunk=chunk, cores=cores, lrpnoise=lrpnoise, oiiotool=oiiotool, sheet=sheet,
              sheet_size=sheet_size)
     if name is None:
@@ -290,6 +314,10 @@ def opencue_job(command, output=None, name=None, show="lrpnoise", shot="assets",
             launcher = OutlineLauncher(ol, **flags)
             launcher.set_flag("facility", facility)
             xml = launcher.serialize(use_pycuerun=False)
+        except ValueError:
+            raise
+        except Exception as e:  # pyoutline's own exceptions: one line, as the others
+            raise ValueError("pyoutline: %s: %s" % (type(e).__name__, e)) from None
         finally:
             outline.config.set("outline", "session_dir", saved_session)
             if saved_shot is None:
@@ -302,6 +330,10 @@ def opencue_job(command, output=None, name=None, show="lrpnoise", shot="assets",
         try:
             with os.fdopen(fd, "w") as f:
                 f.write(xml)
+            # mkstemp's file is the owner's only; a job spec is read by the farm's submitters.
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)
             os.replace(tmp, output)
         except BaseException:
             os.unlink(tmp)

@@ -6,9 +6,12 @@ cycles.osl needs, and OpenImageIO) on sys.path. plane_scene() builds the scene t
 the benchmark share (and snap_to_pixel_centres() the unfiltered reads): an orthographic camera over a square plane of `units` object units seen by
 `pixels` x `pixels` pixels, one Emission material, Cycles on the CPU with OSL, one sample.
 """
+import atexit
 import glob
 import os
+import shutil
 import sys
+import tempfile
 
 import bpy
 
@@ -86,13 +89,32 @@ def snap_to_pixel_centres(nt, vector):
     return join.outputs[0]
 
 
+_compiled = {}  # (source path, mtime, size) -> its .oso, compiled once per process
+_oso_dir = tempfile.mkdtemp(prefix="lrp_cycles_oso_")
+atexit.register(shutil.rmtree, _oso_dir, True)
+
+
+def compiled(shader):
+    """The .oso of the .osl file `shader`, compiled by Cycles' OSL compiler once per process
+    (into a temporary folder, never beside the source); raises when it does not compile."""
+    st = os.stat(shader)
+    key = (os.path.abspath(shader), st.st_mtime_ns, st.st_size)
+    if key not in _compiled:
+        oso = os.path.join(_oso_dir, "%d_%s.oso" % (len(_compiled), os.path.splitext(os.path.basename(shader))[0]))
+        if not _cycles.osl_compile(shader, oso):
+            raise RuntimeError("Cycles did not compile %s" % shader)
+        _compiled[key] = oso
+    return _compiled[key]
+
+
 def script_node(nt, shader):
-    """A Script node running the .osl file `shader`, compiled now; raises when Cycles does not
-    compile it (a failed compile does not fail a render: it renders the unlinked default)."""
+    """A Script node running the .osl file `shader` (compiled once, then its .oso: a scene per
+    render does not compile again); raises when Cycles does not compile it (a failed compile does
+    not fail a render: it renders the unlinked default)."""
     script = nt.nodes.new("ShaderNodeScript")
     script.mode = "EXTERNAL"
-    script.filepath = shader
+    script.filepath = compiled(shader)
     messages = []
     if not cycles.osl.update_script_node(script, lambda kind, text: messages.append(text)):
-        raise RuntimeError("Cycles did not compile %s: %s" % (shader, messages))
+        raise RuntimeError("Cycles did not load %s: %s" % (shader, messages))
     return script

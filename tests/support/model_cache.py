@@ -45,3 +45,29 @@ def analysed(lrpnoise, image, out, *options, env=None):
         os.replace(tmp, cached)
     shutil.copyfile(cached, out)
     return result
+
+
+def produced(lrpnoise, args, out, inputs=()):
+    """Copies to `out` what `lrpnoise *args` writes at the argument "{out}" (a render, an exported
+    shader), made once per build as analysed() makes models: the key is the executable, the
+    `inputs` files (path, size, time) and the arguments. Renders and exports are tested to be
+    deterministic (cli_test.py), which is what makes the cache sound. Returns the
+    CompletedProcess when it ran (None when cached)."""
+    st = os.stat(lrpnoise)
+    parts = [os.path.abspath(lrpnoise), st.st_size, st.st_mtime_ns]
+    for f in inputs:
+        sf = os.stat(f)
+        parts += [os.path.abspath(f), sf.st_size, sf.st_mtime_ns]
+    key = "|".join(map(str, parts + list(args)))
+    suffix = os.path.splitext(out)[1]
+    cached = os.path.join(folder(), hashlib.sha1(key.encode()).hexdigest() + suffix)
+    result = None
+    if not os.path.exists(cached):
+        tmp = cached + ".%d.tmp%s" % (os.getpid(), suffix)
+        result = subprocess.run([lrpnoise, *[tmp if a == "{out}" else str(a) for a in args]], capture_output=True,
+                                text=True, timeout=600, stdin=subprocess.DEVNULL)
+        if result.returncode != 0:
+            return result
+        os.replace(tmp, cached)
+    shutil.copyfile(cached, out)
+    return result

@@ -4,11 +4,11 @@ with the project's CLI, exports its OSL shader and wires it into the material; "
 lrpnoise texture" makes the selected one again with other options, in place (docs/blender.md).
 
 Every failure reaches the user as a Blender report of one line, never a traceback."""
-import hashlib
 import os
 import re
 import tempfile
 import time
+import uuid
 
 import bpy
 from bpy.props import FloatProperty, StringProperty
@@ -52,21 +52,22 @@ def _output_dir(context):
 
 
 def _file_stem(image):
-    """A name for the model and shader of `image`: its stem made an identifier, and a hash of its
-    absolute path, so that two images named alike do not share files."""
+    """A new name for a texture's model and shader: the image's stem made an identifier and a
+    random suffix, so that two textures (of one image with other options, or of two images named
+    alike) never share files."""
     stem = re.sub(r"[^A-Za-z0-9_]", "_", os.path.splitext(os.path.basename(image))[0]) or "texture"
-    digest = hashlib.sha1(os.path.abspath(image).encode("utf-8", "surrogateescape")).hexdigest()[:8]
-    return "%s_%s" % (stem, digest)
+    return "%s_%s" % (stem, uuid.uuid4().hex[:8])
 
 
-def _analyse(context, image, max_kb, options):
-    """Runs the CLI on `image`: returns (shader source, model path, summary, seconds)."""
+def _analyse(context, image, max_kb, options, stem=None):
+    """Runs the CLI on `image` into the files named `stem` (a new name when None): returns
+    (shader source, model path, summary, seconds)."""
     prefs = _preferences(context)
     cli = cli_runner.find_cli(prefs.cli_path if prefs is not None else "")
     if not os.path.isfile(image):
         raise cli_runner.LrpError("no image file at %s" % image)
     folder = _output_dir(context)
-    stem = _file_stem(image)
+    stem = stem or _file_stem(image)
     model = os.path.join(folder, stem + ".lrp")
     shader = os.path.join(folder, stem + ".osl")
     start = time.monotonic()
@@ -76,17 +77,10 @@ def _analyse(context, image, max_kb, options):
     return source, model, summary, time.monotonic() - start
 
 
-def _image_width(path):
-    """The example's width in pixels, read by Blender (0 when it cannot)."""
-    existing = {im.name for im in bpy.data.images}
-    try:
-        image = bpy.data.images.load(path, check_existing=True)
-    except RuntimeError:
-        return 0
-    width = int(image.size[0])
-    if image.name not in existing:
-        bpy.data.images.remove(image)
-    return width
+def _example_width(source):
+    """The example's width in pixels, from the exported shader's #define LRP_WIDTH."""
+    m = re.search(r"^#define LRP_WIDTH ([0-9.eE+]+)$", source, re.M)
+    return float(m.group(1)) if m else 0.0
 
 
 def _selected_image(tree):
@@ -118,12 +112,14 @@ class NODE_OT_lrpnoise_add_texture(_Options, bpy.types.Operator):
     bl_label = "Add lrpnoise texture from image"
     bl_options = {"REGISTER", "UNDO"}
 
+    # SKIP_SAVE: Blender would otherwise fill an unset property from the last run's value, and a
+    # second run would analyse the previous image again.
     filepath: StringProperty(
-        name="Image", subtype="FILE_PATH", default="",
+        name="Image", subtype="FILE_PATH", default="", options={"SKIP_SAVE"},
         description="The example image; empty: the active Image Texture node's image")
     filter_glob: StringProperty(default="*.png;*.jpg;*.jpeg;*.tif;*.tiff;*.exr;*.tga;*.bmp", options={"HIDDEN"})
     material: StringProperty(
-        name="Material", default="",
+        name="Material", default="", options={"SKIP_SAVE"},
         description="The material to add to; empty: the one in the Shader Editor, else the active object's")
     repeats: FloatProperty(
         name="Repeats per UV unit", default=4.0, min=1e-3, max=1e4,
@@ -131,10 +127,14 @@ class NODE_OT_lrpnoise_add_texture(_Options, bpy.types.Operator):
                     "example's width in pixels)")
 
     def invoke(self, context, event):
-        mat, _ = node_setup.material_tree(context, self.material)
-        if not self.filepath and (mat is None or _selected_image(mat.node_tree)[0] is None):
-            context.window_manager.fileselect_add(self)
-            return {"RUNNING_MODAL"}
+        try:
+            tree, _ = node_setup.material_tree(context, self.material, create=False)
+            if not self.filepath and (tree is None or _selected_image(tree)[0] is None):
+                context.window_manager.fileselect_add(self)
+                return {"RUNNING_MODAL"}
+        except Exception as e:  # never a traceback into the user's face
+            self.report({"ERROR"}, "lrpnoise: unexpected %s: %s" % (type(e).__name__, e))
+            return {"CANCELLED"}
         return self.execute(context)
 
     def execute(self, context):
@@ -147,10 +147,9 @@ class NODE_OT_lrpnoise_add_texture(_Options, bpy.types.Operator):
         return {"CANCELLED"}
 
     def _execute(self, context):
-        mat, error = node_setup.material_tree(context, self.material)
+        tree, error = node_setup.material_tree(context, self.material)
         if error:
             raise cli_runner.LrpError(error)
-        tree = mat.node_tree
         image = bpy.path.abspath(self.filepath) if self.filepath else None
         if image is None:
             image, error = _selected_image(tree)
@@ -158,12 +157,11 @@ class NODE_OT_lrpnoise_add_texture(_Options, bpy.types.Operator):
                 raise cli_runner.LrpError(error)
         image = os.path.abspath(image)
         source, model, summary, seconds = _analyse(context, image, self.max_kb, self.analyze_options)
-        width = _image_width(image)
-        name = os.path.splitext(os.path.basename(model))[0] + ".osl"
-        text = bpy.data.texts.get(name) or bpy.data.texts.new(name)
+        text = bpy.data.texts.new(os.path.splitext(os.path.basename(model))[0] + ".osl")
         text.from_string(source)
-        script = node_setup.add_texture_nodes(tree, text, float(width or 256) * self.repeats, self.report)
+        script = node_setup.add_texture_nodes(tree, text, _example_width(source) * self.repeats, self.report)
         if script is None:
+            bpy.data.texts.remove(text)
             raise cli_runner.LrpError("Cycles did not compile the shader of %s (see the console)" % image)
         script[node_setup.IMAGE_KEY] = image
         script[node_setup.OPTIONS_KEY] = self.analyze_options
@@ -184,7 +182,7 @@ class NODE_OT_lrpnoise_reanalyse(_Options, bpy.types.Operator):
     bl_label = "Re-analyse lrpnoise texture"
     bl_options = {"REGISTER", "UNDO"}
 
-    material: StringProperty(name="Material", default="", options={"HIDDEN"})
+    material: StringProperty(name="Material", default="", options={"HIDDEN", "SKIP_SAVE"})
 
     @classmethod
     def poll(cls, context):
@@ -197,15 +195,19 @@ class NODE_OT_lrpnoise_reanalyse(_Options, bpy.types.Operator):
         return tree is not None and node_setup.is_lrpnoise_node(tree.nodes.active)
 
     def invoke(self, context, event):
-        script = self._node(context)
-        if script is not None:
-            self.max_kb = float(script.get(node_setup.MAX_KB_KEY, self.max_kb))
-            self.analyze_options = str(script.get(node_setup.OPTIONS_KEY, ""))
+        try:
+            script = self._node(context)
+            if script is not None:
+                self.max_kb = float(script.get(node_setup.MAX_KB_KEY, self.max_kb))
+                self.analyze_options = str(script.get(node_setup.OPTIONS_KEY, ""))
+        except Exception as e:
+            self.report({"ERROR"}, "lrpnoise: unexpected %s: %s" % (type(e).__name__, e))
+            return {"CANCELLED"}
         return context.window_manager.invoke_props_dialog(self)
 
     def _node(self, context):
-        mat, _ = node_setup.material_tree(context, self.material, create=False)
-        node = mat.node_tree.nodes.active if mat is not None else None
+        tree, _ = node_setup.material_tree(context, self.material, create=False)
+        node = tree.nodes.active if tree is not None else None
         return node if node_setup.is_lrpnoise_node(node) else None
 
     def execute(self, context):
@@ -213,8 +215,11 @@ class NODE_OT_lrpnoise_reanalyse(_Options, bpy.types.Operator):
             script = self._node(context)
             if script is None:
                 raise cli_runner.LrpError("select an lrpnoise texture's Script node first")
+            if script.mode != "INTERNAL" or script.script is None:
+                raise cli_runner.LrpError("the node no longer holds its shader's text (Internal mode): add the texture again")
             image = str(script[node_setup.IMAGE_KEY])
-            source, model, summary, seconds = _analyse(context, image, self.max_kb, self.analyze_options)
+            stem = os.path.splitext(os.path.basename(str(script.get(node_setup.MODEL_KEY, ""))))[0] or None
+            source, model, summary, seconds = _analyse(context, image, self.max_kb, self.analyze_options, stem)
             text = script.script
             text.from_string(source)
             if not node_setup.compile_script(script, self.report):

@@ -36,8 +36,9 @@ def _output(tree):
 
 
 def add_texture_nodes(tree, text, scale, report):
-    """Adds the Script node running `text` and wires it (see the module comment); returns it, or
-    None when the shader did not compile (nothing is left in the tree then)."""
+    """Adds the Script node running `text` and wires it (see the module comment; in a node group
+    without a Principled BSDF, Color and Normal are left for the user); returns it, or None when
+    the shader did not compile (nothing is left in the tree then)."""
     script = tree.nodes.new("ShaderNodeScript")
     script.mode = "INTERNAL"
     script.script = text
@@ -48,22 +49,24 @@ def add_texture_nodes(tree, text, scale, report):
     script.inputs["Scale"].default_value = scale
 
     bsdf = _find(tree, "ShaderNodeBsdfPrincipled")
-    if bsdf is None:
+    in_group = tree.bl_idname == "ShaderNodeTree" and not any(m.node_tree == tree for m in bpy.data.materials)
+    if bsdf is None and not in_group:
         bsdf = tree.nodes.new("ShaderNodeBsdfPrincipled")
         output = _output(tree)
         bsdf.location = (output.location.x - 300.0, output.location.y)
         tree.links.new(bsdf.outputs["BSDF"], output.inputs["Surface"])
     coords = tree.nodes.new("ShaderNodeTexCoord")
     mapping = tree.nodes.new("ShaderNodeMapping")
-    script.location = (bsdf.location.x - 260.0, bsdf.location.y)
+    script.location = (bsdf.location.x - 260.0, bsdf.location.y) if bsdf is not None else (0.0, 0.0)
     mapping.location = (script.location.x - 220.0, script.location.y)
     coords.location = (mapping.location.x - 200.0, mapping.location.y)
 
     links = tree.links
     links.new(coords.outputs["UV"], mapping.inputs["Vector"])
     links.new(mapping.outputs["Vector"], script.inputs["Vector"])
-    links.new(script.outputs["Color"], bsdf.inputs["Base Color"])
-    links.new(script.outputs["Normal"], bsdf.inputs["Normal"])
+    if bsdf is not None:  # a node group without one: the user wires its outputs
+        links.new(script.outputs["Color"], bsdf.inputs["Base Color"])
+        links.new(script.outputs["Normal"], bsdf.inputs["Normal"])
     for node in tree.nodes:
         node.select = False
     script.select = True
@@ -88,29 +91,32 @@ def use_cycles_osl(scene):
 
 
 def material_tree(context, name, create=True):
-    """The shader node tree to add to: the material `name`; else the one shown in the Shader
-    Editor; else the active object's active material (made when the object has none and `create`).
-    Returns (material, error)."""
+    """The shader node tree to add to: the material `name`'s; else the tree shown in the Shader
+    Editor (a node group's when one is open); else the active object's active material's (the
+    material made when the object has none and `create`). Returns (tree, error)."""
     if name:
         mat = bpy.data.materials.get(name)
         if mat is None:
             return None, "no material named %r" % name
-    else:
-        space = getattr(context, "space_data", None)
-        tree = getattr(space, "edit_tree", None) if space is not None and space.type == "NODE_EDITOR" else None
-        mat = None
-        if tree is not None and getattr(space, "shader_type", "") == "OBJECT" and space.id is not None:
-            mat = space.id if isinstance(space.id, bpy.types.Material) else None
-        obj = getattr(context, "object", None)
-        if mat is None and obj is not None:
-            mat = obj.active_material
-            if mat is None and create and obj.type in {"MESH", "CURVE", "SURFACE", "META", "FONT"}:
-                mat = bpy.data.materials.new("lrpnoise")
-                obj.data.materials.append(mat)
-        if mat is None:
-            return None, "no material: select an object or open a material in the Shader Editor"
+        if not mat.use_nodes:
+            if not create:
+                return None, "the material %r has no nodes" % mat.name
+            mat.use_nodes = True
+        return mat.node_tree, None
+    space = getattr(context, "space_data", None)
+    if space is not None and space.type == "NODE_EDITOR" and getattr(space, "tree_type", "") == "ShaderNodeTree":
+        tree = getattr(space, "edit_tree", None)
+        if tree is not None:
+            return tree, None
+    obj = getattr(context, "object", None)
+    mat = obj.active_material if obj is not None else None
+    if mat is None and create and obj is not None and obj.type in {"MESH", "CURVE", "SURFACE", "META", "FONT"}:
+        mat = bpy.data.materials.new("lrpnoise")
+        obj.data.materials.append(mat)
+    if mat is None:
+        return None, "no material: select an object or open a material in the Shader Editor"
     if not mat.use_nodes:
         if not create:
             return None, "the material %r has no nodes" % mat.name
         mat.use_nodes = True
-    return mat, None
+    return mat.node_tree, None

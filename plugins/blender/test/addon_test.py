@@ -81,7 +81,7 @@ class BlenderAddon(unittest.TestCase):
         # The plane of the OSL tests (object units = texture pixels), then a scene that does not
         # render OSL yet, so that the operator has to switch it. (Factory settings reset the
         # add-ons, so the scene comes first and the install after it.)
-        cls.plane_tree, _ = cycles_scene.plane_scene(SIZE, SIZE, 2, os.path.join(cls.tmp, "frame.exr"),
+        cls.plane_tree, _ = cycles_scene.plane_scene(SIZE, SIZE, 1, os.path.join(cls.tmp, "frame.exr"),
                                                      filter_width=0.01)
         sc = bpy.context.scene
         sc.cycles.shading_system = False
@@ -200,6 +200,22 @@ class BlenderAddon(unittest.TestCase):
         self.assertEqual(self.script["lrpnoise_options"], "--structure 0")
         self.check_parity("parity_reanalysed_seed7_turbulence2.5")
 
+    def test_c2_a_second_texture_of_the_image_has_files_of_its_own(self):
+        # Blender fills an operator's unset properties from its last run unless they skip saving:
+        # the image and the material must not come back.
+        props = bpy.ops.node.lrpnoise_add_texture.get_rna_type().properties
+        for name in ("filepath", "material"):
+            self.assertTrue(props[name].is_skip_save, name)
+        other = bpy.data.materials.new("second")
+        other.use_nodes = True
+        r = bpy.ops.node.lrpnoise_add_texture(filepath=EXAMPLE, material="second", analyze_options="--structure 0")
+        self.assertEqual(r, {"FINISHED"})
+        script = next(n for n in other.node_tree.nodes if n.bl_idname == "ShaderNodeScript")
+        self.assertNotEqual(script["lrpnoise_model"], self.script["lrpnoise_model"])
+        self.assertNotEqual(script.script, self.script.script)
+        self.assertTrue(os.path.isfile(str(self.script["lrpnoise_model"])))
+        bpy.data.materials.remove(other)
+
     def test_d_errors_are_one_line_reports(self):
         bad = os.path.join(self.tmp, "not_an_image.png")
         with open(bad, "w") as f:
@@ -269,6 +285,7 @@ class BlenderAddon(unittest.TestCase):
         aim.target = target
         aim.track_axis, aim.up_axis = "TRACK_NEGATIVE_Z", "UP_Y"
         sc.render.resolution_x, sc.render.resolution_y = 320, 240
+        sc.render.threads = 2  # the parity frames take 1; this one is 16 samples of 320 x 240
         sc.cycles.samples = 16
         sc.cycles.max_bounces = 2
         sc.cycles.filter_width = 1.5

@@ -40,8 +40,9 @@ std::string frame_path(const std::string& pattern, int f) {
     if (end == std::string::npos) return pattern;
     size_t begin = end;
     while (begin > 0 && pattern[begin - 1] == '#') --begin;
-    char digits[32];
-    std::snprintf(digits, sizeof digits, "%0*d", int(end - begin + 1), f);
+    // Any run length: a fixed buffer cut 32 or more '#' short, and every frame went to one file.
+    std::string digits = std::to_string(f);
+    if (digits.size() < end - begin + 1) digits.insert(0, end - begin + 1 - digits.size(), '0');
     return pattern.substr(0, begin) + digits + pattern.substr(end + 1);
 }
 

@@ -1093,6 +1093,16 @@ class Trace(Case):
                 self.assertLessEqual(err, 1e-5 if engine == "reference" else 1e-4)
                 self.assertLess(((ref <= 0) | (ref >= 1)).mean(), 0.05)  # few values clamped
 
+    def test_frame_names_of_any_length(self):
+        # 40 '#': each frame its own file, zero-padded to the run (a 32-byte buffer once sent
+        # every frame to one file).
+        pattern = self.path("f" + "#" * 40 + ".exr")
+        r = run("trace", "--model", self.model(), "--shape", "plane", "--turntable", 2, "--size", "8x8", "--spp", 1,
+                "-o", pattern)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        for f in (1, 2):
+            self.assertTrue(os.path.isfile(self.path("f" + str(f).zfill(40) + ".exr")), f)
+
     def test_uvs_over_udim_tiles_read_the_tiles_texels(self):
         # A mesh whose UVs span tiles 1001 and 1002 (u in [0, 2]), traced at --texture-scale
         # N (the texels per UV unit of render --udim ... --texels N at scale 1: docs/udim.md),

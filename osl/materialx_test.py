@@ -136,20 +136,15 @@ def generate(mtlx, out_dir, scale, turbulence, filtered, snapped, outputs):
 def main_tests():
     sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
     import cycles_scene
+    import image_files
     import numpy as np
-    import OpenImageIO as oiio
 
     def run(*args):
         return subprocess.run([LRPNOISE, *map(str, args)], capture_output=True, text=True, timeout=300,
                               stdin=subprocess.DEVNULL)
 
     def read_exr(path):
-        inp = oiio.ImageInput.open(path)
-        assert inp is not None, oiio.geterror()
-        spec = inp.spec()
-        px = np.asarray(inp.read_image(oiio.FLOAT), dtype=np.float32).reshape(spec.height, spec.width, spec.nchannels)
-        inp.close()
-        return {name: px[:, :, i] for i, name in enumerate(spec.channelnames)}
+        return image_files.read_channels(path)[0]
 
     def render(shader, output, work, tag, snap=False, inputs=None):
         """The shader's `output` emitted on the plane, SIZE x SIZE, rows flipped to texture y."""

@@ -30,6 +30,7 @@ import cycles_scene  # noqa: E402  (bpy, and the wheel's bundled site-packages)
 from cycles_scene import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 import OpenImageIO as oiio  # noqa: E402
+import image_files  # noqa: E402  (tests/support)
 
 LRPNOISE = None
 ARTIFACTS = None
@@ -43,12 +44,7 @@ EXTENSION_TOOL = os.path.join(os.path.dirname(os.path.dirname(bpy.__file__)), ".
 
 
 def read_exr(path):
-    inp = oiio.ImageInput.open(path)
-    assert inp is not None, oiio.geterror()
-    spec = inp.spec()
-    pixels = np.asarray(inp.read_image(oiio.FLOAT), dtype=np.float32).reshape(spec.height, spec.width, spec.nchannels)
-    inp.close()
-    return {name: pixels[:, :, i] for i, name in enumerate(spec.channelnames)}
+    return image_files.read_channels(path)[0]
 
 
 def cli_colour(model, out, seed, turbulence):

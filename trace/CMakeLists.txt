@@ -5,12 +5,22 @@
 find_package(embree 3 CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
 
-add_library(lrp_trace STATIC mesh.cpp shapes.cpp scene.cpp render.cpp)
+add_library(lrp_trace STATIC mesh.cpp mesh_limits.cpp mesh_reader.cpp shapes.cpp scene.cpp render.cpp)
 target_include_directories(lrp_trace PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lrp_trace PUBLIC lrp::lrp embree PRIVATE assimp::assimp TBB::tbb)
+target_link_libraries(lrp_trace PUBLIC lrp::lrp embree PRIVATE assimp::assimp TBB::tbb nlohmann_json::nlohmann_json)
 
 if(LRP_BUILD_TESTS)
   add_executable(lrp_trace_tests mesh_test.cpp)
   target_link_libraries(lrp_trace_tests PRIVATE lrp_trace GTest::gtest_main)
   gtest_discover_tests(lrp_trace_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+# The command on hostile meshes (limits, references, the reader's lifetime): a script test run by
+# the tests' Python (lrp_test_python, CMakeLists.txt) on the real executable.
+if(LRP_BUILD_TESTS AND lrp_test_python AND LRP_WITH_OIIO)
+  add_test(NAME trace.mesh_reader
+           COMMAND ${lrp_test_python} ${CMAKE_CURRENT_SOURCE_DIR}/mesh_reader_test.py $<TARGET_FILE:lrpnoise>
+                   ${PROJECT_SOURCE_DIR}/data)
+  set_tests_properties(trace.mesh_reader PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "LRP_TEST_CACHE=${CMAKE_BINARY_DIR}/tests/model_cache")
 endif()

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "trace/mesh.h"
 
+#include "trace/mesh_limits.h"
+
+#include <assimp/IOSystem.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -14,6 +17,7 @@
 #include <exception>
 #include <stdexcept>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <limits>
 #include <string_view>
@@ -104,48 +108,6 @@ void sanitise(const aiScene* scene, Mesh& out) {
     }
 }
 
-// assimp 5.2's PLY reader loops forever when its header loop never sees an "end_header" line (a
-// truncated file), and loops and allocates as many times as an element count says. So the
-// header of a file whose first line starts with "ply" is read here the way assimp's line reader does
-// (a line ends at \r \n \0 \f; one such byte is consumed; a line starting at a line end is
-// skipped up to the next \n): it must have that line, ended, and no element more instances
-// than the file has bytes. Only the first MiB is read: no real header is longer.
-bool ply_header_ok(const std::string& path, uintmax_t size) {
-    std::ifstream in(path, std::ios::binary);
-    std::string head(size_t(std::min<uintmax_t>(size, 1u << 20)), '\0');
-    in.read(head.data(), std::streamsize(head.size()));
-    head.resize(size_t(in.gcount()));
-    const auto line_end = [](char c) { return c == '\n' || c == '\r' || c == '\0' || c == '\f'; };
-    const auto blank = [](char c) { return c == ' ' || c == '\t'; };
-    for (size_t pos = 0, number = 0; pos < head.size(); ++number) {
-        if (line_end(head[pos])) {
-            pos = head.find('\n', pos);
-            if (pos == std::string::npos || ++pos == head.size()) return false;
-        }
-        const size_t begin = pos;
-        while (pos < head.size() && !line_end(head[pos])) ++pos;
-        if (pos == head.size()) return number == 0;  // never read by assimp: no end_header
-        const std::string_view line(head.data() + begin, pos++ - begin);
-        const auto token = [&](std::string_view word) {
-            return line.substr(0, word.size()) == word && (line.size() == word.size() || blank(line[word.size()]));
-        };
-        const auto lower = [&](size_t i) { return char(line[i] | 0x20); };  // assimp's magic: "ply", any case
-        if (number == 0 && !(line.size() >= 3 && lower(0) == 'p' && lower(1) == 'l' && lower(2) == 'y')) return true;
-        if (token("end_header")) return true;
-        const size_t at = std::min(line.find_first_not_of(" \t"), line.size());
-        if (line.substr(at, 8) == "element " || line.substr(at, 8) == "element\t") {  // "element NAME COUNT"
-            size_t i = at + 7;
-            while (i < line.size() && blank(line[i])) ++i;
-            while (i < line.size() && !blank(line[i])) ++i;
-            while (i < line.size() && blank(line[i])) ++i;
-            size_t digits = 0;  // assimp reads COUNT's leading digits
-            while (i + digits < line.size() && line[i + digits] >= '0' && line[i + digits] <= '9') ++digits;
-            if (digits > 15 || (digits && std::stoull(std::string(line.substr(i, digits))) > size)) return false;
-        }
-    }
-    return false;
-}
-
 // Faces of three or more vertices in the scene.
 size_t polygons(const aiScene* scene) {
     size_t count = 0;
@@ -164,7 +126,8 @@ void add_instances(const aiScene* scene, Mesh& out) {
     bool uvs = true;
     std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{{scene->mRootNode, aiMatrix4x4()}};
     for (size_t visits = 0; !stack.empty(); ++visits) {
-        if (visits > (1u << 24)) throw std::length_error("too many node instances");
+        if (visits > kMaxNodeInstances)
+            throw std::length_error("node graph of more than " + std::to_string(kMaxNodeInstances) + " instances");
         const auto [node, parent] = stack.back();
         stack.pop_back();
         if (!node) continue;
@@ -177,6 +140,8 @@ void add_instances(const aiScene* scene, Mesh& out) {
             if (!m || !m->mVertices || !m->mFaces || !(m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
             const size_t base = out.positions.size() / 3;
             if (base + m->mNumVertices >= std::numeric_limits<uint32_t>::max()) throw std::length_error("too many vertices");
+            if (out.indices.size() / 3 + m->mNumFaces > kMaxTriangles)
+                throw std::length_error("more than " + std::to_string(kMaxTriangles) + " triangles after instancing");
             uvs = uvs && m->mTextureCoords[0];
             for (unsigned i = 0; i < m->mNumVertices; ++i) {
                 const aiVector3D p = t * m->mVertices[i], q = m->mNormals ? nt * m->mNormals[i] : aiVector3D(0, 0, 0);
@@ -313,7 +278,7 @@ bool finish_mesh(Mesh& mesh, std::string& error) {
     }
 }
 
-bool load_mesh(const std::string& path, Mesh& mesh, std::string& error) {
+bool load_mesh(const std::string& path, Mesh& mesh, std::string& error, const std::function<void(uint64_t)>& opened) {
     const std::string name = "\"" + path + "\": ";
     try {
         // Our own checks first: assimp's messages for these are vague ("Unable to open file"), and
@@ -329,12 +294,20 @@ bool load_mesh(const std::string& path, Mesh& mesh, std::string& error) {
         std::fclose(file);
         const uintmax_t size = fs::file_size(path, ec);
         if (size == 0 && !ec) return error = name + "empty file", false;
-        if (!ply_header_ok(path, size)) return error = name + "corrupt PLY header (no end_header, or a count past the file's end)", false;
+        if (ec) return error = name + "cannot read (" + collapse(ec.message()) + ")", false;
+        if (!check_mesh_content(path, size, error)) return error = name + error, false;
 
         // Read, sanitise, post-process. Not FindDegenerates, FindInvalidData, GenNormals,
-        // GenUVCoords: finish_mesh counts and drops bad triangles and makes the normals.
+        // GenUVCoords: finish_mesh counts and drops bad triangles and makes the normals. Every
+        // file assimp opens goes through the guard (mesh_limits.h): the mesh's folder, regular
+        // files, and each one's size told to `opened` (the reader's limits grow with it).
         Assimp::Importer importer;  // with no DefaultLogger, assimp logs nothing
+        ReferencePolicy policy;
+        policy.folder = fs::absolute(fs::path(path)).parent_path().string();
+        policy.opened = opened;
+        importer.SetIOHandler(make_guarded_io(policy).release());  // the importer owns it
         const aiScene* scene = importer.ReadFile(path, 0);
+        if (!scene && !policy.refused.empty()) return error = name + policy.refused, false;
         if (!scene) {
             const std::string why = collapse(importer.GetErrorString());
             const std::string ext = fs::path(path).extension().string();
@@ -359,114 +332,6 @@ bool load_mesh(const std::string& path, Mesh& mesh, std::string& error) {
         error = name + "unknown error";
     }
     return false;
-}
-
-// ---- The loader in a child process
-
-namespace {
-
-bool write_all(int fd, const void* data, size_t size) {
-    const char* p = static_cast<const char*>(data);
-    while (size > 0) {
-        const ssize_t n = ::write(fd, p, size);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) return false;
-        p += n, size -= size_t(n);
-    }
-    return true;
-}
-
-// The child's message: a header, then the error text or the arrays.
-struct Wire {
-    uint64_t ok, error_size, vertex_count, positions, normals, uvs, indices, skipped_nonfinite, skipped_degenerate;
-    float bounds_min[3], bounds_max[3];
-};
-
-template <class T>
-bool take(const std::string& buffer, size_t& at, size_t count, std::vector<T>& out) {
-    if (count > (buffer.size() - at) / sizeof(T)) return false;
-    out.resize(count);
-    if (count) std::memcpy(out.data(), buffer.data() + at, count * sizeof(T));
-    at += count * sizeof(T);
-    return true;
-}
-
-}  // namespace
-
-bool load_mesh_isolated(const std::string& path, Mesh& mesh, std::string& error) {
-    const std::string name = "\"" + path + "\": ";
-    int fds[2];
-    if (::pipe(fds) != 0) return error = name + "cannot start the mesh reader (pipe: " + strerror(errno) + ")", false;
-    std::fflush(nullptr);  // nothing buffered is written twice
-    const pid_t pid = ::fork();
-    if (pid < 0) {
-        ::close(fds[0]), ::close(fds[1]);
-        return error = name + "cannot start the mesh reader (fork: " + strerror(errno) + ")", false;
-    }
-    if (pid == 0) {
-        // The child: its own default signal dispositions (the parent's handlers remove the
-        // parent's temporary files), load, send, and leave without the parent's exit handlers.
-        // A crash ends the child plainly: no sanitizer's report of code that is not ours, no core.
-        for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) ::signal(sig, SIG_DFL);
-        const struct rlimit no_core = {0, 0};
-        ::setrlimit(RLIMIT_CORE, &no_core);
-        ::close(fds[0]);
-        Mesh m;
-        std::string e;
-        const bool ok = load_mesh(path, m, e);
-        Wire w{};
-        w.ok = ok, w.error_size = e.size(), w.vertex_count = m.vertex_count;
-        w.positions = m.positions.size(), w.normals = m.normals.size(), w.uvs = m.uvs.size();
-        w.indices = m.indices.size(), w.skipped_nonfinite = m.skipped_nonfinite;
-        w.skipped_degenerate = m.skipped_degenerate;
-        std::copy_n(m.bounds_min, 3, w.bounds_min), std::copy_n(m.bounds_max, 3, w.bounds_max);
-        const bool sent = write_all(fds[1], &w, sizeof w) && write_all(fds[1], e.data(), e.size()) &&
-                          write_all(fds[1], m.positions.data(), m.positions.size() * sizeof(float)) &&
-                          write_all(fds[1], m.normals.data(), m.normals.size() * sizeof(float)) &&
-                          write_all(fds[1], m.uvs.data(), m.uvs.size() * sizeof(float)) &&
-                          write_all(fds[1], m.indices.data(), m.indices.size() * sizeof(uint32_t));
-        ::_exit(sent ? 0 : 3);
-    }
-    ::close(fds[1]);
-    std::string buffer;
-    char chunk[1 << 16];
-    for (;;) {
-        const ssize_t n = ::read(fds[0], chunk, sizeof chunk);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) break;
-        buffer.append(chunk, size_t(n));
-    }
-    ::close(fds[0]);
-    int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    if (WIFSIGNALED(status)) {
-        const int sig = WTERMSIG(status);
-        const char* what = sig == SIGSEGV ? "SIGSEGV" : sig == SIGABRT ? "SIGABRT" : sig == SIGBUS ? "SIGBUS"
-                           : sig == SIGFPE ? "SIGFPE" : sig == SIGKILL ? "SIGKILL" : "a signal";
-        return error = name + "the mesh reader (assimp) crashed on it (" + what + ", signal " + std::to_string(sig) +
-                       "): the file is damaged or of a kind it misreads",
-               false;
-    }
-    Wire w{};
-    size_t at = sizeof w;
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || buffer.size() < sizeof w)
-        return error = name + "the mesh reader failed on it", false;
-    std::memcpy(&w, buffer.data(), sizeof w);
-    std::string e;
-    if (w.error_size > buffer.size() - at) return error = name + "the mesh reader failed on it", false;
-    e.assign(buffer.data() + at, size_t(w.error_size));
-    at += size_t(w.error_size);
-    if (!w.ok) return error = e, false;
-    Mesh m;
-    if (!take(buffer, at, size_t(w.positions), m.positions) || !take(buffer, at, size_t(w.normals), m.normals) ||
-        !take(buffer, at, size_t(w.uvs), m.uvs) || !take(buffer, at, size_t(w.indices), m.indices) || at != buffer.size())
-        return error = name + "the mesh reader failed on it", false;
-    m.vertex_count = size_t(w.vertex_count);
-    m.skipped_nonfinite = w.skipped_nonfinite, m.skipped_degenerate = w.skipped_degenerate;
-    std::copy_n(w.bounds_min, 3, m.bounds_min), std::copy_n(w.bounds_max, 3, m.bounds_max);
-    mesh = std::move(m);
-    return true;
 }
 
 }  // namespace lrp::trace

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -29,14 +30,22 @@ struct Mesh {
 // node transforms applied. Normals the file lacks are computed (area-weighted). UVs are the
 // first UV channel, kept only if every mesh of the file has one. False with a one-line `error`
 // naming the file and what is wrong: missing or unreadable, not a mesh format assimp reads,
-// corrupt, or no usable triangle. Prints nothing.
-bool load_mesh(const std::string& path, Mesh& mesh, std::string& error);
+// corrupt, over a cap of mesh_limits.h, referring to a file it may not open (mesh_limits.h:
+// regular files in the mesh's folder), or no usable triangle. Prints nothing. `opened`, when
+// set, is told the size of each file assimp opens (the mesh, then what it references) before
+// it is read.
+bool load_mesh(const std::string& path, Mesh& mesh, std::string& error,
+               const std::function<void(uint64_t)>& opened = {});
 
 // load_mesh() in a child process (fork), the mesh sent back through a pipe: a crash, an
 // assertion or an abort inside assimp's readers (5.2.5's Collada and DirectX readers segfault on
 // some damaged files; its assertions abort) becomes a one-line error naming the file and the
-// signal, and the calling process goes on. For programs of our own (the CLI), called before
-// they start threads; a host library would not fork.
+// signal, and the calling process goes on. The child runs under the CPU, memory and wall-clock
+// limits of mesh_limits.h (reader_limits of the bytes it has opened), and an error says which
+// one it passed. It dies with the caller: killed by the kernel when the caller dies, and killed
+// here when SIGINT, SIGTERM, SIGHUP or SIGQUIT arrive while it runs (they are blocked meanwhile,
+// then raised again once it is gone, so the caller's handlers see them as usual). For programs
+// of our own (the CLI), called before they start threads; a host library would not fork.
 bool load_mesh_isolated(const std::string& path, Mesh& mesh, std::string& error);
 
 // Leaves out triangles with a non-finite vertex or zero area (counting them), drops the

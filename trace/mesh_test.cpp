@@ -2,6 +2,7 @@
 #include "trace/mesh.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <map>
 #include <random>
 
+#include "trace/mesh_limits.h"
 #include "trace/shapes.h"
 
 namespace lrp::trace {
@@ -639,6 +641,113 @@ TEST_F(LoadMesh, ErrorsAreOneLineAndNameTheFile) {
     for (char& c : noise) c = char(random() & 0xff);
     for (const char* name : {"noise.obj", "noise.ply", "noise.gltf", "noise.glb", "noise.fbx", "noise.dae"})
         fails(write(name, noise));
+}
+
+// ---- Caps and references (mesh_limits.h): refused before assimp reads, or before it opens
+
+// gltf() with node 0 as the only root (gltf() makes every node a root).
+std::string gltf_rooted(const std::string& nodes) {
+    std::string text = gltf(nodes);
+    const size_t from = text.find(R"("scenes": [{"nodes": [)");
+    const size_t to = text.find("]}]", from);
+    return text.replace(from, to - from, R"("scenes": [{"nodes": [0)");
+}
+
+// n nodes, each but the last listing the next one `links` times; the last holds the mesh.
+std::string chain(size_t n, int links) {
+    std::string nodes;
+    for (size_t i = 0; i + 1 < n; ++i) {
+        nodes += R"({"children": [)";
+        for (int k = 0; k < links; ++k) nodes += (k ? ", " : "") + std::to_string(i + 1);
+        nodes += "]}, ";
+    }
+    return nodes + R"({"mesh": 0})";
+}
+
+TEST(MeshContent, DetectedByTheirBytesNotTheirNames) {
+    std::string stl(84, '\0');
+    stl[80] = 1;
+    stl.append(50, '\0');
+    EXPECT_EQ(detect_mesh_content(stl, stl.size()), MeshContent::BinaryStl);  // a zero header
+    EXPECT_EQ(detect_mesh_content(stl, stl.size() + 1), MeshContent::Other);
+    EXPECT_EQ(detect_mesh_content("ply\nformat", 11), MeshContent::Ply);
+    EXPECT_EQ(detect_mesh_content("\nPLY\n", 5), MeshContent::Ply);  // as assimp's line reader
+    EXPECT_EQ(detect_mesh_content("glTF\2\0\0\0", 8), MeshContent::Glb);
+    EXPECT_EQ(detect_mesh_content("\n  {\"asset\": {}}", 17), MeshContent::Gltf);
+    EXPECT_EQ(detect_mesh_content("v 0 0 0\n", 8), MeshContent::Other);
+}
+
+TEST_F(LoadMesh, NodeGraphsPastTheCapsAreRefused) {
+    // Each node lists the next one twice: 2^22 instances from 23 nodes.
+    EXPECT_NE(fails(write("doubling.gltf", gltf_rooted(chain(23, 2)))).find("more than 1048576 instances"),
+              std::string::npos);
+    EXPECT_NE(fails(write("deep.gltf", gltf_rooted(chain(kMaxNodeDepth + 1, 1)))).find("deeper than 4096 levels"),
+              std::string::npos);
+    EXPECT_NE(fails(write("cycle.gltf", gltf_rooted(R"({"children": [1]}, {"children": [0], "mesh": 0})")))
+                  .find("its own ancestor"),
+              std::string::npos);
+    // At the caps: read, every instance a triangle.
+    Mesh m;
+    std::string error;
+    ASSERT_TRUE(load(write("at_depth.gltf", gltf_rooted(chain(kMaxNodeDepth, 1))), m, error)) << error;
+    EXPECT_EQ(m.triangle_count(), 1u);
+    ASSERT_TRUE(load(write("tree.gltf", gltf_rooted(chain(11, 2))), m, error)) << error;
+    EXPECT_EQ(m.triangle_count(), 1024u);
+}
+
+TEST_F(LoadMesh, ObjObjectsPastTheCapAreRefused) {
+    std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\n", same = obj;
+    for (uint64_t i = 0; i <= kMaxObjObjects; ++i) obj += "o part" + std::to_string(i) + "\nf 1 2 3\n";
+    EXPECT_NE(fails(write("objects.obj", obj)).find("more than 20000 OBJ objects"), std::string::npos);
+    for (uint64_t i = 0; i <= kMaxObjObjects; ++i) same += "  o\tsame \r\nf 1 2 3\n";  // one object
+    Mesh m;
+    std::string error;
+    ASSERT_TRUE(load(write("same.obj", same), m, error)) << error;
+}
+
+TEST_F(LoadMesh, ReferencesAreRegularFilesInTheMeshsFolder) {
+    const std::string tri = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+  "nodes": [{"mesh": 0}], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+  "buffers": [{"byteLength": 36, "uri": "URI"}], "bufferViews": [{"buffer": 0, "byteLength": 36}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}]})";
+    const auto with_uri = [&](const std::string& uri) {
+        std::string text = tri;
+        return text.replace(text.find("URI"), 3, uri);
+    };
+    ASSERT_EQ(mkfifo((dir / "fifo.bin").c_str(), 0600), 0);  // opened, it would block for ever
+    std::filesystem::create_symlink("/dev/zero", dir / "zero.bin");
+    for (const char* uri : {"fifo.bin", "zero.bin"})
+        EXPECT_NE(fails(write("r.gltf", with_uri(uri))).find("which is not a regular file"), std::string::npos) << uri;
+    for (const char* uri : {"../outside.bin", "sub/../../outside.bin"})
+        EXPECT_NE(fails(write("r.gltf", with_uri(uri))).find("outside the mesh's folder"), std::string::npos) << uri;
+    // In the folder or below it: read, and its size told to `opened` (the mesh, then the buffer).
+    const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    std::filesystem::create_directories(dir / "sub");
+    write("sub/tri.bin", std::string(reinterpret_cast<const char*>(xyz), sizeof xyz));
+    const std::string path = write("ok.gltf", with_uri("sub/tri.bin"));
+    std::vector<uint64_t> sizes;
+    Mesh m;
+    std::string error;
+    ASSERT_TRUE(load_mesh(path, m, error, [&](uint64_t size) { sizes.push_back(size); })) << error;
+    EXPECT_EQ(m.triangle_count(), 1u);
+    EXPECT_EQ(sizes, (std::vector<uint64_t>{std::filesystem::file_size(path), 36}));
+    // An OBJ's material library that is a FIFO is skipped, as a missing one is.
+    ASSERT_EQ(mkfifo((dir / "fifo.mtl").c_str(), 0600), 0);
+    ASSERT_TRUE(load(write("m.obj", "mtllib fifo.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), m, error)) << error;
+}
+
+TEST_F(LoadMesh, BinaryStlWithAZeroHeader) {
+    // Its zero bytes are line ends to assimp's PLY line reader: the PLY header check used to
+    // refuse it ("corrupt PLY header").
+    std::string stl(80, '\0');
+    const uint32_t count = 1;
+    const float facet[12] = {0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0};
+    stl.append(reinterpret_cast<const char*>(&count), 4).append(reinterpret_cast<const char*>(facet), sizeof facet);
+    stl.append(2, '\0');
+    Mesh m;
+    std::string error;
+    ASSERT_TRUE(load(write("zero.stl", stl), m, error)) << error;
+    EXPECT_EQ(m.triangle_count(), 1u);
 }
 
 }  // namespace

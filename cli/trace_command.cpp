@@ -11,6 +11,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
+
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -84,8 +86,10 @@ bool pick(const std::string& what, const std::string& text, const std::vector<st
 std::string fingerprint(const TraceArgs& a, const std::string& model_id, const trace::Mesh& mesh) {
     std::ostringstream s;
     s.precision(17);
+    char digest[17];
+    std::snprintf(digest, sizeof digest, "%016llx", (unsigned long long)trace::mesh_digest(mesh));
     s << "model " << model_id << "; mesh " << (a.mesh.empty() ? "shape:" + a.shape : a.mesh) << " ("
-      << mesh.triangle_count() << " triangles); size " << a.size << "; spp " << a.spp << "; seed " << a.seed
+      << mesh.triangle_count() << " triangles, digest " << digest << "); size " << a.size << "; spp " << a.spp << "; seed " << a.seed
       << "; mapping " << a.mapping << " scale " << a.texture_scale << "; filter " << a.filter << "; bump " << a.bump
       << "; camera " << a.projection << " fov " << a.fov << " distance " << a.camera_distance << " elevation "
       << a.elevation << " azimuth " << a.azimuth << " ortho " << a.ortho_height << "; turntable " << a.turntable
@@ -208,7 +212,20 @@ int run_trace(const TraceArgs& a) {
     if (o.frames > 1 && a.output.find('#') == std::string::npos)
         return report_error("-o \"" + a.output + "\" needs #### (the frame number) for a turntable of " +
                             std::to_string(o.frames) + " frames");
-    // No output may be an input or another output.
+    if (o.frames > 1 && !a.preview.empty() && a.preview.find('#') == std::string::npos)
+        return report_error("--preview \"" + a.preview + "\" needs #### (the frame number) for a turntable of " +
+                            std::to_string(o.frames) + " frames");
+    // No output may be an input or another output: two frames (or previews) whose paths resolve
+    // to one file, through a symbolic link or `..`, would overwrite each other, and --resume
+    // would keep the survivor for both.
+    std::map<std::string, std::string> targets;  // resolved path -> the output it is
+    const auto distinct = [&](const std::string& path, std::string& error) {
+        const auto [at, inserted] = targets.emplace(resolve_output_path(path), path);
+        if (inserted) return true;
+        return error = "\"" + path + "\" and \"" + at->second + "\" are one file (" + at->first +
+                       "): each frame needs its own",
+               false;
+    };
     for (int f = first; f <= last; ++f) {
         std::vector<std::string> inputs = {a.model};
         if (!a.mesh.empty()) inputs.push_back(a.mesh);
@@ -219,6 +236,8 @@ int run_trace(const TraceArgs& a) {
             if (same_target(frame_path(a.preview, f), frame_path(a.output, f)))
                 return report_error("--preview must not be the output file");
         }
+        if (!distinct(frame_path(a.output, f), error)) return report_error(error);
+        if (!a.preview.empty() && !distinct(frame_path(a.preview, f), error)) return report_error(error);
     }
     // The mesh first, in a child process (a crash inside assimp's readers is an error, not the
     // end of this one), before anything here starts a thread.
@@ -262,8 +281,8 @@ int run_trace(const TraceArgs& a) {
     std::vector<float> pixels, display;
     for (int f = first; f <= last; ++f) {
         const std::string path = frame_path(a.output, f);
-        // The header only, so far: a frame cut short is kept (issue #31 asks for the whole file).
-        if (a.resume && finished_output(path, o.width, o.height, channels, "lrp:frame", f, "lrp:trace", print, false))
+        // A frame cut short by a killed task is redone: every pixel must read back.
+        if (a.resume && finished_output(path, o.width, o.height, channels, "lrp:frame", f, "lrp:trace", print, true))
             continue;
         o.frame = f;
         trace::TraceStats stats;

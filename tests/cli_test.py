@@ -1202,25 +1202,93 @@ class Trace(Case):
                 a = read_pixels(self.path(f"full.{f:04d}.exr"))[0]
                 b = read_pixels(self.path(f"part{threads}.{f:02d}.exr"))[0]
                 self.assertTrue(np.array_equal(a, b), f"frame {f}, {threads} threads")
-        # --resume: complete frames are left alone, a missing and a truncated one are rendered.
+        # --resume: complete frames are left alone; a missing one, one cut in its header and one
+        # cut in half (its header whole: it used to be kept, half its pixels wrong) are rendered
+        # again, to the same bytes (no wall-clock attribute in a frame).
         mtimes = {f: os.stat(self.path(f)).st_mtime_ns for f in frames}
-        pixels = {f: read_pixels(self.path(f))[0] for f in frames}
+        data = {}
+        for f in frames:
+            with open(self.path(f), "rb") as fh:
+                data[f] = fh.read()
+        redone = ("full.0005.exr", "full.0006.exr", "full.0007.exr")
         os.remove(self.path("full.0005.exr"))
         with open(self.path("full.0006.exr"), "r+b") as f:
             f.truncate(100)
+        with open(self.path("full.0007.exr"), "r+b") as f:
+            f.truncate(len(data["full.0007.exr"]) // 2)
         r = run("trace", *common, "--resume", "-o", self.path("full.####.exr"))
         self.assertEqual(r.returncode, 0, r.stderr)
         for f in frames:
             changed = os.stat(self.path(f)).st_mtime_ns != mtimes[f]
-            self.assertEqual(changed, f in ("full.0005.exr", "full.0006.exr"), f)
-        for f in ("full.0005.exr", "full.0006.exr"):
-            self.assertTrue(np.array_equal(read_pixels(self.path(f))[0], pixels[f]), f)
+            self.assertEqual(changed, f in redone, f)
+            with open(self.path(f), "rb") as fh:
+                self.assertEqual(fh.read(), data[f], f)
         # A different render (another spp) is not "complete" for --resume.
         before = os.stat(self.path("full.0001.exr")).st_mtime_ns
         r = run("trace", *common[:4], "--spp", 1, *common[6:], "--resume", "--frames", 1,
                 "-o", self.path("full.####.exr"))
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertNotEqual(os.stat(self.path("full.0001.exr")).st_mtime_ns, before)
+
+    def test_same_inputs_same_bytes(self):
+        # trace's and render's files hold no wall-clock time (OpenImageIO's DateTime): two runs a
+        # second apart give the same bytes.
+        model = self.model()
+        outputs = []
+        for k in (1, 2):
+            r = run("trace", "--model", model, "--size", "24x16", "--spp", 1, "-o", self.path(f"t{k}.exr"))
+            self.assertEqual(r.returncode, 0, r.stderr)
+            r = run("render", model, "--size", "24x16", "-o", self.path(f"r{k}.exr"))
+            self.assertEqual(r.returncode, 0, r.stderr)
+            outputs.append([open(self.path(f"{c}{k}.exr"), "rb").read() for c in "tr"])
+            time.sleep(1.1)
+        self.assertEqual(outputs[0], outputs[1])
+        self.assertEqual(oiio.ImageInput.open(self.path("t1.exr")).spec().getattribute("DateTime"), None)
+
+    def test_frames_that_are_one_file_are_refused(self):
+        # A symbolic link from frame 2's path onto frame 1's: --resume used to write frame 2
+        # through it, onto frame 1.
+        model = self.model()
+        common = ["--model", model, "--size", "24x16", "--spp", 1, "--turntable", 3]
+        r = run("trace", *common, "-o", self.path("tt.####.exr"))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(self.path("tt.0001.exr"), "rb") as f:
+            first = f.read()
+        os.remove(self.path("tt.0002.exr"))
+        os.symlink("tt.0001.exr", self.path("tt.0002.exr"))
+        for extra in (["--resume"], []):
+            r = run("trace", *common, *extra, "-o", self.path("tt.####.exr"))
+            self.assertFails(r, "tt.0002.exr", "tt.0001.exr", "are one file")
+            with open(self.path("tt.0001.exr"), "rb") as f:
+                self.assertEqual(f.read(), first)
+        # A preview without #### (each frame would replace the last).
+        r = run("trace", *common, "-o", self.path("u.####.exr"), "--preview", self.path("p.png"))
+        self.assertFails(r, "--preview", "####")
+
+    def test_resume_renders_again_after_the_mesh_changes(self):
+        model = self.model()
+        obj = self.path("quad.obj")
+        quad = "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3 4/4\n"
+        with open(obj, "w") as f:
+            f.write(quad)
+        common = ["--model", model, obj, "--size", "24x16", "--spp", 1, "--turntable", 2, "--resume",
+                  "-o", self.path("q.####.exr")]
+        r = run("trace", *common)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        stamp = lambda: [os.stat(self.path(f"q.000{k}.exr")).st_mtime_ns for k in (1, 2)]  # noqa: E731
+        before = stamp()
+        # A comment changes nothing read: the frames are kept.
+        with open(obj, "w") as f:
+            f.write("# exported again\n" + quad)
+        r = run("trace", *common)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(stamp(), before)
+        # One vertex moved: the same path and triangle count, but not the same mesh.
+        with open(obj, "w") as f:
+            f.write(quad.replace("v 1 1 0", "v 1.2 1 0"))
+        r = run("trace", *common)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertTrue(all(a != b for a, b in zip(stamp(), before)))
 
     def test_still_with_no_mesh_file_and_its_header(self):
         pre = self.path("still.png")

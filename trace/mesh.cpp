@@ -269,6 +269,24 @@ bool finish(Mesh& mesh, std::string& error) {
 
 }  // namespace
 
+uint64_t mesh_digest(const Mesh& mesh) {
+    uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a's offset basis and prime, one 32-bit word a step
+    const auto word = [&](uint32_t w) { h = (h ^ w) * 0x100000001b3ull; };
+    const auto floats = [&](const std::vector<float>& v) {
+        word(uint32_t(v.size()));
+        for (const float f : v) {
+            uint32_t w;
+            std::memcpy(&w, &f, 4);
+            word(w);
+        }
+    };
+    floats(mesh.positions), floats(mesh.normals), floats(mesh.uvs);
+    word(uint32_t(mesh.indices.size()));
+    for (const uint32_t i : mesh.indices) word(i);
+    for (const uint64_t n : {mesh.skipped_nonfinite, mesh.skipped_degenerate}) word(uint32_t(n)), word(uint32_t(n >> 32));
+    return h;
+}
+
 bool finish_mesh(Mesh& mesh, std::string& error) {
     try {
         return finish(mesh, error);

@@ -48,6 +48,12 @@ bool load_mesh(const std::string& path, Mesh& mesh, std::string& error,
 // of our own (the CLI), called before they start threads; a host library would not fork.
 bool load_mesh_isolated(const std::string& path, Mesh& mesh, std::string& error);
 
+// A 64-bit digest (FNV-1a over 32-bit words) of everything the renderer takes from the mesh:
+// positions, normals, UVs, triangles and the skipped counts. `trace --resume` keeps a frame only
+// if it matches, so an edit to the mesh or to a file it references that changes what is read
+// (one vertex moved) renders the frames again, and one that does not (a comment) keeps them.
+uint64_t mesh_digest(const Mesh& mesh);
+
 // Leaves out triangles with a non-finite vertex or zero area (counting them), drops the
 // vertices no triangle uses, computes the bounds, fills missing or non-finite normals from the
 // faces and pads the arrays (see Mesh). Used by load_mesh and the built-in shapes; false with

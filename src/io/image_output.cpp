@@ -1,14 +1,21 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "io/image_output.h"
 
+#include <algorithm>
+
 #include "core/text.h"
 
 namespace lrp {
 
 BandedImageWriter::~BandedImageWriter() { abandon(); }
 
-bool BandedImageWriter::open(const std::string& path, const OIIO::ImageSpec& spec,
+bool BandedImageWriter::open(const std::string& path, const OIIO::ImageSpec& given,
                              const char* format, std::string& error) {
+    // OpenImageIO stamps a file with the wall clock ("DateTime") unless the spec holds one; an
+    // empty one writes none. The file's bytes are then a function of its inputs alone: the same
+    // render gives the same file, as a farm's checks and caches compare them.
+    OIIO::ImageSpec spec = given;
+    if (!spec.extra_attribs.contains("DateTime")) spec.attribute("DateTime", "");
     pending_ = std::make_unique<PendingFile>(path);
     out_ = format ? OIIO::ImageOutput::create(format) : OIIO::ImageOutput::create(path);
     if (!out_) return error = path + ": OpenImageIO cannot write this format", false;
@@ -85,9 +92,17 @@ bool finished_output(const std::string& path, int width, int height, int channel
     const OIIO::ImageSpec& spec = in->spec();
     bool same = spec.width == width && spec.height == height && spec.nchannels == channels &&
                 spec.get_int_attribute(id_name, -1) == id && spec.get_string_attribute(print_name) == print;
-    if (same && whole) {
-        std::vector<float> pixels(size_t(spec.width) * size_t(spec.height) * size_t(spec.nchannels));
-        same = in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, pixels.data());
+    // Every pixel, a band of rows at a time (a row of tiles for a tiled file): memory of one
+    // band whatever the image's size. A file cut short fails on its first missing tile.
+    const int band = std::max(1, spec.tile_height > 0 ? spec.tile_height : 64);
+    std::vector<float> pixels;
+    for (int y = spec.y; same && whole && y < spec.y + spec.height; y += band) {
+        const int y1 = std::min(y + band, spec.y + spec.height);
+        pixels.resize(size_t(spec.width) * size_t(y1 - y) * size_t(spec.nchannels));
+        // (OpenImageIO 2.4's read_scanlines divides by zero on a tiled file: tiles for those.)
+        same = spec.tile_width > 0 ? in->read_tiles(0, 0, spec.x, spec.x + spec.width, y, y1, spec.z, spec.z + 1, 0,
+                                                    spec.nchannels, OIIO::TypeFloat, pixels.data())
+                                   : in->read_scanlines(0, 0, y, y1, 0, 0, spec.nchannels, OIIO::TypeFloat, pixels.data());
     }
     in->close();
     (void)in->geterror();

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // An image written through OpenImageIO band by band (one row of tiles or a run of scanlines at a
 // time, so a huge image never sits in memory), to a temporary file renamed onto the final path
-// only when complete.
+// only when complete. No wall-clock time is written (OpenImageIO's DateTime): the same inputs
+// give the same bytes.
 #pragma once
 
 #include <OpenImageIO/imageio.h>
@@ -49,7 +50,8 @@ class BandedImageWriter {
 // Whether `path` is a finished output of this very render, for --resume: an image of width x
 // height with `channels` channels whose int attribute `id_name` is `id` (a frame's or tile's
 // number) and string attribute `print_name` is `print` (what its pixels depend on); with
-// `whole`, every pixel must also read back (a file cut short is not finished).
+// `whole`, every pixel must also read back (a file cut short is not finished; read a band of
+// rows at a time).
 bool finished_output(const std::string& path, int width, int height, int channels, const char* id_name, int id,
                      const char* print_name, const std::string& print, bool whole);
 

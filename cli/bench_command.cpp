@@ -106,6 +106,7 @@ int run_bench(const BenchArgs& a) {
     std::vector<float> frame(size_t(w) * size_t(h) * view_channels(model, view));
     tbb::task_arena arena(threads);
     std::unique_ptr<GpuRun> gpu;
+    if (a.gpu_device >= 0 && a.engine != "gpu") return report_usage("--gpu-device needs --engine gpu");
     if (a.engine == "gpu" && !(gpu = gpu_open(a.gpu_device, model, view, error))) return report_error(error);
     // --engine points: the pixel centres in a fixed shuffled order (a multiplicative permutation),
     // each under the view's footprint, in batches of 4096 over the threads.

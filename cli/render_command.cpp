@@ -216,6 +216,7 @@ int render_image(const RenderArgs& a, const Model& model, const ViewRequest& req
     const int w = int(request.width), h = int(request.height);
     // The GPU opens before the output does: no device, no file.
     std::unique_ptr<GpuRun> gpu;
+    if (a.gpu_device >= 0 && a.engine != "gpu") return report_usage("--gpu-device needs --engine gpu");
     if (a.engine == "gpu" && !(gpu = gpu_open(a.gpu_device, model, view, error))) return report_error(error);
     OIIO::ParamValueList attrs =
         exr_attributes(model, request, view, out.out_cs, spaces.config_path(),

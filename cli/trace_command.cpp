@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 
 #include <nlohmann/json.hpp>
@@ -167,11 +168,12 @@ void add_trace(CLI::App& app, TraceArgs& a) {
 }
 
 int run_trace(const TraceArgs& a) {
+    // Bad option values and options that do not go together: exit status 2 (docs/cli.md).
     std::string error;
     trace::TraceOptions o;
     long long w = 0, h = 0;
     if (!parse_size(a.size, w, h) || w < 1 || h < 1 || w > 16384 || h > 16384)
-        return report_error("--size \"" + a.size + "\" is not WxH with sides in 1..16384");
+        return report_usage("--size \"" + a.size + "\" is not WxH with sides in 1..16384");
     o.width = int(w), o.height = int(h), o.spp = a.spp;
     if (!pick<trace::Mapping>("--mapping", a.mapping,
                               {{"uv", trace::Mapping::Uv}, {"triplanar", trace::Mapping::Triplanar},
@@ -188,17 +190,17 @@ int run_trace(const TraceArgs& a) {
                                   o.environment, error) ||
         !pick<bool>("--filter", a.filter, {{"box", true}, {"none", false}}, o.filter, error) ||
         !pick<bool>("--orbit", a.orbit, {{"object", true}, {"camera", false}}, o.orbit_object, error))
-        return report_error(error);
+        return report_usage(error);
     trace::Shape shape;
     if (a.mesh.empty() && !trace::parse_shape(a.shape, shape))
-        return report_error("--shape \"" + a.shape + "\" is not one of sphere, torus, box, plane");
+        return report_usage("--shape \"" + a.shape + "\" is not one of sphere, torus, box, plane");
     for (const std::string& name : split(a.aovs, ',')) {
         if (name == "albedo") o.aov_albedo = true;
         else if (name == "normal") o.aov_normal = true;
         else if (name == "depth") o.aov_depth = true;
         else if (name == "uv") o.aov_uv = true;
         else if (name == "height") o.aov_height = true;
-        else if (!name.empty()) return report_error("--aov \"" + name + "\" is not one of albedo, normal, depth, uv, height");
+        else if (!name.empty()) return report_usage("--aov \"" + name + "\" is not one of albedo, normal, depth, uv, height");
     }
     o.texture_scale = a.texture_scale, o.bump = a.bump;
     o.fov = a.fov, o.distance = a.camera_distance, o.elevation = a.elevation, o.azimuth = a.azimuth;
@@ -208,13 +210,15 @@ int run_trace(const TraceArgs& a) {
     o.environment_intensity = a.environment_intensity;
     o.frames = a.turntable > 0 ? a.turntable : 1;
     int first = 1, last = 1;
-    if (!parse_frames(a.frames, o.frames, first, last, error)) return report_error(error);
+    if (!parse_frames(a.frames, o.frames, first, last, error)) return report_usage(error);
     if (o.frames > 1 && a.output.find('#') == std::string::npos)
-        return report_error("-o \"" + a.output + "\" needs #### (the frame number) for a turntable of " +
+        return report_usage("-o \"" + a.output + "\" needs #### (the frame number) for a turntable of " +
                             std::to_string(o.frames) + " frames");
     if (o.frames > 1 && !a.preview.empty() && a.preview.find('#') == std::string::npos)
-        return report_error("--preview \"" + a.preview + "\" needs #### (the frame number) for a turntable of " +
+        return report_usage("--preview \"" + a.preview + "\" needs #### (the frame number) for a turntable of " +
                             std::to_string(o.frames) + " frames");
+    if (std::filesystem::path(frame_path(a.output, 1)).extension() != ".exr")
+        return report_usage("-o \"" + a.output + "\": the output must be an .exr file (--preview writes the 8-bit image)");
     // No output may be an input or another output: two frames (or previews) whose paths resolve
     // to one file, through a symbolic link or `..`, would overwrite each other, and --resume
     // would keep the survivor for both.
@@ -285,35 +289,6 @@ int run_trace(const TraceArgs& a) {
         if (a.resume && finished_output(path, o.width, o.height, channels, "lrp:frame", f, "lrp:trace", print, true))
             continue;
         o.frame = f;
-        trace::TraceStats stats;
-        const uint64_t frame_pixels = uint64_t(o.width) * uint64_t(o.height);
-        Progress progress(frame_pixels);
-        const auto t0 = std::chrono::steady_clock::now();
-        const std::atomic<bool>* cancel = begin_cancellable();
-        bool ok = false;
-        arena.execute([&] {
-            ok = trace::trace_frame(scene, texture, o, pixels, &stats, cancel,
-                                    [&](double done) { progress.update(uint64_t(done * double(frame_pixels))); }, error);
-        });
-        end_cancellable();
-        progress.finish();
-        if (!ok) {
-            if (interrupted()) return report_error(path + ": interrupted; no file written") + 129;
-            return report_error(error);
-        }
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const size_t count = size_t(o.width) * size_t(o.height);
-        if (!a.preview.empty()) {
-            // The beauty over black, through the display view.
-            display.resize(count * 3);
-            for (size_t i = 0; i < count; ++i)
-                for (int c = 0; c < 3; ++c) display[i * 3 + c] = pixels[i * channels + c];
-        }
-        if (!spaces.convert(pixels.data(), count, channels, 3, spaces.scene_linear(), out_cs, error))
-            return report_error(error);
-        if (o.aov_albedo &&
-            !spaces.convert(pixels.data() + 4, count, channels, 3, spaces.scene_linear(), out_cs, error))
-            return report_error(error);
         OIIO::ParamValueList attrs;
         attrs.attribute("oiio:ColorSpace", out_cs);
         attrs.attribute("colorspace", out_cs);
@@ -331,21 +306,54 @@ int run_trace(const TraceArgs& a) {
         float m[16];
         trace::camera_matrix(mesh, o, m);
         attrs.attribute("worldToCamera", OIIO::TypeMatrix44, m);
+
+        // Streamed: a band of one row of EXR tiles (64 rows) is traced, converted and written
+        // (and its preview rows), then the next: memory is one band's whatever the frame's size.
+        trace::TraceStats stats;
+        const uint64_t frame_pixels = uint64_t(o.width) * uint64_t(o.height);
+        Progress progress(frame_pixels);
+        const auto t0 = std::chrono::steady_clock::now();
         BandedImageWriter exr, preview;
         if (!exr.open_tiled_exr(path, o.width, o.height, names, kExrTile, attrs, error)) return report_error(error);
+        if (!a.preview.empty() && !preview.open_preview(frame_path(a.preview, f), o.width, o.height, 3, error))
+            return report_error(error);
         for (int y0 = 0; y0 < o.height; y0 += kExrTile) {
             const int rows = std::min(kExrTile, o.height - y0);
-            if (!exr.write_band(y0, rows, &pixels[size_t(y0) * o.width * channels], error)) return report_error(error);
-        }
-        if (!a.preview.empty()) {
-            const std::string ppath = frame_path(a.preview, f);
-            if (!spaces.to_display(display.data(), count, 3, 3, error) ||
-                !preview.open_preview(ppath, o.width, o.height, 3, error) ||
-                !preview.write_band(0, o.height, display.data(), error))
+            const uint64_t before = uint64_t(y0) * uint64_t(o.width), band = uint64_t(rows) * uint64_t(o.width);
+            const std::atomic<bool>* cancel = begin_cancellable();
+            bool ok = false;
+            arena.execute([&] {
+                ok = trace::trace_frame(scene, texture, o, y0, y0 + rows, pixels, &stats, cancel,
+                                        [&](double done) { progress.update(before + uint64_t(done * double(band))); },
+                                        error);
+            });
+            end_cancellable();
+            if (!ok) {
+                progress.finish();
+                if (interrupted()) return report_error(path + ": interrupted; no file written") + 129;
                 return report_error(error);
+            }
+            const size_t count = size_t(band);
+            if (!a.preview.empty()) {
+                // The beauty over black, through the display view.
+                display.resize(count * 3);
+                for (size_t i = 0; i < count; ++i)
+                    for (int c = 0; c < 3; ++c) display[i * 3 + c] = pixels[i * channels + c];
+                if (!spaces.to_display(display.data(), count, 3, 3, error) ||
+                    !preview.write_band(y0, rows, display.data(), error))
+                    return report_error(error);
+            }
+            if (!spaces.convert(pixels.data(), count, channels, 3, spaces.scene_linear(), out_cs, error))
+                return report_error(error);
+            if (o.aov_albedo &&
+                !spaces.convert(pixels.data() + 4, count, channels, 3, spaces.scene_linear(), out_cs, error))
+                return report_error(error);
+            if (!exr.write_band(y0, rows, pixels.data(), error)) return report_error(error);
         }
+        progress.finish();
         if (!exr.finish(error)) return report_error(error);
         if (!a.preview.empty() && !preview.finish(error)) return report_error(error);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (a.stats) {
             const double busy = stats.texture_seconds + stats.other_seconds;
             nlohmann::json j = {{"frame", f},

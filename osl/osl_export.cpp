@@ -30,7 +30,13 @@ const std::set<std::string>& reserved_names() {
         "light", "imager", "true", "false", "bool", "case", "catch", "char", "class", "const", "delete",
         "default", "double", "enum", "extern", "friend", "goto", "inline", "long", "new", "operator", "private",
         "protected", "short", "signed", "sizeof", "static", "switch", "template", "this", "throw", "try",
-        "typedef", "uniform", "union", "unsigned", "varying", "virtual", "volatile"};
+        "typedef", "uniform", "union", "unsigned", "varying", "virtual", "volatile",
+        // Macros: stdosl.h's (Cycles' and OSL's own; a shader named M_PI became 3.14159...) and
+        // the compiler's predefined ones.
+        "BUILTIN", "BUILTIN_DERIV", "M_2PI", "M_2_PI", "M_2_SQRTPI", "M_4PI", "M_E", "M_LN10", "M_LN2",
+        "M_LOG10E", "M_LOG2E", "M_PI", "M_PI_2", "M_PI_4", "M_SQRT1_2", "M_SQRT2", "PERCOMP1", "PERCOMP2",
+        "PERCOMP2F", "STDOSL_H", "OSL_VERSION", "OSL_VERSION_MAJOR", "OSL_VERSION_MINOR", "OSL_VERSION_PATCH",
+        "__OSL__", "__LINE__", "__FILE__"};
     return names;
 }
 

@@ -99,6 +99,27 @@ class Analyze(Case):
         model = lrpnoise.analyze(example(GREY))
         self.assertEqual(lrpnoise.analyze(pathlib.Path(example(GREY))).identity, model.identity)
         self.assertEqual(lrpnoise.analyze(os.fsencode(example(GREY))).identity, model.identity)
+        # A bytes path that is not UTF-8 names its file (it used to raise RuntimeError), a missing
+        # one is an OSError, and a NUL is refused as open() refuses it (it used to cut the path
+        # short and analyse another file).
+        import shutil
+        import tempfile
+        with tempfile.TemporaryDirectory() as d:
+            odd = os.path.join(os.fsencode(d), b"\xff\xfe.png")
+            shutil.copyfile(example(GREY), odd)
+            ours, theirs = lrpnoise.analyze(odd).info(), model.info()
+            for i in (ours, theirs):
+                i.pop("file"), i.pop("source"), i.pop("kb")
+            self.assertEqual(ours, theirs)
+            self.assertEqual(lrpnoise.analyze(os.fsdecode(odd)).identity, lrpnoise.analyze(odd).identity)
+            with self.assertRaises(OSError):
+                lrpnoise.analyze(b"\xff\xfe/nope")
+            for bad in (example(GREY) + "\0.png", os.fsencode(example(GREY)) + b"\0x"):
+                with self.assertRaisesRegex(ValueError, "null byte"):
+                    lrpnoise.analyze(bad)
+            with self.assertRaisesRegex(ValueError, "null byte"):
+                model.write(os.path.join(d, "m.lrp\0x"))
+            self.assertEqual(os.listdir(d), [b"\xff\xfe.png".decode("utf-8", "surrogateescape")])
 
     def test_arrays_analyse_as_their_files(self):
         def same(a, b):

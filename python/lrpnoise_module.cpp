@@ -53,10 +53,16 @@ namespace {
     raise_value(message);
 }
 
-// A path argument: str, bytes or os.PathLike, as Python's own file functions take it.
+// A path argument: str, bytes or os.PathLike, as Python's own file functions take it: the file
+// system's bytes (os.fsencode, so a bytes path that is not UTF-8 names its file, and a str from
+// os.fsdecode round-trips), and a NUL refused as open() refuses it (it would cut the path short
+// and name another file).
 std::string path_arg(const py::handle& path) {
-    py::object p = py::module_::import("os").attr("fsdecode")(py::module_::import("os").attr("fspath")(path));
-    return p.cast<std::string>();
+    const py::module_ os = py::module_::import("os");
+    const py::bytes raw = os.attr("fsencode")(os.attr("fspath")(path));
+    std::string p = raw;
+    if (p.find('\0') != std::string::npos) throw py::value_error("embedded null byte in the path");
+    return p;
 }
 
 bool is_path(const py::handle& h) {
@@ -468,17 +474,28 @@ py::object sample_py(const PyModel& m, const py::object& points, const py::objec
     if (gradient) heights = py::array_t<float>({py::ssize_t(n), py::ssize_t(3)});
     float* out = values.mutable_data();
     HeightSample* hs = gradient ? reinterpret_cast<HeightSample*>(heights.mutable_data()) : nullptr;
+    bool interrupted = false;
     {
         py::gil_scoped_release release;
-        constexpr size_t kBatch = 4096;  // as `lrpnoise bench --engine points`
-        tbb::task_arena(thread_count(int(t))).execute([&] {
-            tbb::parallel_for(size_t(0), (n + kBatch - 1) / kBatch, [&](size_t b) {
-                const size_t i = b * kBatch, k = std::min(kBatch, n - i);
-                evaluator->evaluator->evaluate(k, p + 2 * i, fps.empty() ? nullptr : &fps[i], out + i * nc,
-                                               hs ? hs + i : nullptr);
+        constexpr size_t kBatch = 4096;   // as `lrpnoise bench --engine points`
+        constexpr size_t kRound = 256;    // batches between two looks at Ctrl-C (about 0.2 s)
+        const size_t batches = (n + kBatch - 1) / kBatch;
+        tbb::task_arena arena(thread_count(int(t)));
+        for (size_t b0 = 0; b0 < batches && !interrupted; b0 += kRound) {
+            arena.execute([&] {
+                tbb::parallel_for(b0, std::min(batches, b0 + kRound), [&](size_t b) {
+                    const size_t i = b * kBatch, k = std::min(kBatch, n - i);
+                    evaluator->evaluator->evaluate(k, p + 2 * i, fps.empty() ? nullptr : &fps[i], out + i * nc,
+                                                   hs ? hs + i : nullptr);
+                });
             });
-        });
+            if (b0 + kRound < batches) {
+                py::gil_scoped_acquire acquire;
+                interrupted = PyErr_CheckSignals() != 0;
+            }
+        }
     }
+    if (interrupted) throw py::error_already_set();
     if (!gradient) return std::move(values);
     return py::make_tuple(values, heights);
 }

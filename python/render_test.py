@@ -110,6 +110,27 @@ class Render(Case):
 
 
 class Sample(Case):
+    def test_ctrl_c_stops_a_long_sample(self):
+        # SIGINT half a second into 20 M points (14 s here, where it used to run to the end): a
+        # KeyboardInterrupt within a round of 1 M points.
+        script = ("import sys, time, numpy as np, lrpnoise\n"
+                  "m = lrpnoise.analyze(sys.argv[1])\n"
+                  "p = np.random.default_rng(1).uniform(0, 1000, (20_000_000, 2))\n"
+                  "print('ready', flush=True)\n"
+                  "t = time.perf_counter()\n"
+                  "try:\n"
+                  "    m.sample(p)\n"
+                  "except KeyboardInterrupt:\n"
+                  "    print('interrupted %.2f' % (time.perf_counter() - t))\n")
+        p = subprocess.Popen([sys.executable, "-P", "-c", script, example(GREY)], stdout=subprocess.PIPE, text=True)
+        self.assertEqual(p.stdout.readline().strip(), "ready")
+        time.sleep(0.5)
+        p.send_signal(signal.SIGINT)
+        out, _ = p.communicate(timeout=60)
+        self.assertEqual(p.returncode, 0)
+        self.assertTrue(out.startswith("interrupted "), out)
+        self.assertLess(float(out.split()[1]), 3.0)
+
     def check(self, model, width, height, origin, scale, footprints=None, **kwargs):
         points = pixel_centres(width, height, origin, scale)
         image = model.render(width, height, origin=origin, scale=scale, aov=("height", "gradient"),

@@ -320,6 +320,11 @@ class RenderErrors(Case):
         for args, word in cases:
             with self.subTest(args=args):
                 self.assertFails(run("render", model, "-o", out, *args), word, output=out)
+        # --gpu-device without --engine gpu used to be ignored: a usage error.
+        for command in (["render", model, "-o", out], ["bench", model]):
+            r = run(*command, "--size", "8x8", "--gpu-device", 0)
+            self.assertFails(r, "--gpu-device", "--engine gpu", output=out)
+            self.assertEqual(r.returncode, 2)
 
     def test_bad_models(self):
         with open(self.model(), "rb") as f:
@@ -883,7 +888,7 @@ class ExportOsl(Case):
         self.assertEqual(r.returncode, 0, r.stderr)
         with open(good) as f:
             self.assertIn("shader StoneWall_2(", f.read())
-        for bad in ("", "2stone", "stone wall", "float", "lrp_stone", "a-b", "x" * 65):
+        for bad in ("", "2stone", "stone wall", "float", "lrp_stone", "a-b", "x" * 65, "M_PI", "OSL_VERSION"):
             with self.subTest(name=bad):
                 r = run("export-osl", model, "-o", self.path("n.osl"), "--shader-name", bad)
                 self.assertEqual(r.returncode, 2, r.stderr)
@@ -1245,6 +1250,25 @@ class Trace(Case):
         self.assertEqual(outputs[0], outputs[1])
         self.assertEqual(oiio.ImageInput.open(self.path("t1.exr")).spec().getattribute("DateTime"), None)
 
+    def test_memory_does_not_grow_with_the_frame(self):
+        # Frames are streamed a row of EXR tiles at a time (with every AOV, a 4096^2 frame took
+        # 1.1 GB before, 0.2 GB after): 2048^2 needs no more than 256^2 but a few bands.
+        model = self.model()
+        peaks = {}
+        for side in (256, 2048):
+            proc = subprocess.Popen([LRPNOISE, "trace", "--model", model, "--size", f"{side}x{side}", "--spp", "1",
+                                     "--aov", "albedo,normal,depth,uv,height", "--preview", self.path("p.png"),
+                                     "-o", self.path("big.exr")], stdin=subprocess.DEVNULL,
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+            _, status, usage = os.wait4(proc.pid, 0)
+            self.assertEqual(status, 0, proc.stderr.read())
+            peaks[side] = usage.ru_maxrss / 1024
+        print(f"[trace] peak resident size: {peaks[256]:.0f} MB at 256^2, {peaks[2048]:.0f} MB at 2048^2 "
+              "(every AOV and a preview)", file=sys.stderr)
+        # The whole 2048^2 frame would be 235 MB of floats and 12 MB of preview.
+        self.assertLess(peaks[2048] - peaks[256], 40)
+        self.assertEqual(read_channels(self.path("big.exr"))[0]["A"].shape, (2048, 2048))
+
     def test_frames_that_are_one_file_are_refused(self):
         # A symbolic link from frame 2's path onto frame 1's: --resume used to write frame 2
         # through it, onto frame 1.
@@ -1386,10 +1410,15 @@ class Trace(Case):
             (["-o", self.path("no/such/dir/o.exr")], ["no/such/dir"]),
             (["-o", self.dir], [self.dir]),
             (["--out-colorspace", "nope", "-o", out], ["nope"]),
+            (["--turntable", 2, "-o", self.path("f####.png")], ["f####.png", ".exr"]),
         ]
-        for args, words in cases:
+        usage = 8  # the first ones are usage errors: exit status 2 (docs/cli.md)
+        for k, (args, words) in enumerate(cases):
             r = run("trace", "--model", model, "--spp", 1, "--size", "8x8", *args)
             self.assertFails(r, *words, output=out)
+            if k < usage or k == len(cases) - 1:
+                self.assertEqual(r.returncode, 2, args)
+        self.assertFalse(os.path.exists(self.path("f0001.png")))
         r = run("trace", "--model", self.path("none.lrp"), "-o", out)
         self.assertFails(r, "none.lrp", output=out)
         r = run("trace", "--model", model, "--spp", 0, "-o", out)

@@ -276,9 +276,14 @@ void camera_matrix(const Mesh& mesh, const TraceOptions& o, float m[16]) {
     m[12] = m[13] = m[14] = 0, m[15] = 1;
 }
 
-bool trace_frame(const Scene& scene, const PointEvaluator& texture, const TraceOptions& o, std::vector<float>& pixels,
-                 TraceStats* stats, const std::atomic<bool>* cancel, const std::function<void(double)>& progress,
-                 std::string& error) {
+bool trace_frame(const Scene& scene, const PointEvaluator& texture, const TraceOptions& o, int row_begin, int row_end,
+                 std::vector<float>& pixels, TraceStats* stats, const std::atomic<bool>* cancel,
+                 const std::function<void(double)>& progress, std::string& error) {
+    row_end = std::min(row_end, o.height);
+    if (row_begin < 0 || row_begin % kTile != 0 || row_end <= row_begin)
+        return error = "trace_frame: rows [" + std::to_string(row_begin) + ", " + std::to_string(row_end) +
+                       ") do not start on a tile row",
+               false;
     const Model& model = texture.model();
     const Camera cam = make_camera(scene.mesh(), o);
     const Bounds bounds = bounds_of(scene.mesh());
@@ -286,7 +291,7 @@ bool trace_frame(const Scene& scene, const PointEvaluator& texture, const TraceO
     const int channels = int(trace_channel_names(o).size());
     const uint32_t colours = model.output_channels();
     const bool need_height = o.bump > 0 || o.aov_height;
-    pixels.assign(size_t(o.width) * size_t(o.height) * size_t(channels), 0.0f);
+    pixels.assign(size_t(o.width) * size_t(row_end - row_begin) * size_t(channels), 0.0f);
     // pbrt-v4's scale of the differentials: a sample of spp filters 1 / sqrt(spp) of a pixel.
     const double differential = std::max(0.125, 1.0 / std::sqrt(double(o.spp)));
     const double eps = 1e-4 * bounds.radius;
@@ -294,14 +299,16 @@ bool trace_frame(const Scene& scene, const PointEvaluator& texture, const TraceO
     V3 lt, lb;  // the key light's cone frame
     frame_of(cam.light, lt, lb);
     const uint32_t frame = uint32_t(o.frame);
-    const int tiles_x = (o.width + kTile - 1) / kTile, tiles_y = (o.height + kTile - 1) / kTile;
+    // Tiles of the band (the band starts on a tile row; the frame's last row ends the last tile).
+    const int tiles_x = (o.width + kTile - 1) / kTile;
+    const int tile_y0 = row_begin / kTile, tile_y1 = (row_end + kTile - 1) / kTile, tiles_y = tile_y1 - tile_y0;
     std::atomic<int> done{0};
     std::mutex progress_mutex;
     std::atomic<uint64_t> camera_rays{0}, shadow_rays{0}, points{0};
     std::atomic<int64_t> texture_ns{0}, other_ns{0};
     RTCScene handle = scene.handle();
 
-    tbb::parallel_for(tbb::blocked_range2d<int>(0, tiles_y, 1, 0, tiles_x, 1), [&](const tbb::blocked_range2d<int>& r) {
+    tbb::parallel_for(tbb::blocked_range2d<int>(tile_y0, tile_y1, 1, 0, tiles_x, 1), [&](const tbb::blocked_range2d<int>& r) {
         DenormalsOff ftz;
         std::vector<Sample> samples;
         std::vector<RTCRayHit> hits;
@@ -315,7 +322,7 @@ bool trace_frame(const Scene& scene, const PointEvaluator& texture, const TraceO
             for (int tx = r.cols().begin(); tx < r.cols().end(); ++tx) {
                 if (cancel && cancel->load()) return;
                 const int x0 = tx * kTile, y0 = ty * kTile;
-                const int tw = std::min(kTile, o.width - x0), th = std::min(kTile, o.height - y0);
+                const int tw = std::min(kTile, o.width - x0), th = std::min(kTile, row_end - y0);
                 std::vector<double> acc(size_t(tw) * th * size_t(channels), 0.0);
                 std::vector<int> count(size_t(tw) * th, 0);
                 // The tile's pixels in runs of at most kChunkSamples samples (one pixel at least),
@@ -490,7 +497,7 @@ bool trace_frame(const Scene& scene, const PointEvaluator& texture, const TraceO
                     for (int i = 0; i < tw; ++i) {
                         const size_t pi = size_t(j) * tw + i;
                         const double* a = &acc[pi * channels];
-                        float* out = &pixels[((size_t(y0 + j) * o.width) + size_t(x0 + i)) * channels];
+                        float* out = &pixels[((size_t(y0 - row_begin + j) * o.width) + size_t(x0 + i)) * channels];
                         for (int c = 0; c < 4; ++c) out[c] = float(a[c] / o.spp);
                         for (int c = 4; c < channels; ++c) out[c] = count[pi] ? float(a[c] / count[pi]) : 0.0f;
                     }

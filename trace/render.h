@@ -60,12 +60,14 @@ struct TraceStats {
     uint64_t camera_rays = 0, shadow_rays = 0, texture_points = 0;
 };
 
-// Renders one frame into `pixels` (trace_channel_names().size() floats per pixel, rows top
-// down), in parallel over 16 x 16 tiles on the calling TBB arena. `progress` (if set) is
-// called with the share done, from one thread at a time. False with `error` if `cancel` was
-// set (the frame is then incomplete).
-bool trace_frame(const Scene& scene, const PointEvaluator& texture, const TraceOptions& options,
-                 std::vector<float>& pixels, TraceStats* stats, const std::atomic<bool>* cancel,
+// Renders rows [row_begin, row_end) of one frame (row_begin a multiple of the 16-pixel tile;
+// row_end clamped to the frame's height) into `pixels` (trace_channel_names().size() floats per
+// pixel, rows top down), in parallel over 16 x 16 tiles on the calling TBB arena. A band's
+// pixels are those of the whole frame: each tile is traced in sample order whatever the band.
+// `progress` (if set) is called with the band's share done, from one thread at a time. False
+// with `error` if `cancel` was set (the band is then incomplete).
+bool trace_frame(const Scene& scene, const PointEvaluator& texture, const TraceOptions& options, int row_begin,
+                 int row_end, std::vector<float>& pixels, TraceStats* stats, const std::atomic<bool>* cancel,
                  const std::function<void(double)>& progress, std::string& error);
 
 // The camera of a frame, for the EXR header: world-to-camera (row-major 4x4, camera looking

@@ -153,6 +153,15 @@ bool check_output_path(const std::string& path, const std::vector<std::string>& 
             return error = shown + ": exists and is not a regular file (a device, FIFO or socket); "
                                    "lrpnoise only replaces regular files",
                    false;
+        // A file nobody may write (0444) is protected on purpose: the rename would replace it
+        // all the same, even for root, so it is refused here (by its mode, not access(), which
+        // root passes).
+        if ((st.st_mode & 0222) == 0) {
+            char mode[8];
+            std::snprintf(mode, sizeof mode, "%04o", unsigned(st.st_mode & 07777));
+            return error = shown + ": exists and is read-only (mode " + mode + "); lrpnoise does not replace it",
+                   false;
+        }
         for (const std::string& input : inputs) {
             struct stat in;
             if (stat(input.c_str(), &in) == 0 && in.st_dev == st.st_dev && in.st_ino == st.st_ino)
@@ -186,11 +195,20 @@ bool PendingFile::commit(std::string& error) {
         return false;
     }
     struct stat st;
-    if (stat(target_.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    const bool exists = stat(target_.c_str(), &st) == 0;
+    if (exists && !S_ISREG(st.st_mode)) {
         error = final_ + ": exists and is not a regular file; not replaced";
         discard();
         return false;
     }
+    if (exists && (st.st_mode & 0222) == 0) {
+        error = final_ + ": became read-only while being written; not replaced";
+        discard();
+        return false;
+    }
+    // The file replaced keeps its permissions (a group-writable 0664 stays so), as an editor's
+    // save does; a new file gets the umask's.
+    if (exists) (void)chmod(temp_.c_str(), st.st_mode & 07777);
     if (std::rename(temp_.c_str(), target_.c_str()) != 0) {
         error = final_ + ": cannot move the finished file into place: " + std::strerror(errno);
         discard();

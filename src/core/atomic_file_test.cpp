@@ -54,6 +54,30 @@ TEST(AtomicFile, OutputsThatAreNotRegularFilesAreRefused) {
     EXPECT_EQ(std::distance(fs::directory_iterator(d.path), fs::directory_iterator()), 1);  // no temp left
 }
 
+TEST(AtomicFile, ReadOnlyFilesAreKeptAndModesCarriedOver) {
+    // Replacing a 0444 file used to leave a 0644 one in its place: now it is refused, for root
+    // too (by its mode bits), and the file is as it was.
+    TempDir d;
+    std::string err;
+    ASSERT_TRUE(write_file_atomic(d / "locked.osl", "kept", err)) << err;
+    ASSERT_EQ(chmod((d / "locked.osl").c_str(), 0444), 0);
+    EXPECT_FALSE(check_output_path(d / "locked.osl", {}, err));
+    EXPECT_EQ(err, d / "locked.osl" + ": exists and is read-only (mode 0444); lrpnoise does not replace it");
+    EXPECT_FALSE(write_file_atomic(d / "locked.osl", "new", err));
+    EXPECT_EQ(read_all(d / "locked.osl"), "kept");
+    struct stat st;
+    ASSERT_EQ(stat((d / "locked.osl").c_str(), &st), 0);
+    EXPECT_EQ(st.st_mode & 07777, 0444u);
+    // A writable file replaced keeps its mode (0664 here, not the umask's).
+    ASSERT_TRUE(write_file_atomic(d / "shared.osl", "old", err)) << err;
+    ASSERT_EQ(chmod((d / "shared.osl").c_str(), 0664), 0);
+    ASSERT_TRUE(write_file_atomic(d / "shared.osl", "new", err)) << err;
+    ASSERT_EQ(stat((d / "shared.osl").c_str(), &st), 0);
+    EXPECT_EQ(st.st_mode & 07777, 0664u);
+    EXPECT_EQ(read_all(d / "shared.osl"), "new");
+    EXPECT_EQ(std::distance(fs::directory_iterator(d.path), fs::directory_iterator()), 2);  // no temp left
+}
+
 TEST(AtomicFile, AnInputIsNeverTheOutputThroughLinksEither) {
     TempDir d;
     std::string err;

@@ -385,7 +385,9 @@ std::string encode_model(const Model& m) {
         {"palette", palette},
         {"turbulence", turbulence},
         {"shift", encode_shift(m.shift)}};
-    std::string text = header.dump();
+    // A source name that is not UTF-8 (a file name's bytes) has its bad bytes replaced by U+FFFD:
+    // the header is JSON, which must be UTF-8; the model is the same otherwise.
+    std::string text = header.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 
     std::string out(kMagic, kMagic + 8);
     put_u32(out, Model::kFormatVersion);

@@ -59,6 +59,12 @@ void add_analyze(CLI::App& app, AnalyzeArgs& a) {
         ->check(decimal_integer())
         ->check(CLI::Range(uint64_t(256), uint64_t(1) << 40))
         ->capture_default_str();
+    c->add_option("--max-memory", a.max_memory_mb,
+                  "Refuse examples whose analysis would need more than this many MB (estimated from the "
+                  "header and the options, before any pixel)")
+        ->check(decimal_integer())
+        ->check(CLI::Range(uint64_t(256), uint64_t(1) << 30))
+        ->capture_default_str();
     c->add_option("--histogram", a.histogram,
                   "auto: keep the example's value distribution (its histogram, eq. M22) as far as the "
                   "spectrum allows (a grey table is weakened where the noise carries the example and the "
@@ -97,11 +103,29 @@ int run_analyze(const AnalyzeArgs& a) {
     ro.spaces = &spaces;
     ro.in_colorspace = a.in_colorspace;
     ro.max_pixels = a.max_pixels;
-    if (!read_example(a.input, image, colorspace, error, ro)) return report_error(error);
     AnalysisOptions opt = a.options;
     opt.histogram = a.histogram != "off";
     opt.histogram_strength = a.histogram == "on" ? 1.0 : kHistogramAuto;
     opt.structure = a.structure == "auto" ? kStructureAuto : std::strtod(a.structure.c_str(), nullptr);
+    // The memory the analysis will take, from the header, against --max-memory: refused before
+    // any pixel is read, with what would fit.
+    ro.admit = [&](int w, int h, int channels, std::string& why) {
+        const uint64_t need = analysis_memory_estimate(w, h, channels, opt);
+        if (need <= a.max_memory_mb << 20) return true;
+        AnalysisOptions fixed = opt;
+        fixed.structure = 0;
+        const uint64_t without = analysis_memory_estimate(w, h, channels, fixed);
+        char hint[64] = "", text[320];
+        if (opt.structure == kStructureAuto && without < need)
+            std::snprintf(hint, sizeof hint, "; --structure 0 needs %.1f GB", double(without) / 1e9);
+        std::snprintf(text, sizeof text,
+                      "analysing %dx%d needs about %.1f GB, over --max-memory %llu MB: raise --max-memory, or "
+                      "give a smaller example (a crop or a resize)%s",
+                      w, h, double(need) / 1e9, (unsigned long long)a.max_memory_mb, hint);
+        why = text;
+        return false;
+    };
+    if (!read_example(a.input, image, colorspace, error, ro)) return report_error(error);
     Model model;
     std::string note, budget;
     if (!analyze_example_file(image, a.input, opt, model, error, &note, &budget)) return report_error(error);

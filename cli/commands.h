@@ -20,6 +20,7 @@ struct AnalyzeArgs {
     AnalysisOptions options;  // the options bind to its fields; its defaults are the CLI's
     std::string in_colorspace;
     uint64_t max_pixels = kDefaultMaxExamplePixels;
+    uint64_t max_memory_mb = 8192;  // --max-memory: refuse an example whose estimate is over it
     std::string histogram = "auto";  // --histogram auto|on|off (eq. M22)
     std::string report;            // --report FILE.png: the contact sheet (cli/report.h)
     std::string structure = "auto";  // --structure auto|R

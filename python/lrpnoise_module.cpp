@@ -15,10 +15,13 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <climits>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -284,11 +287,24 @@ std::unique_ptr<PyModel> analyze_py(const py::object& source, const py::object& 
     }
     Model model;
     std::string note;
-    bool ok;
+    // On a thread of its own, the GIL released: this one looks at Ctrl-C (and other signals)
+    // every 0.1 s, and a KeyboardInterrupt stops the analysis at its next step.
+    std::atomic<bool> cancel{false};
+    opt.cancel = &cancel;
+    bool ok = false, interrupted = false;
     {
         py::gil_scoped_release release;
-        ok = analyze_example_file(image, path, opt, model, error, &note);
+        std::future<bool> done = std::async(std::launch::async, [&] {
+            return analyze_example_file(image, path, opt, model, error, &note);
+        });
+        while (done.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready) {
+            if (interrupted) continue;
+            py::gil_scoped_acquire acquire;
+            if (PyErr_CheckSignals() != 0) interrupted = true, cancel = true;
+        }
+        ok = done.get();
     }
+    if (interrupted) throw py::error_already_set();
     if (!ok) raise_value(error);
     if (!note.empty() &&
         PyErr_WarnEx(PyExc_UserWarning, printable("lrpnoise: note: " + (path.empty() ? "" : path + ": ") + note).c_str(),

@@ -110,6 +110,27 @@ class Render(Case):
 
 
 class Sample(Case):
+    def test_ctrl_c_stops_a_long_analysis(self):
+        # SIGINT a second into an analysis of brick.png at 1024 cosines (over 20 s to the end
+        # here; it used to run to the end): a KeyboardInterrupt at its next step.
+        script = ("import sys, time, lrpnoise\n"
+                  "print('ready', flush=True)\n"
+                  "t = time.perf_counter()\n"
+                  "try:\n"
+                  "    lrpnoise.analyze(sys.argv[1], cosines=1024)\n"
+                  "    print('finished %.2f' % (time.perf_counter() - t))\n"
+                  "except KeyboardInterrupt:\n"
+                  "    print('interrupted %.2f' % (time.perf_counter() - t))\n")
+        p = subprocess.Popen([sys.executable, "-P", "-c", script, example("brick.png")], stdout=subprocess.PIPE,
+                             text=True)
+        self.assertEqual(p.stdout.readline().strip(), "ready")
+        time.sleep(1.0)
+        p.send_signal(signal.SIGINT)
+        out, _ = p.communicate(timeout=120)
+        self.assertEqual(p.returncode, 0)
+        self.assertTrue(out.startswith("interrupted "), out)
+        self.assertLess(float(out.split()[1]), 6.0)
+
     def test_ctrl_c_stops_a_long_sample(self):
         # SIGINT half a second into 20 M points (14 s here, where it used to run to the end): a
         # KeyboardInterrupt within a round of 1 M points.

@@ -1522,13 +1522,36 @@ class Hardening(Case):
                            stdin=subprocess.DEVNULL, preexec_fn=limit)
         self.assertFails(r, "100000x100000", output=out)
         # Raised above it, the allocation fails cleanly under the limit: one line, no abort.
-        r = subprocess.run([LRPNOISE, "analyze", liar, "-o", out, "--max-pixels", str(100000 * 100000)],
+        r = subprocess.run([LRPNOISE, "analyze", liar, "-o", out, "--max-pixels", str(100000 * 100000),
+                            "--max-memory", str(1 << 30)],
                            capture_output=True, text=True, timeout=60, stdin=subprocess.DEVNULL, preexec_fn=limit)
         self.assertFails(r, "liar.png", "not enough memory", output=out)
         # With a real size and a lying body, a read error on one line (libpng's own lines captured).
         small_liar = self.path("small_liar.png")
         grey_png_bomb(small_liar, 256, rows=4)
         self.assertFails(run("analyze", small_liar, "-o", out), "small_liar.png", "cannot read image", output=out)
+
+    def test_analysis_memory_is_estimated_before_reading(self):
+        # 16384^2 (admitted by --max-pixels) used to run out of any address space: about 600
+        # bytes a pixel. Now its estimate (28.5 GB) is over --max-memory (8192 MB): refused from
+        # the header, under 1 GiB of address space, with what would fit.
+        bomb = self.path("bomb16k.png")
+        grey_png_bomb(bomb, 16384)
+        out = self.path("b.lrp")
+
+        def limit():
+            resource.setrlimit(resource.RLIMIT_AS, (1 << 30, 1 << 30))
+
+        start = time.time()
+        r = subprocess.run([LRPNOISE, "analyze", bomb, "-o", out], capture_output=True, text=True, timeout=60,
+                           stdin=subprocess.DEVNULL, preexec_fn=limit)
+        self.assertFails(r, "bomb16k.png", "16384x16384", "needs about 28.5 GB", "--max-memory 8192 MB",
+                         "--structure 0 needs 15.2 GB", output=out)
+        self.assertLess(time.time() - start, 5)
+        # The budget is the option's: 1024^2 at auto needs about 0.7 GB, over 300 MB.
+        grey_png_bomb(bomb, 1024)
+        r = run("analyze", bomb, "-o", out, "--max-memory", 300)
+        self.assertFails(r, "1024x1024", "needs about 0.7 GB", "--max-memory 300 MB", output=out)
 
     def test_truncated_png_is_one_line(self):
         with open(os.path.join(DATA, "brick.png"), "rb") as f:

@@ -294,8 +294,15 @@ Channel fit_turbulence(const std::vector<float>& y0, int w, int h, int n, double
 // The model of proportion r: each channel with a raster of the example's size divided by
 // `divisor` (rounded up, at least kMinStructureSide samples), the turbulence and the shift grid
 // when there is a structure.
+bool cancelled(const AnalysisOptions& opt, std::string& error) {
+    if (!opt.cancel || !opt.cancel->load()) return false;
+    error = "interrupted";
+    return true;
+}
+
 bool build_model(const Prepared& p, double r, uint32_t divisor, const AnalysisOptions& opt, Model& out,
                  std::string& shift_why, std::string& error) {
+    if (cancelled(opt, error)) return false;
     Model m = p.base;
     const uint32_t sx = std::max(kMinStructureSide, uint32_t((p.w + divisor - 1) / divisor));
     const uint32_t sy = std::max(kMinStructureSide, uint32_t((p.h + divisor - 1) / divisor));
@@ -349,7 +356,14 @@ bool build_budgeted(const Prepared& p, double r, const AnalysisOptions& opt, Mod
                     std::string& gave_up, std::string& error) {
     const double limit = opt.max_kb * 1024.0;
     gave_up.clear();
-    for (uint32_t divisor = 1;; ++divisor) {
+    // The finest raster a model may hold (kMaxStructureSide a side, kMaxStructureSamples in all):
+    // an example over 2048 px a side starts coarser (its raster of every pixel would not validate).
+    uint32_t first = 1;
+    const auto side = [&](int n, uint32_t d) { return uint64_t((uint32_t(n) + d - 1) / d); };
+    while (side(p.w, first) > kMaxStructureSide || side(p.h, first) > kMaxStructureSide ||
+           side(p.w, first) * side(p.h, first) > kMaxStructureSamples)
+        ++first;
+    for (uint32_t divisor = first;; ++divisor) {
         if (!build_model(p, r, divisor, opt, out, shift_why, error)) return false;
         const Structure& st = out.channels.front().structure;
         const bool smallest = !st.present() || (st.samples_x <= kMinStructureSide && st.samples_y <= kMinStructureSide);
@@ -408,6 +422,16 @@ double candidate_distance(const Model& model, const TextureStatistics& example, 
 }
 
 }  // namespace
+
+uint64_t analysis_memory_estimate(int w, int h, int channels, const AnalysisOptions& opt) {
+    const uint64_t pixels = uint64_t(std::max(w, 0)) * uint64_t(std::max(h, 0));
+    const uint64_t window = uint64_t(std::min(std::max(w, 0), kStatisticsWindow)) *
+                            uint64_t(std::min(std::max(h, 0), kStatisticsWindow));
+    uint64_t bytes = uint64_t(160) << 20;
+    bytes += pixels * (48 + 8 * uint64_t(std::max(channels, 1)));
+    if (opt.structure == kStructureAuto) bytes += window * 360 + pixels * 48;
+    return bytes;
+}
 
 bool check_analysis_options(const AnalysisOptions& opt, std::string& error) {
     if (opt.cosines < 1 || opt.cosines > kMaxCosines)
@@ -488,16 +512,18 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
         // `--structure auto` (docs/method.md, section 20): each candidate's model rendered and
         // measured against the example by texture statistics; the smallest r within the
         // tolerance of the best.
+        // The example's statistics by windows past 1024 px a side (bounded memory; the same
+        // numbers below it).
         const std::vector<double> scales = statistics_scales(p.w, p.h);
-        const TextureStatistics example =
-            texture_statistics(display_luminance(image.pixels.data(), size_t(p.w) * p.h, image.channels), p.w, p.h,
-                               scales);
+        const TextureStatistics example = texture_statistics_windowed(
+            display_luminance(image.pixels.data(), size_t(p.w) * p.h, image.channels), p.w, p.h, scales);
         constexpr size_t kCandidates = sizeof kAutoCandidates / sizeof kAutoCandidates[0];
         std::vector<Model> models(kCandidates);
         std::vector<std::string> whys(kCandidates), gave(kCandidates);
         double distance[kCandidates];
         for (size_t c = 0; c < kCandidates; ++c) {
             if (!build_budgeted(p, kAutoCandidates[c], opt, models[c], whys[c], gave[c], error)) return false;
+            if (cancelled(opt, error)) return false;
             distance[c] = candidate_distance(models[c], example, scales, opt.seed);
         }
         const double best = *std::min_element(distance, distance + kCandidates);

@@ -2,6 +2,7 @@
 #include <lrp/analysis.h>
 #include <lrp/engine.h>
 #include "analysis/random_phase_fit.h"
+#include "analysis/texture_statistics.h"
 
 #include <gtest/gtest.h>
 
@@ -201,6 +202,60 @@ TEST(Analysis, ColourInputIsReducedToLuminance) {
     ASSERT_TRUE(analyze(rgb, AnalysisOptions{}, b, err));
     EXPECT_NEAR(a.channels[0].variance, b.channels[0].variance, 1e-6 * a.channels[0].variance);
     EXPECT_NEAR(a.channels[0].mean, b.channels[0].mean, 1e-6);
+}
+
+}  // namespace
+}  // namespace lrp
+
+namespace lrp {
+namespace {
+
+// A stationary texture: white noise smoothed by a 5-tap box along each axis, then thresholded
+// here and there (edges for the statistics to see).
+std::vector<float> blotches(int w, int h, uint32_t seed) {
+    std::vector<float> noise(size_t(w) * h), out(noise.size());
+    uint32_t s = seed;
+    for (float& v : noise) s = s * 1664525u + 1013904223u, v = float(s >> 8) / 16777216.0f;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            double sum = 0;
+            for (int d = -2; d <= 2; ++d)
+                sum += noise[size_t(y) * w + size_t(std::clamp(x + d, 0, w - 1))] +
+                       noise[size_t(std::clamp(y + d, 0, h - 1)) * w + size_t(x)];
+            out[size_t(y) * w + x] = sum / 10.0 > 0.55 ? 1.0f : float(sum / 10.0);
+        }
+    return out;
+}
+
+TEST(TextureStatistics, WindowsAreTheWholeUpTo1024AndEstimateItPast) {
+    // Up to kStatisticsWindow a side: the same numbers as the whole image.
+    const std::vector<float> small = blotches(300, 200, 3);
+    const std::vector<double> scales = statistics_scales(300, 200);
+    const TextureStatistics whole = texture_statistics(small, 300, 200, scales);
+    const TextureStatistics same = texture_statistics_windowed(small, 300, 200, scales);
+    EXPECT_EQ(same.envelope, whole.envelope);
+    EXPECT_EQ(same.coupling, whole.coupling);
+    EXPECT_EQ(same.marginal, whole.marginal);
+    // Past it (2 x 1 windows of 600 x 240): close to the whole image's statistics, far closer than
+    // to another texture's (the same noise, unthresholded).
+    const int w = 2 * kStatisticsWindow + 152, h = 240;
+    const std::vector<float> wide = blotches(w, h, 5);
+    const std::vector<double> s = statistics_scales(w, h);
+    const TextureStatistics a = texture_statistics(wide, w, h, s), b = texture_statistics_windowed(wide, w, h, s);
+    std::vector<float> soft = wide;
+    for (float& v : soft) v = v >= 1.0f ? 0.55f : v;
+    const TextureStatistics other = texture_statistics(soft, w, h, s);
+    EXPECT_NE(b.envelope, a.envelope);
+    EXPECT_LT(statistics_distance(a, b), 0.2 * statistics_distance(a, other));
+    // A flat window (the last third here) is left out: the statistics stay finite, those of the
+    // textured windows.
+    std::vector<float> flat = wide;
+    for (int y = 0; y < h; ++y)
+        for (int x = 2 * w / 3; x < w; ++x) flat[size_t(y) * w + x] = 0.5f;
+    const TextureStatistics f = texture_statistics_windowed(flat, w, h, s);
+    for (const auto* v : {&f.envelope, &f.coupling, &f.marginal})
+        for (const double x : *v) ASSERT_TRUE(std::isfinite(x));
+    EXPECT_LT(statistics_distance(f, b), 0.2 * statistics_distance(a, other));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "core/constants.h"
 #include "core/fft.h"
@@ -207,6 +208,43 @@ TextureStatistics texture_statistics(const std::vector<float>& grey, int w, int 
             }
         }
     return out;
+}
+
+TextureStatistics texture_statistics_windowed(const std::vector<float>& grey, int w, int h,
+                                              const std::vector<double>& scales) {
+    if (w <= kStatisticsWindow && h <= kStatisticsWindow) return texture_statistics(grey, w, h, scales);
+    const int nx = (w + kStatisticsWindow - 1) / kStatisticsWindow, ny = (h + kStatisticsWindow - 1) / kStatisticsWindow;
+    TextureStatistics sum, first;
+    int kept = 0;
+    std::vector<float> window;
+    const auto add = [](std::vector<double>& to, const std::vector<double>& v) {
+        if (to.empty()) to.assign(v.size(), 0.0);
+        for (size_t i = 0; i < v.size() && i < to.size(); ++i) to[i] += v[i];
+    };
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            const int x0 = int(int64_t(i) * w / nx), x1 = int(int64_t(i + 1) * w / nx);
+            const int y0 = int(int64_t(j) * h / ny), y1 = int(int64_t(j + 1) * h / ny);
+            window.resize(size_t(x1 - x0) * size_t(y1 - y0));
+            for (int y = y0; y < y1; ++y)
+                std::copy_n(&grey[size_t(y) * size_t(w) + size_t(x0)], x1 - x0, &window[size_t(y - y0) * size_t(x1 - x0)]);
+            const TextureStatistics s = texture_statistics(window, x1 - x0, y1 - y0, scales);
+            // A flat window (sky, a border, a band with no response: a log kurtosis of -inf) says
+            // nothing of the texture and would make every distance infinite: left out.
+            bool finite = true;
+            for (const auto* v : {&s.envelope, &s.coupling, &s.marginal})
+                for (const double x : *v) finite = finite && std::isfinite(x);
+            if (!finite) {
+                if (!kept) first = s;
+                continue;
+            }
+            add(sum.envelope, s.envelope), add(sum.coupling, s.coupling), add(sum.marginal, s.marginal);
+            ++kept;
+        }
+    if (!kept) return first;  // flat everywhere: as degenerate as the whole image's would be
+    for (auto* v : {&sum.envelope, &sum.coupling, &sum.marginal})
+        for (double& x : *v) x /= double(kept);
+    return sum;
 }
 
 double statistics_distance(const TextureStatistics& a, const TextureStatistics& b) {

@@ -27,6 +27,19 @@ std::vector<double> statistics_scales(int w, int h);
 // first, so only the texture's form counts) at the wavelengths `scales`.
 TextureStatistics texture_statistics(const std::vector<float>& grey, int w, int h, const std::vector<double>& scales);
 
+// An example larger than this on a side is measured by windows (texture_statistics_windowed).
+constexpr int kStatisticsWindow = 1024;
+
+// texture_statistics() of an image of any size, in bounded memory: at most kStatisticsWindow on a
+// side, the image itself (the same numbers); larger, the mean of the statistics of the windows of
+// a grid that tiles it (as equal as the sides divide, each at most kStatisticsWindow square),
+// measured one after the other. Every statistic is a mean over its window, so the grid's mean
+// estimates the whole image's, and the memory is one window's (about 350 bytes a pixel of it)
+// whatever the image's size. A window whose statistics are not finite (flat: a band with no
+// response) is left out of the mean. `scales` as for the whole image.
+TextureStatistics texture_statistics_windowed(const std::vector<float>& grey, int w, int h,
+                                              const std::vector<double>& scales);
+
 // The mean over the three groups of the RMS difference of their statistics: 0 for the same
 // statistics, larger for textures less alike. Both must have been measured at the same scales.
 double statistics_distance(const TextureStatistics& a, const TextureStatistics& b);

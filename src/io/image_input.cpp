@@ -168,7 +168,8 @@ bool read_example(const std::string& path, Image& image, std::string& colorspace
     if (!example_channels(layout, options.max_pixels, kept, error) ||
         !example_colorspace(*spaces, options.in_colorspace,
                             metadata.empty() ? default_colorspace(layout.is_float) : metadata,
-                            " (from the file's metadata)", colorspace, error))
+                            " (from the file's metadata)", colorspace, error) ||
+        (options.admit && !options.admit(layout.width, layout.height, kept, error)))
         return error = shown + ": " + error, false;
 
     // Only the kept channels are read: one buffer of the image's size, no copy of the file's.
@@ -205,6 +206,7 @@ bool example_from_pixels(const PixelBuffer& px, Image& image, std::string& color
     if (!example_channels(layout, options.max_pixels, kept, error) ||
         !example_colorspace(*spaces, options.in_colorspace, default_colorspace(layout.is_float),
                             " (the default for its pixel type)", colorspace, error) ||
+        (options.admit && !options.admit(layout.width, layout.height, kept, error)) ||
         !allocate_example(layout, kept, out, error))
         return false;
     // OpenImageIO's own conversion, the one a file's integer pixels go through in read_image.

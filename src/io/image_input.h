@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include <lrp/image.h>
@@ -23,6 +24,9 @@ struct ReadOptions {
     const ColourSpaces* spaces = nullptr;  // null: load $OCIO or the shipped config
     std::string in_colorspace;             // empty: from the file (see read_example)
     uint64_t max_pixels = kDefaultMaxExamplePixels;
+    // Called with the header's size and the channels kept, before any pixel is allocated: false
+    // with a one-line `error` refuses the example (an analysis's memory estimate over its budget).
+    std::function<bool(int width, int height, int channels, std::string& error)> admit;
 };
 
 // Loads the colourspaces an analysis reads with, and checks that `in_colorspace` (if not empty)

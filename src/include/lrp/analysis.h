@@ -3,6 +3,7 @@
 // Implemented in src/analysis/.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -34,6 +35,9 @@ struct AnalysisOptions {
     // the random phase) until the model fits.
     double max_kb = 256.0;
     std::string source;        // example's file name, recorded in the model
+    // Set (from another thread): analyze() stops at its next step (a model built, a candidate
+    // measured) and fails with "interrupted". Null: runs to the end.
+    const std::atomic<bool>* cancel = nullptr;
 };
 
 // AnalysisOptions::structure for "choose r for the example".
@@ -51,6 +55,15 @@ constexpr double kMaxBudgetKb = 1.0e6;
 // The options alone, as analyze() checks them: false with one sentence in `error` naming the
 // first out of range. For hosts that check before reading an example (the Python binding).
 bool check_analysis_options(const AnalysisOptions& options, std::string& error);
+
+// The peak memory (resident bytes of the whole process) of analysing a w x h example of
+// `channels` colour channels (1, or 3 for colour) under `options`, from its size alone: what a
+// host checks against its budget before reading the pixels (`analyze --max-memory`). Measured
+// (Release, grey and colour, 1024^2 to 4096^2; docs/cli.md, "analyze"): 160 MiB, plus 48 bytes a
+// pixel and 8 a pixel and channel, plus for `structure` auto 48 bytes a pixel (the candidates'
+// builds) and the texture statistics of at most a 1024 x 1024 window, 360 bytes a pixel of it.
+// Over every measurement, by 15-65%.
+uint64_t analysis_memory_estimate(int w, int h, int channels, const AnalysisOptions& options);
 
 // Analyses `image` (scene-linear). One channel, or RGB with R = G = B everywhere, or `grey`:
 // a luminance (Rec. 709) model with one channel. Otherwise (3 or more channels; beyond RGB

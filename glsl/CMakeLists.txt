@@ -35,7 +35,7 @@ if(LRP_BUILD_TESTS)
   target_include_directories(lrp_gpu_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(lrp_gpu_tests PRIVATE LRP_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/ref")
   # The GPU is Mesa's llvmpipe where there is no other: the tests must find a device.
-  gtest_discover_tests(lrp_gpu_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ENVIRONMENT "LRP_REQUIRE_GPU=1")
+  gtest_discover_tests(lrp_gpu_tests TEST_PREFIX "glsl." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ENVIRONMENT "LRP_REQUIRE_GPU=1")
 endif()
 
 # The example of a program drawing with lrp.glsl (docs/glsl.md, "In your own program").

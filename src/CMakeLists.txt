@@ -13,7 +13,7 @@ function(lrp_layer name)
 endfunction()
 
 # core: the model, its file and its figures (info), hashing, the window, FFTs, atomic files.
-lrp_layer(lrp_core core/atomic_file.cpp core/fft.cpp core/model.cpp core/model_file.cpp core/model_info.cpp core/text.cpp
+lrp_layer(lrp_core core/assert.cpp core/atomic_file.cpp core/fft.cpp core/model.cpp core/model_file.cpp core/model_info.cpp core/text.cpp
           core/window.cpp)
 target_link_libraries(lrp_core PRIVATE PkgConfig::KISSFFT nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
@@ -80,7 +80,10 @@ if(LRP_BUILD_TESTS)
     target_link_libraries(lrp_io_tests PRIVATE lrp_io GTest::gtest_main)
     list(APPEND lrp_layer_tests lrp_io_tests)
   endif()
+  # Each program's tests are named after its layer (core.AtomicFile.*, engine.FastEngine.*, ...),
+  # as the script tests are after their part (cli.Trace, plugin.Pixels).
   foreach(t ${lrp_layer_tests})
-    gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    string(REGEX REPLACE "^lrp_(.*)_tests$" "\\1" layer ${t})
+    gtest_discover_tests(${t} TEST_PREFIX "${layer}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endforeach()
 endif()

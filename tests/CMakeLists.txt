@@ -43,7 +43,7 @@ target_link_libraries(lrp_fidelity_report PRIVATE lrp_test_support)
 
 add_executable(lrp_fidelity_tests fidelity_test.cpp)
 target_link_libraries(lrp_fidelity_tests PRIVATE lrp_test_support GTest::gtest_main)
-gtest_discover_tests(lrp_fidelity_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(lrp_fidelity_tests TEST_PREFIX "fidelity." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # Command tests: the real executable on real files.
 set(lrp_cli_suites AnalyzeErrors RenderErrors Render Udim Colour Aov Isa Hardening Histogram Report CliReference)
@@ -70,14 +70,14 @@ endforeach()
 
 add_executable(lrp_structure_tests structure_test.cpp)
 target_link_libraries(lrp_structure_tests PRIVATE lrp_test_support GTest::gtest_main)
-gtest_discover_tests(lrp_structure_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(lrp_structure_tests TEST_PREFIX "structure." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 add_executable(lrp_structure_report structure_report.cpp)
 target_link_libraries(lrp_structure_report PRIVATE lrp_test_support)
 
 add_executable(lrp_colour_tests colour_test.cpp)
 target_link_libraries(lrp_colour_tests PRIVATE lrp_test_support lrp_engine GTest::gtest_main)
-gtest_discover_tests(lrp_colour_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(lrp_colour_tests TEST_PREFIX "colour." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # The OSL mirror in a host (tests/osl_test.py): exported shaders compiled and rendered by Blender's
 # Cycles, from the bpy wheel in a venv (tools/quickstart.sh makes <build>/bpy-venv). One Cycles

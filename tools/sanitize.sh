@@ -110,7 +110,7 @@ job_asan() {
   #    and hosts (glsl: Mesa, which leaks at exit; osl: Blender) left out), every check, leaks
   #    included.
   ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_init_order=1:$common" \
-    run_tests asan "$dir" -E '^(plugin|cli|layout|mirror|package|build|glsl|osl)\.|^TextureSystem\.|_NOT_BUILT$'
+    run_tests asan "$dir" -E '^(plugin|cli|layout|mirror|package|build|glsl|osl)\.|_NOT_BUILT$'
 
   # 2. The plugin in an instrumented C++ host (lrp_texture_system_tests), leaks included. OIIO
   #    2.4's TextureSystem::destroy() deletes its TextureSystemImpl through the base class with the
@@ -119,7 +119,7 @@ job_asan() {
   #    job's (50 s here; and in OIIO 2.4 a private TextureSystem used from threads that end before
   #    it is destroyed leaks its whole cache, with a plain .tx file just the same).
   ASAN_OPTIONS="detect_leaks=1:new_delete_type_mismatch=0:$common" \
-    run_tests asan "$dir" -R '^TextureSystem\.' -E '^TextureSystem\.ThreadsSeeTheSameTexture$'
+    run_tests asan "$dir" -R '^plugin\.TextureSystem\.' -E '^plugin\.TextureSystem\.ThreadsSeeTheSameTexture$'
 
   # 3. The plugin in OIIO's programs (iinfo, oiiotool, idiff) and in Python: uninstrumented hosts
   #    that dlopen the instrumented lrp.imageio.so (plugin_test.py, run as its CMake test does but
@@ -252,14 +252,14 @@ job_tsan() {
   if [ "$tbb" = build ]; then
     tbb="$(tsan_tbb "$dir")" || { failed+=("tsan: instrumented libtbb"); return; }
   fi
-  local tests='^FastEngineThreads\.|PointEngine\.SameBitsWhateverTheBatch|^TextureSystem\.ThreadsSeeTheSameTexture$'
+  local tests='^engine\.FastEngineThreads\.|^engine\.PointEngine\.SameBitsWhateverTheBatch|^plugin\.TextureSystem\.ThreadsSeeTheSameTexture$'
   local -a pin=()
   if [ -n "$tbb" ]; then
     if ! LD_LIBRARY_PATH="$tbb" ldd "$dir/src/lrp_engine_tests" | grep -q "libtbb.so.12 => $tbb/"; then
       failed+=("tsan: the tests do not load $tbb/libtbb.so.12")
       return
     fi
-    tests="$tests|^FastEngineDeterminism\."
+    tests="$tests|^engine\.FastEngineDeterminism\."
   else
     pin=(taskset -c "$(/usr/bin/python3 -c 'import os; print(min(os.sched_getaffinity(0)))')")
   fi

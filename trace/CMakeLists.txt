@@ -12,12 +12,13 @@ target_link_libraries(lrp_trace PUBLIC lrp::lrp embree PRIVATE assimp::assimp TB
 if(LRP_BUILD_TESTS)
   add_executable(lrp_trace_tests mesh_test.cpp)
   target_link_libraries(lrp_trace_tests PRIVATE lrp_trace GTest::gtest_main)
-  gtest_discover_tests(lrp_trace_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(lrp_trace_tests TEST_PREFIX "trace." DISCOVERY_TIMEOUT 60)
 endif()
 
 # The command on hostile meshes (limits, references, the reader's lifetime): a script test run by
-# the tests' Python (lrp_test_python, CMakeLists.txt) on the real executable.
-if(LRP_BUILD_TESTS AND lrp_test_python AND LRP_WITH_OIIO)
+# the tests' Python (lrp_test_python, CMakeLists.txt) on the Release executable (not in the sanitizer
+# builds, which build no lrpnoise: tools/sanitize.sh runs the command tests of its own).
+if(LRP_BUILD_TESTS AND lrp_test_python AND LRP_WITH_OIIO AND NOT LRP_SANITIZE AND NOT LRP_BUILD_FUZZERS)
   add_test(NAME trace.mesh_reader
            COMMAND ${lrp_test_python} ${CMAKE_CURRENT_SOURCE_DIR}/mesh_reader_test.py $<TARGET_FILE:lrpnoise>
                    ${PROJECT_SOURCE_DIR}/data)

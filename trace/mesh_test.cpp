@@ -686,10 +686,16 @@ TEST_F(LoadMesh, NodeGraphsPastTheCapsAreRefused) {
     EXPECT_NE(fails(write("cycle.gltf", gltf_rooted(R"({"children": [1]}, {"children": [0], "mesh": 0})")))
                   .find("its own ancestor"),
               std::string::npos);
-    // At the caps: read, every instance a triangle.
+    // At the caps: read, every instance a triangle. (assimp's reader recurses per level: under
+    // the sanitizers its frames are several times larger, so the chain there is shorter.)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    const size_t deepest = 512;
+#else
+    const size_t deepest = kMaxNodeDepth;
+#endif
     Mesh m;
     std::string error;
-    ASSERT_TRUE(load(write("at_depth.gltf", gltf_rooted(chain(kMaxNodeDepth, 1))), m, error)) << error;
+    ASSERT_TRUE(load(write("at_depth.gltf", gltf_rooted(chain(deepest, 1))), m, error)) << error;
     EXPECT_EQ(m.triangle_count(), 1u);
     ASSERT_TRUE(load(write("tree.gltf", gltf_rooted(chain(11, 2))), m, error)) << error;
     EXPECT_EQ(m.triangle_count(), 1024u);

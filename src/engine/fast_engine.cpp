@@ -7,6 +7,7 @@
 
 #include <lrp/engine.h>
 
+#include "core/assert.h"
 #include "engine/palette_kernels.h"
 #include "core/window.h"
 #include "engine/tile.h"
@@ -107,6 +108,7 @@ void fast_block(const Model& model, const View& view, int64_t px0, int64_t py0, 
 
 void render_fast(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h, float* out, int tile,
                  const std::atomic<bool>* cancel) {
+    LRP_ASSERT(plan_fits(model, view.plan), "render_fast: the view's plan comes from prepare_evals() for this model");
     const size_t nc = view_channels(model, view), row = size_t(w) * nc;
     tbb::parallel_for(
         tbb::blocked_range2d<int>(0, h, size_t(tile), 0, w, size_t(tile)),

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/assert.h"
 #include "eval/palette_eval.h"
 #include "eval/random_phase.h"
 #include "eval/structure_value.h"
@@ -19,6 +20,8 @@ Footprint pixel_footprint(double scale_x, double scale_y) {
 
 float evaluate_channel(const Model& model, const EvalPlan& plan, uint32_t channel, double x, double y,
                        float* gradient) {
+    LRP_ASSERT(channel < model.channels.size() && plan_fits(model, plan),
+               "evaluate: the plan comes from prepare_evals() for this model, the channel is one of its");
     const EvalParams& p = plan.params;
     const Channel& ch = model.channels[channel];
     float value = ch.mean, g[2] = {0.0f, 0.0f};

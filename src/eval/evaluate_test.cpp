@@ -38,6 +38,23 @@ TEST(Evaluate, PureFunctionOfModelSeedAndPosition) {
     }
 }
 
+TEST(Evaluate, APlanIsForItsModelOnly) {
+    // A plan's tables are indexed by its model's strata and rasters: plan_fits() tells, and the
+    // evaluators assert it where assertions are on (Debug, the sanitizer builds).
+    const Model& m = bandpass_model();
+    Model other = m;
+    other.channels[0].strata.pop_back();
+    const EvalPlan plan = prepare_eval(m, EvalParams{5});
+    EXPECT_TRUE(plan_fits(m, plan));
+    EXPECT_FALSE(plan_fits(other, plan));
+    EXPECT_TRUE(plan_fits(other, EvalPlan{}));  // a default plan fits every model
+#ifdef NDEBUG
+    GTEST_SKIP() << "assertions are off in this build (NDEBUG)";
+#else
+    EXPECT_DEATH(evaluate_channel(other, plan, 0, 1.0, 2.0), "assertion failed: .*prepare_evals");
+#endif
+}
+
 TEST(Evaluate, VarianceIsStationaryAcrossTheCell) {
     // Ensemble over seeds at fixed points: because sum_i w_i^2 = 1, the variance is the model's
     // at a cell centre, on a cell edge and in between (a radial window would swing here).

@@ -78,11 +78,33 @@ float structure_mean_offset(const Model& model, uint32_t c, const EvalPlan& p) {
 
 }  // namespace
 
+namespace {
+
+// What a plan's tables are indexed by, as one number (FNV-1a); never 0 (a default plan's).
+uint64_t model_shape(const Model& model) {
+    uint64_t h = 0xcbf29ce484222325ull;
+    const auto word = [&](uint64_t w) { h = (h ^ w) * 0x100000001b3ull; };
+    word(model.channels.size()), word(model.palette.size()), word(model.cosines), word(model.table_size);
+    for (const Channel& ch : model.channels) {
+        word(ch.strata.size()), word(ch.histogram.present());
+        word(ch.structure.present()), word(ch.structure.samples_x), word(ch.structure.samples_y);
+    }
+    return h | 1;
+}
+
+}  // namespace
+
+bool plan_fits(const Model& model, const EvalPlan& plan) {
+    return plan.model_shape == 0 || plan.model_shape == model_shape(model);
+}
+
 std::vector<EvalPlan> prepare_evals(const Model& model, const EvalParams& base,
                                     const std::vector<Footprint>& footprints, bool value_tables) {
     const uint32_t channels = uint32_t(model.channels.size());
     std::vector<EvalPlan> out(footprints.size());
-    for (size_t f = 0; f < footprints.size(); ++f) out[f].params = base, out[f].params.footprint = footprints[f];
+    const uint64_t shape = model_shape(model);
+    for (size_t f = 0; f < footprints.size(); ++f)
+        out[f].params = base, out[f].params.footprint = footprints[f], out[f].model_shape = shape;
     if (base.layer != Layer::Noise)
         for (uint32_t c = 0; c < channels; ++c) prepare_structure(model, c, base, footprints, out);
     // Only a palette or a value table needs the residual variance (without them a texel is

@@ -19,4 +19,4 @@ target_link_libraries(lrp_texture_system_tests PRIVATE lrp lrp_test_support lrp_
 target_compile_definitions(lrp_texture_system_tests PRIVATE
   LRP_PLUGIN_DIR="$<TARGET_FILE_DIR:lrp_oiio_plugin>")
 add_dependencies(lrp_texture_system_tests lrp_oiio_plugin)
-gtest_discover_tests(lrp_texture_system_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(lrp_texture_system_tests TEST_PREFIX "plugin." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -52,6 +52,9 @@ struct StructureTable;
 // A default-constructed plan is the prepared form of default EvalParams (no footprint).
 struct EvalPlan {
     EvalParams params;
+    // The shape (plan_fits) of the model prepare_evals() made it for; 0: a default plan, which
+    // fits every model.
+    uint64_t model_shape = 0;
     // Per channel, the variance the footprint removes; a colour model integrates its palette over
     // it (eq. M18). 0 without a footprint.
     float residual_variance[kMaxChannels] = {};
@@ -84,6 +87,12 @@ std::vector<EvalPlan> prepare_evals(const Model& model, const EvalParams& base,
                                     const std::vector<Footprint>& footprints, bool value_tables = true);
 // prepare_evals() of one view, with params.footprint.
 EvalPlan prepare_eval(const Model& model, const EvalParams& params);
+
+// Whether `plan` was prepared for a model of `model`'s shape (its channels, their strata,
+// structure rasters and value tables, its palette, its cosines and table size), which its tables
+// are indexed by; a default plan fits every model. The evaluators assert it (LRP_ASSERT,
+// src/core/assert.h) where assertions are on.
+bool plan_fits(const Model& model, const EvalPlan& plan);
 
 // The height a bump map follows and its analytic gradient (texture units): the value of a grey
 // model, the palette index channel I of a colour model (continuous, sorted by luminance).

@@ -40,6 +40,28 @@ def relative_error(a, b):
     return float(np.max(np.abs(a - b).max(axis=0) / np.where(std > 0, std, 1.0)))
 
 
+def interrupted_after(case, setup, call, image, delay, timeout=60):
+    """Runs `setup`, then `call` (Python source; `sys.argv[1]` is the bundled example `image`) in
+    a child Python, sends it SIGINT `delay` seconds into the call, and returns the seconds the
+    call took to raise KeyboardInterrupt (failing `case` if it finished instead)."""
+    script = ("import sys, time, numpy as np, lrpnoise\n" + setup + "\n"
+              "print('ready', flush=True)\n"
+              "t = time.perf_counter()\n"
+              "try:\n"
+              "    " + call + "\n"
+              "    print('finished %.2f' % (time.perf_counter() - t))\n"
+              "except KeyboardInterrupt:\n"
+              "    print('interrupted %.2f' % (time.perf_counter() - t))\n")
+    p = subprocess.Popen([sys.executable, "-P", "-c", script, example(image)], stdout=subprocess.PIPE, text=True)
+    case.assertEqual(p.stdout.readline().strip(), "ready")
+    time.sleep(delay)
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=timeout)
+    case.assertEqual(p.returncode, 0)
+    case.assertTrue(out.startswith("interrupted "), out)
+    return float(out.split()[1])
+
+
 class Render(Case):
     def test_render_is_the_commands_exr_bit_for_bit(self):
         options = [
@@ -91,66 +113,24 @@ class Render(Case):
     def test_ctrl_c_stops_a_long_render(self):
         # SIGINT half a second into an 8192^2 render (bands of 256 rows, about 8 s here): a
         # KeyboardInterrupt at the next band.
-        script = ("import sys, time, lrpnoise\n"
-                  "m = lrpnoise.analyze(sys.argv[1])\n"
-                  "print('ready', flush=True)\n"
-                  "t = time.perf_counter()\n"
-                  "try:\n"
-                  "    m.render(8192, 8192)\n"
-                  "except KeyboardInterrupt:\n"
-                  "    print('interrupted %.2f' % (time.perf_counter() - t))\n")
-        p = subprocess.Popen([sys.executable, "-P", "-c", script, example(GREY)], stdout=subprocess.PIPE, text=True)
-        self.assertEqual(p.stdout.readline().strip(), "ready")
-        time.sleep(0.5)
-        p.send_signal(signal.SIGINT)
-        out, _ = p.communicate(timeout=60)
-        self.assertEqual(p.returncode, 0)
-        self.assertTrue(out.startswith("interrupted "), out)
-        self.assertLess(float(out.split()[1]), 3.0)
+        seconds = interrupted_after(self, "m = lrpnoise.analyze(sys.argv[1])", "m.render(8192, 8192)", GREY, 0.5)
+        self.assertLess(seconds, 3.0)
 
 
 class Sample(Case):
     def test_ctrl_c_stops_a_long_analysis(self):
         # SIGINT a second into an analysis of brick.png at 1024 cosines (over 20 s to the end
         # here; it used to run to the end): a KeyboardInterrupt at its next step.
-        script = ("import sys, time, lrpnoise\n"
-                  "print('ready', flush=True)\n"
-                  "t = time.perf_counter()\n"
-                  "try:\n"
-                  "    lrpnoise.analyze(sys.argv[1], cosines=1024)\n"
-                  "    print('finished %.2f' % (time.perf_counter() - t))\n"
-                  "except KeyboardInterrupt:\n"
-                  "    print('interrupted %.2f' % (time.perf_counter() - t))\n")
-        p = subprocess.Popen([sys.executable, "-P", "-c", script, example("brick.png")], stdout=subprocess.PIPE,
-                             text=True)
-        self.assertEqual(p.stdout.readline().strip(), "ready")
-        time.sleep(1.0)
-        p.send_signal(signal.SIGINT)
-        out, _ = p.communicate(timeout=120)
-        self.assertEqual(p.returncode, 0)
-        self.assertTrue(out.startswith("interrupted "), out)
-        self.assertLess(float(out.split()[1]), 6.0)
+        seconds = interrupted_after(self, "", "lrpnoise.analyze(sys.argv[1], cosines=1024)", "brick.png", 1.0,
+                                    timeout=120)
+        self.assertLess(seconds, 6.0)
 
     def test_ctrl_c_stops_a_long_sample(self):
         # SIGINT half a second into 20 M points (14 s here, where it used to run to the end): a
         # KeyboardInterrupt within a round of 1 M points.
-        script = ("import sys, time, numpy as np, lrpnoise\n"
-                  "m = lrpnoise.analyze(sys.argv[1])\n"
-                  "p = np.random.default_rng(1).uniform(0, 1000, (20_000_000, 2))\n"
-                  "print('ready', flush=True)\n"
-                  "t = time.perf_counter()\n"
-                  "try:\n"
-                  "    m.sample(p)\n"
-                  "except KeyboardInterrupt:\n"
-                  "    print('interrupted %.2f' % (time.perf_counter() - t))\n")
-        p = subprocess.Popen([sys.executable, "-P", "-c", script, example(GREY)], stdout=subprocess.PIPE, text=True)
-        self.assertEqual(p.stdout.readline().strip(), "ready")
-        time.sleep(0.5)
-        p.send_signal(signal.SIGINT)
-        out, _ = p.communicate(timeout=60)
-        self.assertEqual(p.returncode, 0)
-        self.assertTrue(out.startswith("interrupted "), out)
-        self.assertLess(float(out.split()[1]), 3.0)
+        setup = ("m = lrpnoise.analyze(sys.argv[1])\n"
+                 "p = np.random.default_rng(1).uniform(0, 1000, (20_000_000, 2))")
+        self.assertLess(interrupted_after(self, setup, "m.sample(p)", GREY, 0.5), 3.0)
 
     def check(self, model, width, height, origin, scale, footprints=None, **kwargs):
         points = pixel_centres(width, height, origin, scale)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "trace/mesh.h"
 
+#include "core/hash.h"
 #include "trace/mesh_limits.h"
 
 #include <assimp/IOSystem.hpp>
@@ -18,7 +19,6 @@
 #include <stdexcept>
 #include <filesystem>
 #include <functional>
-#include <fstream>
 #include <limits>
 #include <string_view>
 #include <system_error>
@@ -270,8 +270,8 @@ bool finish(Mesh& mesh, std::string& error) {
 }  // namespace
 
 uint64_t mesh_digest(const Mesh& mesh) {
-    uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a's offset basis and prime, one 32-bit word a step
-    const auto word = [&](uint32_t w) { h = (h ^ w) * 0x100000001b3ull; };
+    uint64_t h = kDigestBasis;
+    const auto word = [&](uint32_t w) { h = digest_word(h, w); };
     const auto floats = [&](const std::vector<float>& v) {
         word(uint32_t(v.size()));
         for (const float f : v) {

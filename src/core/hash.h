@@ -84,4 +84,11 @@ inline CosineDraw cosine_draw(uint32_t key, uint32_t j) {
     return d;
 }
 
+// ---- Digests (not the evaluation path): what a plan or a frame was made from
+
+// FNV-1a over whole words, one word a step: a 64-bit digest of a sequence of numbers
+// (mesh_digest, plan_fits). Start from kDigestBasis.
+constexpr uint64_t kDigestBasis = 0xcbf29ce484222325ull;  // FNV-1a's offset basis
+inline uint64_t digest_word(uint64_t digest, uint64_t word) { return (digest ^ word) * 0x100000001b3ull; }
+
 }  // namespace lrp

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "core/hash.h"
 #include "eval/prefilter.h"
 #include "eval/structure_table.h"
 #include "eval/value_table.h"
@@ -82,8 +83,8 @@ namespace {
 
 // What a plan's tables are indexed by, as one number (FNV-1a); never 0 (a default plan's).
 uint64_t model_shape(const Model& model) {
-    uint64_t h = 0xcbf29ce484222325ull;
-    const auto word = [&](uint64_t w) { h = (h ^ w) * 0x100000001b3ull; };
+    uint64_t h = kDigestBasis;
+    const auto word = [&](uint64_t w) { h = digest_word(h, w); };
     word(model.channels.size()), word(model.palette.size()), word(model.cosines), word(model.table_size);
     for (const Channel& ch : model.channels) {
         word(ch.strata.size()), word(ch.histogram.present());

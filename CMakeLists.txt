@@ -131,6 +131,17 @@ if(LRP_BUILD_TESTS AND LRP_WITH_OIIO)
   endif()
 endif()
 
+# A command test beside the code it tests: SCRIPT (a unittest file on tests/support/command_case.py)
+# run by that Python on lrpnoise and data/, the arguments after it naming its suites (all by
+# default).
+function(lrp_command_test name script)
+  if(lrp_test_python)
+    add_test(NAME ${name} COMMAND ${lrp_test_python} ${script} $<TARGET_FILE:lrpnoise> ${PROJECT_SOURCE_DIR}/data ${ARGN})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 600
+                         ENVIRONMENT "LRP_TEST_CACHE=${CMAKE_BINARY_DIR}/tests/model_cache")
+  endif()
+endfunction()
+
 # The Python module (python/, docs/python.md): on by default where it can be built and loaded
 # into a plain Python: Python 3's headers, numpy, pybind11 and io/ (OpenImageIO), and no
 # sanitizer or fuzzer instrumentation (which a Python without their runtime cannot load).

@@ -15,6 +15,7 @@
 #include <lrp/lrp.h>
 
 #include "commands.h"
+#include "engine/fma_roof.h"
 #include "engine/isa.h"
 #include "gpu_run.h"
 #include "io/render_options.h"
@@ -23,41 +24,9 @@ namespace lrp::cli {
 
 namespace {
 
-// Peak single-precision FMA rate of the machine, GFLOP/s (2 flops per FMA), all threads: many
-// independent FMA chains in the ISA path the kernels run (256 floats: 16 AVX-512 registers,
-// enough chains to hide the FMA latency on two ports).
-__attribute__((always_inline)) inline float fma_chains_body(long iters) {
-    float a[256], b = 1.0000001f, c = 1e-9f;
-    for (int i = 0; i < 256; ++i) a[i] = float(i) * 1e-3f;
-    for (long it = 0; it < iters; ++it)
-        for (int i = 0; i < 256; ++i) a[i] = std::fma(a[i], b, c);
-    float s = 0;
-    for (float v : a) s += v;
-    return s;
-}
-LRP_TARGET_AVX512 float fma_chains_avx512(long iters) { return fma_chains_body(iters); }
-LRP_TARGET_AVX2 float fma_chains_avx2(long iters) { return fma_chains_body(iters); }
-float fma_chains_sse2(long iters) { return fma_chains_body(iters); }
-
-float fma_chains(long iters) {
-    switch (kernel_isa()) {
-        case Isa::Avx512: return fma_chains_avx512(iters);
-        case Isa::Avx2: return fma_chains_avx2(iters);
-        default: return fma_chains_sse2(iters);
-    }
-}
-
-double peak_gflops(int threads) {
-    const long iters = 1000000;
-    volatile float sink = 0;
-    auto t0 = std::chrono::steady_clock::now();
-    tbb::task_arena(threads).execute([&] {
-        tbb::parallel_for(0, threads, [&](int) { sink = sink + fma_chains(iters); },
-                          tbb::simple_partitioner());
-    });
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return 2.0 * 256.0 * double(iters) * threads / s / 1e9;
-}
+// Pixels of one band of a benchmarked frame (16 MB a channel), and points of one batch.
+constexpr uint64_t kBenchBandPixels = uint64_t(1) << 22;
+constexpr size_t kPointBatch = 4096;
 
 }  // namespace
 
@@ -103,48 +72,60 @@ int run_bench(const BenchArgs& a) {
     View view = make_view(model, request);
     view.aovs.gradient = a.gradient;
     const int threads = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
-    std::vector<float> frame(size_t(w) * size_t(h) * view_channels(model, view));
+    // The frame is rendered band by band into one band's buffer: memory is the same at any size
+    // (a frame of 16384^2 RGB is 3 GB), and a band is large enough for every engine's tiles and
+    // threads.
+    const size_t channels = view_channels(model, view);
+    const long long band = std::clamp<long long>(static_cast<long long>(kBenchBandPixels) / w, 1, h);
+    std::vector<float> frame(size_t(w) * band * channels);
     tbb::task_arena arena(threads);
     std::unique_ptr<GpuRun> gpu;
     if (a.gpu_device >= 0 && a.engine != "gpu") return report_usage("--gpu-device needs --engine gpu");
     if (a.engine == "gpu" && !(gpu = gpu_open(a.gpu_device, model, view, error))) return report_error(error);
     // --engine points: the pixel centres in a fixed shuffled order (a multiplicative permutation),
-    // each under the view's footprint, in batches of 4096 over the threads.
+    // each under the view's footprint, in batches of kPointBatch over the threads; each batch
+    // makes its positions (a few operations a point, under 1% of an evaluation) into its own
+    // buffers.
     std::unique_ptr<PointEvaluator> points;
-    std::vector<double> xy;
-    std::vector<Footprint> fps;
-    std::vector<HeightSample> heights;
     const size_t count = size_t(w) * size_t(h);
+    uint64_t step = 1;
     if (a.engine == "points") {
         points = std::make_unique<PointEvaluator>(model, view.plan.params);
-        xy.resize(2 * count), fps.assign(count, view.plan.params.footprint);
-        if (a.gradient) heights.resize(count);
-        uint64_t step = 2654435761ULL % count;
+        step = 2654435761ULL % count;
         while (std::gcd(step, uint64_t(count)) != 1) ++step;
-        for (size_t i = 0; i < count; ++i) {
-            const size_t p = size_t((uint64_t(i) * step) % count);
-            xy[2 * i] = pixel_to_texture(view.origin_x, view.scale_x, int64_t(p % size_t(w)));
-            xy[2 * i + 1] = pixel_to_texture(view.origin_y, view.scale_y, int64_t(p / size_t(w)));
-        }
     }
+    const std::vector<Footprint> fps(kPointBatch, view.plan.params.footprint);
     bool failed = false;
-    auto render = [&] {
-        if (gpu) {
-            failed = failed || !gpu_render(*gpu, 0, 0, int(w), int(h), frame.data(), error);
-            return;
-        }
-        arena.execute([&] {
-            if (points) {
-                const uint32_t nc = model.output_channels();
-                tbb::parallel_for(size_t(0), (count + 4095) / 4096, [&](size_t b) {
-                    const size_t i = b * 4096, m = std::min<size_t>(4096, count - i);
-                    points->evaluate(m, &xy[2 * i], &fps[i], &frame[i * nc], a.gradient ? &heights[i] : nullptr);
-                });
-            } else if (a.engine == "reference")
-                render_reference(model, view, 0, 0, int(w), int(h), frame.data());
-            else
-                render_fast(model, view, 0, 0, int(w), int(h), frame.data(), kFastTile);
+    auto render_points = [&] {
+        const uint32_t nc = model.output_channels();
+        tbb::parallel_for(size_t(0), (count + kPointBatch - 1) / kPointBatch, [&](size_t b) {
+            const size_t first = b * kPointBatch, m = std::min<size_t>(kPointBatch, count - first);
+            std::vector<double> xy(2 * m);
+            std::vector<float> out(m * nc);
+            std::vector<HeightSample> heights(a.gradient ? m : 0);
+            for (size_t i = 0; i < m; ++i) {
+                const size_t p = size_t((uint64_t(first + i) * step) % count);
+                xy[2 * i] = pixel_to_texture(view.origin_x, view.scale_x, int64_t(p % size_t(w)));
+                xy[2 * i + 1] = pixel_to_texture(view.origin_y, view.scale_y, int64_t(p / size_t(w)));
+            }
+            points->evaluate(m, xy.data(), fps.data(), out.data(), a.gradient ? heights.data() : nullptr);
         });
+    };
+    auto render = [&] {
+        if (points) return arena.execute(render_points);
+        for (long long y0 = 0; y0 < h && !failed; y0 += band) {
+            const int rows = int(std::min(band, h - y0));
+            if (gpu) {
+                failed = !gpu_render(*gpu, 0, y0, int(w), rows, frame.data(), error);
+                continue;
+            }
+            arena.execute([&] {
+                if (a.engine == "reference")
+                    render_reference(model, view, 0, y0, int(w), rows, frame.data());
+                else
+                    render_fast(model, view, 0, y0, int(w), rows, frame.data(), kFastTile);
+            });
+        }
     };
     render();  // warm-up (page faults, thread start)
     int frames = 0;
@@ -170,7 +151,7 @@ int run_bench(const BenchArgs& a) {
                         {"fps", frames / seconds},
                         {"terms_per_pixel", terms},
                         {"cosine_terms_per_s", mpix * 1e6 * terms},
-                        {"peak_gflops", peak_gflops(threads)}};
+                        {"peak_gflops", fma_peak_gflops(threads)}};
     j["roof_fraction"] = j["cosine_terms_per_s"].get<double>() * 2.0 / (j["peak_gflops"].get<double>() * 1e9);
     std::printf("%s\n", j.dump().c_str());
     return 0;

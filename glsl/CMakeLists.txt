@@ -48,3 +48,6 @@ if(LRP_WITH_OIIO)
              -P ${CMAKE_CURRENT_SOURCE_DIR}/example_test.cmake)
   endif()
 endif()
+
+# The commands on the GPU engine (gpu_command_test.py): render and bench --engine gpu, info --gpu.
+lrp_command_test(glsl.command ${CMAKE_CURRENT_SOURCE_DIR}/gpu_command_test.py)

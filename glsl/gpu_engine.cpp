@@ -3,9 +3,13 @@
 
 #include <dlfcn.h>
 #include <stdlib.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
+#include <string>
 
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
@@ -16,6 +20,11 @@
 namespace lrp {
 
 namespace {
+
+// A driver starting needs about this much address space (Mesa's llvmpipe: its LLVM and threads;
+// measured, it fails under 650 MB of limit and starts at 800): closer to a limit, an EGL failure
+// is reported as memory.
+constexpr double kDriverAddressSpaceMb = 512.0;
 
 // libepoxy aborts the process when a library it needs is missing: look for them first. Mesa's EGL
 // prints its warnings (a driver it cannot load) on stderr unless told otherwise: the errors here
@@ -47,6 +56,43 @@ bool device_software(EGLDeviceEXT d) {
     return ext && std::strstr(ext, "EGL_MESA_device_software");
 }
 
+// Where the process is near an address-space limit (ulimit -v, a farm's memory cap), what is
+// left of it, as the end of a sentence; else "". A driver short of memory says so only sometimes
+// (EGL_BAD_ALLOC); Mesa's says EGL_NOT_INITIALIZED.
+std::string address_space_note() {
+    rlimit limit{};
+    if (getrlimit(RLIMIT_AS, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return "";
+    unsigned long long pages = 0;
+    if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+        if (std::fscanf(f, "%llu", &pages) != 1) pages = 0;
+        std::fclose(f);
+    }
+    const double used = double(pages) * double(sysconf(_SC_PAGESIZE)) / 1048576.0;
+    const double cap = double(limit.rlim_cur) / 1048576.0;
+    if (pages == 0 || cap - used > kDriverAddressSpaceMb) return "";
+    char text[160];
+    std::snprintf(text, sizeof text, "; the process uses %.0f MB of its %.0f MB address-space limit: out of memory", used,
+                  cap);
+    return text;
+}
+
+// What eglGetError() says, as the end of a sentence, and the address space where it is short.
+std::string egl_cause(EGLint e) {
+    std::string cause;
+    switch (e) {
+        case EGL_SUCCESS: break;
+        case EGL_BAD_ALLOC: cause = " (EGL_BAD_ALLOC: out of memory)"; break;
+        case EGL_NOT_INITIALIZED: cause = " (EGL_NOT_INITIALIZED: the driver could not start)"; break;
+        case EGL_BAD_DISPLAY: cause = " (EGL_BAD_DISPLAY)"; break;
+        default: {
+            char text[48];
+            std::snprintf(text, sizeof text, " (EGL error 0x%04x)", unsigned(e));
+            cause = text;
+        }
+    }
+    return cause + address_space_note();
+}
+
 struct Context {
     EGLDisplay display = EGL_NO_DISPLAY;
     EGLContext context = EGL_NO_CONTEXT;
@@ -65,7 +111,7 @@ struct Context {
         display = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, d, nullptr);
         EGLint major = 0, minor = 0;
         if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor))
-            return error = "EGL could not initialise the device's display", false;
+            return error = "EGL could not initialise the device's display" + egl_cause(eglGetError()), false;
         if (!epoxy_has_egl_extension(display, "EGL_KHR_surfaceless_context"))
             return error = "the device's EGL has no surfaceless contexts (EGL_KHR_surfaceless_context)", false;
         if (!eglBindAPI(EGL_OPENGL_API)) return error = "the device's EGL has no desktop OpenGL", false;

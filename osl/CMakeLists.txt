@@ -31,3 +31,7 @@ if(LRP_BUILD_TESTS AND LRP_WITH_OIIO AND lrp_bpy)
     set_tests_properties(osl.materialx PROPERTIES TIMEOUT 600)
   endif()
 endif()
+
+# export-osl's and export-mtlx's text, repeatability and errors (export_command_test.py).
+lrp_command_test(osl.export_osl ${CMAKE_CURRENT_SOURCE_DIR}/export_command_test.py ExportOsl)
+lrp_command_test(osl.export_mtlx ${CMAKE_CURRENT_SOURCE_DIR}/export_command_test.py ExportMtlx)

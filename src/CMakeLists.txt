@@ -29,7 +29,7 @@ lrp_layer(lrp_analysis analysis/analysis.cpp analysis/example_file.cpp analysis/
           analysis/texture_statistics.cpp analysis/welch.cpp)
 
 # engine: the fast engine, its SIMD kernels and the ISA dispatcher.
-lrp_layer(lrp_engine engine/fast_engine.cpp engine/isa.cpp engine/palette_kernels.cpp engine/point_engine.cpp engine/random_phase_tile.cpp
+lrp_layer(lrp_engine engine/fast_engine.cpp engine/fma_roof.cpp engine/isa.cpp engine/palette_kernels.cpp engine/point_engine.cpp engine/random_phase_tile.cpp
           engine/structure_sites.cpp engine/structure_tile.cpp engine/tile.cpp engine/tile_kernels.cpp engine/value_kernels.cpp)
 target_link_libraries(lrp_engine PUBLIC lrp_eval PRIVATE TBB::tbb)
 # analysis renders its candidate models with the fast engine (`--structure auto`).
@@ -61,9 +61,10 @@ endif()
 if(LRP_BUILD_TESTS)
   include(GoogleTest)
   # One test program per layer; eval's links neither the engine nor io.
-  add_executable(lrp_core_tests core/atomic_file_test.cpp core/hash_test.cpp core/model_file_test.cpp core/text_test.cpp
+  add_executable(lrp_core_tests core/atomic_file_test.cpp core/fft_test.cpp core/hash_test.cpp core/model_file_test.cpp core/text_test.cpp
                  core/window_test.cpp)
-  target_link_libraries(lrp_core_tests PRIVATE lrp_core lrp_analysis lrp_test_synthetic GTest::gtest_main)
+  # The FFT test compares with kissfft's own 2D transform.
+  target_link_libraries(lrp_core_tests PRIVATE lrp_core lrp_analysis lrp_test_synthetic PkgConfig::KISSFFT GTest::gtest_main)
   add_executable(lrp_analysis_tests analysis/analysis_test.cpp analysis/histogram_fit_test.cpp analysis/strata_test.cpp analysis/welch_test.cpp)
   target_link_libraries(lrp_analysis_tests PRIVATE lrp_analysis lrp_test_synthetic GTest::gtest_main)
   add_executable(lrp_eval_tests eval/evaluate_test.cpp eval/golden_test.cpp eval/palette_eval_test.cpp
@@ -81,7 +82,7 @@ if(LRP_BUILD_TESTS)
     list(APPEND lrp_layer_tests lrp_io_tests)
   endif()
   # Each program's tests are named after its layer (core.AtomicFile.*, engine.FastEngine.*, ...),
-  # as the script tests are after their part (cli.Trace, plugin.Pixels).
+  # as the script tests are after their part (trace.command, plugin.Pixels).
   foreach(t ${lrp_layer_tests})
     string(REGEX REPLACE "^lrp_(.*)_tests$" "\\1" layer ${t})
     gtest_discover_tests(${t} TEST_PREFIX "${layer}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -47,15 +47,7 @@ gtest_discover_tests(lrp_fidelity_tests TEST_PREFIX "fidelity." DISCOVERY_TIMEOU
 
 # Command tests: the real executable on real files.
 set(lrp_cli_suites AnalyzeErrors RenderErrors Render Udim Colour Aov Isa Hardening Histogram Report CliReference)
-if(LRP_BUILD_OSL)
-  list(APPEND lrp_cli_suites ExportOsl ExportMtlx)
-endif()
-if(LRP_BUILD_GLSL)
-  list(APPEND lrp_cli_suites Gpu)
-endif()
-if(LRP_BUILD_TRACE)
-  list(APPEND lrp_cli_suites Trace)
-endif()
+# (trace's, the GPU engine's and the exporters' are beside their code: lrp_command_test.)
 # Run by a Python with numpy and OpenImageIO's bindings (lrp_test_python, CMakeLists.txt).
 if(NOT lrp_test_python)
   set(lrp_cli_suites "")

@@ -25,3 +25,6 @@ if(LRP_BUILD_TESTS AND lrp_test_python AND LRP_WITH_OIIO AND NOT LRP_SANITIZE AN
   set_tests_properties(trace.mesh_reader PROPERTIES TIMEOUT 300
                        ENVIRONMENT "LRP_TEST_CACHE=${CMAKE_BINARY_DIR}/tests/model_cache")
 endif()
+
+# The command as a user runs it (trace_command_test.py): stills, turntables, AOVs, --resume.
+lrp_command_test(trace.command ${CMAKE_CURRENT_SOURCE_DIR}/trace_command_test.py)

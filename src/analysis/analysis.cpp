@@ -114,7 +114,20 @@ struct Signal {
     // A palette's index: what its values show, the luminance of the colours' means per pixel
     // (in `original`), and the step map from the index to it, for eq. M24 only (not stored).
     ValueTable shows;
+    // Where eq. M24 corrects the spectrum: the PSDs of `original` and of `values` (each less its
+    // mean), the same for every proportion and raster.
+    std::vector<double> original_psd, values_psd;
+    bool corrected() const { return (histogram.present() || shows.present()) && !original.empty(); }
 };
+
+// The PSD (example_psd()) of `v` less its mean.
+std::vector<double> mean_free_psd(const std::vector<float>& v, int w, int h, int n) {
+    double mean, var;
+    mean_variance(v, mean, var);
+    std::vector<float> v0(v.size());
+    for (size_t i = 0; i < v0.size(); ++i) v0[i] = float(v[i] - mean);
+    return example_psd(v0, w, h, n, var);
+}
 
 // The table a channel of proportion r keeps: weakened where the random phase carries the
 // example (at r = 0, by `strength`), whole where the structure does (at r = 1, so that the
@@ -130,17 +143,50 @@ struct Prepared {
     std::vector<Signal> signals;
     std::vector<float> y0;        // the mean-free luminance: the turbulence's, the lattice's
     double variance = 0;          // of the luminance
+    Channel turbulence;           // n_T (eq. M13), where there may be a structure and a variance
     std::string note;
     // What choose_table_strength() gave up, if anything: the grey table's strength at r = 0 and
     // the predicted costs of the whole table and of that strength, dB.
     double table_strength = 1.0, whole_table_cost = 0, table_cost = 0;
 };
 
-// The structure of proportion r of a mean-free channel (eq. M11), as a raster of samples_x x
-// samples_y.
-Structure channel_structure(const std::vector<float>& y0, int w, int h, double r, uint32_t samples_x,
+// A channel's values less their mean, and whether they vary (a constant channel, possible for a
+// palette's index or coordinate, keeps only its mean).
+bool varies(double mean, double var) { return var > 1e-12 * std::max(1.0, mean * mean); }
+
+bool mean_free(const std::vector<float>& values, std::vector<float>& y0, double& mean, double& var) {
+    mean_variance(values, mean, var);
+    if (!varies(mean, var)) return false;
+    y0.resize(values.size());
+    for (size_t i = 0; i < values.size(); ++i) y0[i] = float(values[i] - mean);
+    return true;
+}
+
+// What the model of proportion r > 0 needs whatever its raster, computed once for the size
+// budget's several rasters (build_budgeted()): each signal's structure image (eq. M9; empty for
+// a constant signal) and the example's repeats (the shift grid's lattice and joints).
+struct Split {
+    std::vector<StructureSplit> structure;
+    ShiftRepeats repeats;
+};
+
+Split split_signals(const Prepared& p, double r) {
+    Split out;
+    out.structure.resize(p.signals.size());
+    if (r <= 0.0) return out;
+    for (size_t c = 0; c < p.signals.size(); ++c) {
+        std::vector<float> y0;
+        double mean, var;
+        if (mean_free(p.signals[c].values, y0, mean, var)) out.structure[c] = split_structure(y0, p.w, p.h, r);
+    }
+    out.repeats = find_repeats(p.y0, p.w, p.h);
+    return out;
+}
+
+// The structure of proportion r of a channel (eq. M11) from its split, as a raster of
+// samples_x x samples_y.
+Structure channel_structure(const StructureSplit& split, int w, int h, double r, uint32_t samples_x,
                             uint32_t samples_y) {
-    StructureSplit split = split_structure(y0, w, h, r);
     Structure st;
     st.proportion = float(r);
     st.region_fraction = float(split.region_fraction);
@@ -151,26 +197,23 @@ Structure channel_structure(const std::vector<float>& y0, int w, int h, double r
 // One scalar channel (docs/method.md, sections 3-11) with the structure of proportion r as a
 // raster of samples_x x samples_y, the random phase modelling the rest with the channel's J
 // cosines. A constant channel (possible for a palette's index or coordinate) keeps only its mean.
-bool analyze_channel(const Prepared& p, const Signal& sig, double r, uint32_t samples_x, uint32_t samples_y,
-                     const ShiftFrame& shift, const AnalysisOptions& opt, Channel& ch, std::string& error) {
+bool analyze_channel(const Prepared& p, const Signal& sig, const StructureSplit& split, double r, uint32_t samples_x,
+                     uint32_t samples_y, const ShiftFrame& shift, const AnalysisOptions& opt, Channel& ch,
+                     std::string& error) {
     const int w = p.w, h = p.h, n = p.n;
     ch.name = sig.name;
     double mean, var;
-    mean_variance(sig.values, mean, var);
+    std::vector<float> y0;  // the mean-free channel
+    const bool varies = mean_free(sig.values, y0, mean, var);
     ch.mean = float(mean);
-    ch.variance = float(var);
-    if (!(var > 1e-12 * std::max(1.0, mean * mean))) {
-        ch.variance = 0;
-        return true;
-    }
-    std::vector<float> y0(sig.values.size());  // the mean-free channel
-    for (size_t i = 0; i < sig.values.size(); ++i) y0[i] = float(sig.values[i] - mean);
+    ch.variance = varies ? float(var) : 0.0f;
+    if (!varies) return true;
     // What the random phase models: the channel less what the structure shows (the residual of
     // R, and what a raster coarser than the example misses of R), so no energy is lost.
     std::vector<float> residual = y0;
     double shown_var = 0;
     if (r > 0.0) {
-        ch.structure = channel_structure(y0, w, h, r, samples_x, samples_y);
+        ch.structure = channel_structure(split, w, h, r, samples_x, samples_y);
         const std::vector<float> shown = structure_reconstruction(ch.structure, w, h);
         for (size_t i = 0; i < y0.size(); ++i) residual[i] = y0[i] - shown[i];
         shown_var = shifted_variance(ch.structure, shift, opt.seed, nullptr, 4, 65536);
@@ -191,15 +234,10 @@ bool analyze_channel(const Prepared& p, const Signal& sig, double r, uint32_t sa
         rp.strata = opt.strata, rp.cosines = sig.cosines, rp.table_size = opt.table_size;
         rp.delta_scale = opt.delta_scale;
         std::vector<double> psd = example_psd(residual, w, h, n, residual_var);
-        if ((sig.histogram.present() || sig.shows.present()) && !sig.original.empty()) {
+        if (sig.corrected()) {
             const ValueTable table = sig.histogram.present() ? signal_table(sig, r) : sig.shows;
             // Eq. M24: the PSD the Gaussian field needs for table(G) to have the example's.
-            double om, ov;
-            mean_variance(sig.original, om, ov);
-            std::vector<float> o0(sig.original.size());
-            for (size_t i = 0; i < o0.size(); ++i) o0[i] = float(sig.original[i] - om);
-            const std::vector<double> factor =
-                spectrum_correction(table, example_psd(o0, w, h, n, ov), example_psd(y0, w, h, n, var), n);
+            const std::vector<double> factor = spectrum_correction(table, sig.original_psd, sig.values_psd, n);
             double before = 0, after = 0;
             for (size_t i = 0; i < psd.size(); ++i) before += psd[i], psd[i] *= factor[i], after += psd[i];
             if (after > 0)
@@ -223,11 +261,8 @@ void choose_table_strength(Prepared& p, Signal& s, bool few_levels, const Analys
     // An example of few values (a mask, a flat drawing) keeps them: values in between would be
     // new ones.
     if (few_levels) return;
-    double om, ov;
-    mean_variance(s.original, om, ov);
-    std::vector<float> o0(s.original.size());
-    for (size_t i = 0; i < o0.size(); ++i) o0[i] = float(s.original[i] - om);
-    const std::vector<double> target = example_psd(o0, p.w, p.h, p.n, ov);
+    s.original_psd = mean_free_psd(s.original, p.w, p.h, p.n);
+    const std::vector<double>& target = s.original_psd;
     double cost[11];
     for (int k = 0; k <= 10; ++k) cost[k] = table_spectrum_cost(weakened_table(s.histogram, 0.1 * k), target, p.n);
     int pick = 10;
@@ -300,8 +335,8 @@ bool cancelled(const AnalysisOptions& opt, std::string& error) {
     return true;
 }
 
-bool build_model(const Prepared& p, double r, uint32_t divisor, const AnalysisOptions& opt, Model& out,
-                 std::string& shift_why, std::string& error) {
+bool build_model(const Prepared& p, const Split& split, double r, uint32_t divisor, const AnalysisOptions& opt,
+                 Model& out, std::string& shift_why, std::string& error) {
     if (cancelled(opt, error)) return false;
     Model m = p.base;
     const uint32_t sx = std::max(kMinStructureSide, uint32_t((p.w + divisor - 1) / divisor));
@@ -310,27 +345,23 @@ bool build_model(const Prepared& p, double r, uint32_t divisor, const AnalysisOp
     // structure against it).
     const double spacing = std::max(double(p.w) / sx, double(p.h) / sy);
     ShiftFit shift;
-    if (r > 0.0) shift = fit_shift(p.y0, p.w, p.h, spacing);
+    if (r > 0.0) shift = fit_shift(split.repeats, p.w, p.h, spacing);
     ShiftFrame frame = shift_frame(shift.grid, uint32_t(p.w), uint32_t(p.h), spacing);
     if (frame.present() && !p.signals.empty()) {
         // The fades keep the variance of copies as correlated as those of the first channel (the
         // luminance, or the palette's index) measure (eq. M12b): copies lined up on a lattice
         // nearly agree, and a power-complementary fade would brighten every seam.
-        const Signal& sig = p.signals.front();
-        double mean, var;
-        mean_variance(sig.values, mean, var);
-        if (var > 0) {
-            std::vector<float> y0(sig.values.size());
-            for (size_t i = 0; i < y0.size(); ++i) y0[i] = float(sig.values[i] - mean);
+        if (!split.structure.front().structure.empty()) {
             double rx, ry;
-            fade_correlation(channel_structure(y0, p.w, p.h, r, sx, sy), frame, opt.seed, 4, rx, ry);
+            fade_correlation(channel_structure(split.structure.front(), p.w, p.h, r, sx, sy), frame, opt.seed, 4, rx, ry);
             shift.grid.correlation_x = float(rx), shift.grid.correlation_y = float(ry);
             frame = shift_frame(shift.grid, uint32_t(p.w), uint32_t(p.h), spacing);
         }
     }
-    for (const Signal& sig : p.signals) {
+    for (size_t c = 0; c < p.signals.size(); ++c) {
+        const Signal& sig = p.signals[c];
         Channel ch;
-        if (!analyze_channel(p, sig, r, sx, sy, frame, opt, ch, error)) return false;
+        if (!analyze_channel(p, sig, split.structure[c], r, sx, sy, frame, opt, ch, error)) return false;
         ch.histogram = sig.histogram.present() ? signal_table(sig, r) : ValueTable{};
         m.channels.push_back(std::move(ch));
     }
@@ -339,7 +370,7 @@ bool build_model(const Prepared& p, double r, uint32_t divisor, const AnalysisOp
     const bool any_structure =
         std::any_of(m.channels.begin(), m.channels.end(), [](const Channel& c) { return c.structure.present(); });
     if (any_structure) {
-        if (p.variance > 0) m.turbulence = fit_turbulence(p.y0, p.w, p.h, p.n, p.variance, opt);
+        if (p.variance > 0) m.turbulence = p.turbulence;
         m.shift = shift.grid;
         shift_why = shift.why;
     }
@@ -363,20 +394,48 @@ bool build_budgeted(const Prepared& p, double r, const AnalysisOptions& opt, Mod
     while (side(p.w, first) > kMaxStructureSide || side(p.h, first) > kMaxStructureSide ||
            side(p.w, first) * side(p.h, first) > kMaxStructureSamples)
         ++first;
-    for (uint32_t divisor = first;; ++divisor) {
-        if (!build_model(p, r, divisor, opt, out, shift_why, error)) return false;
-        const Structure& st = out.channels.front().structure;
+    if (cancelled(opt, error)) return false;
+    const Split split = split_signals(p, r);
+    // A build at one divisor: whether it fits the budget (or cannot be made smaller).
+    double size = 0;
+    const auto fits = [&](uint32_t divisor, Model& m, std::string& why, bool& ok) {
+        if (!build_model(p, split, r, divisor, opt, m, why, error)) return false;
+        const Structure& st = m.channels.front().structure;
         const bool smallest = !st.present() || (st.samples_x <= kMinStructureSide && st.samples_y <= kMinStructureSide);
-        if (double(encode_model(out).size()) <= limit || smallest) {
-            if (st.present() && divisor > 1) {
-                char text[160];
-                std::snprintf(text, sizeof text, "structure raster every %u px (%ux%u samples), relative error %.3f",
-                              divisor, st.samples_x, st.samples_y, double(st.relative_error));
-                gave_up = text;
-            }
-            return true;
+        size = double(encode_model(m).size());
+        ok = size <= limit || smallest;
+        return true;
+    };
+    uint32_t divisor = first;
+    bool ok = false;
+    if (!fits(divisor, out, shift_why, ok)) return false;
+    if (!ok) {
+        // The smallest divisor that fits, as a scan up from `first` finds it where the size falls
+        // with the divisor, in a few builds (a build of a 4096^2 example takes tens of seconds):
+        // the raster's samples fall as 1 / divisor^2, so the first guess is where the first
+        // build's size would meet the budget; then down while the divisor below fits too, or up
+        // until one fits.
+        divisor = std::max(first + 1, uint32_t(std::ceil(first * std::sqrt(size / limit))));
+        if (!fits(divisor, out, shift_why, ok)) return false;
+        while (ok && divisor - 1 > first) {
+            Model below;
+            std::string why;
+            bool below_ok = false;
+            if (!fits(divisor - 1, below, why, below_ok)) return false;
+            if (!below_ok) break;
+            out = std::move(below), shift_why = std::move(why), --divisor;
         }
+        while (!ok)
+            if (!fits(++divisor, out, shift_why, ok)) return false;
     }
+    const Structure& st = out.channels.front().structure;
+    if (st.present() && divisor > 1) {
+        char text[160];
+        std::snprintf(text, sizeof text, "structure raster every %u px (%ux%u samples), relative error %.3f", divisor,
+                      st.samples_x, st.samples_y, double(st.relative_error));
+        gave_up = text;
+    }
+    return true;
 }
 
 // The example as the texture statistics see it (texture_statistics.h): its display-referred
@@ -503,6 +562,15 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
         p.signals.push_back(std::move(s));
     }
 
+    for (Signal& s : p.signals)
+        if (s.corrected()) {
+            if (s.original_psd.empty()) s.original_psd = mean_free_psd(s.original, p.w, p.h, p.n);
+            double mean, var;
+            mean_variance(s.values, mean, var);
+            if (varies(mean, var)) s.values_psd = mean_free_psd(s.values, p.w, p.h, p.n);
+        }
+    // n_T depends on the luminance only: fitted once for every proportion and raster.
+    if (opt.structure != 0.0 && p.variance > 0) p.turbulence = fit_turbulence(p.y0, p.w, p.h, p.n, p.variance, opt);
     std::string shift_why, gave_up;
     double r = opt.structure;
     if (opt.structure != kStructureAuto) {

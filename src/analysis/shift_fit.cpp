@@ -46,17 +46,19 @@ Autocorrelation autocorrelation(const std::vector<float>& v, int w, int h) {
     Autocorrelation out;
     out.lx = w / 2, out.ly = h / 2;
     const int fw = fft_size(w + out.lx + 1), fh = fft_size(h + out.ly + 1);
-    std::vector<Complex> in(size_t(fw) * fh, Complex(0, 0)), spec(in.size()), back(in.size());
+    // One array, transformed in place (at 4096^2 it is 6144^2 complex values, 300 MB).
+    std::vector<Complex> buf(size_t(fw) * fh, Complex(0, 0));
     double var = 0;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const float s = v[size_t(y) * w + x];
-            in[size_t(y) * fw + x] = Complex(s, 0.0f), var += double(s) * s;
+            buf[size_t(y) * fw + x] = Complex(s, 0.0f), var += double(s) * s;
         }
     var /= double(w) * h;
-    Fft2d(fw, fh, false).transform(in.data(), spec.data());
-    for (Complex& c : spec) c = Complex(std::norm(c), 0.0f);
-    Fft2d(fw, fh, true).transform(spec.data(), back.data());
+    Fft2d(fw, fh, false).transform(buf.data(), buf.data());
+    for (Complex& c : buf) c = Complex(std::norm(c), 0.0f);
+    Fft2d(fw, fh, true).transform(buf.data(), buf.data());
+    const std::vector<Complex>& back = buf;
     out.a.resize(size_t(2 * out.lx + 1) * (2 * out.ly + 1));
     for (int dy = -out.ly; dy <= out.ly; ++dy)
         for (int dx = -out.lx; dx <= out.lx; ++dx) {
@@ -170,8 +172,8 @@ double fraction(double v) { return v - std::floor(v); }
 
 }  // namespace
 
-ShiftFit fit_shift(const std::vector<float>& values, int w, int h, double spacing) {
-    ShiftFit fit;
+ShiftRepeats find_repeats(const std::vector<float>& values, int w, int h) {
+    ShiftRepeats fit;
     const Autocorrelation ac = autocorrelation(values, w, h);
     std::vector<Peak> peaks = repeat_peaks(ac);
     double best = 0;
@@ -181,7 +183,7 @@ ShiftFit fit_shift(const std::vector<float>& values, int w, int h, double spacin
     std::stable_sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) { return a.length() < b.length(); });
     // Rank 2: the shortest isolated repeat and the shortest isolated one not along it. Else rank 1:
     // the shortest repeat (a ridge's period, across it).
-    ShiftGrid& g = fit.grid;
+    ShiftGrid& g = fit.lattice;
     for (size_t i = 0; i < peaks.size() && g.lattice_rank < 2; ++i) {
         const Peak& a = peaks[i];
         if (!a.isolated) continue;
@@ -199,6 +201,34 @@ ShiftFit fit_shift(const std::vector<float>& values, int w, int h, double spacin
         const Peak& a = peaks.front();
         g.lattice_rank = 1, g.lattice[0] = float(a.x), g.lattice[1] = float(a.y), fit.correlation[0] = a.value;
     }
+    // Where the joints run (independent of the cells' size): see fit_shift().
+    double p = 0, sh = 0, t = 0;
+    const bool rows = g.lattice_rank > 0 && row_basis(g, p, sh, t);
+    const bool columns_only = g.lattice_rank == 1 && std::fabs(g.lattice[0]) < 0.5;  // (0, t): courses
+    if (rows && g.lattice_rank == 2) {
+        // Rows first: the horizontal joints, then within each lattice row the vertical ones.
+        const double y0 = t * joint_phase(values, w, h, std::max(4, int(std::lround(t))),
+                                          [&](double, double y) { return fraction(y / t); });
+        fit.joint_y = y0;
+        fit.joint_x = p * joint_phase(values, w, h, std::max(4, int(std::lround(p))), [&](double x, double y) {
+            return fraction((x - sh * std::floor((y - y0) / t)) / p);
+        });
+    } else if (rows) {
+        fit.joint_x =
+            p * joint_phase(values, w, h, std::max(4, int(std::lround(p))), [&](double x, double) { return fraction(x / p); });
+    } else if (columns_only) {
+        t = std::fabs(g.lattice[1]);
+        fit.joint_y =
+            t * joint_phase(values, w, h, std::max(4, int(std::lround(t))), [&](double, double y) { return fraction(y / t); });
+    }
+    return fit;
+}
+
+ShiftFit fit_shift(const ShiftRepeats& repeats, int w, int h, double spacing) {
+    ShiftFit fit;
+    ShiftGrid& g = fit.grid;
+    g = repeats.lattice;
+    fit.correlation[0] = repeats.correlation[0], fit.correlation[1] = repeats.correlation[1];
     // The cells: kCellShare of the shorter side, less where the margins (Catmull-Rom's reach and
     // the rounding to texels; shift_frame()) would leave the read centres a range under
     // kReadRange of the side.
@@ -221,11 +251,7 @@ ShiftFit fit_shift(const std::vector<float>& values, int w, int h, double spacin
     std::string aligned = "";
     if (rows && g.lattice_rank == 2) {
         // Rows first: the horizontal joints, then within each lattice row the vertical ones.
-        const double y0 = t * joint_phase(values, w, h, std::max(4, int(std::lround(t))),
-                                          [&](double, double y) { return fraction(y / t); });
-        const double x0 = p * joint_phase(values, w, h, std::max(4, int(std::lround(p))), [&](double x, double y) {
-            return fraction((x - sh * std::floor((y - y0) / t)) / p);
-        });
+        const double y0 = repeats.joint_y, x0 = repeats.joint_x;
         const bool sheared = sh > 0.5 && sh < p - 0.5;
         const double m = std::max(1.0, std::round(target / p)), n = sheared ? 1.0 : std::max(1.0, std::round(target / t));
         g.cell_x = float(m * p), g.cell_y = float(n * t);
@@ -236,8 +262,7 @@ ShiftFit fit_shift(const std::vector<float>& values, int w, int h, double spacin
         aligned = "cells of whole tiles";
     } else if (rows) {
         // (p, 0): joints across x (planks side by side): columns of whole periods.
-        const double x0 =
-            p * joint_phase(values, w, h, std::max(4, int(std::lround(p))), [&](double x, double) { return fraction(x / p); });
+        const double x0 = repeats.joint_x;
         g.cell_x = float(std::max(1.0, std::round(target / p)) * p), g.quantum = float(p);
         g.origin_x = float(fraction(x0 / g.cell_x) * g.cell_x);
         g.fade_x = float(std::min(double(kShiftTransition), std::max(1.5, 0.15 * p) / g.cell_x));
@@ -245,8 +270,7 @@ ShiftFit fit_shift(const std::vector<float>& values, int w, int h, double spacin
     } else if (columns_only) {
         // (0, t): courses along x: rows of whole periods.
         t = std::fabs(g.lattice[1]);
-        const double y0 =
-            t * joint_phase(values, w, h, std::max(4, int(std::lround(t))), [&](double, double y) { return fraction(y / t); });
+        const double y0 = repeats.joint_y;
         g.cell_y = float(std::max(1.0, std::round(target / t)) * t);
         g.origin_y = float(fraction(y0 / g.cell_y) * g.cell_y);
         g.fade_y = float(std::min(double(kShiftTransition), std::max(1.5, 0.15 * t) / g.cell_y));
@@ -279,6 +303,10 @@ ShiftFit fit_shift(const std::vector<float>& values, int w, int h, double spacin
                       g.lattice[2], g.lattice[3], fit.correlation[0], fit.correlation[1]);
     fit.why = text;
     return fit;
+}
+
+ShiftFit fit_shift(const std::vector<float>& values, int w, int h, double spacing) {
+    return fit_shift(find_repeats(values, w, h), w, h, spacing);
 }
 
 }  // namespace lrp

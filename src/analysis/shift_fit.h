@@ -17,8 +17,22 @@ struct ShiftFit {
     std::string why;             // one phrase for the model's `choice`
 };
 
-// `values` (w x h, row-major, mean-free: the Gaussianised luminance); `spacing` the structure
-// raster's sample spacing (texels), which the margins of the read region count.
+// What the example's autocorrelation shows whatever the structure's raster: the lattice (rank and
+// vectors, the rest of the grid unset), the autocorrelation at its vectors, and where its joints
+// run (texels along x and y from the origin, for the axes the lattice has along them).
+struct ShiftRepeats {
+    ShiftGrid lattice;
+    double correlation[2] = {};
+    double joint_x = 0, joint_y = 0;
+};
+
+// `values` (w x h, row-major, mean-free: the luminance).
+ShiftRepeats find_repeats(const std::vector<float>& values, int w, int h);
+
+// The grid for a raster of sample spacing `spacing` (texels), which the margins of the read
+// region count, from the repeats of the w x h example.
+ShiftFit fit_shift(const ShiftRepeats& repeats, int w, int h, double spacing);
+// Both at once.
 ShiftFit fit_shift(const std::vector<float>& values, int w, int h, double spacing);
 
 }  // namespace lrp

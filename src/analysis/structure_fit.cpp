@@ -13,9 +13,9 @@ namespace lrp {
 
 StructureSplit split_structure(const std::vector<float>& y0, int w, int h, double r) {
     const size_t n = size_t(w) * h;
-    std::vector<Complex> in(n), spec(n);
-    for (size_t i = 0; i < n; ++i) in[i] = Complex(y0[i], 0.0f);
-    Fft2d(w, h, false).transform(in.data(), spec.data());
+    std::vector<Complex> spec(n);
+    for (size_t i = 0; i < n; ++i) spec[i] = Complex(y0[i], 0.0f);
+    Fft2d(w, h, false).transform(spec.data(), spec.data());
 
     std::vector<double> e(n);
     double total = 0;
@@ -39,16 +39,17 @@ StructureSplit split_structure(const std::vector<float>& y0, int w, int h, doubl
     }
     for (size_t i = 0; i < n; ++i)
         if (!in_r[i]) spec[i] = Complex(0, 0);
-    Fft2d(w, h, true).transform(spec.data(), in.data());
+    std::vector<char>().swap(in_r);
+    std::vector<uint32_t>().swap(order);
+    std::vector<double>().swap(e);
+    Fft2d(w, h, true).transform(spec.data(), spec.data());
 
     StructureSplit out;
     out.structure.resize(n);
-    out.residual.resize(n);
     const float inv = 1.0f / float(n);
     double energy = 0;
     for (size_t i = 0; i < n; ++i) {
-        out.structure[i] = in[i].real() * inv;
-        out.residual[i] = y0[i] - out.structure[i];
+        out.structure[i] = spec[i].real() * inv;
         energy += double(out.structure[i]) * out.structure[i];
     }
     out.energy = energy / double(n);
@@ -65,8 +66,8 @@ inline int signed_bin(int k, int n) { return k <= n / 2 ? k : k - n; }
 // 0.5 + j h / ny): the Fourier coefficients below the grid's Nyquist frequency (the Nyquist bins,
 // which stand for both signs, dropped), then an inverse FFT.
 std::vector<float> resample_periodic(const std::vector<float>& image, int w, int h, int nx, int ny) {
-    std::vector<Complex> in(image.begin(), image.end()), spec(in.size());
-    Fft2d(w, h, false).transform(in.data(), spec.data());
+    std::vector<Complex> spec(image.begin(), image.end());
+    Fft2d(w, h, false).transform(spec.data(), spec.data());
     std::vector<Complex> coarse(size_t(nx) * ny, Complex(0, 0)), out(coarse.size());
     // Both grids start at 0.5: f(0.5 + i w / nx) = sum_k c_k e^{2 pi i k i / nx}, the inverse DFT
     // of the cropped coefficients.

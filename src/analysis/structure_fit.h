@@ -10,10 +10,9 @@
 
 namespace lrp {
 
-// The example split into structure and residual (docs/method.md, eq. M9).
+// The structure of the example (docs/method.md, eq. M9); the residual is the example less it.
 struct StructureSplit {
     std::vector<float> structure;  // inverse DFT of R with the example's phases (mean-free)
-    std::vector<float> residual;   // example - mean - structure: what the random phase models
     double energy = 0;             // variance of the structure image
     double region_fraction = 0;    // |R| / (W H)
 };

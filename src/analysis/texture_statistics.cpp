@@ -51,12 +51,12 @@ std::vector<double> autocorrelation(const std::vector<double>& m, int w, int h, 
     std::vector<double> out(size_t(side) * side, 0.0);
     if (!(var > 0)) return out;
     const int fw = fft_size(w + lag), fh = fft_size(h + lag);
-    std::vector<Complex> in(size_t(fw) * fh, Complex(0, 0)), spec(in.size()), back(in.size());
+    std::vector<Complex> back(size_t(fw) * fh, Complex(0, 0));  // transformed in place
     for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) in[size_t(y) * fw + x] = Complex(float(m[size_t(y) * w + x] - mean), 0.0f);
-    Fft2d(fw, fh, false).transform(in.data(), spec.data());
-    for (Complex& c : spec) c = Complex(std::norm(c), 0.0f);
-    Fft2d(fw, fh, true).transform(spec.data(), back.data());
+        for (int x = 0; x < w; ++x) back[size_t(y) * fw + x] = Complex(float(m[size_t(y) * w + x] - mean), 0.0f);
+    Fft2d(fw, fh, false).transform(back.data(), back.data());
+    for (Complex& c : back) c = Complex(std::norm(c), 0.0f);
+    Fft2d(fw, fh, true).transform(back.data(), back.data());
     for (int dy = -lag; dy <= lag; ++dy)
         for (int dx = -lag; dx <= lag; ++dx) {
             const double sum = back[size_t((dy + fh) % fh) * fw + size_t((dx + fw) % fw)].real() / (double(fw) * fh);
@@ -123,12 +123,12 @@ TextureStatistics texture_statistics(const std::vector<float>& grey, int w, int 
     const int pad = 2 * int(scales.empty() ? 4.0 : scales.back());
     const int pw = fft_size(w + 2 * pad), ph = fft_size(h + 2 * pad);
     const int ox = (pw - w) / 2, oy = (ph - h) / 2;
-    std::vector<Complex> padded(size_t(pw) * ph), spectrum(padded.size());
+    std::vector<Complex> spectrum(size_t(pw) * ph);  // the padded image, transformed in place
     for (int y = 0; y < ph; ++y)
         for (int x = 0; x < pw; ++x)
-            padded[size_t(y) * pw + x] =
+            spectrum[size_t(y) * pw + x] =
                 Complex(float((grey[size_t(mirror(y - oy, h)) * w + mirror(x - ox, w)] - mean) * inv_std), 0.0f);
-    Fft2d(pw, ph, false).transform(padded.data(), spectrum.data());
+    Fft2d(pw, ph, false).transform(spectrum.data(), spectrum.data());
 
     // Per frequency bin, the log of its radius and its angle, shared by the bands.
     std::vector<float> log_radius(spectrum.size()), angle(spectrum.size());
@@ -150,7 +150,7 @@ TextureStatistics texture_statistics(const std::vector<float>& grey, int w, int 
         const double lambda = scales[i / kOrientations];
         const float log_f0 = float(std::log(1.0 / lambda));
         const float theta = float(kPiD * double(i % kOrientations) / kOrientations);
-        std::vector<Complex> filtered(spectrum.size()), back(spectrum.size());
+        std::vector<Complex> filtered(spectrum.size());
         for (size_t f = 0; f < spectrum.size(); ++f) {
             const float lr = log_radius[f] - log_f0;
             float d = angle[f] - theta;
@@ -158,7 +158,8 @@ TextureStatistics texture_statistics(const std::vector<float>& grey, int w, int 
             const float e = lr * lr * radial + d * d * angular;
             filtered[f] = e < 40.0f ? spectrum[f] * std::exp(-e) : Complex(0, 0);
         }
-        Fft2d(pw, ph, true).transform(filtered.data(), back.data());
+        Fft2d(pw, ph, true).transform(filtered.data(), filtered.data());
+        const std::vector<Complex>& back = filtered;
         Band& b = bands[i];
         b.wavelength = lambda;
         b.border = int(lambda) / 2;  // half a wavelength of border left out of every statistic

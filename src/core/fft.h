@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // 2D complex FFTs on kissfft (BSD-3-Clause; FFTW is GPL and the OIIO plugin loads into
-// proprietary hosts). A plan is not thread-safe: use one per thread.
+// proprietary hosts). A plan may be used by several threads at once; it holds no array-sized
+// scratch (a transform needs a row's and a column's).
 #pragma once
 
 #include <complex>
@@ -34,12 +35,13 @@ class Fft2d {
 
     int width() const { return w_; }
     int height() const { return h_; }
-    // Row-major width*height arrays; `in` and `out` may not alias.
+    // Row-major width*height arrays; `in` and `out` may be the same array (in place).
     void transform(const Complex* in, Complex* out) const;
 
   private:
     int w_, h_;
-    void* cfg_;
+    void* rows_ = nullptr;     // kiss_fft_cfg of width points
+    void* columns_ = nullptr;  // and of height points
 };
 
 }  // namespace lrp

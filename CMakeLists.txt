@@ -10,6 +10,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 include(GNUInstallDirs)
+# The tree's one include root: a quoted include is a path from the repository root
+# ("src/core/text.h", "trace/mesh.h"), for every target here; no library exports it (theirs is
+# src/include, the public <lrp/...> headers: docs/layout.md).
+include_directories(${PROJECT_SOURCE_DIR})
 
 # Optional parts. The core library (src/: core, eval, analysis, engine) and its unit tests build
 # without any of them; io/, the CLI, the plugin and the command tests need OpenImageIO.

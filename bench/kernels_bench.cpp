@@ -7,8 +7,8 @@
 #include <lrp/analysis.h>
 #include <lrp/engine.h>
 #include <lrp/evaluate.h>
-#include "synthetic.h"
-#include "engine/tile_kernels.h"
+#include "tests/support/synthetic.h"
+#include "src/engine/tile_kernels.h"
 
 namespace {
 

@@ -5,13 +5,13 @@
 #include <filesystem>
 #include <iostream>
 
-#include "commands.h"
-#include "report.h"
-#include "analysis/example_file.h"
-#include "core/atomic_file.h"
-#include "core/text.h"
-#include "io/colour_spaces.h"
-#include "io/image_input.h"
+#include "cli/commands.h"
+#include "cli/report.h"
+#include "src/analysis/example_file.h"
+#include "src/core/atomic_file.h"
+#include "src/core/text.h"
+#include "src/io/colour_spaces.h"
+#include "src/io/image_input.h"
 #include <lrp/lrp.h>
 
 namespace lrp::cli {

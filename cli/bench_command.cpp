@@ -14,11 +14,11 @@
 
 #include <lrp/lrp.h>
 
-#include "commands.h"
-#include "engine/fma_roof.h"
-#include "engine/isa.h"
-#include "gpu_run.h"
-#include "io/render_options.h"
+#include "cli/commands.h"
+#include "src/engine/fma_roof.h"
+#include "src/engine/isa.h"
+#include "cli/gpu_run.h"
+#include "src/io/render_options.h"
 
 namespace lrp::cli {
 

@@ -7,8 +7,8 @@
 
 #include <lrp/analysis.h>
 
-#include "io/image_input.h"
-#include "io/render_options.h"
+#include "src/io/image_input.h"
+#include "src/io/render_options.h"
 
 #include <string>
 #include <vector>

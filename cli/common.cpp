@@ -2,9 +2,9 @@
 #include <cstdio>
 #include <iostream>
 
-#include "commands.h"
-#include "core/text.h"
-#include "io/view_text.h"
+#include "cli/commands.h"
+#include "src/core/text.h"
+#include "src/io/view_text.h"
 
 namespace lrp::cli {
 

@@ -4,10 +4,10 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "commands.h"
-#include "core/atomic_file.h"
-#include "core/text.h"
-#include "materialx_export.h"
+#include "cli/commands.h"
+#include "src/core/atomic_file.h"
+#include "src/core/text.h"
+#include "osl/materialx_export.h"
 #include <lrp/lrp.h>
 
 namespace lrp::cli {

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "gpu_run.h"
+#include "cli/gpu_run.h"
 
 #ifdef LRP_HAVE_GPU
 #include <vector>
 
-#include "gpu_engine.h"
+#include "glsl/gpu_engine.h"
 #endif
 
 namespace lrp::cli {

@@ -3,9 +3,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "commands.h"
-#include "gpu_run.h"
-#include "core/model_info.h"
+#include "cli/commands.h"
+#include "cli/gpu_run.h"
+#include "src/core/model_info.h"
 #include <lrp/lrp.h>
 
 namespace lrp::cli {

@@ -6,8 +6,8 @@
 
 #include <lrp/engine.h>
 
-#include "commands.h"
-#include "signals.h"
+#include "cli/commands.h"
+#include "cli/signals.h"
 
 namespace {
 

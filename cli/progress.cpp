@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "progress.h"
+#include "cli/progress.h"
 
 #include <unistd.h>
 

@@ -12,15 +12,15 @@
 
 #include <lrp/lrp.h>
 
-#include "commands.h"
-#include "core/atomic_file.h"
-#include "gpu_run.h"
-#include "io/colour_spaces.h"
-#include "io/image_output.h"
-#include "io/udim.h"
-#include "io/view_spec.h"
-#include "progress.h"
-#include "signals.h"
+#include "cli/commands.h"
+#include "src/core/atomic_file.h"
+#include "cli/gpu_run.h"
+#include "src/io/colour_spaces.h"
+#include "src/io/image_output.h"
+#include "src/io/udim.h"
+#include "src/io/view_spec.h"
+#include "cli/progress.h"
+#include "cli/signals.h"
 
 namespace lrp::cli {
 

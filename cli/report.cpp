@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "report.h"
+#include "cli/report.h"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -11,9 +11,9 @@
 #include <lrp/engine.h>
 #include <lrp/evaluate.h>
 
-#include "analysis/welch.h"
-#include "core/constants.h"
-#include "io/image_output.h"
+#include "src/analysis/welch.h"
+#include "src/core/constants.h"
+#include "src/io/image_output.h"
 
 namespace lrp::cli {
 

@@ -15,7 +15,7 @@
 #include <lrp/image.h>
 #include <lrp/model.h>
 
-#include "io/colour_spaces.h"
+#include "src/io/colour_spaces.h"
 
 namespace lrp::cli {
 

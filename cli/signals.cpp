@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "signals.h"
+#include "cli/signals.h"
 
 #include <signal.h>
 #include <unistd.h>
 
-#include "core/atomic_file.h"
+#include "src/core/atomic_file.h"
 
 namespace lrp::cli {
 

@@ -19,14 +19,14 @@
 
 #include <lrp/lrp.h>
 
-#include "commands.h"
-#include "core/atomic_file.h"
-#include "core/text.h"
-#include "io/colour_spaces.h"
-#include "io/image_output.h"
-#include "io/view_text.h"
-#include "progress.h"
-#include "signals.h"
+#include "cli/commands.h"
+#include "src/core/atomic_file.h"
+#include "src/core/text.h"
+#include "src/io/colour_spaces.h"
+#include "src/io/image_output.h"
+#include "src/io/view_text.h"
+#include "cli/progress.h"
+#include "cli/signals.h"
 #include "trace/render.h"
 #include "trace/shapes.h"
 

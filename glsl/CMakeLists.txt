@@ -8,7 +8,7 @@
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 
 set(lrp_glsl_generated ${CMAKE_CURRENT_BINARY_DIR}/glsl_sources.cpp)
-lrp_assemble_mirror(CPP ${lrp_glsl_generated} HEADER glsl_sources.h
+lrp_assemble_mirror(CPP ${lrp_glsl_generated} HEADER glsl/glsl_sources.h
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lrp.glsl ${CMAKE_CURRENT_SOURCE_DIR}/lrp_render.comp
                     ASSEMBLE ${CMAKE_CURRENT_SOURCE_DIR}/lrp.glsl=${CMAKE_CURRENT_BINARY_DIR}/lrp.glsl
                              ${CMAKE_CURRENT_SOURCE_DIR}/lrp_render.comp=${CMAKE_CURRENT_BINARY_DIR}/lrp_render.comp
@@ -17,7 +17,6 @@ lrp_assemble_mirror(CPP ${lrp_glsl_generated} HEADER glsl_sources.h
                     OUTPUTS ${CMAKE_CURRENT_BINARY_DIR}/lrp.glsl ${CMAKE_CURRENT_BINARY_DIR}/lrp_render.comp)
 
 add_library(lrp_gpu STATIC gpu_pack.cpp gpu_engine.cpp ${lrp_glsl_generated})
-target_include_directories(lrp_gpu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lrp_gpu PUBLIC lrp::lrp PRIVATE PkgConfig::EPOXY ${CMAKE_DL_LIBS})
 
 # The assembled file: a program pastes it whole (constants and shared code included).
@@ -32,7 +31,6 @@ if(LRP_BUILD_TESTS)
   endif()
   add_executable(lrp_gpu_tests gpu_engine_test.cpp)
   target_link_libraries(lrp_gpu_tests PRIVATE lrp_gpu lrp_test_synthetic GTest::gtest_main)
-  target_include_directories(lrp_gpu_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(lrp_gpu_tests PRIVATE LRP_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/ref")
   # The GPU is Mesa's llvmpipe where there is no other: the tests must find a device.
   gtest_discover_tests(lrp_gpu_tests TEST_PREFIX "glsl." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ENVIRONMENT "LRP_REQUIRE_GPU=1")

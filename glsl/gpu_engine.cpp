@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "gpu_engine.h"
+#include "glsl/gpu_engine.h"
 
 #include <dlfcn.h>
 #include <stdlib.h>
@@ -14,8 +14,8 @@
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
 
-#include "gpu_pack.h"
-#include "glsl_sources.h"
+#include "glsl/gpu_pack.h"
+#include "glsl/glsl_sources.h"
 
 namespace lrp {
 

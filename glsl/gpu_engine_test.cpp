@@ -10,8 +10,8 @@
 #include <cstring>
 #include <map>
 
-#include "gpu_engine.h"
-#include "golden_check.h"
+#include "glsl/gpu_engine.h"
+#include "tests/support/golden_check.h"
 
 namespace lrp {
 namespace {

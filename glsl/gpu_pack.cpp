@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "gpu_pack.h"
+#include "glsl/gpu_pack.h"
 
-#include "eval/structure_table.h"
-#include "eval/structure_value.h"
-#include "eval/value_table.h"
+#include "src/eval/structure_table.h"
+#include "src/eval/structure_value.h"
+#include "src/eval/value_table.h"
 
 namespace lrp {
 

@@ -12,9 +12,9 @@
 
 #include <lrp/lrp.h>
 
-#include "gpu_engine.h"
-#include "io/colour_spaces.h"
-#include "io/image_output.h"
+#include "glsl/gpu_engine.h"
+#include "src/io/colour_spaces.h"
+#include "src/io/image_output.h"
 
 namespace {
 

@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
-#include "core/atomic_file.h"
-#include "core/constants.h"
-#include "core/hash.h"
-#include "core/trig.h"
-#include "eval/palette_math.h"
-#include "eval/prefilter.h"
-#include "eval/structure_value.h"
+#include "src/core/atomic_file.h"
+#include "src/core/constants.h"
+#include "src/core/hash.h"
+#include "src/core/trig.h"
+#include "src/eval/palette_math.h"
+#include "src/eval/prefilter.h"
+#include "src/eval/structure_value.h"
 
 namespace {
 

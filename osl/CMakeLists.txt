@@ -4,7 +4,7 @@
 # assembled at build time (mirror/: the generated constants and the shared code pasted in) and
 # compiled into it as strings, so each source exists once.
 set(lrp_osl_generated ${CMAKE_CURRENT_BINARY_DIR}/osl_sources.cpp)
-lrp_assemble_mirror(CPP ${lrp_osl_generated} HEADER osl_sources.h
+lrp_assemble_mirror(CPP ${lrp_osl_generated} HEADER osl/osl_sources.h
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lrp_eval.h ${CMAKE_CURRENT_SOURCE_DIR}/lrpnoise.osl.in
                     ASSEMBLE ${CMAKE_CURRENT_SOURCE_DIR}/lrp_eval.h=${CMAKE_CURRENT_BINARY_DIR}/lrp_eval.h
                     STRINGS osl_eval_source=${CMAKE_CURRENT_SOURCE_DIR}/lrp_eval.h
@@ -12,7 +12,6 @@ lrp_assemble_mirror(CPP ${lrp_osl_generated} HEADER osl_sources.h
                     OUTPUTS ${CMAKE_CURRENT_BINARY_DIR}/lrp_eval.h)
 
 add_library(lrp_osl STATIC osl_export.cpp materialx_export.cpp ${lrp_osl_generated})
-target_include_directories(lrp_osl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lrp_osl PUBLIC lrp::lrp)
 
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/lrp_eval.h lrpnoise.osl.in DESTINATION ${CMAKE_INSTALL_DATADIR}/lrpnoise/osl)

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "materialx_export.h"
+#include "osl/materialx_export.h"
 
 #include <cstdint>
 #include <cstdio>
 
-#include "core/text.h"
+#include "src/core/text.h"
 
 namespace lrp {
 

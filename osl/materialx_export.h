@@ -8,7 +8,7 @@
 
 #include <lrp/model.h>
 
-#include "osl_export.h"
+#include "osl/osl_export.h"
 
 namespace lrp {
 

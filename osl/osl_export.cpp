@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "osl_export.h"
+#include "osl/osl_export.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,12 +10,12 @@
 
 #include <lrp/evaluate.h>
 
-#include "core/constants.h"
-#include "core/text.h"
-#include "eval/structure_table.h"
-#include "eval/structure_value.h"
-#include "eval/value_table.h"
-#include "osl_sources.h"
+#include "src/core/constants.h"
+#include "src/core/text.h"
+#include "src/eval/structure_table.h"
+#include "src/eval/structure_value.h"
+#include "src/eval/value_table.h"
+#include "osl/osl_sources.h"
 
 namespace lrp {
 

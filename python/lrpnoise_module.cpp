@@ -29,13 +29,13 @@
 
 #include <lrp/lrp.h>
 
-#include "analysis/example_file.h"
-#include "core/atomic_file.h"
-#include "core/model_info.h"
-#include "core/text.h"
-#include "io/colour_spaces.h"
-#include "io/image_input.h"
-#include "io/render_options.h"
+#include "src/analysis/example_file.h"
+#include "src/core/atomic_file.h"
+#include "src/core/model_info.h"
+#include "src/core/text.h"
+#include "src/io/colour_spaces.h"
+#include "src/io/image_input.h"
+#include "src/io/render_options.h"
 
 namespace py = pybind11;
 

@@ -1,14 +1,14 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # The core library, one static library per layer (docs/layout.md): core <- eval <- {analysis,
 # engine}; io (OpenImageIO) on top for the CLI and the plugin. lrp::lrp is all but io.
-# Public headers: include/lrp (installed, included as <lrp/...>). Internal headers are included
-# by layer ("core/hash.h", "eval/prefilter.h") from this folder, in the build tree only.
+# Public headers: include/lrp (installed, included as <lrp/...>), the only include folder the
+# libraries export. Internal headers are included by their path from the repository root
+# ("src/core/hash.h", "src/eval/prefilter.h"), the tree's one include root (CMakeLists.txt).
 
 function(lrp_layer name)
   add_library(${name} STATIC ${ARGN})
   target_include_directories(${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 endfunction()
 

@@ -1,11 +1,13 @@
 # SPDX-License-Identifier: BSD-3-Clause
 include(GoogleTest)
 
-# The layering of src/ (docs/layout.md): each layer includes only the layers below it, and no
-# header cycle exists; tools/check_layers.py fails otherwise.
+# The includes of every folder against docs/layout.md's table (each folder only what its row
+# names, quoted includes from the repository root, the layers of src/ in order, no cycle):
+# tools/check_layers.py fails otherwise; check_layers_test.py checks that it finds each.
 if(Python3_Interpreter_FOUND)
   add_test(NAME layout.layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py
                                       ${PROJECT_SOURCE_DIR})
+  add_test(NAME layout.check_layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers_test.py)
 endif()
 
 # The golden vectors' writer (tests/ref/README.md): lrp_golden write|check DIR.
@@ -21,7 +23,7 @@ if(NOT LRP_WITH_OIIO)
   return()
 endif()
 
-# Other CPUs: the sources of the core, io/, the plugin and the CLI's per-ISA code through the
+# Other CPUs: the sources of the core, io/ and the plugin through the
 # aarch64 cross compiler's front end (tests/aarch64_syntax.sh).
 find_program(LRP_AARCH64_CXX aarch64-linux-gnu-g++)
 if(LRP_AARCH64_CXX)
@@ -29,9 +31,22 @@ if(LRP_AARCH64_CXX)
                                              ${CMAKE_BINARY_DIR} ${LRP_AARCH64_CXX})
   set_tests_properties(build.aarch64_syntax PROPERTIES TIMEOUT 600)
 else()
-  set(lrp_left_out ${lrp_left_out} "the aarch64 compile check (build.aarch64_syntax): install g++-aarch64-linux-gnu"
-      PARENT_SCOPE)
+  list(APPEND lrp_left_out "the aarch64 compile check (build.aarch64_syntax): install g++-aarch64-linux-gnu")
 endif()
+
+# The core library linked for aarch64 and its core, eval and engine tests run under qemu-user
+# (tests/aarch64_build.sh), where the cross compiler, qemu and the arm64 libraries are installed.
+find_program(LRP_QEMU_AARCH64 qemu-aarch64)
+if(LRP_AARCH64_CXX AND LRP_QEMU_AARCH64 AND EXISTS /usr/lib/aarch64-linux-gnu/libtbb.so
+   AND EXISTS /usr/lib/aarch64-linux-gnu/libgtest.a AND EXISTS /usr/lib/aarch64-linux-gnu/pkgconfig/kissfft-float.pc)
+  add_test(NAME build.aarch64 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/aarch64_build.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(build.aarch64 PROPERTIES TIMEOUT 1200)
+else()
+  list(APPEND lrp_left_out
+       "the aarch64 build and its tests under qemu (build.aarch64): install qemu-user and, after dpkg --add-architecture arm64, libtbb-dev:arm64 libgtest-dev:arm64 libkissfft-dev:arm64 zlib1g-dev:arm64")
+endif()
+# What was left out, for the configure summary (CMakeLists.txt).
+set(lrp_left_out "${lrp_left_out}" PARENT_SCOPE)
 
 # The core library and its eval tests, configured and built without OpenImageIO (2 cores).
 add_test(NAME build.without_oiio COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_without_oiio.sh

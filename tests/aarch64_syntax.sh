@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
 # Usage: aarch64_syntax.sh SOURCE_DIR BUILD_DIR CXX
-# Every C++ source of the core library, io/ and the plugin, and the CLI's per-ISA code (not their
+# Every C++ source of the core library (the engine's per-ISA code and FMA roof with it), io/ and the plugin (not their
 # tests: GoogleTest's templates would double the time), compiled for aarch64 by Debian's cross compiler (g++-aarch64-linux-gnu) as far as the front end
 # goes (-fsyntax-only: no link, no aarch64 libraries needed; the packages' headers are the host's,
 # which are the same on every architecture). It fails on x86-only code outside guarded paths
@@ -10,12 +10,9 @@ set -euo pipefail
 src="$1" build="$2" cxx="$3"
 cd "$src"
 shopt -s nullglob
-# Of the CLI, the one file with per-ISA code (bench's FMA micro-benchmark); its other files are
-# option plumbing whose CLI11 headers take half the time.
-files=(src/core/*.cpp src/eval/*.cpp src/analysis/*.cpp src/engine/*.cpp src/io/*.cpp cli/bench_command.cpp
-       plugins/lrp.imageio/lrpinput.cpp)
+files=(src/core/*.cpp src/eval/*.cpp src/analysis/*.cpp src/engine/*.cpp src/io/*.cpp plugins/lrp.imageio/lrpinput.cpp)
 flags=(-std=c++17 -fsyntax-only -Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers
-       -ffp-contract=off -Isrc/include -Isrc -I"$build/src" -Iosl -I"$build/osl" -Iglsl -I"$build/glsl" -I.
+       -ffp-contract=off -Isrc/include -I. -I"$build"
        -idirafter /usr/include -idirafter /usr/include/kissfft
        -DLRP_VERSION='"aarch64"' -DLRP_SOURCE_OCIO_CONFIG='"config.ocio"')
 failed=0 checked=0

@@ -11,15 +11,15 @@
 #include <unordered_map>
 
 #include <lrp/analysis.h>
-#include "io/colour_spaces.h"
-#include "fidelity.h"
+#include "src/io/colour_spaces.h"
+#include "tests/support/fidelity.h"
 #include <lrp/model.h>
-#include "analysis/palette_fit.h"
-#include "eval/palette_eval.h"
+#include "src/analysis/palette_fit.h"
+#include "src/eval/palette_eval.h"
 #include <lrp/engine.h>
 #include <lrp/evaluate.h>
-#include "analysis/spectral_distance.h"
-#include "synthetic.h"
+#include "src/analysis/spectral_distance.h"
+#include "tests/support/synthetic.h"
 
 namespace lrp {
 namespace {

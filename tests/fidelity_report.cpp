@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "fidelity.h"
-#include "examples.h"
+#include "tests/support/fidelity.h"
+#include "tests/support/examples.h"
 
 int main(int argc, char** argv) {
     int size = 2048;

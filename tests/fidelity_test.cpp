@@ -9,9 +9,9 @@
 #include <cstdio>
 #include <string>
 
-#include "fidelity.h"
-#include "examples.h"
-#include "synthetic.h"
+#include "tests/support/fidelity.h"
+#include "tests/support/examples.h"
+#include "tests/support/synthetic.h"
 
 namespace lrp {
 namespace {

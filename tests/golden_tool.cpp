@@ -11,7 +11,7 @@
 
 #include <lrp/lrp.h>
 
-#include "golden.h"
+#include "tests/support/golden.h"
 
 using namespace lrp;
 

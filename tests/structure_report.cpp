@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "fidelity.h"
-#include "examples.h"
-#include "metrics.h"
+#include "tests/support/fidelity.h"
+#include "tests/support/examples.h"
+#include "tests/support/metrics.h"
 #include <lrp/model.h>
 
 int main(int argc, char** argv) {

@@ -10,14 +10,14 @@
 #include <string>
 
 #include <lrp/analysis.h>
-#include "fidelity.h"
-#include "examples.h"
-#include "metrics.h"
+#include "tests/support/fidelity.h"
+#include "tests/support/examples.h"
+#include "tests/support/metrics.h"
 #include <lrp/model.h>
-#include "analysis/spectral_distance.h"
-#include "core/window.h"
-#include "eval/structure_value.h"
-#include "synthetic.h"
+#include "src/analysis/spectral_distance.h"
+#include "src/core/window.h"
+#include "src/eval/structure_value.h"
+#include "tests/support/synthetic.h"
 
 namespace lrp {
 namespace {

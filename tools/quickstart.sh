@@ -30,7 +30,7 @@ packages=(
   fonts-dejavu-core
   python3-venv libx11-6 libxrender1 libxfixes3 libxi6 libxkbcommon0 libxext6 libsm6 libice6 libgl1
   libepoxy-dev libegl-dev libopengl-dev libgl1-mesa-dri glslang-tools
-  g++-aarch64-linux-gnu
+  g++-aarch64-linux-gnu qemu-user libtbb-dev:arm64 libgtest-dev:arm64 libkissfft-dev:arm64 zlib1g-dev:arm64
 )
 # The sixth line: the Python module's headers and binding library (pybind11), and what
 # `pip install --no-build-isolation --no-index .` installs and builds with (pip, setuptools, wheel;
@@ -38,7 +38,9 @@ packages=(
 # The second last line: a venv, and the X and GL client libraries the bpy wheel (Blender as a
 # Python module, for the OSL tests in Cycles) loads. The last: the GPU engine's EGL and OpenGL
 # (libepoxy opens them), Mesa's drivers (llvmpipe: OpenGL 4.5 on the CPU, where the GPU tests run
-# without a GPU) and glslangValidator; then the aarch64 cross compiler (build.aarch64_syntax).
+# without a GPU) and glslangValidator; then the aarch64 cross compiler (build.aarch64_syntax), and
+# for the aarch64 build of the core and its tests under qemu (build.aarch64) qemu-user and the
+# arm64 packages of the core's libraries (multiarch: the arm64 architecture is added for them).
 # The sanitizer runtimes (libasan8, libubsan1, libtsan2) come with g++ (libgcc-12-dev).
 
 missing=()
@@ -50,6 +52,9 @@ if ((${#missing[@]})); then
   sudo_cmd=()
   if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
   export DEBIAN_FRONTEND=noninteractive
+  if [[ " ${missing[*]}" == *":arm64"* ]] && ! dpkg --print-foreign-architectures | grep -qx arm64; then
+    "${sudo_cmd[@]}" dpkg --add-architecture arm64
+  fi
   "${sudo_cmd[@]}" apt-get update -qq
   "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi

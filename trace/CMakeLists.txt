@@ -5,12 +5,14 @@
 find_package(embree 3 CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
 
-add_library(lrp_trace STATIC mesh.cpp mesh_limits.cpp mesh_reader.cpp shapes.cpp scene.cpp render.cpp)
-target_include_directories(lrp_trace PUBLIC ${PROJECT_SOURCE_DIR})
+# One unit a concept: meshes and their reader, the scene and its hit refinement, the camera and
+# samples, the footprints, shading and lights, the AOVs, and the frame that uses them (render).
+add_library(lrp_trace STATIC aovs.cpp camera.cpp footprint.cpp mesh.cpp mesh_limits.cpp mesh_reader.cpp render.cpp scene.cpp
+            shading.cpp shapes.cpp)
 target_link_libraries(lrp_trace PUBLIC lrp::lrp embree PRIVATE assimp::assimp TBB::tbb nlohmann_json::nlohmann_json)
 
 if(LRP_BUILD_TESTS)
-  add_executable(lrp_trace_tests mesh_test.cpp)
+  add_executable(lrp_trace_tests aovs_test.cpp camera_test.cpp footprint_test.cpp mesh_test.cpp shading_test.cpp)
   target_link_libraries(lrp_trace_tests PRIVATE lrp_trace GTest::gtest_main)
   gtest_discover_tests(lrp_trace_tests TEST_PREFIX "trace." DISCOVERY_TIMEOUT 60)
 endif()

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "trace/mesh.h"
 
-#include "core/hash.h"
+#include "src/core/hash.h"
 #include "trace/mesh_limits.h"
+#include "trace/vec3.h"
 
 #include <assimp/IOSystem.hpp>
 #include <assimp/Importer.hpp>
@@ -33,15 +34,7 @@
 namespace lrp::trace {
 namespace {
 
-using Vec = std::array<double, 3>;
-
-Vec sub(const Vec& a, const Vec& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Vec& a, const Vec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec cross(const Vec& a, const Vec& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-bool finite(const Vec& a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
-Vec at(const std::vector<float>& xyz, size_t i) { return {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]}; }
+V3 at(const std::vector<float>& xyz, size_t i) { return v3(&xyz[3 * i]); }
 
 // A library's message as one line: each run of blanks, newlines and control bytes becomes one
 // space, so nothing is lost (assimp's messages span lines, the useful part is often the last).
@@ -186,12 +179,12 @@ bool finish(Mesh& mesh, std::string& error) {
             ++mesh.skipped_degenerate;
             continue;
         }
-        const Vec a = at(mesh.positions, tri[0]), b = at(mesh.positions, tri[1]), c = at(mesh.positions, tri[2]);
+        const V3 a = at(mesh.positions, tri[0]), b = at(mesh.positions, tri[1]), c = at(mesh.positions, tri[2]);
         if (!finite(a) || !finite(b) || !finite(c)) {
             ++mesh.skipped_nonfinite;
             continue;
         }
-        const Vec e1 = sub(b, a), e2 = sub(c, a), e3 = sub(c, b), g = cross(e1, e2);
+        const V3 e1 = b - a, e2 = c - a, e3 = c - b, g = cross(e1, e2);
         const double longest2 = std::max({dot(e1, e1), dot(e2, e2), dot(e3, e3)});
         if (dot(g, g) <= kFlat * kFlat * longest2 * longest2) {
             ++mesh.skipped_degenerate;
@@ -229,26 +222,27 @@ bool finish(Mesh& mesh, std::string& error) {
     // every kept vertex has a face of non-zero area.
     std::vector<char> computed(m, 1);
     for (size_t j = 0; j < m && has_normals; ++j) {
-        const Vec v = at(normals, j);
+        const V3 v = at(normals, j);
         computed[j] = !finite(v) || !(dot(v, v) > 0);
     }
     const bool any = std::find(computed.begin(), computed.end(), 1) != computed.end();
-    std::vector<Vec> sum(any ? m : 0), largest(any ? m : 0);
+    std::vector<V3> sum(any ? m : 0), largest(any ? m : 0);
     for (size_t t = 0; any && t < kept.size(); t += 3) {
-        const Vec a = at(positions, kept[t]);
-        const Vec g = cross(sub(at(positions, kept[t + 1]), a), sub(at(positions, kept[t + 2]), a));
+        const V3 a = at(positions, kept[t]);
+        const V3 g = cross(at(positions, kept[t + 1]) - a, at(positions, kept[t + 2]) - a);
         for (size_t k = 0; k < 3; ++k) {
             const uint32_t j = kept[t + k];
             if (!computed[j]) continue;
-            for (size_t c = 0; c < 3; ++c) sum[j][c] += g[c];
+            sum[j] = sum[j] + g;
             if (dot(g, g) > dot(largest[j], largest[j])) largest[j] = g;
         }
     }
     for (size_t j = 0; j < m; ++j) {
-        Vec v = at(normals, j);
+        V3 v = at(normals, j);
         if (computed[j]) v = dot(sum[j], sum[j]) > 1e-12 * dot(largest[j], largest[j]) ? sum[j] : largest[j];
         const double length = std::sqrt(dot(v, v));
-        for (size_t c = 0; c < 3; ++c) normals[3 * j + c] = static_cast<float>(v[c] / length);
+        const V3 unit = v / length;
+        normals[3 * j] = float(unit.x), normals[3 * j + 1] = float(unit.y), normals[3 * j + 2] = float(unit.z);
     }
 
     // Bounds of what is left.

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "trace/vec3.h"
+
 namespace lrp::trace {
 
 namespace {
@@ -13,11 +15,6 @@ namespace {
 void record_error(void* user, RTCError code, const char* message) {
     std::string* e = static_cast<std::string*>(user);
     if (e->empty()) e->assign(message ? message : "unknown error"), e->append(" (code " + std::to_string(int(code)) + ")");
-}
-
-double dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-void cross(const double* a, const double* b, double* c) {
-    c[0] = a[1] * b[2] - a[2] * b[1], c[1] = a[2] * b[0] - a[0] * b[2], c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
 }  // namespace
@@ -67,42 +64,40 @@ bool Scene::build(const Mesh& mesh, std::string& error) {
     return true;
 }
 
-Surface Scene::surface(unsigned prim, const double o[3], const double d[3]) const {
+Surface Scene::surface(unsigned prim, const double o3[3], const double d3[3]) const {
     const Mesh& m = *mesh_;
     const uint32_t* tri = &m.indices[size_t(prim) * 3];
-    double v[3][3];
-    for (int i = 0; i < 3; ++i)
-        for (int a = 0; a < 3; ++a) v[i][a] = m.positions[size_t(tri[i]) * 3 + a];
-    double e1[3], e2[3], nn[3];
-    for (int a = 0; a < 3; ++a) e1[a] = v[1][a] - v[0][a], e2[a] = v[2][a] - v[0][a];
-    cross(e1, e2, nn);
+    const V3 o = v3(o3), d = v3(d3);
+    V3 v[3];
+    for (int i = 0; i < 3; ++i) v[i] = {m.positions[size_t(tri[i]) * 3], m.positions[size_t(tri[i]) * 3 + 1],
+                                        m.positions[size_t(tri[i]) * 3 + 2]};
+    const V3 e1 = v[1] - v[0], e2 = v[2] - v[0], nn = cross(e1, e2);
     const double n2 = dot(nn, nn);
     // The hit again, in double: the ray against the triangle's plane, then barycentrics.
-    double w0[3];
-    for (int a = 0; a < 3; ++a) w0[a] = v[0][a] - o[a];
+    const V3 w0 = v[0] - o;
     const double denom = dot(nn, d);
     const double t = denom != 0.0 ? dot(nn, w0) / denom : 0.0;
     Surface s;
-    for (int a = 0; a < 3; ++a) s.p[a] = o[a] + t * d[a];
-    double q[3], c1[3], c2[3];
-    for (int a = 0; a < 3; ++a) q[a] = s.p[a] - v[0][a];
-    cross(q, e2, c1), cross(e1, q, c2);
+    const V3 p = o + t * d;
+    store(p, s.p);
+    const V3 q = p - v[0], c1 = cross(q, e2), c2 = cross(e1, q);
     const double b1 = dot(c1, nn) / n2, b2 = dot(c2, nn) / n2, b0 = 1.0 - b1 - b2;
     const double len = std::sqrt(n2);
-    double ng[3] = {nn[0] / len, nn[1] / len, nn[2] / len};
+    V3 ng = nn / len;
     const bool flip = dot(ng, d) > 0.0;  // the back of the triangle: shade the side the ray sees
     float nf[3];
     rtcInterpolate1(geometry_, prim, float(b1), float(b2), RTC_BUFFER_TYPE_VERTEX_ATTRIBUTE, 0, nf, nullptr, nullptr,
                     3);
-    double n[3] = {nf[0], nf[1], nf[2]};
-    if (flip)
-        for (int a = 0; a < 3; ++a) ng[a] = -ng[a], n[a] = -n[a];
+    V3 n = v3(nf);
+    if (flip) ng = -1.0 * ng, n = -1.0 * n;
     double nl = std::sqrt(dot(n, n));
     if (!(nl > 0.0) || dot(n, ng) <= 0.0) {
-        for (int a = 0; a < 3; ++a) n[a] = ng[a];  // a shading normal behind the face: the face's
+        n = ng;  // a shading normal behind the face: the face's
         nl = 1.0;
     }
-    for (int a = 0; a < 3; ++a) s.ng[a] = float(ng[a]), s.n[a] = float(n[a] / nl), n[a] /= nl;
+    n = n / nl;
+    s.ng[0] = float(ng.x), s.ng[1] = float(ng.y), s.ng[2] = float(ng.z);
+    s.n[0] = float(n.x), s.n[1] = float(n.y), s.n[2] = float(n.z);
     s.uv[0] = s.uv[1] = 0.0;
     for (int a = 0; a < 3; ++a) s.grad_u[a] = s.grad_v[a] = 0.0;
     if (m.has_uvs()) {
@@ -113,14 +108,11 @@ Surface Scene::surface(unsigned prim, const double o[3], const double d[3]) cons
         // The gradient of a linear function f over the triangle (f0, f1, f2 at its corners):
         // ((f1 - f0) (e2 x N) + (f2 - f0) (N x e1)) / |N|^2, which has f1 - f0 along e1 and
         // f2 - f0 along e2. Then projected onto the shading tangent plane.
-        double a1[3], a2[3];
-        cross(e2, nn, a1), cross(nn, e1, a2);
-        for (int a = 0; a < 3; ++a) {
-            s.grad_u[a] = ((u[1] - u[0]) * a1[a] + (u[2] - u[0]) * a2[a]) / n2;
-            s.grad_v[a] = ((vv[1] - vv[0]) * a1[a] + (vv[2] - vv[0]) * a2[a]) / n2;
-        }
-        const double pu = dot(s.grad_u, n), pv = dot(s.grad_v, n);
-        for (int a = 0; a < 3; ++a) s.grad_u[a] -= pu * n[a], s.grad_v[a] -= pv * n[a];
+        const V3 a1 = cross(e2, nn), a2 = cross(nn, e1);
+        const V3 gu = ((u[1] - u[0]) * a1 + (u[2] - u[0]) * a2) / n2;
+        const V3 gv = ((vv[1] - vv[0]) * a1 + (vv[2] - vv[0]) * a2) / n2;
+        const double pu = dot(gu, n), pv = dot(gv, n);
+        store(gu - pu * n, s.grad_u), store(gv - pv * n, s.grad_v);
     }
     return s;
 }

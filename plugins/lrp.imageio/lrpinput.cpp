@@ -22,8 +22,8 @@
 
 #include <lrp/lrp.h>
 
-#include "core/text.h"
-#include "io/rest_arguments.h"
+#include "src/core/text.h"
+#include "src/io/rest_arguments.h"
 
 OIIO_PLUGIN_NAMESPACE_BEGIN
 

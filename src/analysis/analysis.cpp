@@ -8,15 +8,15 @@
 #include <cmath>
 #include <cstdio>
 
-#include "analysis/histogram_fit.h"
-#include "analysis/palette_fit.h"
-#include "analysis/random_phase_fit.h"
-#include "analysis/shift_fit.h"
-#include "analysis/structure_fit.h"
-#include "analysis/texture_statistics.h"
-#include "core/constants.h"
-#include "eval/prefilter.h"
-#include "eval/structure_value.h"
+#include "src/analysis/histogram_fit.h"
+#include "src/analysis/palette_fit.h"
+#include "src/analysis/random_phase_fit.h"
+#include "src/analysis/shift_fit.h"
+#include "src/analysis/structure_fit.h"
+#include "src/analysis/texture_statistics.h"
+#include "src/core/constants.h"
+#include "src/eval/prefilter.h"
+#include "src/eval/structure_value.h"
 
 namespace lrp {
 

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <lrp/analysis.h>
 #include <lrp/engine.h>
-#include "analysis/random_phase_fit.h"
-#include "analysis/texture_statistics.h"
+#include "src/analysis/random_phase_fit.h"
+#include "src/analysis/texture_statistics.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <limits>
 
 #include <lrp/model.h>
-#include "synthetic.h"
+#include "tests/support/synthetic.h"
 
 namespace lrp {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "analysis/example_file.h"
+#include "src/analysis/example_file.h"
 
 #include <filesystem>
 

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "analysis/histogram_fit.h"
+#include "src/analysis/histogram_fit.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
 
-#include "core/fft.h"
-#include "eval/value_table.h"
+#include "src/core/fft.h"
+#include "src/eval/value_table.h"
 
 namespace lrp {
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Gaussianisation (eq. M22): the Gaussian values, and the table that takes them back.
-#include "analysis/histogram_fit.h"
+#include "src/analysis/histogram_fit.h"
 
 #include <gtest/gtest.h>
 
@@ -8,9 +8,9 @@
 #include <algorithm>
 #include <random>
 
-#include "analysis/random_phase_fit.h"
-#include "eval/value_table.h"
-#include "synthetic.h"
+#include "src/analysis/random_phase_fit.h"
+#include "src/eval/value_table.h"
+#include "tests/support/synthetic.h"
 
 namespace lrp {
 namespace {

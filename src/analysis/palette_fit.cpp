@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "analysis/palette_fit.h"
+#include "src/analysis/palette_fit.h"
 
-#include "analysis/histogram_fit.h"
+#include "src/analysis/histogram_fit.h"
 
 #include <algorithm>
 #include <array>
@@ -9,7 +9,7 @@
 #include <limits>
 #include <set>
 
-#include "core/constants.h"
+#include "src/core/constants.h"
 
 namespace lrp {
 

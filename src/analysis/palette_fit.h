@@ -11,7 +11,7 @@
 #include <lrp/image.h>
 #include <lrp/model.h>
 
-#include "analysis/histogram_fit.h"
+#include "src/analysis/histogram_fit.h"
 
 namespace lrp {
 

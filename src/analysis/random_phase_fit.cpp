@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "analysis/random_phase_fit.h"
+#include "src/analysis/random_phase_fit.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
-#include "analysis/welch.h"
-#include "core/window.h"
+#include "src/analysis/welch.h"
+#include "src/core/window.h"
 
 namespace lrp {
 

@@ -9,7 +9,7 @@
 
 #include <lrp/model.h>
 
-#include "analysis/strata.h"
+#include "src/analysis/strata.h"
 
 namespace lrp {
 

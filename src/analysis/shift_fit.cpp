@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "analysis/shift_fit.h"
+#include "src/analysis/shift_fit.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "core/constants.h"
-#include "core/fft.h"
-#include "core/window.h"
+#include "src/core/constants.h"
+#include "src/core/fft.h"
+#include "src/core/window.h"
 
 namespace lrp {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "analysis/spectral_distance.h"
+#include "src/analysis/spectral_distance.h"
 
 #include <algorithm>
 #include <cmath>

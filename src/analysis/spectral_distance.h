@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "analysis/welch.h"
+#include "src/analysis/welch.h"
 
 namespace lrp {
 

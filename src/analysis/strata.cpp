@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "analysis/strata.h"
+#include "src/analysis/strata.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "analysis/structure_fit.h"
+#include "src/analysis/structure_fit.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
-#include "core/constants.h"
-#include "core/fft.h"
-#include "eval/structure_value.h"
+#include "src/core/constants.h"
+#include "src/core/fft.h"
+#include "src/eval/structure_value.h"
 
 namespace lrp {
 

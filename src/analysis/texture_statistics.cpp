@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "analysis/texture_statistics.h"
+#include "src/analysis/texture_statistics.h"
 
 #include <tbb/parallel_for.h>
 
@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdint>
 
-#include "core/constants.h"
-#include "core/fft.h"
+#include "src/core/constants.h"
+#include "src/core/fft.h"
 
 namespace lrp {
 

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "analysis/welch.h"
+#include "src/analysis/welch.h"
 
 #include <cmath>
 
-#include "core/constants.h"
-#include "core/fft.h"
+#include "src/core/constants.h"
+#include "src/core/fft.h"
 
 namespace lrp {
 

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "analysis/welch.h"
+#include "src/analysis/welch.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numeric>
 
-#include "core/hash.h"
+#include "src/core/hash.h"
 
 namespace lrp {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/assert.h"
+#include "src/core/assert.h"
 
 #include <cstdio>
 #include <cstdlib>

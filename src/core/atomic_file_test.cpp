@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/atomic_file.h"
+#include "src/core/atomic_file.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/fft.h"
+#include "src/core/fft.h"
 
 #include <kiss_fft.h>
 

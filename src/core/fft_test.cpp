@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Fft2d against kiss_fftnd, the transform it replaced: the same bits, so models analysed before
 // and after are the same bytes.
-#include "core/fft.h"
+#include "src/core/fft.h"
 
 #include <gtest/gtest.h>
 #include <kiss_fftnd.h>

@@ -13,7 +13,7 @@
 #include <new>
 #include <stdexcept>
 
-#include "core/atomic_file.h"
+#include "src/core/atomic_file.h"
 
 namespace lrp {
 

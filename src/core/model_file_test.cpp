@@ -11,7 +11,7 @@
 
 #include <lrp/analysis.h>
 #include <lrp/evaluate.h>
-#include "synthetic.h"
+#include "tests/support/synthetic.h"
 
 namespace lrp {
 namespace {

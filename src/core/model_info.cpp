@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "core/model_info.h"
+#include "src/core/model_info.h"
 
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "core/text.h"
+#include "src/core/text.h"
 
 namespace lrp {
 

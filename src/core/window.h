@@ -9,8 +9,8 @@
 
 #include <cmath>
 
-#include "core/constants.h"
-#include "core/trig.h"
+#include "src/core/constants.h"
+#include "src/core/trig.h"
 
 namespace lrp {
 

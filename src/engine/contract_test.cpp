@@ -13,8 +13,8 @@
 
 #include <lrp/engine.h>
 
-#include "eval/value_table.h"
-#include "golden_check.h"
+#include "src/eval/value_table.h"
+#include "tests/support/golden_check.h"
 
 namespace lrp {
 namespace {

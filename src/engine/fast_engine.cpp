@@ -7,13 +7,13 @@
 
 #include <lrp/engine.h>
 
-#include "core/assert.h"
-#include "engine/palette_kernels.h"
-#include "core/window.h"
-#include "engine/tile.h"
-#include "engine/value_kernels.h"
-#include "eval/palette_eval.h"
-#include "eval/value_table.h"
+#include "src/core/assert.h"
+#include "src/engine/palette_kernels.h"
+#include "src/core/window.h"
+#include "src/engine/tile.h"
+#include "src/engine/value_kernels.h"
+#include "src/eval/palette_eval.h"
+#include "src/eval/value_table.h"
 
 namespace lrp {
 

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include <lrp/analysis.h>
-#include "eval/value_table.h"
-#include "synthetic.h"
+#include "src/eval/value_table.h"
+#include "tests/support/synthetic.h"
 
 namespace lrp {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "engine/fma_roof.h"
+#include "src/engine/fma_roof.h"
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -7,7 +7,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "engine/isa.h"
+#include "src/engine/isa.h"
 
 namespace lrp {
 

@@ -8,7 +8,7 @@
 
 #include <lrp/engine.h>
 
-#include "golden_check.h"
+#include "tests/support/golden_check.h"
 
 namespace lrp {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "engine/isa.h"
+#include "src/engine/isa.h"
 
 #include <atomic>
 #include <cstdlib>

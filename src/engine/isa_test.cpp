@@ -11,10 +11,10 @@
 
 #include <lrp/analysis.h>
 
-#include "engine/palette_kernels.h"
-#include "engine/value_kernels.h"
-#include "eval/palette_eval.h"
-#include "synthetic.h"
+#include "src/engine/palette_kernels.h"
+#include "src/engine/value_kernels.h"
+#include "src/eval/palette_eval.h"
+#include "tests/support/synthetic.h"
 
 namespace lrp {
 namespace {

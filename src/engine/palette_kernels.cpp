@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "engine/palette_kernels.h"
+#include "src/engine/palette_kernels.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "engine/isa.h"
-#include "eval/palette_math.h"
+#include "src/engine/isa.h"
+#include "src/eval/palette_math.h"
 
 namespace lrp {
 

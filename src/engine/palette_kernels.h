@@ -6,7 +6,7 @@
 
 #include <lrp/model.h>
 
-#include "eval/palette_math.h"
+#include "src/eval/palette_math.h"
 
 namespace lrp {
 

@@ -12,16 +12,16 @@
 #include <cmath>
 #include <mutex>
 
-#include "core/hash.h"
-#include "engine/structure_sites.h"
-#include "engine/tile.h"
-#include "eval/grid.h"
-#include "eval/palette_eval.h"
-#include "eval/prefilter.h"
-#include "eval/structure_table.h"
-#include "eval/structure_value.h"
-#include "eval/turbulence.h"
-#include "eval/value_table.h"
+#include "src/core/hash.h"
+#include "src/engine/structure_sites.h"
+#include "src/engine/tile.h"
+#include "src/eval/grid.h"
+#include "src/eval/palette_eval.h"
+#include "src/eval/prefilter.h"
+#include "src/eval/structure_table.h"
+#include "src/eval/structure_value.h"
+#include "src/eval/turbulence.h"
+#include "src/eval/value_table.h"
 
 namespace lrp {
 

@@ -14,8 +14,8 @@
 
 #include <lrp/analysis.h>
 
-#include "golden_check.h"
-#include "synthetic.h"
+#include "tests/support/golden_check.h"
+#include "tests/support/synthetic.h"
 
 namespace lrp {
 namespace {

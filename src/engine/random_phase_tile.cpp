@@ -4,8 +4,8 @@
 // runs; cells about a pixel wide go per pixel instead (stratum_row).
 #include <algorithm>
 
-#include "core/hash.h"
-#include "engine/tile.h"
+#include "src/core/hash.h"
+#include "src/engine/tile.h"
 
 namespace lrp {
 

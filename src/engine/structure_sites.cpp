@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "engine/structure_sites.h"
+#include "src/engine/structure_sites.h"
 
-#include "eval/grid.h"
-#include "eval/turbulence.h"
+#include "src/eval/grid.h"
+#include "src/eval/turbulence.h"
 
 namespace lrp {
 

@@ -11,8 +11,8 @@
 
 #include <lrp/evaluate.h>
 
-#include "eval/structure_table.h"
-#include "eval/structure_value.h"
+#include "src/eval/structure_table.h"
+#include "src/eval/structure_value.h"
 
 namespace lrp {
 

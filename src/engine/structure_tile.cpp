@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/structure_sites.h"
-#include "engine/tile.h"
-#include "eval/grid.h"
-#include "eval/structure_value.h"
+#include "src/engine/structure_sites.h"
+#include "src/engine/tile.h"
+#include "src/eval/grid.h"
+#include "src/eval/structure_value.h"
 
 namespace lrp {
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "engine/tile.h"
+#include "src/engine/tile.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/window.h"
-#include "eval/grid.h"
+#include "src/core/window.h"
+#include "src/eval/grid.h"
 
 namespace lrp {
 

@@ -9,8 +9,8 @@
 
 #include <lrp/evaluate.h>
 
-#include "engine/tile_kernels.h"
-#include "eval/structure_table.h"
+#include "src/engine/tile_kernels.h"
+#include "src/eval/structure_table.h"
 
 namespace lrp {
 

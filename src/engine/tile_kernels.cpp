@@ -1,16 +1,16 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The kernels' bodies, each always inlined into one function per instruction-set path (isa.h), so
 // every loop vectorises at its path's width from the same source.
-#include "engine/tile_kernels.h"
+#include "src/engine/tile_kernels.h"
 
 #include <cmath>
 #include <cstring>
 
-#include "core/constants.h"
-#include "core/hash.h"
-#include "core/trig.h"
-#include "core/window.h"
-#include "engine/isa.h"
+#include "src/core/constants.h"
+#include "src/core/hash.h"
+#include "src/core/trig.h"
+#include "src/core/window.h"
+#include "src/engine/isa.h"
 
 namespace lrp {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "engine/tile_kernels.h"
+#include "src/engine/tile_kernels.h"
 
 #include <gtest/gtest.h>
 
@@ -11,9 +11,9 @@
 
 #include <lrp/engine.h>
 
-#include "core/constants.h"
-#include "core/hash.h"
-#include "eval/grid.h"
+#include "src/core/constants.h"
+#include "src/core/hash.h"
+#include "src/eval/grid.h"
 
 namespace lrp {
 namespace {

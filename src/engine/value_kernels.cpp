@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "engine/value_kernels.h"
+#include "src/engine/value_kernels.h"
 
-#include "engine/isa.h"
+#include "src/engine/isa.h"
 
 namespace lrp {
 

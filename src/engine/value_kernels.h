@@ -4,7 +4,7 @@
 // instruction-set path (tested in isa_test.cpp).
 #pragma once
 
-#include "eval/value_table.h"
+#include "src/eval/value_table.h"
 
 namespace lrp {
 

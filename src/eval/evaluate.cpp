@@ -4,11 +4,11 @@
 
 #include <cmath>
 
-#include "core/assert.h"
-#include "eval/palette_eval.h"
-#include "eval/random_phase.h"
-#include "eval/structure_value.h"
-#include "eval/value_table.h"
+#include "src/core/assert.h"
+#include "src/eval/palette_eval.h"
+#include "src/eval/random_phase.h"
+#include "src/eval/structure_value.h"
+#include "src/eval/value_table.h"
 
 namespace lrp {
 

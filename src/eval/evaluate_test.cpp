@@ -9,8 +9,8 @@
 
 #include <lrp/analysis.h>
 #include <lrp/evaluate.h>
-#include "eval/value_table.h"
-#include "synthetic.h"
+#include "src/eval/value_table.h"
+#include "tests/support/synthetic.h"
 
 namespace lrp {
 namespace {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "core/window.h"
+#include "src/core/window.h"
 
 namespace lrp {
 

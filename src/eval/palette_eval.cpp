@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "eval/palette_eval.h"
+#include "src/eval/palette_eval.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "eval/palette_math.h"
+#include "src/eval/palette_math.h"
 
 namespace lrp {
 

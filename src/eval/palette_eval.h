@@ -8,7 +8,7 @@
 #include <lrp/evaluate.h>
 #include <lrp/model.h>
 
-#include "eval/palette_math.h"
+#include "src/eval/palette_math.h"
 
 namespace lrp {
 

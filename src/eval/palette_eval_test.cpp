@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "eval/palette_eval.h"
+#include "src/eval/palette_eval.h"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 
 #include <lrp/analysis.h>
 
-#include "core/constants.h"
-#include "synthetic.h"
+#include "src/core/constants.h"
+#include "tests/support/synthetic.h"
 
 namespace lrp {
 namespace {

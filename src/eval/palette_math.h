@@ -10,7 +10,7 @@
 
 #include <lrp/model.h>
 
-#include "eval/value_table.h"
+#include "src/eval/value_table.h"
 
 namespace lrp {
 

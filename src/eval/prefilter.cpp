@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "eval/prefilter.h"
+#include "src/eval/prefilter.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "eval/grid.h"
-#include "eval/structure_table.h"
-#include "eval/structure_value.h"
+#include "src/eval/grid.h"
+#include "src/eval/structure_table.h"
+#include "src/eval/structure_value.h"
 
 namespace lrp {
 

@@ -9,8 +9,8 @@
 
 #include <lrp/evaluate.h>
 
-#include "core/constants.h"
-#include "eval/structure_value.h"
+#include "src/core/constants.h"
+#include "src/eval/structure_value.h"
 
 namespace lrp {
 

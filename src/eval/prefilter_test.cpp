@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "eval/prefilter.h"
+#include "src/eval/prefilter.h"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <random>
 
 #include <lrp/analysis.h>
-#include "eval/random_phase.h"
-#include "synthetic.h"
+#include "src/eval/random_phase.h"
+#include "tests/support/synthetic.h"
 
 namespace lrp {
 namespace {

@@ -4,10 +4,10 @@
 
 #include <algorithm>
 
-#include "core/hash.h"
-#include "eval/prefilter.h"
-#include "eval/structure_table.h"
-#include "eval/value_table.h"
+#include "src/core/hash.h"
+#include "src/eval/prefilter.h"
+#include "src/eval/structure_table.h"
+#include "src/eval/value_table.h"
 
 namespace lrp {
 

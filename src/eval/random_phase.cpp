@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "eval/random_phase.h"
+#include "src/eval/random_phase.h"
 
-#include "core/hash.h"
-#include "eval/grid.h"
-#include "eval/prefilter.h"
-#include "core/trig.h"
+#include "src/core/hash.h"
+#include "src/eval/grid.h"
+#include "src/eval/prefilter.h"
+#include "src/core/trig.h"
 
 namespace lrp {
 

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "eval/structure_table.h"
+#include "src/eval/structure_table.h"
 
 #include <algorithm>
 #include <cmath>
 #include <complex>
 
-#include "core/constants.h"
-#include "core/fft.h"
-#include "eval/grid.h"
-#include "eval/prefilter.h"
+#include "src/core/constants.h"
+#include "src/core/fft.h"
+#include "src/eval/grid.h"
+#include "src/eval/prefilter.h"
 
 namespace lrp {
 

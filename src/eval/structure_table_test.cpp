@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "eval/structure_table.h"
+#include "src/eval/structure_table.h"
 
 #include <gtest/gtest.h>
 
@@ -10,11 +10,11 @@
 
 #include <lrp/analysis.h>
 #include <lrp/evaluate.h>
-#include "eval/palette_eval.h"
-#include "core/constants.h"
-#include "eval/prefilter.h"
-#include "eval/structure_value.h"
-#include "synthetic.h"
+#include "src/eval/palette_eval.h"
+#include "src/core/constants.h"
+#include "src/eval/prefilter.h"
+#include "src/eval/structure_value.h"
+#include "tests/support/synthetic.h"
 
 namespace lrp {
 namespace {

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "eval/structure_value.h"
+#include "src/eval/structure_value.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/hash.h"
-#include "eval/grid.h"
-#include "eval/turbulence.h"
+#include "src/core/hash.h"
+#include "src/eval/grid.h"
+#include "src/eval/turbulence.h"
 
 namespace lrp {
 

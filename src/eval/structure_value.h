@@ -9,9 +9,9 @@
 
 #include <lrp/evaluate.h>
 
-#include "core/window.h"
-#include "eval/grid.h"
-#include "eval/structure_table.h"
+#include "src/core/window.h"
+#include "src/eval/grid.h"
+#include "src/eval/structure_table.h"
 
 namespace lrp {
 

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "eval/turbulence.h"
+#include "src/eval/turbulence.h"
 
-#include "core/hash.h"
-#include "eval/random_phase.h"
+#include "src/core/hash.h"
+#include "src/eval/random_phase.h"
 
 namespace lrp {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "eval/value_table.h"
+#include "src/eval/value_table.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The value tables (eqs. M22, M23): the interpolant, its slope, and its expectation under a
 // Gaussian.
-#include "eval/value_table.h"
+#include "src/eval/value_table.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "io/colour_spaces.h"
+#include "src/io/colour_spaces.h"
 
 #include <dlfcn.h>
 #include <unistd.h>
@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "core/constants.h"
-#include "core/text.h"
+#include "src/core/constants.h"
+#include "src/core/text.h"
 
 namespace lrp {
 

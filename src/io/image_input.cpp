@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "io/image_input.h"
+#include "src/io/image_input.h"
 
 #include <OpenImageIO/imageio.h>
 
@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <unistd.h>
 
-#include "core/text.h"
-#include "io/colour_spaces.h"
+#include "src/core/text.h"
+#include "src/io/colour_spaces.h"
 
 namespace lrp {
 

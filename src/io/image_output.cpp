@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "io/image_output.h"
+#include "src/io/image_output.h"
 
 #include <algorithm>
 
-#include "core/text.h"
+#include "src/core/text.h"
 
 namespace lrp {
 

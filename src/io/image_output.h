@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "core/atomic_file.h"
+#include "src/core/atomic_file.h"
 
 namespace lrp {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "io/render_options.h"
+#include "src/io/render_options.h"
 
 #include <cmath>
 

@@ -12,7 +12,7 @@
 
 #include <lrp/evaluate.h>
 
-#include "io/view_spec.h"
+#include "src/io/view_spec.h"
 
 namespace lrp {
 

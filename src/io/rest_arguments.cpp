@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "io/rest_arguments.h"
+#include "src/io/rest_arguments.h"
 
 #include <algorithm>
 #include <cctype>
 
-#include "io/udim.h"
+#include "src/io/udim.h"
 
 
 namespace lrp {

@@ -10,8 +10,8 @@
 #include <utility>
 #include <vector>
 
-#include "io/udim.h"
-#include "io/view_spec.h"
+#include "src/io/udim.h"
+#include "src/io/view_spec.h"
 
 namespace lrp {
 

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "io/rest_arguments.h"
+#include "src/io/rest_arguments.h"
 
 #include <gtest/gtest.h>
 
-#include "io/image_input.h"
+#include "src/io/image_input.h"
 
 namespace lrp {
 namespace {

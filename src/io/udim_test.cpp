@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "io/udim.h"
+#include "src/io/udim.h"
 
 #include <gtest/gtest.h>
 

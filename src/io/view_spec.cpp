@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "io/view_spec.h"
+#include "src/io/view_spec.h"
 
 #include <cmath>
 #include <vector>

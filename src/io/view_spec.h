@@ -11,7 +11,7 @@
 
 #include <lrp/evaluate.h>
 
-#include "io/view_text.h"
+#include "src/io/view_text.h"
 
 namespace lrp {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "io/view_text.h"
+#include "src/io/view_text.h"
 
 #include <charconv>
 #include <cmath>

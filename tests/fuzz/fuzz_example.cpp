@@ -10,8 +10,8 @@
 
 #include <OpenImageIO/color.h>
 
-#include "io/colour_spaces.h"
-#include "io/image_input.h"
+#include "src/io/colour_spaces.h"
+#include "src/io/image_input.h"
 
 namespace {
 

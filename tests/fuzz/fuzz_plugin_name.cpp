@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "io/rest_arguments.h"
+#include "src/io/rest_arguments.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string name(reinterpret_cast<const char*>(data), size);

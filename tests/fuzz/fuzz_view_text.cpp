@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <string>
 
-#include "io/view_text.h"
+#include "src/io/view_text.h"
 
 namespace {
 

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "examples.h"
+#include "tests/support/examples.h"
 
 #include <cstdio>
 
-#include "io/image_input.h"
+#include "src/io/image_input.h"
 
 namespace lrp::test {
 

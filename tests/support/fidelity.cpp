@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "fidelity.h"
+#include "tests/support/fidelity.h"
 
 #include <chrono>
 #include <stdexcept>
@@ -7,8 +7,8 @@
 #include <lrp/model.h>
 #include <lrp/engine.h>
 #include <lrp/evaluate.h>
-#include "analysis/spectral_distance.h"
-#include "synthetic.h"
+#include "src/analysis/spectral_distance.h"
+#include "tests/support/synthetic.h"
 
 namespace lrp::test {
 

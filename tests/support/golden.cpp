@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "golden.h"
+#include "tests/support/golden.h"
 
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <tuple>
 
-#include "core/hash.h"
+#include "src/core/hash.h"
 
 namespace lrp::test {
 

@@ -13,8 +13,8 @@
 
 #include <gtest/gtest.h>
 
-#include "eval/value_table.h"
-#include "golden.h"
+#include "src/eval/value_table.h"
+#include "tests/support/golden.h"
 
 namespace lrp::test {
 

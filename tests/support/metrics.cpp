@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "metrics.h"
+#include "tests/support/metrics.h"
 
 #include <cmath>
 #include <limits>
 
-#include "core/fft.h"
+#include "src/core/fft.h"
 
 namespace lrp::test {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "synthetic.h"
+#include "tests/support/synthetic.h"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/fft.h"
-#include "core/hash.h"
+#include "src/core/fft.h"
+#include "src/core/hash.h"
 
 namespace lrp::test {
 

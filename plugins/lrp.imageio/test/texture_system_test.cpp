@@ -19,7 +19,7 @@
 #include <lrp/analysis.h>
 #include <lrp/engine.h>
 #include <lrp/model.h>
-#include "synthetic.h"
+#include "tests/support/synthetic.h"
 
 namespace lrp {
 namespace {

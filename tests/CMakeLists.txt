@@ -29,7 +29,7 @@ find_program(LRP_AARCH64_CXX aarch64-linux-gnu-g++)
 if(LRP_AARCH64_CXX)
   add_test(NAME build.aarch64_syntax COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/aarch64_syntax.sh ${PROJECT_SOURCE_DIR}
                                              ${CMAKE_BINARY_DIR} ${LRP_AARCH64_CXX})
-  set_tests_properties(build.aarch64_syntax PROPERTIES TIMEOUT 600)
+  set_tests_properties(build.aarch64_syntax PROPERTIES TIMEOUT 600 COST 70)
 else()
   list(APPEND lrp_left_out "the aarch64 compile check (build.aarch64_syntax): install g++-aarch64-linux-gnu")
 endif()
@@ -40,7 +40,8 @@ find_program(LRP_QEMU_AARCH64 qemu-aarch64)
 if(LRP_AARCH64_CXX AND LRP_QEMU_AARCH64 AND EXISTS /usr/lib/aarch64-linux-gnu/libtbb.so
    AND EXISTS /usr/lib/aarch64-linux-gnu/libgtest.a AND EXISTS /usr/lib/aarch64-linux-gnu/pkgconfig/kissfft-float.pc)
   add_test(NAME build.aarch64 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/aarch64_build.sh ${PROJECT_SOURCE_DIR})
-  set_tests_properties(build.aarch64 PROPERTIES TIMEOUT 1200)
+  # COST: the longest tests start first, so that none is left running alone at the end (-j2).
+  set_tests_properties(build.aarch64 PROPERTIES TIMEOUT 1200 COST 150)
 else()
   list(APPEND lrp_left_out
        "the aarch64 build and its tests under qemu (build.aarch64): install qemu-user and, after dpkg --add-architecture arm64, libtbb-dev:arm64 libgtest-dev:arm64 libkissfft-dev:arm64 zlib1g-dev:arm64")
@@ -51,7 +52,7 @@ set(lrp_left_out "${lrp_left_out}" PARENT_SCOPE)
 # The core library and its eval tests, configured and built without OpenImageIO (2 cores).
 add_test(NAME build.without_oiio COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_without_oiio.sh
                                          ${PROJECT_SOURCE_DIR} ${Python3_EXECUTABLE})
-set_tests_properties(build.without_oiio PROPERTIES TIMEOUT 900 PROCESSORS 2)
+set_tests_properties(build.without_oiio PROPERTIES TIMEOUT 900 PROCESSORS 2 COST 60)
 
 add_executable(lrp_fidelity_report fidelity_report.cpp)
 target_link_libraries(lrp_fidelity_report PRIVATE lrp_test_support)

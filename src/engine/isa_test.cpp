@@ -36,9 +36,14 @@ std::vector<float> render(const Model& m, double scale, Layer layer, float turbu
 TEST(Isa, NamesAndLimits) {
     EXPECT_STREQ(isa_name(Isa::Avx512), "avx512");
     EXPECT_STREQ(isa_name(Isa::Avx2), "avx2");
+#if defined(__x86_64__)
     EXPECT_STREQ(isa_name(Isa::Sse2), "sse2");
+#else
+    EXPECT_STREQ(isa_name(Isa::Sse2), "portable");  // the one path of other CPUs (docs/building.md)
+    EXPECT_EQ(best_isa(), Isa::Sse2);
+#endif
     std::string err;
-    EXPECT_TRUE(set_kernel_isa(Isa::Sse2, err));  // every x86-64 runs the baseline
+    EXPECT_TRUE(set_kernel_isa(Isa::Sse2, err));  // every CPU runs the baseline
     EXPECT_EQ(kernel_isa(), Isa::Sse2);
     if (best_isa() != Isa::Avx512) {
         EXPECT_FALSE(set_kernel_isa(Isa::Avx512, err));
@@ -52,6 +57,11 @@ TEST(Isa, NamesAndLimits) {
 // Point-sampled and prefiltered views (per-cell, direct, per-pixel and tabled paths), every
 // layer, turbulence, values and gradients: the same bits on every path.
 TEST(Isa, EveryPathRendersTheSameBits) {
+    int paths = 0;
+    std::string unused;
+    for (Isa isa : {Isa::Sse2, Isa::Avx2, Isa::Avx512}) paths += set_kernel_isa(isa, unused);
+    set_kernel_isa(best_isa(), unused);
+    if (paths < 2) GTEST_SKIP() << "one kernel path on this CPU (" << isa_name(best_isa()) << "): nothing to compare";
     const Model grey = analysed(test::filtered_noise(128, 6, 0.3, 0.08, test::oriented_bandpass), 0.3);
     const Model colour = analysed(test::palette_texture(128, 5), 0.3);
     int compared = 0;

@@ -139,7 +139,9 @@ endif()
 # run by that Python on lrpnoise and data/, the arguments after it naming its suites (all by
 # default).
 function(lrp_command_test name script)
-  if(lrp_test_python)
+  # Not in the sanitizer and fuzzer builds, which build no lrpnoise (tools/sanitize.sh runs the
+  # command tests of its own).
+  if(lrp_test_python AND NOT LRP_SANITIZE AND NOT LRP_BUILD_FUZZERS)
     add_test(NAME ${name} COMMAND ${lrp_test_python} ${script} $<TARGET_FILE:lrpnoise> ${PROJECT_SOURCE_DIR}/data ${ARGN})
     set_tests_properties(${name} PROPERTIES TIMEOUT 600
                          ENVIRONMENT "LRP_TEST_CACHE=${CMAKE_BINARY_DIR}/tests/model_cache")

@@ -23,28 +23,33 @@ if(NOT LRP_WITH_OIIO)
   return()
 endif()
 
-# Other CPUs: the sources of the core, io/ and the plugin through the
-# aarch64 cross compiler's front end (tests/aarch64_syntax.sh).
+# Other CPUs. The core library linked for aarch64 and its core, eval and engine tests run under
+# qemu-user (tests/aarch64_build.sh), where the cross compiler, qemu and the arm64 libraries are
+# installed; io/ and the plugin (and, without that build, the core too) through the cross
+# compiler's front end (tests/aarch64_syntax.sh).
 find_program(LRP_AARCH64_CXX aarch64-linux-gnu-g++)
-if(LRP_AARCH64_CXX)
-  add_test(NAME build.aarch64_syntax COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/aarch64_syntax.sh ${PROJECT_SOURCE_DIR}
-                                             ${CMAKE_BINARY_DIR} ${LRP_AARCH64_CXX})
-  set_tests_properties(build.aarch64_syntax PROPERTIES TIMEOUT 600 COST 70)
-else()
-  list(APPEND lrp_left_out "the aarch64 compile check (build.aarch64_syntax): install g++-aarch64-linux-gnu")
-endif()
-
-# The core library linked for aarch64 and its core, eval and engine tests run under qemu-user
-# (tests/aarch64_build.sh), where the cross compiler, qemu and the arm64 libraries are installed.
 find_program(LRP_QEMU_AARCH64 qemu-aarch64)
+set(lrp_aarch64_linked OFF)
 if(LRP_AARCH64_CXX AND LRP_QEMU_AARCH64 AND EXISTS /usr/lib/aarch64-linux-gnu/libtbb.so
    AND EXISTS /usr/lib/aarch64-linux-gnu/libgtest.a AND EXISTS /usr/lib/aarch64-linux-gnu/pkgconfig/kissfft-float.pc)
+  set(lrp_aarch64_linked ON)
   add_test(NAME build.aarch64 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/aarch64_build.sh ${PROJECT_SOURCE_DIR})
   # COST: the longest tests start first, so that none is left running alone at the end (-j2).
   set_tests_properties(build.aarch64 PROPERTIES TIMEOUT 1200 COST 150)
 else()
   list(APPEND lrp_left_out
        "the aarch64 build and its tests under qemu (build.aarch64): install qemu-user and, after dpkg --add-architecture arm64, libtbb-dev:arm64 libgtest-dev:arm64 libkissfft-dev:arm64 zlib1g-dev:arm64")
+endif()
+if(LRP_AARCH64_CXX)
+  set(lrp_syntax_parts all)
+  if(lrp_aarch64_linked)
+    set(lrp_syntax_parts io)  # the core is compiled for real by build.aarch64
+  endif()
+  add_test(NAME build.aarch64_syntax COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/aarch64_syntax.sh ${PROJECT_SOURCE_DIR}
+                                             ${CMAKE_BINARY_DIR} ${LRP_AARCH64_CXX} ${lrp_syntax_parts})
+  set_tests_properties(build.aarch64_syntax PROPERTIES TIMEOUT 600 COST 70)
+else()
+  list(APPEND lrp_left_out "the aarch64 compile check (build.aarch64_syntax): install g++-aarch64-linux-gnu")
 endif()
 # What was left out, for the configure summary (CMakeLists.txt).
 set(lrp_left_out "${lrp_left_out}" PARENT_SCOPE)

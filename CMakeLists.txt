@@ -88,6 +88,7 @@ if(LRP_WITH_OIIO)
 endif()
 if(NOT LRP_WITH_OIIO)
   set(LRP_BUILD_OIIO_PLUGIN OFF)
+  set(LRP_BUILD_TRACE OFF)  # its options are read with io/'s spellings, and only the CLI runs it
 endif()
 if(LRP_BUILD_GLSL)
   pkg_check_modules(EPOXY QUIET IMPORTED_TARGET epoxy)

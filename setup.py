@@ -5,7 +5,7 @@ shipped OCIO config (lrpnoise/ocio/config.ocio, found beside the module: io/colo
 
 LRP_PYTHON_BUILD_DIR=DIR: a configured build tree (LRP_BUILD_PYTHON=ON, the same Python) is
 brought up to date for that target only, so nothing is compiled twice. Unset: a tree of its own
-in build-pip/ (the module and the libraries it links, no tests, no plugin), configured with this
+in build-pip/ (the module and the libraries it links, no tests, no plugin; the Embree renderer for Model.trace() where its packages are found), configured with this
 Python. Setuptools' own files go under that tree, not into the sources.
 """
 import os
@@ -47,7 +47,7 @@ class CMakeBuild(build_ext):
         else:
             subprocess.check_call(["cmake", "-S", ROOT, "-B", tree, "-G", "Ninja", "-DCMAKE_BUILD_TYPE=Release",
                                    "-DLRP_BUILD_PYTHON=ON", "-DLRP_BUILD_TESTS=OFF", "-DLRP_BUILD_OIIO_PLUGIN=OFF",
-                                   "-DLRP_BUILD_GLSL=OFF", "-DLRP_BUILD_TRACE=OFF", "-DLRP_BUILD_OSL=OFF",
+                                   "-DLRP_BUILD_GLSL=OFF", "-DLRP_BUILD_OSL=OFF",
                                    "-DPython3_EXECUTABLE=" + sys.executable])
         jobs = os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL", "2")
         subprocess.check_call(["cmake", "--build", tree, "--target", "lrpnoise_python", "-j", jobs])

@@ -9,6 +9,7 @@
 
 #include "src/io/image_input.h"
 #include "src/io/render_options.h"
+#include "trace/trace_request.h"
 
 #include <string>
 #include <vector>
@@ -66,15 +67,9 @@ void add_export_mtlx(CLI::App& app, ExportMtlxArgs& args);
 int run_export_mtlx(const ExportMtlxArgs& args);
 
 struct TraceArgs {
-    std::string model, mesh, output, shape = "sphere", size = "960x540", mapping = "uv", projection = "perspective";
-    std::string aovs, preview, frames, material = "lambert", environment = "sky", filter = "box", orbit = "object";
-    int spp = 16, threads = 0, turntable = 0;
-    long long seed = -1;
-    double texture_scale = 0, bump = 0, camera_distance = 0, fov = 30, elevation = 20, azimuth = 30;
-    double ortho_height = 0, roughness = 0.4, light_intensity = 3, light_angle = 3, light_elevation = 45;
-    double light_azimuth = -40, environment_intensity = 0.35;
+    std::string model, mesh, output, frames, preview;
+    trace::TraceRequest request;  // the frame's options, from trace/trace_request.h's table
     bool resume = false, stats = false;
-    std::string out_colorspace;
 };
 void add_trace(CLI::App& app, TraceArgs& args);
 int run_trace(const TraceArgs& args);

@@ -11,6 +11,11 @@ target_link_libraries(lrpnoise_python PRIVATE lrp::lrp lrp_io TBB::tbb)
 # The static libraries' symbols stay inside the module: nothing of lrp:: is exported to other
 # extensions in the same Python.
 target_link_options(lrpnoise_python PRIVATE -Wl,--exclude-libs,ALL)
+# Model.trace() where the build has the Embree renderer (LRP_BUILD_TRACE); else it raises.
+if(TARGET lrp_trace)
+  target_link_libraries(lrpnoise_python PRIVATE lrp_trace)
+  target_compile_definitions(lrpnoise_python PRIVATE LRP_HAVE_TRACE)
+endif()
 
 # The pure-Python files, copied at build time so that an edit reaches the build tree's package.
 set(lrp_python_files __init__.py __init__.pyi py.typed farm.py)
@@ -30,7 +35,11 @@ if(LRP_BUILD_TESTS)
   # sources, without the compiled module; the build tree's package comes from PYTHONPATH.
   set(lrp_python_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "LRPNOISE=$<TARGET_FILE:lrpnoise>"
                      "LRP_DATA=${PROJECT_SOURCE_DIR}/data" "LRP_TEST_CACHE=${CMAKE_BINARY_DIR}/tests/model_cache")
-  foreach(t api render threads)
+  set(lrp_python_tests api render threads)
+  if(TARGET lrp_trace AND TARGET lrpnoise)
+    list(APPEND lrp_python_tests trace)  # Model.trace() against `lrpnoise trace`
+  endif()
+  foreach(t ${lrp_python_tests})
     add_test(NAME python.${t} COMMAND ${Python3_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/${t}_test.py)
     set_tests_properties(python.${t} PROPERTIES TIMEOUT 300 ENVIRONMENT "${lrp_python_env}")
   endforeach()

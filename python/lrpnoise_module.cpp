@@ -36,6 +36,14 @@
 #include "src/io/colour_spaces.h"
 #include "src/io/image_input.h"
 #include "src/io/render_options.h"
+#ifdef LRP_HAVE_TRACE
+#include <unistd.h>
+
+#include <cerrno>
+#include <set>
+
+#include "trace/trace_job.h"
+#endif
 
 namespace py = pybind11;
 
@@ -516,6 +524,143 @@ py::object sample_py(const PyModel& m, const py::object& points, const py::objec
     return py::make_tuple(values, heights);
 }
 
+// ---- trace
+
+#ifdef LRP_HAVE_TRACE
+// The keyword of a table row: the option's name with '_' for '-'.
+std::string keyword(const char* option) {
+    std::string k = option;
+    std::replace(k.begin(), k.end(), '-', '_');
+    return k;
+}
+
+// The request of trace()'s arguments: every row of the table (trace/trace_request.h) but the
+// size, which is width and height, by its keyword; anything else is a TypeError.
+trace::TraceRequest trace_request(const py::object& width, const py::object& height, const py::kwargs& kw) {
+    trace::TraceRequest r;
+    r.size = int_text(width, "width") + "x" + int_text(height, "height");
+    std::set<std::string> known;
+    for (const trace::TraceOptionRow& row : trace::trace_option_table()) {
+        const std::string name = keyword(row.name);
+        if (name == "size") continue;
+        known.insert(name);
+        if (!kw.contains(name.c_str())) continue;
+        const py::handle v = kw[name.c_str()];
+        if (name == "aov") {
+            r.aov.clear();
+            for (const std::string& a : aov_list(v)) r.aov += (r.aov.empty() ? "" : ",") + a;
+        } else if (row.text) {
+            if (name == "out_colorspace" && v.is_none()) continue;
+            if (!py::isinstance<py::str>(v)) throw py::type_error(name + " must be a str");
+            r.*row.text = v.cast<std::string>();
+        } else if (row.integer) {
+            r.*row.integer = name == "seed" && v.is_none() ? -1 : int_arg(v, name.c_str());
+        } else {
+            r.*row.number = float_arg(v, name.c_str());
+        }
+    }
+    for (const auto& item : kw) {
+        const std::string k = py::str(item.first);
+        if (!known.count(k)) throw py::type_error("trace() got an unexpected keyword argument '" + k + "'");
+    }
+    return r;
+}
+#endif
+
+py::array_t<float> trace_py(const PyModel& m, const py::object& width, const py::object& height,
+                            const py::object& mesh, const py::object& frame, const py::kwargs& kw) {
+#ifndef LRP_HAVE_TRACE
+    (void)m, (void)width, (void)height, (void)mesh, (void)frame, (void)kw;
+    PyErr_SetString(PyExc_RuntimeError, "this lrpnoise was built without the Embree renderer (LRP_BUILD_TRACE)");
+    throw py::error_already_set();
+#else
+    const trace::TraceRequest r = trace_request(width, height, kw);
+    const std::string mesh_path = mesh.is_none() ? std::string() : path_arg(mesh);
+    trace::TraceOptions o;
+    trace::Shape shape;
+    std::string error;
+    if (!trace::trace_options(r, !mesh_path.empty(), o, shape, error)) raise_value(error);
+    const long long f = int_arg(frame, "frame");
+    if (f < 1 || f > o.frames)
+        raise_value("frame must be in 1.." + std::to_string(o.frames) + " (the turntable's frames)");
+    ColourSpaces spaces;
+    if (!spaces.load(error)) raise_os(error);
+    const std::string out_cs = r.out_colorspace.empty() ? spaces.scene_linear() : r.out_colorspace;
+    if (!spaces.has(out_cs))
+        raise_value("--out-colorspace \"" + out_cs + "\" is not in the OCIO config " + spaces.config_path());
+    // A mesh that cannot be opened is the file's fault (OSError); one that cannot be read, its
+    // contents' (ValueError).
+    if (!mesh_path.empty() && ::access(mesh_path.c_str(), R_OK) != 0)
+        raise_os(mesh_path + ": " + std::strerror(errno));
+    std::unique_ptr<trace::Mesh> loaded;
+    trace::TraceJob job;
+    bool ok = true;
+    {
+        py::gil_scoped_release release;
+        if (!mesh_path.empty()) {
+            loaded = std::make_unique<trace::Mesh>();
+            ok = trace::load_mesh_isolated(mesh_path, *loaded, error);
+        }
+    }
+    if (!ok) raise_value(error);
+    const int threads = thread_count(int(r.threads));
+    tbb::task_arena arena(threads);
+    {
+        py::gil_scoped_release release;
+        arena.execute([&] { ok = job.prepare(r, *m.model, std::move(loaded), mesh_path, error); });
+    }
+    if (!ok) raise_value(error);
+    const trace::Mesh& mm = job.mesh();
+    if (mm.skipped_nonfinite || mm.skipped_degenerate) {
+        const std::string warning = printable(job.mesh_name()) + ": skipped " + std::to_string(mm.skipped_nonfinite) +
+                                    " triangles with a NaN or infinite vertex and " +
+                                    std::to_string(mm.skipped_degenerate) + " degenerate ones";
+        if (PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1) < 0) throw py::error_already_set();
+    }
+    const int channels = int(job.channel_names().size());
+    py::array_t<float> out({py::ssize_t(o.height), py::ssize_t(o.width), py::ssize_t(channels)});
+    float* dst = out.mutable_data();
+    // Bands of 64 rows, as the command's EXR tiles; Ctrl-C is looked at between them.
+    constexpr int kBand = 64;
+    bool interrupted = false;
+    {
+        py::gil_scoped_release release;
+        std::vector<float> pixels;
+        for (int y0 = 0; y0 < o.height && ok && !interrupted; y0 += kBand) {
+            const int rows = std::min(kBand, o.height - y0);
+            const size_t count = size_t(rows) * size_t(o.width);
+            arena.execute([&] { ok = job.trace_band(int(f), y0, rows, pixels, nullptr, nullptr, {}, error); });
+            for (const int at : job.colour_channels())
+                ok = ok && spaces.convert(pixels.data() + at, count, channels, 3, spaces.scene_linear(), out_cs, error);
+            if (!ok) break;
+            std::memcpy(dst + size_t(y0) * size_t(o.width) * size_t(channels), pixels.data(),
+                        count * size_t(channels) * sizeof(float));
+            py::gil_scoped_acquire acquire;
+            interrupted = PyErr_CheckSignals() != 0;
+        }
+    }
+    if (interrupted) throw py::error_already_set();
+    if (!ok) raise_value(error);
+    return out;
+#endif
+}
+
+py::list trace_channel_names_py(const PyModel&, const py::object& aov) {
+#ifndef LRP_HAVE_TRACE
+    (void)aov;
+    PyErr_SetString(PyExc_RuntimeError, "this lrpnoise was built without the Embree renderer (LRP_BUILD_TRACE)");
+    throw py::error_already_set();
+#else
+    trace::TraceRequest r;
+    for (const std::string& a : aov_list(aov)) r.aov += (r.aov.empty() ? "" : ",") + a;
+    trace::TraceOptions o;
+    trace::Shape shape;
+    std::string error;
+    if (!trace::trace_options(r, false, o, shape, error)) raise_value(error);
+    return py::cast(trace::trace_channel_names(o));
+#endif
+}
+
 std::string repr_py(const PyModel& m) {
     const Model& model = *m.model;
     std::string names;
@@ -638,6 +783,33 @@ Returns values, N x C float32 (C = len(channels)), or (values, heights) with gra
 pixel centres it agrees with render() within 1e-4 of the texture's standard deviation. Raises
 ValueError for a bad shape, a NaN or out-of-reach point, a bad footprint, seed, layer,
 turbulence or thread count. The GIL is released while it evaluates.)doc")
+        .def("trace", &trace_py, py::arg("width"), py::arg("height"), py::arg("mesh") = py::none(), py::kw_only(),
+             py::arg("frame") = 1, R"doc(
+trace(width, height, mesh=None, *, frame=1, shape="sphere", spp=16, threads=0, seed=None,
+      mapping="uv", texture_scale=0, filter="box", bump=0, projection="perspective",
+      camera_distance=0, fov=30, elevation=20, azimuth=30, ortho_height=0, turntable=0,
+      orbit="object", material="lambert", roughness=0.4, light_intensity=3, light_angle=3,
+      light_elevation=45, light_azimuth=-40, environment="sky", environment_intensity=0.35,
+      aov=(), out_colorspace=None) -> numpy.ndarray
+
+Ray traces frame `frame` of the textured mesh (a path: OBJ, PLY, glTF 2, FBX, Collada; None:
+the built-in `shape`) with Embree, as `lrpnoise trace` does: a float32 array of shape
+(height, width, C), C = len(trace_channel_names(aov)), with the same bits as the command's EXR
+for the same options. Every keyword is the command's option of the same name ('_' for '-';
+docs/trace.md): seed None is the model's, texture_scale / camera_distance / ortho_height 0 are
+automatic, turntable 0 is a still (else `frame` is one of its 1..turntable frames),
+out_colorspace None is scene_linear. The mesh is read in a child process, as the command
+reads it.
+
+Raises TypeError for an unknown keyword, ValueError with lrpnoise's message (naming the
+command's option) for a bad value or a mesh that cannot be used, OSError for a mesh that
+cannot be opened, RuntimeError where this build has no Embree renderer. The GIL is released
+while it traces; Ctrl-C stops it between bands of 64 rows.)doc")
+        .def("trace_channel_names", &trace_channel_names_py, py::arg("aov") = py::tuple(), R"doc(
+trace_channel_names(aov=()) -> list[str]
+
+The channels trace(aov=aov) returns, in order: R, G, B, A, then the AOVs asked for (albedo,
+normal, depth, uv, height; docs/trace.md).)doc")
         .def("__repr__", &repr_py);
 
     m.def("analyze", &analyze_py, py::arg("image"), py::kw_only(), py::arg("cosines") = 50, py::arg("strata") = 4,

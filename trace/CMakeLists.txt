@@ -6,13 +6,16 @@ find_package(embree 3 CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
 
 # One unit a concept: meshes and their reader, the scene and its hit refinement, the camera and
-# samples, the footprints, shading and lights, the AOVs, and the frame that uses them (render).
+# samples, the footprints, shading and lights, the AOVs, the frame that uses them (render), the
+# options' table (trace_request) and the frames of one trace (trace_job), which the command and
+# the Python module share. io/ only for the spelling of sizes (view_text.h).
 add_library(lrp_trace STATIC aovs.cpp camera.cpp footprint.cpp mesh.cpp mesh_limits.cpp mesh_reader.cpp render.cpp scene.cpp
-            shading.cpp shapes.cpp)
-target_link_libraries(lrp_trace PUBLIC lrp::lrp embree PRIVATE assimp::assimp TBB::tbb nlohmann_json::nlohmann_json)
+            shading.cpp shapes.cpp trace_job.cpp trace_request.cpp)
+target_link_libraries(lrp_trace PUBLIC lrp::lrp embree PRIVATE lrp_io assimp::assimp TBB::tbb nlohmann_json::nlohmann_json)
 
 if(LRP_BUILD_TESTS)
-  add_executable(lrp_trace_tests aovs_test.cpp camera_test.cpp footprint_test.cpp mesh_test.cpp shading_test.cpp)
+  add_executable(lrp_trace_tests aovs_test.cpp camera_test.cpp footprint_test.cpp mesh_test.cpp shading_test.cpp
+                 trace_request_test.cpp)
   target_link_libraries(lrp_trace_tests PRIVATE lrp_trace GTest::gtest_main)
   gtest_discover_tests(lrp_trace_tests TEST_PREFIX "trace." DISCOVERY_TIMEOUT 60)
 endif()

@@ -65,6 +65,41 @@ class Model:
         turbulence: float = 0.0,
         threads: int = 0,
     ) -> Tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]: ...
+    def trace_channel_names(self, aov: Union[str, Sequence[str]] = ()) -> List[str]: ...
+    def trace(
+        self,
+        width: int,
+        height: int,
+        mesh: Optional[PathLike] = None,
+        *,
+        frame: int = 1,
+        shape: str = "sphere",
+        spp: int = 16,
+        threads: int = 0,
+        seed: Optional[int] = None,
+        mapping: str = "uv",
+        texture_scale: float = 0,
+        filter: str = "box",
+        bump: float = 0,
+        projection: str = "perspective",
+        camera_distance: float = 0,
+        fov: float = 30,
+        elevation: float = 20,
+        azimuth: float = 30,
+        ortho_height: float = 0,
+        turntable: int = 0,
+        orbit: str = "object",
+        material: str = "lambert",
+        roughness: float = 0.4,
+        light_intensity: float = 3,
+        light_angle: float = 3,
+        light_elevation: float = 45,
+        light_azimuth: float = -40,
+        environment: str = "sky",
+        environment_intensity: float = 0.35,
+        aov: Union[str, Sequence[str]] = (),
+        out_colorspace: Optional[str] = None,
+    ) -> npt.NDArray[np.float32]: ...
     def __repr__(self) -> str: ...
 
 def analyze(

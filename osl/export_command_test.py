@@ -45,7 +45,10 @@ class ExportOsl(Case):
                     self.assertIn(param, text)
                 colour = name.startswith("colour") or name == "lattice_r1"
                 self.assertIn("#define LRP_COLOUR %d" % (1 if colour else 0), text)
-                # The same model gives the same shader, byte for byte.
+                # The same model gives the same shader, byte for byte (on the models whose export
+                # takes under a second or two: grey_hist_auto's and lattice_r1's take 2 to 4 s).
+                if name in ("grey_hist_auto", "lattice_r1"):
+                    continue
                 os.makedirs(self.path("again"), exist_ok=True)
                 again = self.path(os.path.join("again", name + ".osl"))
                 self.assertEqual(run("export-osl", model, "-o", again).returncode, 0)

@@ -23,10 +23,10 @@ if(NOT LRP_WITH_OIIO)
   return()
 endif()
 
-# Other CPUs. The core library linked for aarch64 and its core, eval and engine tests run under
-# qemu-user (tests/aarch64_build.sh), where the cross compiler, qemu and the arm64 libraries are
-# installed; io/ and the plugin (and, without that build, the core too) through the cross
-# compiler's front end (tests/aarch64_syntax.sh).
+# Other CPUs. The core library linked for aarch64, configured without OpenImageIO, and its engine
+# tests run under qemu-user (tests/aarch64_build.sh), where the cross compiler, qemu and the
+# arm64 libraries are installed; io/ and the plugin (and, without that build, the core too)
+# through the cross compiler's front end (tests/aarch64_syntax.sh).
 find_program(LRP_AARCH64_CXX aarch64-linux-gnu-g++)
 find_program(LRP_QEMU_AARCH64 qemu-aarch64)
 set(lrp_aarch64_linked OFF)
@@ -54,10 +54,14 @@ endif()
 # What was left out, for the configure summary (CMakeLists.txt).
 set(lrp_left_out "${lrp_left_out}" PARENT_SCOPE)
 
-# The core library and its eval tests, configured and built without OpenImageIO (2 cores).
-add_test(NAME build.without_oiio COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_without_oiio.sh
-                                         ${PROJECT_SOURCE_DIR} ${Python3_EXECUTABLE})
-set_tests_properties(build.without_oiio PROPERTIES TIMEOUT 900 PROCESSORS 2 COST 60)
+# The core library and its eval tests, configured and built without OpenImageIO (2 cores), where
+# build.aarch64 does not already: it configures without OpenImageIO, checks that the
+# configuration never looked for it, and builds and runs the layers' tests without it.
+if(NOT lrp_aarch64_linked)
+  add_test(NAME build.without_oiio COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_without_oiio.sh
+                                           ${PROJECT_SOURCE_DIR} ${Python3_EXECUTABLE})
+  set_tests_properties(build.without_oiio PROPERTIES TIMEOUT 900 PROCESSORS 2 COST 60)
+endif()
 
 add_executable(lrp_fidelity_report fidelity_report.cpp)
 target_link_libraries(lrp_fidelity_report PRIVATE lrp_test_support)

@@ -238,9 +238,10 @@ class OslShaderFile(unittest.TestCase):
     def test_every_exported_shader_compiles(self):
         with tempfile.TemporaryDirectory() as tmp:
             for name in MODELS:
+                # The parity suites' exports (made once per build: an export prepares a view per
+                # footprint level, seconds for some models).
                 osl = os.path.join(tmp, name + ".osl")
-                r = run("export-osl", os.path.join(REF, name + ".lrp"), "-o", osl)
-                self.assertEqual(r.returncode, 0, r.stderr)
+                exported(os.path.join(REF, name + ".lrp"), osl)
                 start = time.time()
                 self.assertTrue(_cycles.osl_compile(osl, os.path.join(tmp, name + ".oso")), name)
                 REPORT["compile_s_" + name] = time.time() - start

@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # The libFuzzer targets of tests/fuzz (clang, ASan + UBSan, LRP_BUILD_FUZZERS).
 #   bash tools/fuzz.sh ci                    build, replay the committed corpus, then fuzz each
-#                                            target for LRP_FUZZ_SECONDS (default 10) seconds
+#                                            target for LRP_FUZZ_SECONDS (default 10) seconds,
+#                                            two targets at a time
 #   bash tools/fuzz.sh long SECONDS [T...]   fuzz each target (default: all) for SECONDS; new inputs
 #                                            are kept in BUILD/corpus/T, crashes in BUILD/crashes
 #   bash tools/fuzz.sh replay                run every committed seed once
@@ -60,7 +61,20 @@ case "$mode" in
     replay
     scratch="$(mktemp -d)"
     trap 'rm -rf "$scratch"' EXIT
-    for t in "${targets[@]}"; do fuzz "$t" "${LRP_FUZZ_SECONDS:-10}" "$scratch/$t"; done
+    # Two targets at a time (each libFuzzer process is one thread; the machine has two cores):
+    # every target still gets its seconds, in half the wall time.
+    pids=()
+    for t in "${targets[@]}"; do
+      fuzz "$t" "${LRP_FUZZ_SECONDS:-10}" "$scratch/$t" &
+      pids+=($!)
+      if ((${#pids[@]} == 2)); then
+        wait "${pids[0]}" || status=1
+        wait "${pids[1]}" || status=1
+        pids=()
+      fi
+    done
+    for p in "${pids[@]}"; do wait "$p" || status=1; done
+    exit "${status:-0}"
     ;;
   long)
     seconds="${2:?usage: tools/fuzz.sh long SECONDS [TARGET...]}"

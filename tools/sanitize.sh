@@ -109,8 +109,15 @@ job_asan() {
   #    tests, the source checks (layout, mirror), and the mirrors' tests in their real drivers
   #    and hosts (glsl: Mesa, which leaks at exit; osl: Blender) left out), every check, leaks
   #    included.
+  #    The model-parameterised tests (golden vectors, the contract, the engines against the
+  #    reference) run on six of the ten golden models, which have every feature between them
+  #    (grey_r0 plain; structure and turbulence; a skewed value table; colour with tables and
+  #    turbulence; the lattice; the shift grid): the four left out (colour_r03, grey_hist_auto,
+  #    colour_hist_auto, grey_steep_table) are 45 of the step's 190 test-seconds, the same code
+  #    on other data, and run in the Release suite.
   ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_init_order=1:$common" \
-    run_tests asan "$dir" -E '^(plugin|cli|layout|mirror|package|build|glsl|osl)\.|_NOT_BUILT$'
+    run_tests asan "$dir" \
+    -E '^(plugin|cli|layout|mirror|package|build|glsl|osl)\.|_NOT_BUILT$|/(colour_r03|grey_hist_auto|colour_hist_auto|grey_steep_table)$'
 
   # 2. The plugin in an instrumented C++ host (lrp_texture_system_tests), leaks included. OIIO
   #    2.4's TextureSystem::destroy() deletes its TextureSystemImpl through the base class with the

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <mutex>
 
+#include "src/core/assert.h"
 #include "src/core/hash.h"
 #include "src/engine/structure_sites.h"
 #include "src/engine/tile.h"
@@ -83,6 +84,7 @@ struct PointEvaluator::Level {
 
 PointEvaluator::PointEvaluator(const Model& model, const EvalParams& params)
     : model_(model), params_(params), levels_(new Level[kPointLevels]) {
+    LRP_ASSERT(([&] { std::string e; return validate_model(model, e); })(), "PointEvaluator: the model must validate");
     params_.footprint = {};
     level(0);
 }

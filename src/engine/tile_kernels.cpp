@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "src/core/assert.h"
 #include "src/core/constants.h"
 #include "src/core/hash.h"
 #include "src/core/trig.h"
@@ -537,17 +538,21 @@ void phasors(const float* p, float* co, float* si, int n) { kernels().phasors(p,
 
 void cell_factors(int terms, int stride, const float* amp, const float* freq, const float* phase,
                   const float* weight, const float* offset, float* re, float* im) {
+    LRP_ASSERT(terms >= 0 && stride % kFactorLanes == 0, "cell_factors: stride a multiple of kFactorLanes");
     kernels().cell_factors(terms, stride, amp, freq, phase, weight, nullptr, offset, re, im, nullptr, nullptr);
 }
 
 void cell_factors_slope(int terms, int stride, const float* amp, const float* freq, const float* phase,
                         const float* weight, const float* slope, const float* offset, float* re, float* im,
                         float* dre, float* dim) {
+    LRP_ASSERT(terms >= 0 && stride % kFactorLanes == 0, "cell_factors_slope: stride a multiple of kFactorLanes");
     kernels().cell_factors(terms, stride, amp, freq, phase, weight, slope, offset, re, im, dre, dim);
 }
 
 void row_factors(int terms, int jstride, const float* freq, float step, int segments, const RowSegment* segment,
                  const float* weight, const float* slope, float* re, float* im, float* dre, float* dim) {
+    LRP_ASSERT(terms <= jstride && jstride % kAccumulateLanes == 0,
+               "row_factors: jstride at least terms and a multiple of kAccumulateLanes");
     kernels().row_factors(terms, jstride, freq, step, segments, segment, weight, slope, re, im, dre, dim);
 }
 
@@ -562,11 +567,13 @@ void cosine_draws(uint32_t key, uint32_t count, uint32_t* table, float* jx, floa
 
 void cell_direct(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph,
                  const float* ox, const float* oy, float* out) {
+    LRP_ASSERT(n % kAccumulateLanes == 0, "cell_direct: n a multiple of kAccumulateLanes (padded inputs)");
     kernels().cell_direct(terms, n, amp, fx, fy, ph, ox, oy, out, nullptr, nullptr);
 }
 
 void cell_direct_gradient(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph,
                           const float* ox, const float* oy, float* out, float* out_x, float* out_y) {
+    LRP_ASSERT(n % kAccumulateLanes == 0, "cell_direct_gradient: n a multiple of kAccumulateLanes (padded inputs)");
     kernels().cell_direct(terms, n, amp, fx, fy, ph, ox, oy, out, out_x, out_y);
 }
 
@@ -590,17 +597,22 @@ void stratum_points_gradient(const StratumRow& s, int n, const RowColumns& x, co
 
 void cell_lanes(const StratumRow& s, int n, const uint32_t* key, const float* dx, const float* dy, float* local,
                 float* local_x, float* local_y) {
+    LRP_ASSERT(n % kAccumulateLanes == 0, "cell_lanes: n a multiple of kAccumulateLanes (padded inputs)");
     kernels().cell_lanes(s, n, key, dx, dy, local, local_x, local_y);
 }
 
 void accumulate_terms(float* acc, int stride, int rows, int cols, int terms, const float* ar, const float* ai,
                       const float* br, const float* bi, int bstride) {
+    LRP_ASSERT(cols % kAccumulateLanes == 0 && cols <= stride,
+               "accumulate_terms: cols a multiple of kAccumulateLanes, within the row stride");
     const TermFactors f{ar, ai, nullptr, nullptr, br, bi, nullptr, nullptr, bstride};
     kernels().accumulate(acc, nullptr, nullptr, stride, rows, cols, terms, f);
 }
 
 void accumulate_terms_gradient(float* acc, float* acc_x, float* acc_y, int stride, int rows, int cols, int terms,
                                const TermFactors& f) {
+    LRP_ASSERT(cols % kAccumulateLanes == 0 && cols <= stride,
+               "accumulate_terms_gradient: cols a multiple of kAccumulateLanes, within the row stride");
     kernels().accumulate(acc, acc_x, acc_y, stride, rows, cols, terms, f);
 }
 

@@ -83,7 +83,14 @@ TEST(TextureSystem, ClosestTexelsAreTheRenderedPixels) {
 // ThreadSanitizer: tools/sanitize.sh tsan).
 TEST(TextureSystem, ThreadsSeeTheSameTexture) {
     const OIIO::ustring name(model_path() + "?RES=8192x8192");
+    // Under ThreadSanitizer (one CPU, every access instrumented: 38 s at 300) fewer lookups: it
+    // orders accesses by their synchronisation, so the first lookups, where the eight threads
+    // make the same tiles and levels at once, are what it checks.
+#if defined(__SANITIZE_THREAD__)
+    const int n = 96;
+#else
     const int n = 300;
+#endif
     std::vector<std::array<float, 4>> queries(n);
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);

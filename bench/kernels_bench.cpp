@@ -30,11 +30,10 @@ void BM_AccumulateTerms(benchmark::State& state) {
     const int rows = int(state.range(0)), cols = int(state.range(1)), terms = int(state.range(2));
     // Row factors padded as the engine pads them (to whole kFactorLanes).
     const int bstride = (rows + lrp::kFactorLanes - 1) / lrp::kFactorLanes * lrp::kFactorLanes;
-    std::vector<float> acc(size_t(rows) * cols), ar(size_t(terms) * cols, 0.5f),
-        ai(ar.size(), 0.25f), br(size_t(terms) * bstride, 0.5f), bi(br.size(), 0.125f);
+    std::vector<float> acc(size_t(rows) * cols), ar(size_t(terms) * cols, 0.5f), ai(ar.size(), 0.25f),
+        br(size_t(terms) * bstride, 0.5f), bi(br.size(), 0.125f);
     for (auto _ : state) {
-        lrp::accumulate_terms(acc.data(), cols, rows, cols, terms, ar.data(), ai.data(), br.data(),
-                              bi.data(), bstride);
+        lrp::accumulate_terms(acc.data(), cols, rows, cols, terms, ar.data(), ai.data(), br.data(), bi.data(), bstride);
         benchmark::DoNotOptimize(acc.data());
     }
     state.SetItemsProcessed(state.iterations() * int64_t(rows) * cols * terms);
@@ -69,7 +68,8 @@ BENCHMARK(BM_CellFactors)->Args({16, 9})->Args({24, 9})->Args({32, 9});
 void BM_CellDirect(benchmark::State& state) {
     const int n = int(state.range(0)), terms = int(state.range(1));
     std::vector<float> amp(terms, 0.1f), f(terms), g(terms), ph(terms), ox(n), oy(n), out(n);
-    for (int j = 0; j < terms; ++j) f[j] = 0.03f * float(j) - 0.2f, g[j] = 0.1f - 0.02f * float(j), ph[j] = 0.11f * float(j);
+    for (int j = 0; j < terms; ++j)
+        f[j] = 0.03f * float(j) - 0.2f, g[j] = 0.1f - 0.02f * float(j), ph[j] = 0.11f * float(j);
     for (int p = 0; p < n; ++p) ox[p] = float(p % 8) - 3.5f, oy[p] = float(p / 8) - 3.5f;
     for (auto _ : state) {
         lrp::cell_direct(terms, n, amp.data(), f.data(), g.data(), ph.data(), ox.data(), oy.data(), out.data());

@@ -45,8 +45,7 @@ void add_analyze(CLI::App& app, AnalyzeArgs& a) {
             },
             "auto|R"))
         ->capture_default_str();
-    c->add_option("--colors", a.options.colors,
-                  "K: dominant colours of a colour example (supplement section 2)")
+    c->add_option("--colors", a.options.colors, "K: dominant colours of a colour example (supplement section 2)")
         ->check(decimal_integer())
         ->check(CLI::Range(1u, kMaxColors))
         ->capture_default_str();
@@ -145,15 +144,14 @@ int run_analyze(const AnalyzeArgs& a) {
                       100.0 * st.proportion, 100.0 * st.region_fraction, st.samples_x, st.samples_y);
     else
         std::snprintf(structure, sizeof structure, "no structure (r = 0)");
-    std::printf("%s (%.1f KB): %dx%d %s -> %s (%.1f KB): J = %u, %zu strata, Welch blocks %u, variance %.6g, "
-                "%s%s%s; %s; %s\n",
-                printable(a.input).c_str(), ec ? 0.0 : double(example_bytes) / 1024.0, image.width, image.height,
-                colorspace.c_str(), printable(a.output).c_str(), double(bytes) / 1024.0, model.cosines,
-                ch.strata.size(), model.welch_block, double(ch.variance), structure,
-                model.palette.present() ? (", " + std::to_string(model.palette.size()) + " colours").c_str()
-                                        : ", grey",
-                opt.histogram ? ", histogram kept" : ", Gaussian values", budget.c_str(),
-                printable(model.choice).c_str());
+    std::printf(
+        "%s (%.1f KB): %dx%d %s -> %s (%.1f KB): J = %u, %zu strata, Welch blocks %u, variance %.6g, "
+        "%s%s%s; %s; %s\n",
+        printable(a.input).c_str(), ec ? 0.0 : double(example_bytes) / 1024.0, image.width, image.height,
+        colorspace.c_str(), printable(a.output).c_str(), double(bytes) / 1024.0, model.cosines, ch.strata.size(),
+        model.welch_block, double(ch.variance), structure,
+        model.palette.present() ? (", " + std::to_string(model.palette.size()) + " colours").c_str() : ", grey",
+        opt.histogram ? ", histogram kept" : ", Gaussian values", budget.c_str(), printable(model.choice).c_str());
     return 0;
 }
 

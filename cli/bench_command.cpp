@@ -44,8 +44,7 @@ void add_bench(CLI::App& app, BenchArgs& a) {
     c->add_option("--gpu-device", a.gpu_device, "EGL device of --engine gpu (lrpnoise info --gpu lists them)")
         ->check(decimal_integer())
         ->check(CLI::Range(0, 1024));
-    c->add_option("--layer", a.layer, "noise | structure | structure+shift | all")
-        ->capture_default_str();
+    c->add_option("--layer", a.layer, "noise | structure | structure+shift | all")->capture_default_str();
     c->add_option("--filter", a.filter, "box or none, as render's")->capture_default_str();
     c->add_flag("--gradient", a.gradient, "Also compute the height's gradient (render --aov gradient)");
     c->add_option("--threads", a.threads, "Worker threads (0: all cores)")
@@ -140,7 +139,9 @@ int run_bench(const BenchArgs& a) {
     const double mpix = double(w) * double(h) * frames / seconds / 1e6;
     const double terms = terms_per_pixel(model, view);
     nlohmann::json j = {{"engine", a.engine},
-                        {"isa", a.engine == "fast" || a.engine == "points" ? isa_name(kernel_isa()) : gpu ? gpu->renderer.c_str() : "scalar"},
+                        {"isa", a.engine == "fast" || a.engine == "points" ? isa_name(kernel_isa())
+                                : gpu                                      ? gpu->renderer.c_str()
+                                                                           : "scalar"},
                         {"gradient", a.gradient},
                         {"threads", threads},
                         {"size", a.size},

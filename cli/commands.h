@@ -21,9 +21,9 @@ struct AnalyzeArgs {
     AnalysisOptions options;  // the options bind to its fields; its defaults are the CLI's
     std::string in_colorspace;
     uint64_t max_pixels = kDefaultMaxExamplePixels;
-    uint64_t max_memory_mb = 8192;  // --max-memory: refuse an example whose estimate is over it
+    uint64_t max_memory_mb = 8192;   // --max-memory: refuse an example whose estimate is over it
     std::string histogram = "auto";  // --histogram auto|on|off (eq. M22)
-    std::string report;            // --report FILE.png: the contact sheet (cli/report.h)
+    std::string report;              // --report FILE.png: the contact sheet (cli/report.h)
     std::string structure = "auto";  // --structure auto|R
 };
 void add_analyze(CLI::App& app, AnalyzeArgs& args);
@@ -34,8 +34,8 @@ struct RenderArgs {
     RenderOptions options;  // the view's options bind to its fields; its defaults are the CLI's
     std::string out_colorspace, preview;
     std::string engine = "fast";
-    int gpu_device = -1;  // --gpu-device N; -1: the first usable (hardware first)
-    std::string udim;     // --udim LIST: a UDIM set (io/udim.h), one EXR per tile
+    int gpu_device = -1;   // --gpu-device N; -1: the first usable (hardware first)
+    std::string udim;      // --udim LIST: a UDIM set (io/udim.h), one EXR per tile
     long long texels = 0;  // --texels N: a tile's texels per UV unit
     bool resume = false;   // --resume: keep the set's tiles already complete
 };
@@ -94,9 +94,8 @@ int report_usage(const std::string& message);
 
 // Checks on an option's text before CLI11 converts it, with the spellings of view_text.h:
 // CLI11 alone would take "0x10", " 5", "1e3" as integers and "nan" or "inf" as numbers.
-CLI::Validator decimal_integer();  // decimal digits only
-CLI::Validator finite_number();    // a finite decimal number
+CLI::Validator decimal_integer();               // decimal digits only
+CLI::Validator finite_number();                 // a finite decimal number
 CLI::Validator positive_at_most(double limit);  // a finite number in (0, limit]
-
 
 }  // namespace lrp::cli

@@ -13,9 +13,10 @@
 namespace lrp::cli {
 
 void add_export_mtlx(CLI::App& app, ExportMtlxArgs& a) {
-    CLI::App* c = app.add_subcommand(
-        "export-mtlx", "Write a model as a MaterialX node: NAME.mtlx and its OSL implementation NAME_genosl.osl "
-                       "(docs/materialx.md)");
+    CLI::App* c =
+        app.add_subcommand("export-mtlx",
+                           "Write a model as a MaterialX node: NAME.mtlx and its OSL implementation NAME_genosl.osl "
+                           "(docs/materialx.md)");
     c->add_option("model", a.model, "Model file (.lrp)")->required();
     c->add_option("-o,--output", a.output, "Document to write (.mtlx); the implementation goes beside it")->required();
     c->add_option("--node-name", a.node_name,
@@ -26,8 +27,10 @@ void add_export_mtlx(CLI::App& app, ExportMtlxArgs& a) {
 int run_export_mtlx(const ExportMtlxArgs& a) {
     std::string error;
     if (a.named && !valid_shader_name(a.node_name)) {
-        std::fprintf(stderr, "lrpnoise: error: --node-name \"%s\" is not an OSL identifier (letters, digits and _, "
-                             "not a keyword, not starting with lrp_)\n", printable(a.node_name).c_str());
+        std::fprintf(stderr,
+                     "lrpnoise: error: --node-name \"%s\" is not an OSL identifier (letters, digits and _, "
+                     "not a keyword, not starting with lrp_)\n",
+                     printable(a.node_name).c_str());
         return 2;
     }
     const std::filesystem::path output(a.output);

@@ -24,8 +24,10 @@ void add_export_osl(CLI::App& app, ExportOslArgs& a) {
 int run_export_osl(const ExportOslArgs& a) {
     std::string error;
     if (a.named && !valid_shader_name(a.shader_name)) {
-        std::fprintf(stderr, "lrpnoise: error: --shader-name \"%s\" is not an OSL identifier (letters, digits and _, "
-                             "not a keyword, not starting with lrp_)\n", printable(a.shader_name).c_str());
+        std::fprintf(stderr,
+                     "lrpnoise: error: --shader-name \"%s\" is not an OSL identifier (letters, digits and _, "
+                     "not a keyword, not starting with lrp_)\n",
+                     printable(a.shader_name).c_str());
         return 2;
     }
     if (!check_output_path(a.output, {a.model}, error)) return report_error(error);

@@ -59,25 +59,31 @@ void add_render(CLI::App& app, RenderArgs& a) {
     c->add_option("-o,--output", a.output, "EXR file to write; with --udim, <UDIM> is replaced by each tile's number")
         ->required();
     CLI::Option* size = c->add_option("--size", a.options.size, "Image size WxH in pixels (each side 1..1048576)");
-    CLI::Option* origin =
-        c->add_option("--origin", a.options.origin, "Texture position X,Y of the image's top-left corner (texture units)")
-            ->capture_default_str();
-    CLI::Option* udim = c->add_option("--udim", a.udim,
-                                      "A UDIM set instead of one image: tiles 1001-1010, or a list such as 1001,1002,1011 "
-                                      "(docs/udim.md); one EXR per tile")
-                            ->excludes(size)
-                            ->excludes(origin);
+    CLI::Option* origin = c->add_option("--origin", a.options.origin,
+                                        "Texture position X,Y of the image's top-left corner (texture units)")
+                              ->capture_default_str();
+    CLI::Option* udim =
+        c->add_option("--udim", a.udim,
+                      "A UDIM set instead of one image: tiles 1001-1010, or a list such as 1001,1002,1011 "
+                      "(docs/udim.md); one EXR per tile")
+            ->excludes(size)
+            ->excludes(origin);
     c->add_option("--texels", a.texels, "With --udim: texels per UV unit, each tile's EXR N x N (1..65536)")
         ->check(decimal_integer())
         ->check(CLI::Range(1LL, 65536LL))
         ->needs(udim);
-    c->add_flag("--resume", a.resume, "With --udim: keep the tiles whose file is complete (the same render's)")->needs(udim);
-    c->add_option("--scale", a.options.scale, "Texture units per pixel (> 0)")->check(finite_number())->capture_default_str();
+    c->add_flag("--resume", a.resume, "With --udim: keep the tiles whose file is complete (the same render's)")
+        ->needs(udim);
+    c->add_option("--scale", a.options.scale, "Texture units per pixel (> 0)")
+        ->check(finite_number())
+        ->capture_default_str();
     c->add_option("--filter", a.options.filter,
                   "box: each pixel shows the texture filtered over its footprint (anti-aliased when "
                   "--scale > 1); none: point samples")
         ->capture_default_str();
-    c->add_option("--seed", a.options.seed, "Seed (0..4294967295; default: the model's)")->check(decimal_integer())->check(CLI::Range(0LL, kMaxSeed));
+    c->add_option("--seed", a.options.seed, "Seed (0..4294967295; default: the model's)")
+        ->check(decimal_integer())
+        ->check(CLI::Range(0LL, kMaxSeed));
     c->add_option("--layer", a.options.layer, "noise | structure | structure+shift | all (supplement fig. 1)")
         ->capture_default_str();
     c->add_option("--turbulence", a.options.turbulence,
@@ -103,15 +109,18 @@ void add_render(CLI::App& app, RenderArgs& a) {
     c->add_option("--gpu-device", a.gpu_device, "EGL device of --engine gpu (lrpnoise info --gpu lists them)")
         ->check(decimal_integer())
         ->check(CLI::Range(0, 1024));
-    c->add_option("--threads", a.options.threads, "Worker threads (0: all cores)")->check(decimal_integer())->check(CLI::Range(0, 1024))->capture_default_str();
+    c->add_option("--threads", a.options.threads, "Worker threads (0: all cores)")
+        ->check(decimal_integer())
+        ->check(CLI::Range(0, 1024))
+        ->capture_default_str();
 }
 
 namespace {
 
 // The EXR header: which texture (view_spec.h), its colourspace, the engine, the normal's convention.
 OIIO::ParamValueList exr_attributes(const Model& model, const ViewRequest& request, const View& view,
-                                    const std::string& out_cs, const std::string& ocio_config, const std::string& engine,
-                                    const AovRequest& aov) {
+                                    const std::string& out_cs, const std::string& ocio_config,
+                                    const std::string& engine, const AovRequest& aov) {
     OIIO::ParamValueList attrs;
     add_view_attributes(attrs, model, model_identity(model), request, view.plan.params.seed);
     // OIIO's EXR writer keeps no "oiio:ColorSpace" (it reads every EXR back as linear), so the
@@ -122,9 +131,10 @@ OIIO::ParamValueList exr_attributes(const Model& model, const ViewRequest& reque
     attrs.attribute("lrp:ocio_config", ocio_config);
     attrs.attribute("lrp:engine", engine);
     if (aov.normal) {
-        attrs.attribute("lrp:normal", "tangent space, OpenGL convention (+Y up the image; the texture's y runs down "
-                                      "the rows): N = normalize(-S dh/dx, S dh/dy, 1), components in [-1, 1], "
-                                      "S = lrp:bump_scale height units per texture unit");
+        attrs.attribute("lrp:normal",
+                        "tangent space, OpenGL convention (+Y up the image; the texture's y runs down "
+                        "the rows): N = normalize(-S dh/dx, S dh/dy, 1), components in [-1, 1], "
+                        "S = lrp:bump_scale height units per texture unit");
         attrs.attribute("lrp:bump_scale", float(aov.bump_scale));
     }
     return attrs;
@@ -180,8 +190,8 @@ bool render_bands(const Model& model, const View& view, const AovRequest& aov, c
                     for (int c = 0; c < colours; ++c)
                         display[((i / cols) * size_t(w) + size_t(x0) + i % cols) * colours + c] =
                             composed[i * channels + c];
-            if (!out.spaces->convert(composed.data(), count, channels, colours, out.spaces->scene_linear(),
-                                     out.out_cs, error) ||
+            if (!out.spaces->convert(composed.data(), count, channels, colours, out.spaces->scene_linear(), out.out_cs,
+                                     error) ||
                 !out.exr.write_block(int(x0), int(y0), cols, rows, composed.data(), error))
                 return false;
             progress.update(uint64_t(y0) * uint64_t(w) + uint64_t(x0 + cols) * uint64_t(rows));
@@ -218,9 +228,8 @@ int render_image(const RenderArgs& a, const Model& model, const ViewRequest& req
     std::unique_ptr<GpuRun> gpu;
     if (a.gpu_device >= 0 && a.engine != "gpu") return report_usage("--gpu-device needs --engine gpu");
     if (a.engine == "gpu" && !(gpu = gpu_open(a.gpu_device, model, view, error))) return report_error(error);
-    OIIO::ParamValueList attrs =
-        exr_attributes(model, request, view, out.out_cs, spaces.config_path(),
-                       gpu ? "gpu (" + gpu->renderer + ")" : a.engine, aov);
+    OIIO::ParamValueList attrs = exr_attributes(model, request, view, out.out_cs, spaces.config_path(),
+                                                gpu ? "gpu (" + gpu->renderer + ")" : a.engine, aov);
     for (const OIIO::ParamValue& p : extra) attrs.add_or_replace(p);
     if (!out.exr.open_tiled_exr(output, w, h, names, kTile, attrs, error)) return report_error(error);
     out.with_preview = !preview.empty();
@@ -263,8 +272,8 @@ std::string udim_fingerprint(const RenderArgs& a, const Model& model, const std:
     for (const std::string& v : a.options.aovs) aovs += (aovs.empty() ? "" : ",") + v;
     return "model " + model_identity(model) + "; engine " + a.engine + "; seed " + std::to_string(a.options.seed) +
            "; layer " + a.options.layer + "; turbulence " + exact(a.options.turbulence) + "; filter " +
-           a.options.filter + "; scale " + exact(a.options.scale) + "; texels " + std::to_string(a.texels) +
-           "; aov " + aovs + "; bump " + exact(a.options.bump_scale) + "; colorspace " + out_cs;
+           a.options.filter + "; scale " + exact(a.options.scale) + "; texels " + std::to_string(a.texels) + "; aov " +
+           aovs + "; bump " + exact(a.options.bump_scale) + "; colorspace " + out_cs;
 }
 
 // render --udim: one tiled EXR per tile of the set (io/udim.h), each its own view.

@@ -19,9 +19,9 @@ namespace lrp::cli {
 
 namespace {
 
-constexpr int kPanel = 256;   // largest panel side
-constexpr int kGap = 8;       // between panels
-constexpr int kLabel = 18;    // label band above each row
+constexpr int kPanel = 256;  // largest panel side
+constexpr int kGap = 8;      // between panels
+constexpr int kLabel = 18;   // label band above each row
 constexpr float kBackground = 0.18f;
 
 // An RGB panel of display-referred values in [0, 1].
@@ -79,8 +79,8 @@ std::vector<float> render(const Model& model, Layer layer, int w, int h, double 
 std::vector<float> luminance_of(const std::vector<float>& px, size_t count, int channels) {
     std::vector<float> y(count);
     for (size_t i = 0; i < count; ++i)
-        y[i] = channels >= 3 ? luminance(px[i * channels], px[i * channels + 1], px[i * channels + 2])
-                             : px[i * channels];
+        y[i] =
+            channels >= 3 ? luminance(px[i * channels], px[i * channels + 1], px[i * channels + 2]) : px[i * channels];
     return y;
 }
 
@@ -232,8 +232,7 @@ bool write_report(const std::string& path, const Image& example, const Model& mo
     for (const auto& row : rows) {
         int x = kGap, rh_max = 0;
         for (const Panel& q : row) {
-            OIIO::ImageBuf tile(OIIO::ImageSpec(q.w, q.h, 3, OIIO::TypeDesc::FLOAT),
-                                const_cast<float*>(q.rgb.data()));
+            OIIO::ImageBuf tile(OIIO::ImageSpec(q.w, q.h, 3, OIIO::TypeDesc::FLOAT), const_cast<float*>(q.rgb.data()));
             OIIO::ImageBufAlgo::paste(sheet, x, y + kLabel, 0, 0, tile);
             if (labels) {
                 const float white[3] = {0.9f, 0.9f, 0.9f};

@@ -52,8 +52,9 @@ bool parse_frames(const std::string& text, int frames, int& first, int& last, st
     if (text.empty()) return true;
     long long a = 0, b = 0;
     const size_t dash = text.find('-');
-    const bool ok = dash == std::string::npos ? parse_int(text, a) && (b = a, true)
-                                              : parse_int(text.substr(0, dash), a) && parse_int(text.substr(dash + 1), b);
+    const bool ok = dash == std::string::npos
+                        ? parse_int(text, a) && (b = a, true)
+                        : parse_int(text.substr(0, dash), a) && parse_int(text.substr(dash + 1), b);
     if (!ok || a > b) return error = "--frames \"" + text + "\" is not A-B or A (frame numbers, A <= B)", false;
     if (a < 1 || b > frames)
         return error = "--frames " + text + " is outside the turntable's frames 1-" + std::to_string(frames), false;
@@ -73,17 +74,17 @@ void add_trace(CLI::App& app, TraceArgs& a) {
     // there, for Model.trace() too; here only their spelling (view_text.h's).
     for (const trace::TraceOptionRow& row : trace::trace_option_table()) {
         const std::string name = std::string("--") + row.name;
-        CLI::Option* option = row.text      ? c->add_option(name, a.request.*row.text, row.help)
-                              : row.integer ? c->add_option(name, a.request.*row.integer, row.help)
-                                                  ->check(decimal_integer())
-                                            : c->add_option(name, a.request.*row.number, row.help)
-                                                  ->check(finite_number());
+        CLI::Option* option = row.text ? c->add_option(name, a.request.*row.text, row.help)
+                              : row.integer
+                                  ? c->add_option(name, a.request.*row.integer, row.help)->check(decimal_integer())
+                                  : c->add_option(name, a.request.*row.number, row.help)->check(finite_number());
         if (row.show_default) option->capture_default_str();
     }
     c->add_option("--frames", a.frames, "Frames to render, A-B or A (1-based; default: all)");
     c->add_flag("--resume", a.resume, "Skip frames whose file is complete (the same render's)");
-    c->add_option("--preview", a.preview, "Also write an 8-bit preview (PNG, ...) through the OCIO display view; "
-                                          "#### as in -o");
+    c->add_option("--preview", a.preview,
+                  "Also write an 8-bit preview (PNG, ...) through the OCIO display view; "
+                  "#### as in -o");
     c->add_flag("--stats", a.stats, "Print one JSON line per frame on stdout: seconds, texture share, rays");
 }
 
@@ -168,8 +169,9 @@ int write_frame(const TraceArgs& a, const trace::TraceJob& job, int f, const Col
         const std::atomic<bool>* cancel = begin_cancellable();
         bool ok = false;
         arena.execute([&] {
-            ok = job.trace_band(f, y0, rows, pixels, &stats, cancel,
-                                [&](double done) { progress.update(before + uint64_t(done * double(band))); }, error);
+            ok = job.trace_band(
+                f, y0, rows, pixels, &stats, cancel,
+                [&](double done) { progress.update(before + uint64_t(done * double(band))); }, error);
         });
         end_cancellable();
         if (!ok) {
@@ -216,7 +218,8 @@ int run_trace(const TraceArgs& a) {
             return report_usage(std::string(option) + " \"" + pattern + "\" needs #### (the frame number) for a " +
                                 "turntable of " + std::to_string(o.frames) + " frames");
     if (std::filesystem::path(frame_path(a.output, 1)).extension() != ".exr")
-        return report_usage("-o \"" + a.output + "\": the output must be an .exr file (--preview writes the 8-bit image)");
+        return report_usage("-o \"" + a.output +
+                            "\": the output must be an .exr file (--preview writes the 8-bit image)");
     if (!check_outputs(a, first, last, error)) return report_error(error);
     // The mesh first, in a child process (a crash inside assimp's readers is an error, not the
     // end of this one), before anything here starts a thread.
@@ -240,8 +243,9 @@ int run_trace(const TraceArgs& a) {
     if (!prepared) return report_error(error);
     const trace::Mesh& m = job.mesh();
     if (m.skipped_nonfinite || m.skipped_degenerate)
-        std::fprintf(stderr, "lrpnoise: warning: %s: skipped %llu triangles with a NaN or infinite vertex and %llu "
-                             "degenerate ones\n",
+        std::fprintf(stderr,
+                     "lrpnoise: warning: %s: skipped %llu triangles with a NaN or infinite vertex and %llu "
+                     "degenerate ones\n",
                      printable(job.mesh_name()).c_str(), (unsigned long long)m.skipped_nonfinite,
                      (unsigned long long)m.skipped_degenerate);
     const int channels = int(job.channel_names().size());

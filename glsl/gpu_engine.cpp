@@ -32,7 +32,9 @@ constexpr double kDriverAddressSpaceMb = 512.0;
 bool libraries_present(std::string& error) {
     setenv("EGL_LOG_LEVEL", "fatal", 0);
     if (!dlopen("libEGL.so.1", RTLD_LAZY | RTLD_GLOBAL))
-        return error = "no EGL on this machine (libEGL.so.1 not found; Debian: libegl1 and a driver, e.g. libgl1-mesa-dri)", false;
+        return error =
+                   "no EGL on this machine (libEGL.so.1 not found; Debian: libegl1 and a driver, e.g. libgl1-mesa-dri)",
+               false;
     if (!dlopen("libOpenGL.so.0", RTLD_LAZY | RTLD_GLOBAL) && !dlopen("libGL.so.1", RTLD_LAZY | RTLD_GLOBAL))
         return error = "no OpenGL library on this machine (libOpenGL.so.0 not found; Debian: libopengl0)", false;
     return true;
@@ -71,8 +73,8 @@ std::string address_space_note() {
     const double cap = double(limit.rlim_cur) / 1048576.0;
     if (pages == 0 || cap - used > kDriverAddressSpaceMb) return "";
     char text[160];
-    std::snprintf(text, sizeof text, "; the process uses %.0f MB of its %.0f MB address-space limit: out of memory", used,
-                  cap);
+    std::snprintf(text, sizeof text, "; the process uses %.0f MB of its %.0f MB address-space limit: out of memory",
+                  used, cap);
     return text;
 }
 
@@ -123,9 +125,9 @@ struct Context {
                 return error = "the device's EGL offers no OpenGL configuration", false;
             config = EGL_NO_CONFIG_KHR;
         }
-        const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 3,
-                                             EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                                             EGL_NONE};
+        const EGLint context_attributes[] = {
+            EGL_CONTEXT_MAJOR_VERSION,           4,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+            EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
         context = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attributes);
         if (context == EGL_NO_CONTEXT)
             return error = "the device offers no OpenGL 4.3 core context (the GPU engine needs compute shaders)", false;
@@ -323,8 +325,8 @@ bool GpuEngine::set_view(const Model& model, const View& view, std::string& erro
 namespace {
 
 // One dispatch of w x h invocations and the read-back of its n floats per invocation.
-bool dispatch(GLuint program, GLuint view, GLuint data, GLuint output, size_t& output_bytes, int w, int h,
-              uint32_t n, float* out, std::string& error) {
+bool dispatch(GLuint program, GLuint view, GLuint data, GLuint output, size_t& output_bytes, int w, int h, uint32_t n,
+              float* out, std::string& error) {
     const size_t bytes = size_t(w) * size_t(h) * n * sizeof(float);
     glBindBuffer(GL_SHADER_STORAGE_BUFFER, output);
     if (bytes > output_bytes) {

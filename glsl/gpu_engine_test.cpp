@@ -34,8 +34,8 @@ GpuEngine* engine() {
     return e;
 }
 
-#define LRP_NEED_GPU()                                              \
-    GpuEngine* gpu = engine();                                      \
+#define LRP_NEED_GPU()         \
+    GpuEngine* gpu = engine(); \
     if (!gpu) GTEST_SKIP() << "no usable EGL device on this machine"
 
 class GoldenGpu : public ::testing::TestWithParam<std::string> {};
@@ -117,11 +117,11 @@ TEST_P(GpuRenders, EveryLayerAndFootprintMatchesTheReference) {
         const double rms = std::sqrt(sum2 / (double(w) * h * (colours + 1)));
         all_worst = std::max(all_worst, worst), all_gworst = std::max(all_gworst, gworst);
         if (worst > 1e-4 || gworst > kGradientTolerance)
-            std::printf("gpu %-20s origin %g layer %d scale %4.0f: max %.2e rms %.2e sigma, gradient max "
-                        "%.2e RMS\n",
-                        GetParam().c_str(), origin, int(layer), scale, worst, rms, gworst);
-        EXPECT_LE(worst, 1e-4) << GetParam() << " origin " << origin << " layer " << int(layer) << " scale "
-                               << scale;
+            std::printf(
+                "gpu %-20s origin %g layer %d scale %4.0f: max %.2e rms %.2e sigma, gradient max "
+                "%.2e RMS\n",
+                GetParam().c_str(), origin, int(layer), scale, worst, rms, gworst);
+        EXPECT_LE(worst, 1e-4) << GetParam() << " origin " << origin << " layer " << int(layer) << " scale " << scale;
         EXPECT_LE(gworst, kGradientTolerance)
             << GetParam() << " origin " << origin << " layer " << int(layer) << " scale " << scale;
     }

@@ -89,7 +89,8 @@ bool pack_gpu_view(const Model& model, const EvalPlan& plan, GpuBuffers& out, st
         g.residual = plan.residual_variance[c];
         const Structure& st = ch.structure;
         if (st.present() && !plan.structure_left_out[c]) {
-            const RasterRef r = structure_raster(st, model.input_width, model.input_height, plan.structure_table[c].get());
+            const RasterRef r =
+                structure_raster(st, model.input_width, model.input_height, plan.structure_table[c].get());
             g.structure = 1;
             g.table_at = uint32_t(data.size());
             data.insert(data.end(), r.values, r.values + size_t(r.nx) * r.ny);
@@ -133,7 +134,8 @@ bool pack_gpu_view(const Model& model, const EvalPlan& plan, GpuBuffers& out, st
     }
     // Offsets reach the shader as floats where tables are described by floats (exact below 2^24).
     if (data.size() >= (size_t(1) << 24))
-        return error = "the view's tables (" + std::to_string(data.size() * 4 / 1024) + " KB) are too large for the GPU engine",
+        return error = "the view's tables (" + std::to_string(data.size() * 4 / 1024) +
+                       " KB) are too large for the GPU engine",
                false;
     return true;
 }

@@ -126,8 +126,7 @@ int main(int argc, char** argv) {
     if (glGetError() != GL_NO_ERROR) return fail("OpenGL failed to draw");
     for (int y = 0; y < h; ++y)  // bottom-up rows to top-down
         for (int x = 0; x < w; ++x)
-            for (int c = 0; c < 3; ++c)
-                rgb[(size_t(h - 1 - y) * w + x) * 3 + c] = rgba[(size_t(y) * w + x) * 4 + c];
+            for (int c = 0; c < 3; ++c) rgb[(size_t(h - 1 - y) * w + x) * 3 + c] = rgba[(size_t(y) * w + x) * 4 + c];
     // 5. Scene-linear to the display through OCIO, as `lrpnoise render --preview` does.
     lrp::ColourSpaces spaces;
     lrp::BandedImageWriter png;

@@ -103,7 +103,8 @@ int main(int argc, char** argv) {
         s += buf;
     }
     s += "#endif\n";
-    for (const FloatConstant& c : floats) s += "#define " + c.name + " " + float_literal(c.value) + "  // " + c.source + "\n";
+    for (const FloatConstant& c : floats)
+        s += "#define " + c.name + " " + float_literal(c.value) + "  // " + c.source + "\n";
     std::string error;
     if (!write_file_atomic(argv[1], s, error)) {
         std::fprintf(stderr, "lrp_mirror_constants: %s\n", error.c_str());

@@ -39,10 +39,13 @@ std::string number(double v) {
 
 }  // namespace
 
-bool export_materialx(const Model& model, const std::string& name, const std::string& osl_file,
-                      MaterialXNode& out, std::string& error) {
+bool export_materialx(const Model& model, const std::string& name, const std::string& osl_file, MaterialXNode& out,
+                      std::string& error) {
     if (!valid_shader_name(name))
-        return error = "\"" + name + "\" cannot name a node (a letter or _, then letters, digits or _; not an OSL keyword, not starting lrp_)", false;
+        return error =
+                   "\"" + name +
+                   "\" cannot name a node (a letter or _, then letters, digits or _; not an OSL keyword, not starting lrp_)",
+               false;
     const std::string node = "lrpnoise_" + name;
     const std::string function = "mx_" + node;
     if (!export_osl(model, function, out.function, error, OslForm::kMaterialXFunction)) return false;

@@ -22,7 +22,7 @@ struct MaterialXNode {
 // whose implementation names the file `osl_file` (a file name, resolved by the host's source-code
 // search path, usually the document's folder). False and a one-sentence `error` where
 // export_osl() refuses the model.
-bool export_materialx(const Model& model, const std::string& name, const std::string& osl_file,
-                      MaterialXNode& out, std::string& error);
+bool export_materialx(const Model& model, const std::string& name, const std::string& osl_file, MaterialXNode& out,
+                      std::string& error);
 
 }  // namespace lrp

@@ -24,19 +24,19 @@ namespace {
 // OSL's keywords and the names its standard library and the shader's own symbols take.
 const std::set<std::string>& reserved_names() {
     static const std::set<std::string> names = {
-        "and", "break", "closure", "color", "continue", "do", "else", "emit", "float", "for", "if",
-        "illuminance", "illuminate", "int", "matrix", "normal", "not", "or", "output", "point", "public",
-        "return", "string", "struct", "vector", "void", "while", "shader", "surface", "displacement", "volume",
-        "light", "imager", "true", "false", "bool", "case", "catch", "char", "class", "const", "delete",
-        "default", "double", "enum", "extern", "friend", "goto", "inline", "long", "new", "operator", "private",
-        "protected", "short", "signed", "sizeof", "static", "switch", "template", "this", "throw", "try",
-        "typedef", "uniform", "union", "unsigned", "varying", "virtual", "volatile",
+        "and", "break", "closure", "color", "continue", "do", "else", "emit", "float", "for", "if", "illuminance",
+        "illuminate", "int", "matrix", "normal", "not", "or", "output", "point", "public", "return", "string", "struct",
+        "vector", "void", "while", "shader", "surface", "displacement", "volume", "light", "imager", "true", "false",
+        "bool", "case", "catch", "char", "class", "const", "delete", "default", "double", "enum", "extern", "friend",
+        "goto", "inline", "long", "new", "operator", "private", "protected", "short", "signed", "sizeof", "static",
+        "switch", "template", "this", "throw", "try", "typedef", "uniform", "union", "unsigned", "varying", "virtual",
+        "volatile",
         // Macros: stdosl.h's (Cycles' and OSL's own; a shader named M_PI became 3.14159...) and
         // the compiler's predefined ones.
-        "BUILTIN", "BUILTIN_DERIV", "M_2PI", "M_2_PI", "M_2_SQRTPI", "M_4PI", "M_E", "M_LN10", "M_LN2",
-        "M_LOG10E", "M_LOG2E", "M_PI", "M_PI_2", "M_PI_4", "M_SQRT1_2", "M_SQRT2", "PERCOMP1", "PERCOMP2",
-        "PERCOMP2F", "STDOSL_H", "OSL_VERSION", "OSL_VERSION_MAJOR", "OSL_VERSION_MINOR", "OSL_VERSION_PATCH",
-        "__OSL__", "__LINE__", "__FILE__"};
+        "BUILTIN", "BUILTIN_DERIV", "M_2PI", "M_2_PI", "M_2_SQRTPI", "M_4PI", "M_E", "M_LN10", "M_LN2", "M_LOG10E",
+        "M_LOG2E", "M_PI", "M_PI_2", "M_PI_4", "M_SQRT1_2", "M_SQRT2", "PERCOMP1", "PERCOMP2", "PERCOMP2F", "STDOSL_H",
+        "OSL_VERSION", "OSL_VERSION_MAJOR", "OSL_VERSION_MINOR", "OSL_VERSION_PATCH", "__OSL__", "__LINE__",
+        "__FILE__"};
     return names;
 }
 
@@ -60,7 +60,9 @@ struct Writer {
     std::string defines, tables, locals;
     size_t bytes = 0;
 
-    void define(const std::string& name, const std::string& value) { defines += "#define " + name + " " + value + "\n"; }
+    void define(const std::string& name, const std::string& value) {
+        defines += "#define " + name + " " + value + "\n";
+    }
     void define(const std::string& name, int value) { define(name, std::to_string(value)); }
     void define_float(const std::string& name, float value) { define(name, literal(value)); }
 
@@ -169,13 +171,14 @@ struct TableLevels {
     std::vector<float> meta;   // per level: first knot, last index, z_lo, 1 / step, variance
 };
 void add_level(TableLevels& out, const ValueTable& t, float variance) {
-    out.meta.insert(out.meta.end(), {float(out.knots.size()), float(t.y.size() - 1), t.z_lo, value_lookup(t).inv_step, variance});
+    out.meta.insert(out.meta.end(),
+                    {float(out.knots.size()), float(t.y.size() - 1), t.z_lo, value_lookup(t).inv_step, variance});
     out.knots.insert(out.knots.end(), t.y.begin(), t.y.end());
 }
 void add_table_levels(TableLevels& out, const ValueTable& t, double largest) {
     add_level(out, t, 0.0f);
     const double step = (double(t.z_hi) - double(t.z_lo)) / double(t.y.size() - 1);
-    for (double v = step * step; ; v *= 2.0) {
+    for (double v = step * step;; v *= 2.0) {
         // As many knots as a quarter standard deviation apart needs, no more than the table's.
         const double sd = std::sqrt(v), span = double(t.z_hi) - double(t.z_lo) + 12.0 * sd;
         const double knots = std::ceil(span / std::max(step, 0.25 * sd)) + 1.0;
@@ -245,7 +248,8 @@ void write_levels(Writer& w, const Model& model) {
 }
 
 void replace(std::string& s, const std::string& from, const std::string& to) {
-    for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+    for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+        s.replace(at, from.size(), to);
 }
 
 }  // namespace
@@ -269,7 +273,10 @@ bool export_osl(const Model& model, const std::string& name, OslShader& shader, 
     const bool function = form == OslForm::kMaterialXFunction;
     const bool colour = model.palette.present();
     if (!valid_shader_name(name))
-        return error = "\"" + name + "\" cannot name a shader (a letter or _, then letters, digits or _; not an OSL keyword, not starting lrp_)", false;
+        return error =
+                   "\"" + name +
+                   "\" cannot name a shader (a letter or _, then letters, digits or _; not an OSL keyword, not starting lrp_)",
+               false;
     if (colour ? model.channels.size() != 2 : model.channels.size() != 1)
         return error = "a shader carries a grey model of one channel or a palette of two; this model has " +
                        std::to_string(model.channels.size()) + " channels",
@@ -300,7 +307,8 @@ bool export_osl(const Model& model, const std::string& name, OslShader& shader, 
     w.define("LRP_TURBULENCE", turbulence ? 1 : 0);
     if (turbulence) {
         std::vector<float> strata;
-        for (const Stratum& s : model.turbulence.strata) strata.insert(strata.end(), {s.delta, float(s.first), float(s.count)});
+        for (const Stratum& s : model.turbulence.strata)
+            strata.insert(strata.end(), {s.delta, float(s.first), float(s.count)});
         w.floats("lrp_turbulence_strata", strata);
         w.floats("lrp_turbulence_amp", model.turbulence.amplitude);
         w.floats("lrp_turbulence_freq", model.turbulence.frequency);
@@ -348,16 +356,16 @@ bool export_osl(const Model& model, const std::string& name, OslShader& shader, 
     replace(body, "@SEED@", std::to_string(int32_t(model.seed)));
     replace(body, "@TABLES@\n", function ? std::string() : w.tables);
     replace(body, "@LOCAL_TABLES@\n", function ? w.locals : std::string());
-    const std::string of =
-        (model.source.empty() ? std::string("a model") : "a model of " + printable(model.source)) + " (identity " +
-        model_identity(model) + ")";
-    shader.source = "// SPDX-License-Identifier: BSD-3-Clause\n" +
-                    (function ? "// Written by lrpnoise export-mtlx (docs/materialx.md) from " + of +
-                                    ": the genosl implementation of its MaterialX node, a function that MaterialX's OSL "
-                                    "generator pastes into the shaders it writes.\n\n"
-                              : "// Written by lrpnoise export-osl (docs/osl.md) from " + of +
-                                    ". Self-contained: compile it with oslc or a host's Script node.\n\n") +
-                    w.defines + "\n" + osl_eval_source() + "\n" + body;
+    const std::string of = (model.source.empty() ? std::string("a model") : "a model of " + printable(model.source)) +
+                           " (identity " + model_identity(model) + ")";
+    shader.source =
+        "// SPDX-License-Identifier: BSD-3-Clause\n" +
+        (function ? "// Written by lrpnoise export-mtlx (docs/materialx.md) from " + of +
+                        ": the genosl implementation of its MaterialX node, a function that MaterialX's OSL "
+                        "generator pastes into the shaders it writes.\n\n"
+                  : "// Written by lrpnoise export-osl (docs/osl.md) from " + of +
+                        ". Self-contained: compile it with oslc or a host's Script node.\n\n") +
+        w.defines + "\n" + osl_eval_source() + "\n" + body;
     shader.table_bytes = w.bytes;
     return true;
 }

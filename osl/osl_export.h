@@ -35,8 +35,8 @@ bool valid_shader_name(const std::string& name);
 std::string shader_name_from(const std::string& stem);
 
 struct OslShader {
-    std::string source;       // the .osl text
-    size_t table_bytes = 0;   // bytes of the tables it carries
+    std::string source;      // the .osl text
+    size_t table_bytes = 0;  // bytes of the tables it carries
 };
 
 // What export_osl() writes: the shader of `lrpnoise export-osl`, or the function that a MaterialX

@@ -269,11 +269,16 @@ std::unique_ptr<PyModel> analyze_py(const py::object& source, const py::object& 
         const py::dtype dt = a.dtype();
         const char kind = dt.kind();
         const size_t size = size_t(dt.itemsize());
-        if (kind == 'u' && size == 1) px.type = PixelType::UInt8;
-        else if (kind == 'u' && size == 2) px.type = PixelType::UInt16;
-        else if (kind == 'f' && size == 2) px.type = PixelType::Half;
-        else if (kind == 'f' && size == 4) px.type = PixelType::Float;
-        else if (kind == 'f' && size == 8) px.type = PixelType::Double;
+        if (kind == 'u' && size == 1)
+            px.type = PixelType::UInt8;
+        else if (kind == 'u' && size == 2)
+            px.type = PixelType::UInt16;
+        else if (kind == 'f' && size == 2)
+            px.type = PixelType::Half;
+        else if (kind == 'f' && size == 4)
+            px.type = PixelType::Float;
+        else if (kind == 'f' && size == 8)
+            px.type = PixelType::Double;
         else
             raise_value("image of dtype " + py::str(py::handle(dt)).cast<std::string>() +
                         ": uint8 or uint16 (sRGB) or float16, float32, float64 (scene-linear) expected");
@@ -302,9 +307,8 @@ std::unique_ptr<PyModel> analyze_py(const py::object& source, const py::object& 
     bool ok = false, interrupted = false;
     {
         py::gil_scoped_release release;
-        std::future<bool> done = std::async(std::launch::async, [&] {
-            return analyze_example_file(image, path, opt, model, error, &note);
-        });
+        std::future<bool> done =
+            std::async(std::launch::async, [&] { return analyze_example_file(image, path, opt, model, error, &note); });
         while (done.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready) {
             if (interrupted) continue;
             py::gil_scoped_acquire acquire;
@@ -315,8 +319,8 @@ std::unique_ptr<PyModel> analyze_py(const py::object& source, const py::object& 
     if (interrupted) throw py::error_already_set();
     if (!ok) raise_value(error);
     if (!note.empty() &&
-        PyErr_WarnEx(PyExc_UserWarning, printable("lrpnoise: note: " + (path.empty() ? "" : path + ": ") + note).c_str(),
-                     1) < 0)
+        PyErr_WarnEx(PyExc_UserWarning,
+                     printable("lrpnoise: note: " + (path.empty() ? "" : path + ": ") + note).c_str(), 1) < 0)
         throw py::error_already_set();
     const size_t bytes = encode_model(model).size();
     return std::make_unique<PyModel>(std::move(model), std::string(), bytes);
@@ -467,8 +471,7 @@ py::object sample_py(const PyModel& m, const py::object& points, const py::objec
     const double* p = xy.data();
     for (size_t i = 0; i < n; ++i) {
         const double x = p[2 * i], y = p[2 * i + 1];
-        if (!std::isfinite(x) || !std::isfinite(y))
-            raise_value("points[" + std::to_string(i) + "] is not finite");
+        if (!std::isfinite(x) || !std::isfinite(y)) raise_value("points[" + std::to_string(i) + "] is not finite");
         if (std::fabs(x) > kMaxTextureCoordinate || std::fabs(y) > kMaxTextureCoordinate)
             raise_value("points[" + std::to_string(i) + "] is beyond 1e9 texture units");
     }
@@ -501,8 +504,8 @@ py::object sample_py(const PyModel& m, const py::object& points, const py::objec
     bool interrupted = false;
     {
         py::gil_scoped_release release;
-        constexpr size_t kBatch = 4096;   // as `lrpnoise bench --engine points`
-        constexpr size_t kRound = 256;    // batches between two looks at Ctrl-C (about 0.2 s)
+        constexpr size_t kBatch = 4096;  // as `lrpnoise bench --engine points`
+        constexpr size_t kRound = 256;   // batches between two looks at Ctrl-C (about 0.2 s)
         const size_t batches = (n + kBatch - 1) / kBatch;
         tbb::task_arena arena(thread_count(int(t)));
         for (size_t b0 = 0; b0 < batches && !interrupted; b0 += kRound) {
@@ -567,8 +570,8 @@ trace::TraceRequest trace_request(const py::object& width, const py::object& hei
 }
 #endif
 
-py::array_t<float> trace_py(const PyModel& m, const py::object& width, const py::object& height,
-                            const py::object& mesh, const py::object& frame, const py::kwargs& kw) {
+py::array_t<float> trace_py(const PyModel& m, const py::object& width, const py::object& height, const py::object& mesh,
+                            const py::object& frame, const py::kwargs& kw) {
 #ifndef LRP_HAVE_TRACE
     (void)m, (void)width, (void)height, (void)mesh, (void)frame, (void)kw;
     PyErr_SetString(PyExc_RuntimeError, "this lrpnoise was built without the Embree renderer (LRP_BUILD_TRACE)");
@@ -590,8 +593,7 @@ py::array_t<float> trace_py(const PyModel& m, const py::object& width, const py:
         raise_value("--out-colorspace \"" + out_cs + "\" is not in the OCIO config " + spaces.config_path());
     // A mesh that cannot be opened is the file's fault (OSError); one that cannot be read, its
     // contents' (ValueError).
-    if (!mesh_path.empty() && ::access(mesh_path.c_str(), R_OK) != 0)
-        raise_os(mesh_path + ": " + std::strerror(errno));
+    if (!mesh_path.empty() && ::access(mesh_path.c_str(), R_OK) != 0) raise_os(mesh_path + ": " + std::strerror(errno));
     std::unique_ptr<trace::Mesh> loaded;
     trace::TraceJob job;
     bool ok = true;
@@ -669,8 +671,8 @@ std::string repr_py(const PyModel& m) {
     std::snprintf(kb, sizeof kb, "%.1f", double(m.bytes) / 1024.0);
     return "<lrpnoise.Model " + (model.source.empty() ? std::string("-") : printable(model.source)) + " " +
            std::to_string(model.input_width) + "x" + std::to_string(model.input_height) + ", " +
-           (model.palette.present() ? std::to_string(model.palette.size()) + " colours" : std::string("grey")) +
-           " (" + names + "), " + kb + " KB>";
+           (model.palette.present() ? std::to_string(model.palette.size()) + " colours" : std::string("grey")) + " (" +
+           names + "), " + kb + " KB>";
 }
 
 }  // namespace
@@ -737,8 +739,8 @@ The channels render(aov=aov) returns, in order: the model's, then height, gradie
 gradient.Y, N.X, N.Y, N.Z for the AOVs asked for.)doc")
         .def("render", &render_py, py::arg("width"), py::arg("height"), py::kw_only(),
              py::arg("origin") = py::make_tuple(0, 0), py::arg("scale") = 1.0, py::arg("seed") = py::none(),
-             py::arg("layer") = "all", py::arg("turbulence") = 0.0, py::arg("filter") = "box",
-             py::arg("threads") = 0, py::arg("aov") = py::tuple(), py::arg("bump_scale") = 1.0, R"doc(
+             py::arg("layer") = "all", py::arg("turbulence") = 0.0, py::arg("filter") = "box", py::arg("threads") = 0,
+             py::arg("aov") = py::tuple(), py::arg("bump_scale") = 1.0, R"doc(
 render(width, height, *, origin=(0, 0), scale=1.0, seed=None, layer="all", turbulence=0,
        filter="box", threads=0, aov=(), bump_scale=1.0) -> numpy.ndarray
 
@@ -846,7 +848,9 @@ for a missing or unreadable file (or a broken $OCIO), ValueError for bad options
 unknown colourspace, an unusable example (too small, constant, NaN pixels), a bad array, with
 lrpnoise's messages.)doc");
 
-    m.def("pixel_footprint", [](double sx, const py::object& sy) {
+    m.def(
+        "pixel_footprint",
+        [](double sx, const py::object& sy) {
             const lrp::Footprint f = lrp::pixel_footprint(sx, sy.is_none() ? sx : sy.cast<double>());
             return py::make_tuple(f.x, f.y);
         },
@@ -855,12 +859,16 @@ pixel_footprint(scale_x, scale_y=None) -> tuple[float, float]
 
 The footprint (filter widths beyond the example's own pixel, texture units) of a pixel of
 scale_x by scale_y texture units: what render(filter="box") filters with, for sample().)doc");
-    m.def("ocio_config", []() {
+    m.def(
+        "ocio_config",
+        []() {
             lrp::ColourSpaces spaces;
             std::string error;
             if (!spaces.load(error)) lp::raise_os(error);
             return spaces.config_path();
-        }, "ocio_config() -> str\n\nThe OCIO config analyze() converts with: $OCIO, else the one shipped with lrpnoise.");
-    m.def("isa", []() { return std::string(lrp::isa_name(lrp::kernel_isa())); },
-          "isa() -> str\n\nThe instruction-set path the kernels run: 'avx512', 'avx2' or 'sse2' (LRP_ISA forces one).");
+        },
+        "ocio_config() -> str\n\nThe OCIO config analyze() converts with: $OCIO, else the one shipped with lrpnoise.");
+    m.def(
+        "isa", []() { return std::string(lrp::isa_name(lrp::kernel_isa())); },
+        "isa() -> str\n\nThe instruction-set path the kernels run: 'avx512', 'avx2' or 'sse2' (LRP_ISA forces one).");
 }

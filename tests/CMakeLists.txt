@@ -10,6 +10,20 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME layout.check_layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers_test.py)
 endif()
 
+# The C++ sources as .clang-format says (tools/check_format.sh), with clang-format 14: another
+# version formats otherwise, so the check is left out there.
+find_program(LRP_CLANG_FORMAT NAMES clang-format-14 clang-format)
+set(lrp_clang_format_version "")
+if(LRP_CLANG_FORMAT)
+  execute_process(COMMAND ${LRP_CLANG_FORMAT} --version OUTPUT_VARIABLE lrp_clang_format_version ERROR_QUIET)
+endif()
+if(lrp_clang_format_version MATCHES "version 14\\.")
+  add_test(NAME layout.clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_format.sh ${PROJECT_SOURCE_DIR}
+                                            ${LRP_CLANG_FORMAT})
+else()
+  list(APPEND lrp_left_out "the format check (layout.clang_format): install clang-format (version 14, Debian 12's)")
+endif()
+
 # The golden vectors' writer (tests/ref/README.md): lrp_golden write|check DIR.
 add_executable(lrp_golden golden_tool.cpp)
 target_link_libraries(lrp_golden PRIVATE lrp lrp_test_synthetic)

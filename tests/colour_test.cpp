@@ -48,8 +48,7 @@ class ColourSet {
                     auto it = cells_.find(key(lab, a, b, c));
                     if (it == cells_.end()) continue;
                     for (const auto& p : it->second)
-                        best = std::min(best, double(std::hypot(p[0] - lab[0], p[1] - lab[1],
-                                                                p[2] - lab[2])));
+                        best = std::min(best, double(std::hypot(p[0] - lab[0], p[1] - lab[1], p[2] - lab[2])));
                 }
         return best;
     }
@@ -65,8 +64,8 @@ class ColourSet {
 };
 
 struct ColourScore {
-    double unseen = 0;     // share of pixels further than dE76 10 from every example colour
-    double mean_de = 0;    // dE76 between the mean colours (in linear RGB, then L*a*b*)
+    double unseen = 0;   // share of pixels further than dE76 10 from every example colour
+    double mean_de = 0;  // dE76 between the mean colours (in linear RGB, then L*a*b*)
 };
 
 ColourScore score(const Image& example, const std::vector<float>& rgb, size_t pixels) {
@@ -112,8 +111,10 @@ Model naive_rgb_model(const Image& im, double r) {
         Model m;
         std::string err;
         EXPECT_TRUE(analyze(one, opt, m, err)) << err;
-        if (c == 0) out = m;
-        else out.channels.push_back(m.channels[0]);
+        if (c == 0)
+            out = m;
+        else
+            out.channels.push_back(m.channels[0]);
         out.channels.back().name = std::string(1, "RGB"[c]);
     }
     return out;
@@ -133,12 +134,11 @@ TEST_P(PaletteColours, NoUnseenColoursAndTheMeanColourKept) {
         ASSERT_TRUE(m.palette.present());
         ASSERT_EQ(m.output_channels(), 3u);
         const ColourScore ours = score(example, render_rgb(m, n), size_t(n) * n);
-        const ColourScore naive = score(example, render_rgb(naive_rgb_model(example, r), n),
-                                        size_t(n) * n);
-        std::printf("[colour] seed %u r=%.1f K=%zu: palette unseen %.2f%% mean dE %.2f | naive RGB "
-                    "unseen %.2f%% mean dE %.2f\n",
-                    GetParam(), r, m.palette.size(), 100 * ours.unseen, ours.mean_de,
-                    100 * naive.unseen, naive.mean_de);
+        const ColourScore naive = score(example, render_rgb(naive_rgb_model(example, r), n), size_t(n) * n);
+        std::printf(
+            "[colour] seed %u r=%.1f K=%zu: palette unseen %.2f%% mean dE %.2f | naive RGB "
+            "unseen %.2f%% mean dE %.2f\n",
+            GetParam(), r, m.palette.size(), 100 * ours.unseen, ours.mean_de, 100 * naive.unseen, naive.mean_de);
         EXPECT_LE(ours.unseen, 0.01);
         EXPECT_LE(ours.mean_de, 3.0);
         EXPECT_LT(ours.unseen, naive.unseen);
@@ -174,12 +174,9 @@ TEST(PaletteModel, IndexAndCoordinateKeepTheirSpectra) {
         const auto p_in = welch_psd(signal.data(), 512, 512, wo);
         const double lsd = log_spectral_distance_db(p_in, welch_psd(out.data(), n, n, wo));
         const Image ideal = test::spot_noise(input, n, 3);
-        const double lsd_ideal =
-            log_spectral_distance_db(p_in, welch_psd(ideal.pixels.data(), n, n, wo));
-        std::printf("[colour] channel %s (J = %zu): LSD %.3f dB, ideal %.3f dB\n",
-                    m.channels[c].name.c_str(),
-                    m.channels[c].amplitude.size(), lsd,
-                    lsd_ideal);
+        const double lsd_ideal = log_spectral_distance_db(p_in, welch_psd(ideal.pixels.data(), n, n, wo));
+        std::printf("[colour] channel %s (J = %zu): LSD %.3f dB, ideal %.3f dB\n", m.channels[c].name.c_str(),
+                    m.channels[c].amplitude.size(), lsd, lsd_ideal);
         EXPECT_LE(lsd, lsd_ideal + 1.0);
     }
     // The palette itself costs at most 2 KB of the model file, and its coordinate tables (eq. M22)

@@ -32,8 +32,7 @@ int main(int argc, char** argv) {
             images.push_back(a);
         }
     }
-    std::printf("%-12s %4s %9s %9s %9s %8s %8s\n", "image", "J", "LSD(dB)", "ideal", "excess",
-                "var", "KB");
+    std::printf("%-12s %4s %9s %9s %9s %8s %8s\n", "image", "J", "LSD(dB)", "ideal", "excess", "var", "KB");
     for (const std::string& path : images) {
         lrp::Image im;
         if (!lrp::test::load_example(path, im)) return 1;
@@ -48,8 +47,8 @@ int main(int argc, char** argv) {
             opt.structure = structure;
             lrp::test::Fidelity f = lrp::test::measure_fidelity(im, nullptr, opt, size);
             std::string name = path.substr(path.find_last_of('/') + 1);
-            std::printf("%-12s %4u %9.3f %9.3f %9.3f %8.4f %8.1f\n", name.c_str(), j, f.lsd_db,
-                        f.ideal_lsd_db, f.lsd_db - f.ideal_lsd_db, f.variance_ratio, f.model_kb);
+            std::printf("%-12s %4u %9.3f %9.3f %9.3f %8.4f %8.1f\n", name.c_str(), j, f.lsd_db, f.ideal_lsd_db,
+                        f.lsd_db - f.ideal_lsd_db, f.variance_ratio, f.model_kb);
             std::fflush(stdout);
         }
     }

@@ -27,7 +27,6 @@ struct Case {
     bool deterministic_structure = false;
 };
 
-
 Image bandpass_input() { return test::filtered_noise(512, 11, 0.3, 0.08, test::oriented_bandpass); }
 Image bandpass_truth() { return test::filtered_noise(2048, 12, 0.3, 0.08, test::oriented_bandpass); }
 Image pink_input() { return test::filtered_noise(512, 21, 0.2, 0.05, test::pink_isotropic); }
@@ -55,10 +54,10 @@ test::Fidelity measure(const Case& c, double r) {
     // of eq. M22 maps them afterwards; its effect on the spectrum is measured with it on below).
     opt.histogram = false;
     test::Fidelity f = test::measure_fidelity(input, c.make_truth ? &truth : nullptr, opt, 2048);
-    std::printf("[fidelity] %-10s J=50 r=%.1f LSD %.3f dB (ideal %.3f dB, excess %.3f) variance "
-                "ratio %.4f model %.1f KB render %.1f s\n",
-                c.name, r, f.lsd_db, f.ideal_lsd_db, f.lsd_db - f.ideal_lsd_db, f.variance_ratio,
-                f.model_kb, f.render_seconds);
+    std::printf(
+        "[fidelity] %-10s J=50 r=%.1f LSD %.3f dB (ideal %.3f dB, excess %.3f) variance "
+        "ratio %.4f model %.1f KB render %.1f s\n",
+        c.name, r, f.lsd_db, f.ideal_lsd_db, f.lsd_db - f.ideal_lsd_db, f.variance_ratio, f.model_kb, f.render_seconds);
     return f;
 }
 
@@ -114,10 +113,8 @@ INSTANTIATE_TEST_SUITE_P(Synthetic, Fidelity,
                                            Case{"cosines", cosines_input, cosines_truth, true}),
                          [](const auto& info) { return std::string(info.param.name); });
 INSTANTIATE_TEST_SUITE_P(Real, Fidelity,
-                         ::testing::Values(Case{"brick", brick, nullptr},
-                                           Case{"grass", grass, nullptr},
-                                           Case{"gravel", gravel, nullptr},
-                                           Case{"six_levels", six_levels, nullptr}),
+                         ::testing::Values(Case{"brick", brick, nullptr}, Case{"grass", grass, nullptr},
+                                           Case{"gravel", gravel, nullptr}, Case{"six_levels", six_levels, nullptr}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace

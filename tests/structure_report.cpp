@@ -19,12 +19,15 @@ int main(int argc, char** argv) {
     std::vector<std::string> images;
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
-        if (a == "--cosines" && i + 1 < argc) cosines = unsigned(std::atoi(argv[++i]));
-        else if (a == "--crop" && i + 1 < argc) crop = std::atoi(argv[++i]);
-        else images.push_back(a);
+        if (a == "--cosines" && i + 1 < argc)
+            cosines = unsigned(std::atoi(argv[++i]));
+        else if (a == "--crop" && i + 1 < argc)
+            crop = std::atoi(argv[++i]);
+        else
+            images.push_back(a);
     }
-    std::printf("%-12s %5s %4s %9s %9s %6s %9s %9s %8s\n", "image", "size", "r", "|R|(%)",
-                "raster", "levels", "PSNR(dB)", "model KB", "time s");
+    std::printf("%-12s %5s %4s %9s %9s %6s %9s %9s %8s\n", "image", "size", "r", "|R|(%)", "raster", "levels",
+                "PSNR(dB)", "model KB", "time s");
     for (const std::string& path : images) {
         lrp::Image im;
         if (!lrp::test::load_example(path, im)) return 1;
@@ -49,13 +52,13 @@ int main(int argc, char** argv) {
             }
             double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             const lrp::Structure& st = m.channels[0].structure;
-            std::vector<float> out = lrp::test::render_channel0(
-                m, lrp::EvalParams{0, lrp::Layer::Structure}, im.width, im.height);
+            std::vector<float> out =
+                lrp::test::render_channel0(m, lrp::EvalParams{0, lrp::Layer::Structure}, im.width, im.height);
             double psnr = lrp::test::best_psnr_db(y, out, im.width, im.height, 2);
             std::string name = path.substr(path.find_last_of('/') + 1);
-            std::printf("%-12s %5d %4.1f %9.3f %4ux%-4u %6zu %9.2f %9.1f %8.2f\n", name.c_str(),
-                        im.width, r, 100.0 * st.region_fraction, st.samples_x, st.samples_y,
-                        st.levels.size(), psnr, double(lrp::encode_model(m).size()) / 1024.0, secs);
+            std::printf("%-12s %5d %4.1f %9.3f %4ux%-4u %6zu %9.2f %9.1f %8.2f\n", name.c_str(), im.width, r,
+                        100.0 * st.region_fraction, st.samples_x, st.samples_y, st.levels.size(), psnr,
+                        double(lrp::encode_model(m).size()) / 1024.0, secs);
             std::fflush(stdout);
         }
     }

@@ -22,7 +22,6 @@
 namespace lrp {
 namespace {
 
-
 Image crop(const Image& im, int x0, int y0, int w, int h) {
     Image out(w, h, 1);
     for (int y = 0; y < h; ++y)
@@ -66,14 +65,14 @@ TEST_P(StructurePsnr, RisesWithRAndReproducesTheInputAtR1) {
     for (double r : {0.1, 0.3, 0.5, 1.0}) {
         const Model m = analyse(input, r);
         const Structure& st = m.channels[0].structure;
-        std::vector<float> out =
-            test::render_channel0(m, EvalParams{0, Layer::Structure}, input.width, input.height);
+        std::vector<float> out = test::render_channel0(m, EvalParams{0, Layer::Structure}, input.width, input.height);
         int dx = 0, dy = 0;
         const double psnr = test::best_psnr_db(y, out, input.width, input.height, 2, &dx, &dy);
-        std::printf("[structure] %-8s r=%.1f |R|=%.3f%% raster %ux%u (%zu levels) error %.3f PSNR %.2f dB "
-                    "at (%d,%d) model %.1f KB\n",
-                    GetParam().name, r, 100.0 * st.region_fraction, st.samples_x, st.samples_y, st.levels.size(),
-                    double(st.relative_error), psnr, dx, dy, double(encode_model(m).size()) / 1024.0);
+        std::printf(
+            "[structure] %-8s r=%.1f |R|=%.3f%% raster %ux%u (%zu levels) error %.3f PSNR %.2f dB "
+            "at (%d,%d) model %.1f KB\n",
+            GetParam().name, r, 100.0 * st.region_fraction, st.samples_x, st.samples_y, st.levels.size(),
+            double(st.relative_error), psnr, dx, dy, double(encode_model(m).size()) / 1024.0);
         EXPECT_GE(psnr, previous) << "r = " << r;  // equal when R does not grow
         if (r == 0.1) first = psnr;
         previous = psnr;
@@ -87,10 +86,8 @@ TEST_P(StructurePsnr, RisesWithRAndReproducesTheInputAtR1) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Textures, StructurePsnr,
-                         ::testing::Values(Texture{"brick", brick}, Texture{"grass", grass},
-                                           Texture{"gravel", gravel},
-                                           Texture{"bandpass", bandpass},
-                                           Texture{"cosines", cosines}),
+                         ::testing::Values(Texture{"brick", brick}, Texture{"grass", grass}, Texture{"gravel", gravel},
+                                           Texture{"bandpass", bandpass}, Texture{"cosines", cosines}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 class Periodicity : public ::testing::TestWithParam<Texture> {};
@@ -104,21 +101,18 @@ TEST_P(Periodicity, ShiftingBreaksTheRepetition) {
     ASSERT_GT(full.width, 0);
     const Image small = crop(full, 0, 0, 128, 128);
     const Model m = analyse(small, 0.3);
-    const std::vector<float> plain =
-        test::render_channel0(m, EvalParams{3, Layer::Structure}, 512, 512);
-    const std::vector<float> shifted =
-        test::render_channel0(m, EvalParams{3, Layer::StructureShift}, 512, 512);
+    const std::vector<float> plain = test::render_channel0(m, EvalParams{3, Layer::Structure}, 512, 512);
+    const std::vector<float> shifted = test::render_channel0(m, EvalParams{3, Layer::StructureShift}, 512, 512);
     const double a_plain = test::max_autocorrelation(plain, 512, 512, 48);
     const double a_shift = test::max_autocorrelation(shifted, 512, 512, 48);
-    std::printf("[periodicity] %-8s max autocorrelation at lags >= 48: structure %.3f, "
-                "structure+shift %.3f\n",
-                GetParam().name, a_plain, a_shift);
+    std::printf(
+        "[periodicity] %-8s max autocorrelation at lags >= 48: structure %.3f, "
+        "structure+shift %.3f\n",
+        GetParam().name, a_plain, a_shift);
     EXPECT_GE(a_plain, 0.9);
     EXPECT_LE(a_shift, 0.35);
     // Shifting keeps the structure's variance (decorrelated copies, weights with sum w^2 = 1).
-    EXPECT_NEAR(image_variance(shifted.data(), shifted.size()) /
-                    image_variance(plain.data(), plain.size()),
-                1.0, 0.15);
+    EXPECT_NEAR(image_variance(shifted.data(), shifted.size()) / image_variance(plain.data(), plain.size()), 1.0, 0.15);
 }
 
 // Issue #26: random shifting at r = 1 is made of crisp copies of the example. A 156 px example
@@ -159,7 +153,8 @@ TEST(ShiftedStructure, IsMadeOfCrispCopiesOfTheExample) {
                     double se = 0;
                     for (int j = y0; j < y1; ++j)
                         for (int i = x0; i < x1; ++i) {
-                            const double d = out[size_t(j) * n + i] - y[size_t(oy + j - y0) * input.width + ox + i - x0];
+                            const double d =
+                                out[size_t(j) * n + i] - y[size_t(oy + j - y0) * input.width + ox + i - x0];
                             se += d * d;
                         }
                     const double mse = se / double((x1 - x0) * (y1 - y0));
@@ -208,17 +203,17 @@ TEST(ShiftedStructure, FadesKeepTheVarianceOfCorrelatedCopies) {
     ShiftFrame decorrelated = f;
     decorrelated.correlation_x = decorrelated.correlation_y = 0.0f;
     const double kept = ratio(f), power = ratio(decorrelated);
-    std::printf("[shift] fabric: copies correlated %.2f x %.2f; in the fades, the blend's variance over one "
-                "copy's %.3f (%.3f with a power-complementary fade)\n",
-                double(m.shift.correlation_x), double(m.shift.correlation_y), kept, power);
+    std::printf(
+        "[shift] fabric: copies correlated %.2f x %.2f; in the fades, the blend's variance over one "
+        "copy's %.3f (%.3f with a power-complementary fade)\n",
+        double(m.shift.correlation_x), double(m.shift.correlation_y), kept, power);
     EXPECT_GT(m.shift.correlation_x, 0.5f);
     EXPECT_GT(m.shift.correlation_y, 0.5f);
     EXPECT_NEAR(kept, 1.0, 0.1);
     EXPECT_GT(power, 1.2);  // what the correlation corrects
 }
 
-INSTANTIATE_TEST_SUITE_P(Textures, Periodicity,
-                         ::testing::Values(Texture{"gravel", gravel}, Texture{"grass", grass}),
+INSTANTIATE_TEST_SUITE_P(Textures, Periodicity, ::testing::Values(Texture{"gravel", gravel}, Texture{"grass", grass}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Turbulence, ZeroIsIdenticalAndPositiveKeepsOrientation) {
@@ -242,8 +237,7 @@ TEST(Turbulence, ZeroIsIdenticalAndPositiveKeepsOrientation) {
     const double tc = test::psd_orientation_deg(welch_psd(c.data(), n, n, wo), 64);
     double moved = std::fabs(ta - tc);
     moved = std::min(moved, 180.0 - moved);
-    std::printf("[turbulence] orientation %.2f deg without, %.2f deg with sigma = 6 (moved %.2f)\n",
-                ta, tc, moved);
+    std::printf("[turbulence] orientation %.2f deg without, %.2f deg with sigma = 6 (moved %.2f)\n", ta, tc, moved);
     EXPECT_LT(moved, 10.0);
 }
 

@@ -26,7 +26,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   python3 python3-numpy python3-openimageio
   python3-dev pybind11-dev python3-pip python3-setuptools python3-wheel
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format
   fonts-dejavu-core
   python3-venv libx11-6 libxrender1 libxfixes3 libxi6 libxkbcommon0 libxext6 libsm6 libice6 libgl1
   libepoxy-dev libegl-dev libopengl-dev libgl1-mesa-dri glslang-tools
@@ -41,7 +41,9 @@ packages=(
 # without a GPU) and glslangValidator; then the aarch64 cross compiler (build.aarch64_syntax), and
 # for the aarch64 build of the core and its tests under qemu (build.aarch64) qemu-user and the
 # arm64 packages of the core's libraries (multiarch: the arm64 architecture is added for them).
-# The sanitizer runtimes (libasan8, libubsan1, libtsan2) come with g++ (libgcc-12-dev).
+# clang and its runtimes: the fuzzers (tools/fuzz.sh); clang-format: the format check
+# (tools/check_format.sh). The sanitizer runtimes (libasan8, libubsan1, libtsan2) come with g++
+# (libgcc-12-dev).
 
 missing=()
 for p in "${packages[@]}"; do

@@ -13,7 +13,7 @@ TEST(Aovs, ChannelsInTheirOrderAndPixelsFromTheirSamples) {
     o.aov_albedo = o.aov_normal = o.aov_depth = o.aov_uv = o.aov_height = true;
     const std::vector<std::string> names = trace_channel_names(o);
     EXPECT_EQ(names, (std::vector<std::string>{"R", "G", "B", "A", "albedo.R", "albedo.G", "albedo.B", "N.X", "N.Y",
-                                                "N.Z", "Z", "uv.U", "uv.V", "height"}));
+                                               "N.Z", "Z", "uv.U", "uv.V", "height"}));
     // Two of a pixel's four samples hit: the beauty over the four (half covered), the AOVs over
     // the two.
     const int channels = int(names.size());
@@ -26,7 +26,8 @@ TEST(Aovs, ChannelsInTheirOrderAndPixelsFromTheirSamples) {
     accumulate(o, a, sums.data()), accumulate(o, b, sums.data());
     std::vector<float> out(static_cast<size_t>(channels));
     resolve(sums.data(), 2, 4, channels, out.data());
-    const std::vector<float> want = {1.0f, 1.0f, 1.0f, 0.5f, 0.3f, 0.4f, 0.5f, 0.0f, 0.5f, 0.5f, 3.0f, 0.5f, 0.5f, 0.0f};
+    const std::vector<float> want = {1.0f, 1.0f, 1.0f, 0.5f, 0.3f, 0.4f, 0.5f,
+                                     0.0f, 0.5f, 0.5f, 3.0f, 0.5f, 0.5f, 0.0f};
     for (int c = 0; c < channels; ++c) EXPECT_FLOAT_EQ(out[size_t(c)], want[size_t(c)]) << names[size_t(c)];
     // No hit: transparent black, AOVs 0.
     std::fill(sums.begin(), sums.end(), 0.0);

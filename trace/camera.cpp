@@ -74,7 +74,8 @@ Ray camera_ray(const Camera& c, const TraceOptions& opt, double px, double py, d
 double ray_differential_scale(int spp) { return std::max(0.125, 1.0 / std::sqrt(double(spp))); }
 
 double uniform(uint32_t frame, int x, int y, int sample, uint32_t dim) {
-    uint32_t h = hash_u32(frame * 0x9E3779B9u ^ hash_u32(uint32_t(x) * 0x85EBCA6Bu ^ hash_u32(uint32_t(y) + 0x27D4EB2Fu)));
+    uint32_t h =
+        hash_u32(frame * 0x9E3779B9u ^ hash_u32(uint32_t(x) * 0x85EBCA6Bu ^ hash_u32(uint32_t(y) + 0x27D4EB2Fu)));
     h = hash_u32(h ^ hash_u32(uint32_t(sample) * 0xC2B2AE35u + dim));
     return (h >> 8) * (1.0 / 16777216.0);
 }
@@ -83,7 +84,8 @@ void pixel_sample(uint32_t frame, int px, int py, int k, int spp, double& sx, do
     sx = 0.5, sy = 0.5;
     if (spp <= 1) return;
     // The R2 sequence (the plastic number's powers), rotated by the pixel's own numbers.
-    sx = uniform(frame, px, py, -1, 0) + 0.7548776662466927 * k, sy = uniform(frame, px, py, -1, 1) + 0.5698402909980532 * k;
+    sx = uniform(frame, px, py, -1, 0) + 0.7548776662466927 * k,
+    sy = uniform(frame, px, py, -1, 1) + 0.5698402909980532 * k;
     sx -= std::floor(sx), sy -= std::floor(sy);
 }
 

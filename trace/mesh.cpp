@@ -41,8 +41,10 @@ V3 at(const std::vector<float>& xyz, size_t i) { return v3(&xyz[3 * i]); }
 std::string collapse(const std::string& text) {
     std::string out;
     for (const char c : text) {
-        if (static_cast<unsigned char>(c) > ' ' && c != '\x7f') out += c;
-        else if (!out.empty() && out.back() != ' ') out += ' ';
+        if (static_cast<unsigned char>(c) > ' ' && c != '\x7f')
+            out += c;
+        else if (!out.empty() && out.back() != ' ')
+            out += ' ';
     }
     while (!out.empty() && out.back() == ' ') out.pop_back();
     return out.empty() ? "unknown error" : out;
@@ -92,11 +94,12 @@ void sanitise(const aiScene* scene, Mesh& out) {
         if (!m->mPrimitiveTypes) m->mPrimitiveTypes = aiPrimitiveType_POINT;  // no face: SortByPType refuses type 0
         for (unsigned i = 0; i < m->mNumVertices && m->mVertices; ++i) {
             if (bad[i]) m->mVertices[i] = finite_vertex;
-            aiVector3D* attributes[] = {m->mNormals, m->mTextureCoords[0], m->mTextureCoords[1], m->mTextureCoords[2],
-                                        m->mTextureCoords[3], m->mTextureCoords[4], m->mTextureCoords[5],
-                                        m->mTextureCoords[6], m->mTextureCoords[7]};
+            aiVector3D* attributes[] = {m->mNormals,          m->mTextureCoords[0], m->mTextureCoords[1],
+                                        m->mTextureCoords[2], m->mTextureCoords[3], m->mTextureCoords[4],
+                                        m->mTextureCoords[5], m->mTextureCoords[6], m->mTextureCoords[7]};
             for (aiVector3D* a : attributes)
-                if (a && !(std::isfinite(a[i].x) && std::isfinite(a[i].y) && std::isfinite(a[i].z))) a[i] = aiVector3D(0, 0, 0);
+                if (a && !(std::isfinite(a[i].x) && std::isfinite(a[i].y) && std::isfinite(a[i].z)))
+                    a[i] = aiVector3D(0, 0, 0);
         }
     }
 }
@@ -132,7 +135,8 @@ void add_instances(const aiScene* scene, Mesh& out) {
             const aiMesh* m = node->mMeshes[r] < scene->mNumMeshes ? scene->mMeshes[node->mMeshes[r]] : nullptr;
             if (!m || !m->mVertices || !m->mFaces || !(m->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
             const size_t base = out.positions.size() / 3;
-            if (base + m->mNumVertices >= std::numeric_limits<uint32_t>::max()) throw std::length_error("too many vertices");
+            if (base + m->mNumVertices >= std::numeric_limits<uint32_t>::max())
+                throw std::length_error("too many vertices");
             if (out.indices.size() / 3 + m->mNumFaces > kMaxTriangles)
                 throw std::length_error("more than " + std::to_string(kMaxTriangles) + " triangles after instancing");
             uvs = uvs && m->mTextureCoords[0];
@@ -144,10 +148,11 @@ void add_instances(const aiScene* scene, Mesh& out) {
             }
             for (unsigned f = 0; f < m->mNumFaces; ++f) {
                 const aiFace& face = m->mFaces[f];
-                if (face.mNumIndices != 3 || !face.mIndices) continue;  // points and lines are left out
+                if (face.mNumIndices != 3 || !face.mIndices) continue;     // points and lines are left out
                 for (unsigned c : {0u, flip ? 2u : 1u, flip ? 1u : 2u}) {  // out of range: finish_mesh counts it
                     const unsigned i = face.mIndices[c];
-                    out.indices.push_back(i < m->mNumVertices ? uint32_t(base + i) : std::numeric_limits<uint32_t>::max());
+                    out.indices.push_back(i < m->mNumVertices ? uint32_t(base + i)
+                                                              : std::numeric_limits<uint32_t>::max());
                 }
             }
         }
@@ -156,7 +161,7 @@ void add_instances(const aiScene* scene, Mesh& out) {
 }
 
 bool finish(Mesh& mesh, std::string& error) {
-    const size_t n = mesh.positions.size() / 3;  // ignores the padding float of an earlier call
+    const size_t n = mesh.positions.size() / 3;             // ignores the padding float of an earlier call
     const bool has_normals = mesh.normals.size() / 3 == n;  // any other size: absent
     const bool has_uvs = mesh.uvs.size() == 2 * n;
     const size_t given = mesh.indices.size() / 3;  // a trailing partial triple is ignored
@@ -194,9 +199,10 @@ bool finish(Mesh& mesh, std::string& error) {
         remap[tri[0]] = remap[tri[1]] = remap[tri[2]] = 0;
     }
     if (kept.empty()) {
-        error = mesh.skipped_nonfinite + mesh.skipped_degenerate == 0 ? "no triangles"
-                           : "no usable triangle (" + std::to_string(mesh.skipped_nonfinite) + " with a non-finite vertex, " +
-                                 std::to_string(mesh.skipped_degenerate) + " degenerate)";
+        error = mesh.skipped_nonfinite + mesh.skipped_degenerate == 0
+                    ? "no triangles"
+                    : "no usable triangle (" + std::to_string(mesh.skipped_nonfinite) + " with a non-finite vertex, " +
+                          std::to_string(mesh.skipped_degenerate) + " degenerate)";
         mesh.positions.clear(), mesh.normals.clear(), mesh.uvs.clear(), mesh.indices.clear();
         mesh.vertex_count = 0;
         return false;
@@ -277,7 +283,8 @@ uint64_t mesh_digest(const Mesh& mesh) {
     floats(mesh.positions), floats(mesh.normals), floats(mesh.uvs);
     word(uint32_t(mesh.indices.size()));
     for (const uint32_t i : mesh.indices) word(i);
-    for (const uint64_t n : {mesh.skipped_nonfinite, mesh.skipped_degenerate}) word(uint32_t(n)), word(uint32_t(n >> 32));
+    for (const uint64_t n : {mesh.skipped_nonfinite, mesh.skipped_degenerate})
+        word(uint32_t(n)), word(uint32_t(n >> 32));
     return h;
 }
 
@@ -302,7 +309,8 @@ bool load_mesh(const std::string& path, Mesh& mesh, std::string& error, const st
         if (ec) return error = name + "cannot read (" + collapse(ec.message()) + ")", false;
         if (!fs::is_regular_file(status)) return error = name + "not a regular file", false;
         std::FILE* file = std::fopen(path.c_str(), "rb");
-        if (!file) return error = name + "cannot read (" + collapse(std::generic_category().message(errno)) + ")", false;
+        if (!file)
+            return error = name + "cannot read (" + collapse(std::generic_category().message(errno)) + ")", false;
         std::fclose(file);
         const uintmax_t size = fs::file_size(path, ec);
         if (size == 0 && !ec) return error = name + "empty file", false;
@@ -324,15 +332,19 @@ bool load_mesh(const std::string& path, Mesh& mesh, std::string& error, const st
             const std::string why = collapse(importer.GetErrorString());
             const std::string ext = fs::path(path).extension().string();
             // assimp also says "no suitable reader" for a broken file of a format it knows.
-            const bool unknown = why.find("No suitable reader") != std::string::npos && !importer.IsExtensionSupported(ext);
-            return error = name + (unknown ? "not a mesh assimp reads (" : "corrupt or unsupported (") + why + ")", false;
+            const bool unknown =
+                why.find("No suitable reader") != std::string::npos && !importer.IsExtensionSupported(ext);
+            return error = name + (unknown ? "not a mesh assimp reads (" : "corrupt or unsupported (") + why + ")",
+                   false;
         }
         if (polygons(scene) == 0) return error = name + "no triangles", false;
         Mesh out;
         sanitise(scene, out);
         if (polygons(scene) > 0) {  // else finish_mesh says what was left out
-            scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
-            if (!scene) return error = name + "corrupt or unsupported (" + collapse(importer.GetErrorString()) + ")", false;
+            scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                                 aiProcess_SortByPType);
+            if (!scene)
+                return error = name + "corrupt or unsupported (" + collapse(importer.GetErrorString()) + ")", false;
             add_instances(scene, out);
         }
         if (!finish_mesh(out, error)) return error = name + error, false;

@@ -137,7 +137,8 @@ bool gltf_nodes_ok(const nlohmann::json& gltf, std::string& error) {
             if (next < children[node].size()) {
                 const size_t c = children[node][next++];
                 if (state[c] == kOpen)
-                    return error = "node " + std::to_string(c) + " is its own ancestor (a cycle in the node graph)", false;
+                    return error = "node " + std::to_string(c) + " is its own ancestor (a cycle in the node graph)",
+                           false;
                 if (state[c] == kNew) stack.emplace_back(c, 0), state[c] = kOpen;
                 continue;
             }
@@ -177,7 +178,8 @@ bool obj_objects_ok(const std::string& path, std::string& error) {
     std::string line;
     while (std::getline(in, line)) {
         const size_t at = line.find_first_not_of(" \t");
-        if (at == std::string::npos || line[at] != 'o' || at + 1 >= line.size() || (line[at + 1] != ' ' && line[at + 1] != '\t'))
+        if (at == std::string::npos || line[at] != 'o' || at + 1 >= line.size() ||
+            (line[at + 1] != ' ' && line[at + 1] != '\t'))
             continue;
         const size_t name = line.find_first_not_of(" \t", at + 1);
         if (name == std::string::npos) continue;
@@ -197,30 +199,28 @@ bool check_mesh_content(const std::string& path, uint64_t size, std::string& err
     std::string head;
     if (!read_bytes(path, 0, std::min<uint64_t>(size, 1u << 20), head)) return error = "cannot read", false;
     switch (detect_mesh_content(head, size)) {
-    case MeshContent::Ply:
-        if (!ply_header_ok(head, size))
-            return error = "corrupt PLY header (no end_header, or a count past the file's end)", false;
-        return true;
-    case MeshContent::Gltf: {
-        std::string text;
-        if (!read_bytes(path, 0, size, text)) return error = "cannot read", false;
-        const nlohmann::json gltf = nlohmann::json::parse(text, nullptr, false);
-        return gltf.is_discarded() || gltf_nodes_ok(gltf, error);  // bad JSON: assimp says where
-    }
-    case MeshContent::Glb: {
-        // 12-byte header, then the first chunk: its length, its type "JSON", the text.
-        uint32_t length = 0;
-        if (head.size() < 20 || head.compare(16, 4, "JSON") != 0) return true;
-        std::memcpy(&length, head.data() + 12, 4);
-        std::string text;
-        if (20 + uint64_t(length) > size || !read_bytes(path, 20, length, text)) return true;
-        const nlohmann::json gltf = nlohmann::json::parse(text, nullptr, false);
-        return gltf.is_discarded() || gltf_nodes_ok(gltf, error);
-    }
-    case MeshContent::BinaryStl:
-        return true;
-    case MeshContent::Other:
-        return obj_objects_ok(path, error);
+        case MeshContent::Ply:
+            if (!ply_header_ok(head, size))
+                return error = "corrupt PLY header (no end_header, or a count past the file's end)", false;
+            return true;
+        case MeshContent::Gltf: {
+            std::string text;
+            if (!read_bytes(path, 0, size, text)) return error = "cannot read", false;
+            const nlohmann::json gltf = nlohmann::json::parse(text, nullptr, false);
+            return gltf.is_discarded() || gltf_nodes_ok(gltf, error);  // bad JSON: assimp says where
+        }
+        case MeshContent::Glb: {
+            // 12-byte header, then the first chunk: its length, its type "JSON", the text.
+            uint32_t length = 0;
+            if (head.size() < 20 || head.compare(16, 4, "JSON") != 0) return true;
+            std::memcpy(&length, head.data() + 12, 4);
+            std::string text;
+            if (20 + uint64_t(length) > size || !read_bytes(path, 20, length, text)) return true;
+            const nlohmann::json gltf = nlohmann::json::parse(text, nullptr, false);
+            return gltf.is_discarded() || gltf_nodes_ok(gltf, error);
+        }
+        case MeshContent::BinaryStl: return true;
+        case MeshContent::Other: return obj_objects_ok(path, error);
     }
     return true;
 }
@@ -245,7 +245,7 @@ ReaderLimits reader_limits(uint64_t bytes) {
 namespace {
 
 class GuardedIo final : public Assimp::DefaultIOSystem {
-public:
+  public:
     explicit GuardedIo(ReferencePolicy& policy)
         : policy_(policy), folder_(fs::absolute(fs::path(policy.folder)).lexically_normal()) {}
 
@@ -264,7 +264,7 @@ public:
         return DefaultIOSystem::Open(file, mode);
     }
 
-private:
+  private:
     static fs::path absolute(const char* file) {
         std::error_code ec;
         fs::path p = fs::absolute(fs::path(file), ec);

@@ -165,8 +165,10 @@ bool take(const std::string& buffer, size_t& at, size_t count, std::vector<T>& o
 
 std::string megabytes(double bytes) {
     char text[32];
-    if (bytes < 1e5) std::snprintf(text, sizeof text, "%.0f bytes", bytes);
-    else std::snprintf(text, sizeof text, bytes < 1e7 ? "%.1f MB" : "%.0f MB", bytes / 1e6);
+    if (bytes < 1e5)
+        std::snprintf(text, sizeof text, "%.0f bytes", bytes);
+    else
+        std::snprintf(text, sizeof text, bytes < 1e7 ? "%.1f MB" : "%.0f MB", bytes / 1e6);
     return text;
 }
 
@@ -177,7 +179,9 @@ std::string seconds(double s) {
 }
 
 // The figures behind a limit, for its message.
-std::string of_files(uint64_t bytes) { return "for " + megabytes(double(bytes)) + " of mesh files; docs/trace.md, \"Limits\""; }
+std::string of_files(uint64_t bytes) {
+    return "for " + megabytes(double(bytes)) + " of mesh files; docs/trace.md, \"Limits\"";
+}
 
 // How the child ended, as the error's text; empty when it sent a mesh or an error of its own.
 std::string ending(int status, double cpu_used, bool timed_out, uint64_t bytes) {
@@ -190,8 +194,12 @@ std::string ending(int status, double cpu_used, bool timed_out, uint64_t bytes) 
         if (sig == SIGXCPU || (sig == SIGKILL && cpu_used + 0.5 >= limits.cpu_seconds))
             return "the mesh reader passed its CPU-time limit (" + seconds(limits.cpu_seconds) + " " + of_files(bytes) +
                    ") and was stopped";
-        const char* what = sig == SIGSEGV ? "SIGSEGV" : sig == SIGABRT ? "SIGABRT" : sig == SIGBUS ? "SIGBUS"
-                           : sig == SIGFPE ? "SIGFPE" : sig == SIGKILL ? "SIGKILL" : "a signal";
+        const char* what = sig == SIGSEGV   ? "SIGSEGV"
+                           : sig == SIGABRT ? "SIGABRT"
+                           : sig == SIGBUS  ? "SIGBUS"
+                           : sig == SIGFPE  ? "SIGFPE"
+                           : sig == SIGKILL ? "SIGKILL"
+                                            : "a signal";
         return "the mesh reader (assimp) crashed on it (" + std::string(what) + ", signal " + std::to_string(sig) +
                "): the file is damaged or of a kind it misreads";
     }
@@ -209,7 +217,8 @@ bool load_mesh_isolated(const std::string& path, Mesh& mesh, std::string& error)
     std::error_code ec;
     const uint64_t mesh_size = std::filesystem::is_regular_file(path, ec) ? std::filesystem::file_size(path, ec) : 0;
     void* memory = ::mmap(nullptr, sizeof(Shared), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
-    if (memory == MAP_FAILED) return error = name + "cannot start the mesh reader (mmap: " + strerror(errno) + ")", false;
+    if (memory == MAP_FAILED)
+        return error = name + "cannot start the mesh reader (mmap: " + strerror(errno) + ")", false;
     Shared* shared = new (memory) Shared;
     int fds[2];
     if (::pipe(fds) != 0) {
@@ -302,7 +311,8 @@ bool load_mesh_isolated(const std::string& path, Mesh& mesh, std::string& error)
     if (!w.ok) return error = e, false;
     Mesh m;
     if (!take(buffer, at, size_t(w.positions), m.positions) || !take(buffer, at, size_t(w.normals), m.normals) ||
-        !take(buffer, at, size_t(w.uvs), m.uvs) || !take(buffer, at, size_t(w.indices), m.indices) || at != buffer.size())
+        !take(buffer, at, size_t(w.uvs), m.uvs) || !take(buffer, at, size_t(w.indices), m.indices) ||
+        at != buffer.size())
         return error = name + "the mesh reader failed on it", false;
     m.vertex_count = size_t(w.vertex_count);
     m.skipped_nonfinite = w.skipped_nonfinite, m.skipped_degenerate = w.skipped_degenerate;

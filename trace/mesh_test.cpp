@@ -171,7 +171,7 @@ TEST(Shapes, BoxHas24VerticesAndArea24) {
         const V n = normal(m, i), p = position(m, i);
         EXPECT_DOUBLE_EQ(dot(n, n), 1.0);
         EXPECT_DOUBLE_EQ(dot(n, p), 1.0);  // on the face the normal names, pointing out
-        if (n[1] == 0) {  // sides: v up +Y
+        if (n[1] == 0) {                   // sides: v up +Y
             EXPECT_EQ(m.uvs[2 * i + 1], (p[1] + 1) / 2);
         }
     }
@@ -220,8 +220,7 @@ TEST(Shapes, DetailScalesTheTessellationAndIsClamped) {
     EXPECT_EQ(make_shape(Shape::Box, 3).triangle_count(), 12u);
     const Mesh fine = make_shape(Shape::Plane, 3);
     expect_well_formed(fine);
-    for (uint32_t i = 0; i < fine.vertex_count; ++i)
-        EXPECT_EQ(fine.uvs[2 * i], (fine.positions[3 * i] + 1.0f) / 2.0f);
+    for (uint32_t i = 0; i < fine.vertex_count; ++i) EXPECT_EQ(fine.uvs[2 * i], (fine.positions[3 * i] + 1.0f) / 2.0f);
 }
 
 // finish_mesh on hand-made input.
@@ -268,8 +267,8 @@ TEST(FinishMesh, KeepsGivenNormalsNormalisedAndReplacesBadOnes) {
     EXPECT_EQ(m.normals, (std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1, 0.6f, 0, 0.8f, 0}));
     EXPECT_EQ(m.uvs, (std::vector<float>{0, 0, 1, 0, 0, 1, 0, 1}));
     Mesh wrong = triangles({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 2, 1});  // clockwise: normal -Z
-    wrong.normals = {1, 0, 0, 1, 0, 0};  // two normals for three vertices: absent
-    wrong.uvs = {0, 0, 1};               // likewise
+    wrong.normals = {1, 0, 0, 1, 0, 0};                              // two normals for three vertices: absent
+    wrong.uvs = {0, 0, 1};                                           // likewise
     ASSERT_TRUE(finish_mesh(wrong, error)) << error;
     EXPECT_EQ(wrong.normals, (std::vector<float>{0, 0, -1, 0, 0, -1, 0, 0, -1, 0}));
     EXPECT_TRUE(wrong.uvs.empty());
@@ -278,8 +277,8 @@ TEST(FinishMesh, KeepsGivenNormalsNormalisedAndReplacesBadOnes) {
 TEST(FinishMesh, ZeroAreaIsRelativeToTheTriangleNotTheUnits) {
     // Tiny and huge triangles side by side are all kept; a sliver whose height is far below
     // float precision of its edge is not.
-    Mesh m = triangles({0, 0, 0, 1e-20f, 0, 0, 0, 1e-20f, 0, 0, 0, 0, 1e20f, 0, 0, 0, 1e20f, 0,  //
-                        0, 0, 5, 1, 0, 5, 0.5f, 1e-9f, 5},
+    Mesh m = triangles({0, 0, 0, 1e-20f, 0, 0, 0,    1e-20f, 0, 0, 0, 0, 1e20f, 0, 0, 0, 1e20f, 0,  //
+                        0, 0, 5, 1,      0, 5, 0.5f, 1e-9f,  5},
                        {0, 1, 2, 3, 4, 5, 6, 7, 8});
     std::string error;
     ASSERT_TRUE(finish_mesh(m, error)) << error;
@@ -307,7 +306,7 @@ TEST(FinishMesh, FailsWhenNoTriangleIsLeft) {
 
 // load_mesh on files written here.
 class LoadMesh : public testing::Test {
-protected:
+  protected:
     std::filesystem::path dir;
     void SetUp() override {
         std::random_device seed;
@@ -368,8 +367,9 @@ TEST_F(LoadMesh, ObjQuadWithUvs) {
 // The loader in a child process gives what the in-process one gives, errors included, and a
 // crash inside assimp (its Collada reader on a non-numeric array count) as an error.
 TEST_F(LoadMesh, IsolatedLoadIsTheSameAndSurvivesACrash) {
-    const std::string path = write("iso.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
-                                              "f 1/1 2/2 3/3\nf 4/4 2/2 3/3\nf 1/1 1/1 2/2\n");
+    const std::string path = write("iso.obj",
+                                   "v 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\n"
+                                   "f 1/1 2/2 3/3\nf 4/4 2/2 3/3\nf 1/1 1/1 2/2\n");
     Mesh a, b;
     std::string ea, eb;
     ASSERT_TRUE(load(path, a, ea)) << ea;
@@ -436,13 +436,15 @@ TEST_F(LoadMesh, ObjWithoutUvsAndWithNormals) {
 
 TEST_F(LoadMesh, PlyWithOtherLineEndsAndBinary) {
     // A header in \r\n or \r lines (both read by assimp) passes the header check.
-    std::string binary = "ply\r\nformat binary_little_endian 1.0\r\nelement vertex 3\r\nproperty float x\r\n"
-                         "property float y\r\nproperty float z\r\nelement face 1\r\n"
-                         "property list uchar int vertex_indices\r\nend_header\n";
+    std::string binary =
+        "ply\r\nformat binary_little_endian 1.0\r\nelement vertex 3\r\nproperty float x\r\n"
+        "property float y\r\nproperty float z\r\nelement face 1\r\n"
+        "property list uchar int vertex_indices\r\nend_header\n";
     append_binary_triangle(binary);
-    const std::string cr = "ply\rformat ascii 1.0\relement vertex 3\rproperty float x\rproperty float y\r"
-                           "property float z\relement face 1\rproperty list uchar int vertex_indices\rend_header\r"
-                           "0 0 0\r1 0 0\r0 1 0\r3 0 1 2\r";
+    const std::string cr =
+        "ply\rformat ascii 1.0\relement vertex 3\rproperty float x\rproperty float y\r"
+        "property float z\relement face 1\rproperty list uchar int vertex_indices\rend_header\r"
+        "0 0 0\r1 0 0\r0 1 0\r3 0 1 2\r";
     for (const std::string& bytes : {binary, cr}) {
         Mesh m;
         std::string error;
@@ -511,7 +513,8 @@ TEST_F(LoadMesh, GltfWithEmbeddedBufferNodeTransformAndUvs) {
     EXPECT_EQ(normal(m, 0), (V{0, 0, 1}));
     // assimp turns glTF's top-left UV origin into the bottom-left one: v' = 1 - v.
     std::map<std::pair<float, float>, std::pair<float, float>> uv_at;
-    for (uint32_t i = 0; i < 3; ++i) uv_at[{m.positions[3 * i], m.positions[3 * i + 1]}] = {m.uvs[2 * i], m.uvs[2 * i + 1]};
+    for (uint32_t i = 0; i < 3; ++i)
+        uv_at[{m.positions[3 * i], m.positions[3 * i + 1]}] = {m.uvs[2 * i], m.uvs[2 * i + 1]};
     EXPECT_EQ(uv_at[std::make_pair(0.0f, 0.0f)], std::make_pair(0.0f, 1.0f));
     EXPECT_EQ(uv_at[std::make_pair(1.0f, 0.0f)], std::make_pair(1.0f, 1.0f));
     EXPECT_EQ(uv_at[std::make_pair(0.0f, 1.0f)], std::make_pair(0.25f, 0.75f));
@@ -535,9 +538,10 @@ TEST_F(LoadMesh, GltfInstancesAreEachTransformedAndOverflowIsNonFinite) {
 TEST_F(LoadMesh, TruncatedBinaryPlyDoesNotAbort) {
     // Read past its end, assimp makes polygons of garbage indices and an empty face; with the
     // polygons left out, Triangulate would assert (abort) on the mesh's stale POLYGON flag.
-    std::string bytes = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
-                        "property float y\nproperty float z\nelement face 10\nproperty list uchar int vertex_indices\n"
-                        "end_header\n";
+    std::string bytes =
+        "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+        "property float y\nproperty float z\nelement face 10\nproperty list uchar int vertex_indices\n"
+        "end_header\n";
     append_binary_triangle(bytes);
     Mesh m;
     std::string error;
@@ -615,8 +619,9 @@ TEST_F(LoadMesh, ErrorsAreOneLineAndNameTheFile) {
     EXPECT_NE(fails(dir.string()).find("not a regular file"), std::string::npos);
     EXPECT_NE(fails(write("empty.obj", "")).find("empty file"), std::string::npos);
     EXPECT_NE(fails(write("lines.obj", "v 0 0 0\nv 1 0 0\nl 1 2\n")).find("no triangles"), std::string::npos);
-    EXPECT_NE(fails(write("points.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
-                                        "property float y\nproperty float z\nend_header\n0 0 0\n"))
+    EXPECT_NE(fails(write("points.ply",
+                          "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                          "property float y\nproperty float z\nend_header\n0 0 0\n"))
                   .find("no triangles"),
               std::string::npos);
     EXPECT_NE(fails(write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n")).find("no usable triangle"),

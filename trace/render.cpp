@@ -93,7 +93,8 @@ class TileTracer {
             const size_t nq = fps_.size();
             values_.resize(nq * f_.colours);
             heights_.resize(f_.need_height ? nq : 0);
-            f_.texture.evaluate(nq, xy_.data(), fps_.data(), values_.data(), f_.need_height ? heights_.data() : nullptr);
+            f_.texture.evaluate(nq, xy_.data(), fps_.data(), values_.data(),
+                                f_.need_height ? heights_.data() : nullptr);
             const auto t2 = std::chrono::steady_clock::now();
             shade(x0, y0, tw);
             const size_t traced = shadow_rays();
@@ -296,22 +297,27 @@ bool trace_frame(const Scene& scene, const PointEvaluator& texture, const TraceO
     std::mutex progress_mutex;
     std::atomic<uint64_t> camera_rays{0}, shadow_rays{0}, points{0};
     std::atomic<int64_t> texture_ns{0}, other_ns{0};
-    tbb::parallel_for(tbb::blocked_range2d<int>(tile_y0, tile_y1, 1, 0, tiles_x, 1), [&](const tbb::blocked_range2d<int>& r) {
-        DenormalsOff ftz;
-        TileTracer tracer(f);
-        for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty)
-            for (int tx = r.cols().begin(); tx < r.cols().end() && !(cancel && cancel->load()); ++tx) {
-                const int x0 = tx * kTile, y0 = ty * kTile;
-                tracer.trace(x0, y0, std::min(kTile, o.width - x0), std::min(kTile, row_end - y0), row_begin, pixels);
-                const int d = ++done;
-                if (progress && progress_mutex.try_lock()) {
-                    progress(double(d) / (double(tiles_x) * tiles_y));
-                    progress_mutex.unlock();
+    tbb::parallel_for(
+        tbb::blocked_range2d<int>(tile_y0, tile_y1, 1, 0, tiles_x, 1),
+        [&](const tbb::blocked_range2d<int>& r) {
+            DenormalsOff ftz;
+            TileTracer tracer(f);
+            for (int ty = r.rows().begin(); ty < r.rows().end(); ++ty)
+                for (int tx = r.cols().begin(); tx < r.cols().end() && !(cancel && cancel->load()); ++tx) {
+                    const int x0 = tx * kTile, y0 = ty * kTile;
+                    tracer.trace(x0, y0, std::min(kTile, o.width - x0), std::min(kTile, row_end - y0), row_begin,
+                                 pixels);
+                    const int d = ++done;
+                    if (progress && progress_mutex.try_lock()) {
+                        progress(double(d) / (double(tiles_x) * tiles_y));
+                        progress_mutex.unlock();
+                    }
                 }
-            }
-        camera_rays += tracer.camera_ray_count, shadow_rays += tracer.shadow_ray_count, points += tracer.point_count;
-        texture_ns += tracer.texture_ns, other_ns += tracer.other_ns;
-    }, tbb::simple_partitioner());
+            camera_rays += tracer.camera_ray_count, shadow_rays += tracer.shadow_ray_count,
+                points += tracer.point_count;
+            texture_ns += tracer.texture_ns, other_ns += tracer.other_ns;
+        },
+        tbb::simple_partitioner());
     if (cancel && cancel->load()) return error = "interrupted", false;
     if (stats) {
         stats->texture_seconds += texture_ns.load() * 1e-9, stats->other_seconds += other_ns.load() * 1e-9;

@@ -14,7 +14,8 @@ namespace {
 // Embree reports errors through a callback: keep the first, print nothing.
 void record_error(void* user, RTCError code, const char* message) {
     std::string* e = static_cast<std::string*>(user);
-    if (e->empty()) e->assign(message ? message : "unknown error"), e->append(" (code " + std::to_string(int(code)) + ")");
+    if (e->empty())
+        e->assign(message ? message : "unknown error"), e->append(" (code " + std::to_string(int(code)) + ")");
 }
 
 }  // namespace
@@ -34,7 +35,12 @@ bool Scene::build(const Mesh& mesh, std::string& error) {
     mesh_ = &mesh;
     std::string e;
     device_ = rtcNewDevice("verbose=0");
-    if (!device_) return error = "Embree: no device (" + std::string(rtcGetDeviceError(nullptr) == RTC_ERROR_UNSUPPORTED_CPU ? "unsupported CPU" : "rtcNewDevice failed") + ")", false;
+    if (!device_)
+        return error = "Embree: no device (" +
+                       std::string(rtcGetDeviceError(nullptr) == RTC_ERROR_UNSUPPORTED_CPU ? "unsupported CPU"
+                                                                                           : "rtcNewDevice failed") +
+                       ")",
+               false;
     rtcSetDeviceErrorFunction(device_, record_error, &e);
     scene_ = rtcNewScene(device_);
     rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
@@ -69,8 +75,9 @@ Surface Scene::surface(unsigned prim, const double o3[3], const double d3[3]) co
     const uint32_t* tri = &m.indices[size_t(prim) * 3];
     const V3 o = v3(o3), d = v3(d3);
     V3 v[3];
-    for (int i = 0; i < 3; ++i) v[i] = {m.positions[size_t(tri[i]) * 3], m.positions[size_t(tri[i]) * 3 + 1],
-                                        m.positions[size_t(tri[i]) * 3 + 2]};
+    for (int i = 0; i < 3; ++i)
+        v[i] = {m.positions[size_t(tri[i]) * 3], m.positions[size_t(tri[i]) * 3 + 1],
+                m.positions[size_t(tri[i]) * 3 + 2]};
     const V3 e1 = v[1] - v[0], e2 = v[2] - v[0], nn = cross(e1, e2);
     const double n2 = dot(nn, nn);
     // The hit again, in double: the ray against the triangle's plane, then barycentrics.

@@ -17,10 +17,10 @@ namespace lrp::trace {
 
 // What the shading needs of a hit, in world space.
 struct Surface {
-    double p[3];        // position
-    float ng[3];        // geometric normal (unit, facing the ray's origin)
-    float n[3];         // shading normal (unit, interpolated, on ng's side)
-    double uv[2];       // interpolated UVs (0 without)
+    double p[3];   // position
+    float ng[3];   // geometric normal (unit, facing the ray's origin)
+    float n[3];    // shading normal (unit, interpolated, on ng's side)
+    double uv[2];  // interpolated UVs (0 without)
     // Surface gradients of u and v (world units^-1; in the triangle's plane, then projected
     // onto the shading tangent plane): d u = grad_u . dp for dp in the surface.
     double grad_u[3], grad_v[3];

@@ -41,7 +41,8 @@ KeyLight key_light(V3 direction, const TraceOptions& o) {
 
 V3 light_sample(const KeyLight& light, double u1, double u2) {
     const double ct = 1.0 - u1 * (1.0 - light.cos_max), st = std::sqrt(std::max(0.0, 1.0 - ct * ct));
-    return normalize(ct * light.direction + (st * std::cos(2 * kPi * u2)) * light.t + (st * std::sin(2 * kPi * u2)) * light.b);
+    return normalize(ct * light.direction + (st * std::cos(2 * kPi * u2)) * light.t +
+                     (st * std::sin(2 * kPi * u2)) * light.b);
 }
 
 V3 cosine_sample(V3 n, double u1, double u2) {

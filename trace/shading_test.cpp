@@ -79,7 +79,8 @@ TEST(Shading, LightSamplesStayInTheConeAndCosineSamplesAboveTheSurface) {
 
 TEST(Shading, TheSkyIsBlueAboveAndTheConstantEnvironmentFlat) {
     TraceOptions o;
-    const Rgb zenith = environment(o, {0, 1, 0}), horizon = environment(o, {1, 0, 0}), ground = environment(o, {0, -1, 0});
+    const Rgb zenith = environment(o, {0, 1, 0}), horizon = environment(o, {1, 0, 0}),
+              ground = environment(o, {0, -1, 0});
     EXPECT_GT(zenith.b, zenith.r);
     EXPECT_GT(horizon.r, horizon.b);
     EXPECT_LT(ground.r + ground.g + ground.b, horizon.r + horizon.g + horizon.b);

@@ -83,11 +83,12 @@ void torus(Builder& b, uint32_t nu, uint32_t nv) {
 // Six faces of four vertices, u x v = n on each: upright on the sides (v along +Y); the top as
 // the plane (v along -Z), the bottom with v along +Z.
 void box(Builder& b) {
-    struct Face { int n[3], u[3], v[3]; };
+    struct Face {
+        int n[3], u[3], v[3];
+    };
     static const Face faces[6] = {
-        {{1, 0, 0}, {0, 0, -1}, {0, 1, 0}}, {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}},
-        {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},  {{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}},
-        {{0, 1, 0}, {1, 0, 0}, {0, 0, -1}}, {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
+        {{1, 0, 0}, {0, 0, -1}, {0, 1, 0}},  {{-1, 0, 0}, {0, 0, 1}, {0, 1, 0}}, {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}},
+        {{0, 0, -1}, {-1, 0, 0}, {0, 1, 0}}, {{0, 1, 0}, {1, 0, 0}, {0, 0, -1}}, {{0, -1, 0}, {1, 0, 0}, {0, 0, 1}},
     };
     for (const Face& f : faces) {
         const uint32_t first = uint32_t(b.mesh.positions.size() / 3);

@@ -26,8 +26,8 @@ bool TraceJob::prepare(const TraceRequest& request, const Model& model, std::uni
     model_id_ = model_identity(model);
     fingerprint_ = trace_fingerprint(request, model_id_, from_file ? mesh_path : "shape:" + request.shape,
                                      mesh_->triangle_count(), mesh_digest(*mesh_));
-    texture_scale_ = options_.texture_scale > 0 ? options_.texture_scale
-                                                : texture_scale_for(*mesh_, model, options_.mapping);
+    texture_scale_ =
+        options_.texture_scale > 0 ? options_.texture_scale : texture_scale_for(*mesh_, model, options_.mapping);
     return true;
 }
 

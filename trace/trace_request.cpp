@@ -99,7 +99,8 @@ const std::vector<TraceOptionRow>& trace_option_table() {
                          "UV; one example width per bounding radius)"),
                   0, true),
         text("filter", &R::filter, "box (footprints from ray differentials) or none (point samples)"),
-        number("bump", &R::bump, 0, 1e6, "Bump strength: height units per texture unit, as render --bump-scale; 0: off"),
+        number("bump", &R::bump, 0, 1e6,
+               "Bump strength: height units per texture unit, as render --bump-scale; 0: off"),
         text("projection", &R::projection, "perspective or orthographic"),
         automatic(number("camera-distance", &R::camera_distance, 0, 1e12,
                          "Camera distance from the bounds' centre (default: framed)"),
@@ -107,9 +108,9 @@ const std::vector<TraceOptionRow>& trace_option_table() {
         number("fov", &R::fov, 0.1, 170, "Vertical field of view, degrees"),
         number("elevation", &R::elevation, -90, 90, "Camera elevation, degrees"),
         number("azimuth", &R::azimuth, -3600, 3600, "Camera azimuth, degrees (0: from +Z, 90: from +X)"),
-        automatic(number("ortho-height", &R::ortho_height, 0, 1e12,
-                         "World height of an orthographic view (default: framed)"),
-                  0, true),
+        automatic(
+            number("ortho-height", &R::ortho_height, 0, 1e12, "World height of an orthographic view (default: framed)"),
+            0, true),
         automatic(integer("turntable", &R::turntable, 1, 100000, "Frames of a 360-degree turntable"), 0, false),
         text("orbit", &R::orbit, "object (the object turns under fixed light) or camera (the camera orbits)"),
         text("material", &R::material, "lambert or ggx (a dielectric coat over the albedo)"),
@@ -160,11 +161,16 @@ bool trace_options(const TraceRequest& r, bool has_mesh, TraceOptions& o, Shape&
                            {{"sky", Environment::Sky}, {"constant", Environment::Constant}}, o.environment, error))
         return false;
     for (const std::string& name : split(r.aov, ',')) {
-        if (name == "albedo") o.aov_albedo = true;
-        else if (name == "normal") o.aov_normal = true;
-        else if (name == "depth") o.aov_depth = true;
-        else if (name == "uv") o.aov_uv = true;
-        else if (name == "height") o.aov_height = true;
+        if (name == "albedo")
+            o.aov_albedo = true;
+        else if (name == "normal")
+            o.aov_normal = true;
+        else if (name == "depth")
+            o.aov_depth = true;
+        else if (name == "uv")
+            o.aov_uv = true;
+        else if (name == "height")
+            o.aov_height = true;
         else if (!name.empty())
             return error = "--aov \"" + name + "\" is not one of albedo, normal, depth, uv, height", false;
     }

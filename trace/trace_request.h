@@ -39,7 +39,7 @@ struct TraceOptionRow {
     // The value that means "automatic" (outside the range), where `has_automatic`.
     bool has_automatic = false;
     double automatic = 0;
-    bool show_default = true;   // --help shows the default
+    bool show_default = true;    // --help shows the default
     bool in_fingerprint = true;  // false: how the frames are run (threads), not what they hold
 };
 

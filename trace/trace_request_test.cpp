@@ -20,7 +20,7 @@ TEST(TraceRequest, EveryFieldHasOneRow) {
     for (const TraceOptionRow& row : trace_option_table()) {
         const int kinds = (row.text != nullptr) + (row.integer != nullptr) + (row.number != nullptr);
         ASSERT_EQ(kinds, 1) << row.name;
-        const void* at = row.text ? static_cast<const void*>(&(r.*row.text))
+        const void* at = row.text      ? static_cast<const void*>(&(r.*row.text))
                          : row.integer ? static_cast<const void*>(&(r.*row.integer))
                                        : static_cast<const void*>(&(r.*row.number));
         EXPECT_TRUE(members.insert(at).second) << row.name << " shares its field with another row";
@@ -68,8 +68,10 @@ TEST(TraceRequest, RangesAreCheckedWithTheOptionsName) {
         if (row.text) continue;
         const auto check = [&](double v) {
             TraceRequest r;
-            if (row.integer) r.*row.integer = (long long)v;
-            else r.*row.number = v;
+            if (row.integer)
+                r.*row.integer = (long long)v;
+            else
+                r.*row.number = v;
             TraceOptions o;
             Shape shape;
             std::string error;
@@ -98,10 +100,14 @@ TEST(TraceRequest, RangesAreCheckedWithTheOptionsName) {
 
 TEST(TraceRequest, ChoicesAreCheckedWithTheOptionsName) {
     const std::pair<std::string TraceRequest::*, const char*> choices[] = {
-        {&TraceRequest::mapping, "--mapping"},   {&TraceRequest::filter, "--filter"},
-        {&TraceRequest::projection, "--projection"}, {&TraceRequest::orbit, "--orbit"},
-        {&TraceRequest::material, "--material"}, {&TraceRequest::environment, "--environment"},
-        {&TraceRequest::shape, "--shape"},       {&TraceRequest::size, "--size"},
+        {&TraceRequest::mapping, "--mapping"},
+        {&TraceRequest::filter, "--filter"},
+        {&TraceRequest::projection, "--projection"},
+        {&TraceRequest::orbit, "--orbit"},
+        {&TraceRequest::material, "--material"},
+        {&TraceRequest::environment, "--environment"},
+        {&TraceRequest::shape, "--shape"},
+        {&TraceRequest::size, "--size"},
         {&TraceRequest::aov, "--aov"},
     };
     for (const auto& [member, name] : choices) {

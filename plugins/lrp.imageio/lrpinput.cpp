@@ -39,15 +39,13 @@ bool has_model_magic(const std::string& path) {
 }  // namespace
 
 class LrpInput final : public ImageInput {
-public:
+  public:
     LrpInput() = default;
     ~LrpInput() override = default;
     const char* format_name() const override { return "lrp"; }
     // Procedural once a view is open. Not before: oiiotool 2.4 asks a fresh reader, and aborts
     // when a procedural input then fails to open (a non-procedural one gets a clean error).
-    int supports(string_view feature) const override {
-        return feature == "procedural" && !m_levels.empty();
-    }
+    int supports(string_view feature) const override { return feature == "procedural" && !m_levels.empty(); }
     bool valid_file(const std::string& filename) const override;
     bool open(const std::string& name, ImageSpec& newspec) override;
     bool open(const std::string& name, ImageSpec& newspec, const ImageSpec& config) override {
@@ -63,20 +61,19 @@ public:
     ImageSpec spec(int subimage, int miplevel) override;
     ImageSpec spec_dimensions(int subimage, int miplevel) override;
     bool read_native_scanline(int subimage, int miplevel, int y, int z, void* data) override;
-    bool read_native_scanlines(int subimage, int miplevel, int ybegin, int yend, int z,
-                               void* data) override;
+    bool read_native_scanlines(int subimage, int miplevel, int ybegin, int yend, int z, void* data) override;
     using ImageInput::read_native_scanlines;
     using ImageInput::read_native_tiles;
     bool read_native_tile(int subimage, int miplevel, int x, int y, int z, void* data) override;
-    bool read_native_tiles(int subimage, int miplevel, int xbegin, int xend, int ybegin, int yend,
-                           int zbegin, int zend, void* data) override;
+    bool read_native_tiles(int subimage, int miplevel, int xbegin, int xend, int ybegin, int yend, int zbegin, int zend,
+                           void* data) override;
     // Channel subsets: all channels computed (they share the work), the subset copied out.
-    bool read_native_scanlines(int subimage, int miplevel, int ybegin, int yend, int z, int chbegin,
-                               int chend, void* data) override;
-    bool read_native_tiles(int subimage, int miplevel, int xbegin, int xend, int ybegin, int yend,
-                           int zbegin, int zend, int chbegin, int chend, void* data) override;
+    bool read_native_scanlines(int subimage, int miplevel, int ybegin, int yend, int z, int chbegin, int chend,
+                               void* data) override;
+    bool read_native_tiles(int subimage, int miplevel, int xbegin, int xend, int ybegin, int yend, int zbegin, int zend,
+                           int chbegin, int chend, void* data) override;
 
-private:
+  private:
     // One MIP level: its spec and the view that maps its pixels to texture space.
     struct Level {
         ImageSpec spec;
@@ -96,8 +93,7 @@ private:
     bool guarded(const char* what, Read read);
     // A channel subset of what read_all(buffer) reads for all channels (`pixels` of them).
     template <class ReadAll>
-    bool read_channels(int subimage, int miplevel, size_t pixels, int chbegin, int chend, void* data,
-                       ReadAll read_all);
+    bool read_channels(int subimage, int miplevel, size_t pixels, int chbegin, int chend, void* data, ReadAll read_all);
     // Pixels [x0, x1) x [y0, y1) of a level, row stride `stride` floats; inside the level.
     void compute(int miplevel, int x0, int x1, int y0, int y1, float* out, size_t stride) const;
 };
@@ -200,8 +196,8 @@ bool LrpInput::guarded(const char* what, Read read) {
 
 bool LrpInput::valid_level(int subimage, int miplevel) {
     if (has_level(subimage, miplevel)) return true;
-    errorfmt("lrp: no subimage {} MIP level {} (this image has subimage 0, levels 0..{})", subimage,
-             miplevel, int(m_levels.size()) - 1);
+    errorfmt("lrp: no subimage {} MIP level {} (this image has subimage 0, levels 0..{})", subimage, miplevel,
+             int(m_levels.size()) - 1);
     return false;
 }
 
@@ -255,19 +251,16 @@ bool LrpInput::read_native_scanline(int subimage, int miplevel, int y, int z, vo
     return read_native_scanlines(subimage, miplevel, y, y + 1, z, data);
 }
 
-bool LrpInput::read_native_scanlines(int subimage, int miplevel, int ybegin, int yend, int z,
-                                     void* data) {
+bool LrpInput::read_native_scanlines(int subimage, int miplevel, int ybegin, int yend, int z, void* data) {
     return guarded("reading scanlines", [&] {
         if (!valid_level(subimage, miplevel)) return false;
         const ImageSpec& s = m_levels[size_t(miplevel)].spec;
         if (ybegin == yend) return true;
         if (ybegin < 0 || yend > s.height || ybegin > yend || z != 0) {
-            errorfmt("lrp: scanlines {}..{} outside level {} (height {})", ybegin, yend, miplevel,
-                     s.height);
+            errorfmt("lrp: scanlines {}..{} outside level {} (height {})", ybegin, yend, miplevel, s.height);
             return false;
         }
-        compute(miplevel, 0, s.width, ybegin, yend, static_cast<float*>(data),
-                size_t(s.width) * s.nchannels);
+        compute(miplevel, 0, s.width, ybegin, yend, static_cast<float*>(data), size_t(s.width) * s.nchannels);
         return true;
     });
 }
@@ -280,8 +273,8 @@ bool LrpInput::read_native_tile(int subimage, int miplevel, int x, int y, int z,
     return read_native_tiles(subimage, miplevel, x, x + tw, y, y + th, z, z + 1, data);
 }
 
-bool LrpInput::read_native_tiles(int subimage, int miplevel, int xbegin, int xend, int ybegin,
-                                 int yend, int zbegin, int zend, void* data) {
+bool LrpInput::read_native_tiles(int subimage, int miplevel, int xbegin, int xend, int ybegin, int yend, int zbegin,
+                                 int zend, void* data) {
     return guarded("reading tiles", [&] {
         if (!valid_level(subimage, miplevel)) return false;
         const ImageSpec& s = m_levels[size_t(miplevel)].spec;
@@ -290,11 +283,11 @@ bool LrpInput::read_native_tiles(int subimage, int miplevel, int xbegin, int xen
         // or run to the edge's tile boundary (those pixels are 0).
         const int tw = s.tile_width, th = s.tile_height;
         const int xlimit = (s.width + tw - 1) / tw * tw, ylimit = (s.height + th - 1) / th * th;
-        if (xbegin < 0 || ybegin < 0 || xend > xlimit || yend > ylimit || xbegin >= xend ||
-            ybegin >= yend || xbegin % tw || ybegin % th || (xend % tw && xend != s.width) ||
-            (yend % th && yend != s.height) || zbegin != 0 || zend != 1) {
-            errorfmt("lrp: tiles [{}, {}) x [{}, {}) are not a tile-aligned block of level {}", xbegin,
-                     xend, ybegin, yend, miplevel);
+        if (xbegin < 0 || ybegin < 0 || xend > xlimit || yend > ylimit || xbegin >= xend || ybegin >= yend ||
+            xbegin % tw || ybegin % th || (xend % tw && xend != s.width) || (yend % th && yend != s.height) ||
+            zbegin != 0 || zend != 1) {
+            errorfmt("lrp: tiles [{}, {}) x [{}, {}) are not a tile-aligned block of level {}", xbegin, xend, ybegin,
+                     yend, miplevel);
             return false;
         }
         float* out = static_cast<float*>(data);
@@ -307,8 +300,8 @@ bool LrpInput::read_native_tiles(int subimage, int miplevel, int xbegin, int xen
 }
 
 template <class ReadAll>
-bool LrpInput::read_channels(int subimage, int miplevel, size_t pixels, int chbegin, int chend,
-                             void* data, ReadAll read_all) {
+bool LrpInput::read_channels(int subimage, int miplevel, size_t pixels, int chbegin, int chend, void* data,
+                             ReadAll read_all) {
     try {
         if (!valid_level(subimage, miplevel)) return false;
         const int nc = m_levels[size_t(miplevel)].spec.nchannels;
@@ -331,18 +324,16 @@ bool LrpInput::read_channels(int subimage, int miplevel, size_t pixels, int chbe
     return false;
 }
 
-bool LrpInput::read_native_scanlines(int subimage, int miplevel, int ybegin, int yend, int z,
-                                     int chbegin, int chend, void* data) {
-    const size_t width = has_level(subimage, miplevel) ? size_t(m_levels[size_t(miplevel)].spec.width)
-                                                        : 0;  // else reported below
-    return read_channels(subimage, miplevel, width * size_t(std::max(yend - ybegin, 0)), chbegin, chend,
-                         data, [&](void* all) {
-                             return read_native_scanlines(subimage, miplevel, ybegin, yend, z, all);
-                         });
+bool LrpInput::read_native_scanlines(int subimage, int miplevel, int ybegin, int yend, int z, int chbegin, int chend,
+                                     void* data) {
+    const size_t width =
+        has_level(subimage, miplevel) ? size_t(m_levels[size_t(miplevel)].spec.width) : 0;  // else reported below
+    return read_channels(subimage, miplevel, width * size_t(std::max(yend - ybegin, 0)), chbegin, chend, data,
+                         [&](void* all) { return read_native_scanlines(subimage, miplevel, ybegin, yend, z, all); });
 }
 
-bool LrpInput::read_native_tiles(int subimage, int miplevel, int xbegin, int xend, int ybegin,
-                                 int yend, int zbegin, int zend, int chbegin, int chend, void* data) {
+bool LrpInput::read_native_tiles(int subimage, int miplevel, int xbegin, int xend, int ybegin, int yend, int zbegin,
+                                 int zend, int chbegin, int chend, void* data) {
     const size_t pixels = size_t(std::max(xend - xbegin, 0)) * size_t(std::max(yend - ybegin, 0));
     return read_channels(subimage, miplevel, pixels, chbegin, chend, data, [&](void* all) {
         return read_native_tiles(subimage, miplevel, xbegin, xend, ybegin, yend, zbegin, zend, all);

@@ -110,7 +110,7 @@ struct Signal {
     std::vector<float> original;  // a Gaussianised grey channel's values before (eq. M24), else empty
     ValueTable histogram;         // its table back (eq. M22), or none
     uint32_t cosines = 0;
-    double strength = 1.0;        // the table's at r = 0 (weakened_table(); 1 at r = 1)
+    double strength = 1.0;  // the table's at r = 0 (weakened_table(); 1 at r = 1)
     // A palette's index: what its values show, the luminance of the colours' means per pixel
     // (in `original`), and the step map from the index to it, for eq. M24 only (not stored).
     ValueTable shows;
@@ -139,11 +139,11 @@ ValueTable signal_table(const Signal& sig, double r) {
 // What the analysis needs of the example whatever r is.
 struct Prepared {
     int w = 0, h = 0, n = 0;
-    Model base;                   // the model's fields that do not depend on r
+    Model base;  // the model's fields that do not depend on r
     std::vector<Signal> signals;
-    std::vector<float> y0;        // the mean-free luminance: the turbulence's, the lattice's
-    double variance = 0;          // of the luminance
-    Channel turbulence;           // n_T (eq. M13), where there may be a structure and a variance
+    std::vector<float> y0;  // the mean-free luminance: the turbulence's, the lattice's
+    double variance = 0;    // of the luminance
+    Channel turbulence;     // n_T (eq. M13), where there may be a structure and a variance
     std::string note;
     // What choose_table_strength() gave up, if anything: the grey table's strength at r = 0 and
     // the predicted costs of the whole table and of that strength, dB.
@@ -353,7 +353,8 @@ bool build_model(const Prepared& p, const Split& split, double r, uint32_t divis
         // nearly agree, and a power-complementary fade would brighten every seam.
         if (!split.structure.front().structure.empty()) {
             double rx, ry;
-            fade_correlation(channel_structure(split.structure.front(), p.w, p.h, r, sx, sy), frame, opt.seed, 4, rx, ry);
+            fade_correlation(channel_structure(split.structure.front(), p.w, p.h, r, sx, sy), frame, opt.seed, 4, rx,
+                             ry);
             shift.grid.correlation_x = float(rx), shift.grid.correlation_y = float(ry);
             frame = shift_frame(shift.grid, uint32_t(p.w), uint32_t(p.h), spacing);
         }
@@ -484,8 +485,8 @@ double candidate_distance(const Model& model, const TextureStatistics& example, 
 
 uint64_t analysis_memory_estimate(int w, int h, int channels, const AnalysisOptions& opt) {
     const uint64_t pixels = uint64_t(std::max(w, 0)) * uint64_t(std::max(h, 0));
-    const uint64_t window = uint64_t(std::min(std::max(w, 0), kStatisticsWindow)) *
-                            uint64_t(std::min(std::max(h, 0), kStatisticsWindow));
+    const uint64_t window =
+        uint64_t(std::min(std::max(w, 0), kStatisticsWindow)) * uint64_t(std::min(std::max(h, 0), kStatisticsWindow));
     uint64_t bytes = uint64_t(160) << 20;
     bytes += pixels * (48 + 8 * uint64_t(std::max(channels, 1)));
     if (opt.structure == kStructureAuto) bytes += window * 360 + pixels * 48;
@@ -512,8 +513,8 @@ bool check_analysis_options(const AnalysisOptions& opt, std::string& error) {
     return true;
 }
 
-bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::string& error,
-             std::string* note_out, std::string* budget_out) {
+bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::string& error, std::string* note_out,
+             std::string* budget_out) {
     if (!check_input(image, opt, error)) return false;
     Prepared p;
     p.w = image.width, p.h = image.height;
@@ -610,8 +611,9 @@ bool analyze(const Image& image, const AnalysisOptions& opt, Model& model, std::
     }
     // Only where the table was weakened at this r.
     if (p.table_strength < 1.0 && r < 1.0)
-        model.choice += "; value table at " + format_number(100.0 * (p.table_strength + (1.0 - p.table_strength) * r), 3) +
-                        "% (" + format_number(100.0 * p.table_strength, 3) +
+        model.choice += "; value table at " +
+                        format_number(100.0 * (p.table_strength + (1.0 - p.table_strength) * r), 3) + "% (" +
+                        format_number(100.0 * p.table_strength, 3) +
                         "% at r = 0: where the noise carries the example, the whole table would cost " +
                         format_number(p.whole_table_cost, 2) + " dB of spectrum, " + format_number(p.table_cost, 2) +
                         " dB at that strength)";

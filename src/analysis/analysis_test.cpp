@@ -148,8 +148,8 @@ TEST(Analysis, DeltaRuleFollowsTheWindowBandwidth) {
     // Eq. M5: Delta = N sqrt(J_S / |S|_eff) / c^2, so 4x the bins halves Delta.
     EXPECT_NEAR(stratum_delta(256, 12, 4000, 1.0f) / stratum_delta(256, 12, 1000, 1.0f), 0.5, 1e-6);
     EXPECT_NEAR(stratum_delta(256, 12, 1000, 2.0f) / stratum_delta(256, 12, 1000, 1.0f), 2.0, 1e-6);
-    EXPECT_EQ(stratum_delta(256, 12, 1, 1.0f), 256.0f);     // clamped to the block size
-    EXPECT_EQ(stratum_delta(256, 1, 1e9, 1.0f), 2.0f);      // and to 2 px
+    EXPECT_EQ(stratum_delta(256, 12, 1, 1.0f), 256.0f);  // clamped to the block size
+    EXPECT_EQ(stratum_delta(256, 1, 1e9, 1.0f), 2.0f);   // and to 2 px
     EXPECT_EQ(analysis_block_size(512, 512), 256);
     EXPECT_EQ(analysis_block_size(300, 1000), 128);
     EXPECT_EQ(analysis_block_size(16, 16), 8);

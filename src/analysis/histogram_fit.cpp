@@ -14,10 +14,10 @@ namespace lrp {
 double normal_quantile(double p) {
     // Acklam's approximation (relative error 1.15e-9), then one Halley step on
     // Phi(x) = erfc(-x / sqrt 2) / 2, which brings it to double precision.
-    static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+    static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
                                1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
     static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                               6.680131188771972e+01,  -1.328068155288572e+01};
+                               6.680131188771972e+01, -1.328068155288572e+01};
     static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
                                -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
     static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
@@ -95,20 +95,23 @@ Gaussianised gaussianise(const std::vector<float>& values, uint32_t knots) {
     std::vector<float> distinct;
     std::vector<size_t> upto;  // pixels up to and including each distinct value
     for (size_t i = 0; i < n; ++i)
-        if (i + 1 == n || values[order[i + 1]] != values[order[i]]) distinct.push_back(values[order[i]]), upto.push_back(i + 1);
+        if (i + 1 == n || values[order[i + 1]] != values[order[i]])
+            distinct.push_back(values[order[i]]), upto.push_back(i + 1);
     const size_t levels = distinct.size();
     out.few_levels = levels < kDenseLevels;
     if (levels >= kDenseLevels) {
         level.push_back(distinct.front()), cumulative.push_back(0.0);
         for (size_t k = 0; k + 1 < levels; ++k)
-            level.push_back(0.5 * (double(distinct[k]) + double(distinct[k + 1]))), cumulative.push_back(double(upto[k]) / double(n));
+            level.push_back(0.5 * (double(distinct[k]) + double(distinct[k + 1]))),
+                cumulative.push_back(double(upto[k]) / double(n));
         level.push_back(distinct.back()), cumulative.push_back(1.0);
     } else {
         // Each sorted pixel at its rank's quantile, (rank + 1/2) / n, linear between ranks.
         for (size_t k = 0; k < levels; ++k) {
             const size_t first = k ? upto[k - 1] : 0;
             level.push_back(distinct[k]), cumulative.push_back((double(first) + 0.5) / double(n));
-            if (upto[k] - first > 1) level.push_back(distinct[k]), cumulative.push_back((double(upto[k]) - 0.5) / double(n));
+            if (upto[k] - first > 1)
+                level.push_back(distinct[k]), cumulative.push_back((double(upto[k]) - 0.5) / double(n));
         }
     }
     // The inverse map at evenly spaced z: the CDF inverted at Phi(z).
@@ -170,8 +173,8 @@ HermiteMap hermite_map(const ValueTable& table) {
     double mean = 0, second = 0;
     for (int i = 0; i < kPoints; ++i) {
         const double z = -9.0 + 18.0 * i / (kPoints - 1), w = (i == 0 || i == kPoints - 1 ? 0.5 : 1.0) * 18.0 /
-                                                                  (kPoints - 1) * std::exp(-0.5 * z * z) /
-                                                                  std::sqrt(2 * M_PI);
+                                                              (kPoints - 1) * std::exp(-0.5 * z * z) /
+                                                              std::sqrt(2 * M_PI);
         const double f = table_value(l, float(z));
         mean += w * f, second += w * f * f;
         // Probabilists' Hermite polynomials, normalised by sqrt(k!) as they go (He_k / sqrt(k!)),
@@ -330,8 +333,7 @@ ValueTable weakened_table(const ValueTable& t, double strength) {
     double m2, sd2;
     table_moments(value_lookup(out), m2, sd2);
     if (sd2 > 0)
-        for (float& y : out.y)
-            y = float(m2 + (double(y) - m2) * sd / sd2);
+        for (float& y : out.y) y = float(m2 + (double(y) - m2) * sd / sd2);
     for (size_t k = 1; k < out.y.size(); ++k) out.y[k] = std::max(out.y[k], out.y[k - 1]);
     return out;
 }

@@ -53,8 +53,10 @@ TEST(Gaussianise, GivesTheValuesBackThroughTheTable) {
         lo = std::min(lo, v[i]), hi = std::max(hi, v[i]);
     }
     const double rms = std::sqrt(err2 / double(v.size())) * 255.0;
-    std::printf("[gaussianise] mean %.4f variance %.4f, error back: RMS %.3f codes, largest %.3f of the value's half "
-                "interval\n", mean, var, rms, err);
+    std::printf(
+        "[gaussianise] mean %.4f variance %.4f, error back: RMS %.3f codes, largest %.3f of the value's half "
+        "interval\n",
+        mean, var, rms, err);
     EXPECT_NEAR(mean, 0.0, 0.01);
     EXPECT_NEAR(var, 1.0, 0.05);
     // Rounding to codes alone has an RMS error of 0.29 codes: the table adds less than that.

@@ -19,9 +19,7 @@ void linear_rgb_to_lab(const float rgb[3], float lab[3]) {
     const double x = (0.4124564 * r + 0.3575761 * g + 0.1804375 * b) / 0.95047;
     const double y = 0.2126729 * r + 0.7151522 * g + 0.0721750 * b;
     const double z = (0.0193339 * r + 0.1191920 * g + 0.9503041 * b) / 1.08883;
-    auto f = [](double t) {
-        return t > 216.0 / 24389.0 ? std::cbrt(t) : (24389.0 / 27.0 * t + 16.0) / 116.0;
-    };
+    auto f = [](double t) { return t > 216.0 / 24389.0 ? std::cbrt(t) : (24389.0 / 27.0 * t + 16.0) / 116.0; };
     const double fx = f(x), fy = f(y), fz = f(z);
     lab[0] = float(116.0 * fy - 16.0);
     lab[1] = float(500.0 * (fx - fy));
@@ -178,7 +176,8 @@ std::vector<float> index_values(const std::vector<float>& share) {
         const double s = std::max(1e-12, double(share[r]));
         lo[r] = r ? hi[r - 1] : -std::numeric_limits<double>::infinity();
         cumulative += s;
-        hi[r] = r + 1 < k ? normal_quantile(std::min(cumulative, 1.0 - 1e-12)) : std::numeric_limits<double>::infinity();
+        hi[r] =
+            r + 1 < k ? normal_quantile(std::min(cumulative, 1.0 - 1e-12)) : std::numeric_limits<double>::infinity();
         mean[r] = (phi(lo[r]) - phi(hi[r])) / s;
         square += s * mean[r] * mean[r];
     }
@@ -229,8 +228,8 @@ PaletteSplit split_palette(const Image& im, uint32_t colours) {
     size_t k = colours;
     const size_t distinct = count_distinct(im, k);
     if (distinct < k) {
-        out.note = "only " + std::to_string(distinct) + " distinct colours: K reduced from " +
-                   std::to_string(k) + " to " + std::to_string(distinct);
+        out.note = "only " + std::to_string(distinct) + " distinct colours: K reduced from " + std::to_string(k) +
+                   " to " + std::to_string(distinct);
         k = distinct;
     }
     const std::vector<float> centres = lab_centres(lab, n, k);
@@ -321,7 +320,8 @@ void gaussianise_coordinate(PaletteSplit& split, const Image& image) {
         p.coordinate[r] = std::move(g.table);
     }
     std::vector<size_t> next(k, 0);
-    for (size_t i = 0; i < split.colour.size(); ++i) split.variation[i] = gauss[split.colour[i]][next[split.colour[i]]++];
+    for (size_t i = 0; i < split.colour.size(); ++i)
+        split.variation[i] = gauss[split.colour[i]][next[split.colour[i]]++];
 }
 
 }  // namespace lrp

@@ -21,8 +21,7 @@ float stratum_delta(int n, uint32_t cosines, double effective_bins, float delta_
     // Eq. M5: the window's equivalent bandwidth 1 / (c^4 Delta^2) equals the frequency area that
     // one cosine stands for, |S|_eff / (J_S N^2), where c = integral of the 1D window in cells.
     static const double c = window_integral();
-    double d = delta_scale * n * std::sqrt(double(cosines) / std::max(effective_bins, 1.0)) /
-               (c * c);
+    double d = delta_scale * n * std::sqrt(double(cosines) / std::max(effective_bins, 1.0)) / (c * c);
     return float(std::clamp(d, 2.0, double(n)));
 }
 
@@ -37,9 +36,7 @@ std::vector<double> example_psd(const std::vector<float>& y, int w, int h, int n
     if (sum > 0)
         for (double& p : psd) p *= variance / sum;
     const int ring[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {-1, -1}, {1, -1}, {-1, 1}};
-    auto at = [&](int kx, int ky) -> double& {
-        return psd[size_t((ky + n) % n) * n + size_t((kx + n) % n)];
-    };
+    auto at = [&](int kx, int ky) -> double& { return psd[size_t((ky + n) % n) * n + size_t((kx + n) % n)]; };
     double ring_sum = 0;
     for (auto& r : ring) ring_sum += at(r[0], r[1]);
     const double dc = psd[0];
@@ -55,16 +52,14 @@ std::vector<SpectralBin> sorted_bins(const std::vector<double>& psd, int n) {
     return bins;
 }
 
-void fit_random_phase(const std::vector<SpectralBin>& bins, int n, const RandomPhaseOptions& opt,
-                      Channel& ch) {
+void fit_random_phase(const std::vector<SpectralBin>& bins, int n, const RandomPhaseOptions& opt, Channel& ch) {
     std::vector<std::vector<uint32_t>> strata = split_strata(bins, int(opt.strata));
     std::vector<size_t> sizes;
     for (const auto& s : strata) sizes.push_back(s.size());
     std::vector<uint32_t> counts = allocate_cosines(sizes, opt.cosines);
     for (size_t s = 0; s < strata.size(); ++s) {
         if (counts[s] == 0) continue;
-        std::vector<std::vector<uint32_t>> clusters =
-            cluster_substrata(bins, strata[s], int(counts[s]));
+        std::vector<std::vector<uint32_t>> clusters = cluster_substrata(bins, strata[s], int(counts[s]));
         Stratum st;
         st.first = uint32_t(ch.amplitude.size());
         st.count = uint32_t(clusters.size());

@@ -37,7 +37,6 @@ struct RandomPhaseOptions {
     uint32_t strata = 4, cosines = 50, table_size = 32;
     float delta_scale = 1.0f;
 };
-void fit_random_phase(const std::vector<SpectralBin>& bins, int n, const RandomPhaseOptions& options,
-                      Channel& ch);
+void fit_random_phase(const std::vector<SpectralBin>& bins, int n, const RandomPhaseOptions& options, Channel& ch);
 
 }  // namespace lrp

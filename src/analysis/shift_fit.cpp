@@ -64,8 +64,7 @@ Autocorrelation autocorrelation(const std::vector<float>& v, int w, int h) {
         for (int dx = -out.lx; dx <= out.lx; ++dx) {
             const double sum = back[size_t((dy + fh) % fh) * fw + size_t((dx + fw) % fw)].real() / (double(fw) * fh);
             const double overlap = double(h - std::abs(dy)) * double(w - std::abs(dx));
-            out.a[size_t(dy + out.ly) * (2 * out.lx + 1) + size_t(dx + out.lx)] =
-                var > 0 ? sum / overlap / var : 0.0;
+            out.a[size_t(dy + out.ly) * (2 * out.lx + 1) + size_t(dx + out.lx)] = var > 0 ? sum / overlap / var : 0.0;
         }
     return out;
 }
@@ -105,7 +104,8 @@ std::vector<Peak> repeat_peaks(const Autocorrelation& ac) {
             const double radius = std::max(2.0, 0.15 * len);
             double around = -1e9;
             for (int k = 0; k < 16; ++k)
-                around = std::max(around, ac.sample(dx + radius * std::cos(kPiD * k / 8), dy + radius * std::sin(kPiD * k / 8)));
+                around = std::max(
+                    around, ac.sample(dx + radius * std::cos(kPiD * k / 8), dy + radius * std::sin(kPiD * k / 8)));
             auto refine = [](double l, double c, double r) {
                 const double d = l - 2 * c + r;
                 return d < 0 ? std::clamp(0.5 * (l - r) / d, -0.5, 0.5) : 0.0;
@@ -211,15 +211,15 @@ ShiftRepeats find_repeats(const std::vector<float>& values, int w, int h) {
                                           [&](double, double y) { return fraction(y / t); });
         fit.joint_y = y0;
         fit.joint_x = p * joint_phase(values, w, h, std::max(4, int(std::lround(p))), [&](double x, double y) {
-            return fraction((x - sh * std::floor((y - y0) / t)) / p);
-        });
+                          return fraction((x - sh * std::floor((y - y0) / t)) / p);
+                      });
     } else if (rows) {
-        fit.joint_x =
-            p * joint_phase(values, w, h, std::max(4, int(std::lround(p))), [&](double x, double) { return fraction(x / p); });
+        fit.joint_x = p * joint_phase(values, w, h, std::max(4, int(std::lround(p))),
+                                      [&](double x, double) { return fraction(x / p); });
     } else if (columns_only) {
         t = std::fabs(g.lattice[1]);
-        fit.joint_y =
-            t * joint_phase(values, w, h, std::max(4, int(std::lround(t))), [&](double, double y) { return fraction(y / t); });
+        fit.joint_y = t * joint_phase(values, w, h, std::max(4, int(std::lround(t))),
+                                      [&](double, double y) { return fraction(y / t); });
     }
     return fit;
 }
@@ -234,9 +234,9 @@ ShiftFit fit_shift(const ShiftRepeats& repeats, int w, int h, double spacing) {
     // kReadRange of the side.
     const double side = std::min(w, h);
     const double margin = 2.0 * spacing + 0.5;
-    const double target =
-        std::max(1.0, std::floor(std::min(kCellShare * side, (side * (1.0 - kReadRange) - 2.0 * margin) /
-                                                                 (1.0 + kShiftTransition))));
+    const double target = std::max(
+        1.0,
+        std::floor(std::min(kCellShare * side, (side * (1.0 - kReadRange) - 2.0 * margin) / (1.0 + kShiftTransition))));
     auto free_axes = [&] {
         g.cell_x = g.cell_y = float(target);
         g.origin_x = g.origin_y = g.shear = g.quantum = 0;
@@ -253,7 +253,8 @@ ShiftFit fit_shift(const ShiftRepeats& repeats, int w, int h, double spacing) {
         // Rows first: the horizontal joints, then within each lattice row the vertical ones.
         const double y0 = repeats.joint_y, x0 = repeats.joint_x;
         const bool sheared = sh > 0.5 && sh < p - 0.5;
-        const double m = std::max(1.0, std::round(target / p)), n = sheared ? 1.0 : std::max(1.0, std::round(target / t));
+        const double m = std::max(1.0, std::round(target / p)),
+                     n = sheared ? 1.0 : std::max(1.0, std::round(target / t));
         g.cell_x = float(m * p), g.cell_y = float(n * t);
         g.origin_x = float(fraction(x0 / g.cell_x) * g.cell_x), g.origin_y = float(fraction(y0 / g.cell_y) * g.cell_y);
         g.shear = float(fraction(n * (sheared ? sh : 0.0) / g.cell_x) * g.cell_x), g.quantum = float(p);

@@ -196,14 +196,14 @@ std::vector<std::vector<uint32_t>> cluster_substrata(const std::vector<SpectralB
     const std::vector<int> label = lloyd(wb, k, cx, cy);
     clusters.assign(size_t(k), {});
     for (size_t i = 0; i < m; ++i) clusters[size_t(label[i])].push_back(stratum[i]);
-    clusters.erase(std::remove_if(clusters.begin(), clusters.end(),
-                                  [](const std::vector<uint32_t>& c) { return c.empty(); }),
-                   clusters.end());
+    clusters.erase(
+        std::remove_if(clusters.begin(), clusters.end(), [](const std::vector<uint32_t>& c) { return c.empty(); }),
+        clusters.end());
     return clusters;
 }
 
-void sample_frequencies(const std::vector<SpectralBin>& bins, const std::vector<uint32_t>& cluster,
-                        uint32_t table_size, std::vector<float>& out) {
+void sample_frequencies(const std::vector<SpectralBin>& bins, const std::vector<uint32_t>& cluster, uint32_t table_size,
+                        std::vector<float>& out) {
     // Members in scan order (bin index), so stratified CDF positions spread over the cluster.
     std::vector<uint32_t> members = cluster;
     std::sort(members.begin(), members.end());
@@ -219,8 +219,7 @@ void sample_frequencies(const std::vector<SpectralBin>& bins, const std::vector<
     for (uint32_t s = 0; s < table_size; ++s) {
         double target = total > 0 ? total * (s + 0.5) / table_size : 0;
         if (total > 0)
-            while (i + 1 < members.size() && cumulative < target)
-                cumulative += bins[members[++i]].energy;
+            while (i + 1 < members.size() && cumulative < target) cumulative += bins[members[++i]].energy;
         else
             i = (size_t(s) * members.size()) / table_size;
         const SpectralBin& b = bins[members[i]];

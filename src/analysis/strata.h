@@ -40,7 +40,7 @@ std::vector<std::vector<uint32_t>> cluster_substrata(const std::vector<SpectralB
 // inverse-CDF sampling (sample m at cumulative energy (m + 0.5) / table_size). Each frequency is
 // the bin's, sign-aligned with the strongest member so a table is one compact cloud. Appends
 // fx, fy pairs.
-void sample_frequencies(const std::vector<SpectralBin>& bins, const std::vector<uint32_t>& cluster,
-                        uint32_t table_size, std::vector<float>& out);
+void sample_frequencies(const std::vector<SpectralBin>& bins, const std::vector<uint32_t>& cluster, uint32_t table_size,
+                        std::vector<float>& out);
 
 }  // namespace lrp

@@ -26,8 +26,7 @@ std::vector<double> bump_psd(int n) {
 
 std::vector<SpectralBin> sorted_bins(int n) {
     std::vector<SpectralBin> b = half_plane_bins(bump_psd(n), n);
-    std::stable_sort(b.begin(), b.end(),
-                     [](const SpectralBin& a, const SpectralBin& c) { return a.psd > c.psd; });
+    std::stable_sort(b.begin(), b.end(), [](const SpectralBin& a, const SpectralBin& c) { return a.psd > c.psd; });
     return b;
 }
 

@@ -214,7 +214,8 @@ TextureStatistics texture_statistics(const std::vector<float>& grey, int w, int 
 TextureStatistics texture_statistics_windowed(const std::vector<float>& grey, int w, int h,
                                               const std::vector<double>& scales) {
     if (w <= kStatisticsWindow && h <= kStatisticsWindow) return texture_statistics(grey, w, h, scales);
-    const int nx = (w + kStatisticsWindow - 1) / kStatisticsWindow, ny = (h + kStatisticsWindow - 1) / kStatisticsWindow;
+    const int nx = (w + kStatisticsWindow - 1) / kStatisticsWindow,
+              ny = (h + kStatisticsWindow - 1) / kStatisticsWindow;
     TextureStatistics sum, first;
     int kept = 0;
     std::vector<float> window;
@@ -228,7 +229,8 @@ TextureStatistics texture_statistics_windowed(const std::vector<float>& grey, in
             const int y0 = int(int64_t(j) * h / ny), y1 = int(int64_t(j + 1) * h / ny);
             window.resize(size_t(x1 - x0) * size_t(y1 - y0));
             for (int y = y0; y < y1; ++y)
-                std::copy_n(&grey[size_t(y) * size_t(w) + size_t(x0)], x1 - x0, &window[size_t(y - y0) * size_t(x1 - x0)]);
+                std::copy_n(&grey[size_t(y) * size_t(w) + size_t(x0)], x1 - x0,
+                            &window[size_t(y - y0) * size_t(x1 - x0)]);
             const TextureStatistics s = texture_statistics(window, x1 - x0, y1 - y0, scales);
             // A flat window (sky, a border, a band with no response: a log kurtosis of -inf) says
             // nothing of the texture and would make every distance infinite: left out.

@@ -19,8 +19,7 @@ std::vector<int> block_origins(int extent, int block, int stride, bool cover_edg
 
 }  // namespace
 
-std::vector<double> welch_psd(const float* image, int width, int height,
-                              const WelchOptions& opt) {
+std::vector<double> welch_psd(const float* image, int width, int height, const WelchOptions& opt) {
     const int n = opt.block;
     std::vector<double> psd(size_t(n) * n, 0.0);
     if (n < 4 || width < n || height < n || opt.stride < 1) return psd;

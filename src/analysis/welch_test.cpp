@@ -13,8 +13,7 @@ namespace {
 
 std::vector<float> uniform_noise(int w, int h, float amplitude) {
     std::vector<float> v(size_t(w) * h);
-    for (size_t i = 0; i < v.size(); ++i)
-        v[i] = amplitude * (2.0f * hash_unit(hash_u32(uint32_t(i) + 99U)) - 1.0f);
+    for (size_t i = 0; i < v.size(); ++i) v[i] = amplitude * (2.0f * hash_unit(hash_u32(uint32_t(i) + 99U)) - 1.0f);
     return v;
 }
 

@@ -13,7 +13,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-
 namespace lrp {
 
 namespace {
@@ -67,9 +66,7 @@ void unregister_pending(int slot) {
     if (slot >= 0) g_slot_state[slot].store(0, std::memory_order_release);
 }
 
-bool process_is_gone(long pid) {
-    return pid > 0 && kill(pid_t(pid), 0) != 0 && errno == ESRCH;
-}
+bool process_is_gone(long pid) { return pid > 0 && kill(pid_t(pid), 0) != 0 && errno == ESRCH; }
 
 // Removes `.NAME.tmp.PID.N.HOST.EXT` siblings of `target` whose process no longer runs here.
 void remove_stale(const std::string& target) {
@@ -145,13 +142,13 @@ bool check_output_path(const std::string& path, const std::vector<std::string>& 
     const std::string folder = folder_of(target);
     if (stat(folder.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
         return error = shown + ": folder " + folder + " does not exist", false;
-    if (access(folder.c_str(), W_OK) != 0)
-        return error = shown + ": folder " + folder + " is not writable", false;
+    if (access(folder.c_str(), W_OK) != 0) return error = shown + ": folder " + folder + " is not writable", false;
     if (stat(target.c_str(), &st) == 0) {
         if (S_ISDIR(st.st_mode)) return error = shown + ": is a folder; give a file name", false;
         if (!S_ISREG(st.st_mode))
-            return error = shown + ": exists and is not a regular file (a device, FIFO or socket); "
-                                   "lrpnoise only replaces regular files",
+            return error = shown +
+                           ": exists and is not a regular file (a device, FIFO or socket); "
+                           "lrpnoise only replaces regular files",
                    false;
         // A file nobody may write (0444) is protected on purpose: the rename would replace it
         // all the same, even for root, so it is refused here (by its mode, not access(), which
@@ -159,14 +156,12 @@ bool check_output_path(const std::string& path, const std::vector<std::string>& 
         if ((st.st_mode & 0222) == 0) {
             char mode[8];
             std::snprintf(mode, sizeof mode, "%04o", unsigned(st.st_mode & 07777));
-            return error = shown + ": exists and is read-only (mode " + mode + "); lrpnoise does not replace it",
-                   false;
+            return error = shown + ": exists and is read-only (mode " + mode + "); lrpnoise does not replace it", false;
         }
         for (const std::string& input : inputs) {
             struct stat in;
             if (stat(input.c_str(), &in) == 0 && in.st_dev == st.st_dev && in.st_ino == st.st_ino)
-                return error = shown + ": is the input " + input + "; writing it would destroy it",
-                       false;
+                return error = shown + ": is the input " + input + "; writing it would destroy it", false;
         }
     }
     return true;

@@ -12,9 +12,9 @@ namespace lrp {
 // The constants of the hashes below (docs/method.md, section 8); kernels that vectorise a hash
 // use these, never retyped numbers.
 constexpr uint32_t kHashMul1 = 0x7feb352dU, kHashMul2 = 0x846ca68bU;  // lowbias32's rounds
-constexpr uint32_t kSeedSalt = 0x5bd1e995U;       // mixed into the seed first
-constexpr uint32_t kCellRowMul = 0x9e3779b9U;     // the cell's row, 2^32 / golden ratio
-constexpr uint32_t kCosineMul = 0x85ebca6bU;      // a cosine's index in its local noise
+constexpr uint32_t kSeedSalt = 0x5bd1e995U;                           // mixed into the seed first
+constexpr uint32_t kCellRowMul = 0x9e3779b9U;                         // the cell's row, 2^32 / golden ratio
+constexpr uint32_t kCosineMul = 0x85ebca6bU;                          // a cosine's index in its local noise
 
 // "lowbias32" integer finaliser (two multiply-xorshift rounds): a bijection of uint32 with good
 // avalanche, cheap on every target.
@@ -33,9 +33,7 @@ inline float hash_unit(uint32_t h) { return float(h >> 8) * (1.0f / 16777216.0f)
 // Key of one local noise: (seed, stream, cell). `stream` tells apart the strata and channels
 // that share a cell grid. Coordinates are wrapped to 32 bits (two's complement).
 // cell_key's first two rounds, which do not depend on the cell (for vectorised callers).
-inline uint32_t cell_key_base(uint32_t seed, uint32_t stream) {
-    return hash_u32(hash_u32(seed ^ kSeedSalt) + stream);
-}
+inline uint32_t cell_key_base(uint32_t seed, uint32_t stream) { return hash_u32(hash_u32(seed ^ kSeedSalt) + stream); }
 
 // cell_key's last two rounds: `row` is cell_row_term(cy).
 inline uint32_t cell_row_term(int32_t cy) { return uint32_t(cy) * kCellRowMul; }

@@ -16,11 +16,10 @@ bool fail(std::string& error, std::string msg) {
     return false;
 }
 
-bool validate_random_phase(const Channel& ch, uint32_t table_size, const std::string& where,
-                           std::string& error) {
+bool validate_random_phase(const Channel& ch, uint32_t table_size, const std::string& where, std::string& error) {
     if (ch.strata.size() > kMaxChannelStrata)
-        return fail(error, where + "stratum count " + std::to_string(ch.strata.size()) +
-                               " is above " + std::to_string(kMaxChannelStrata));
+        return fail(error, where + "stratum count " + std::to_string(ch.strata.size()) + " is above " +
+                               std::to_string(kMaxChannelStrata));
     uint32_t next = 0;
     for (size_t s = 0; s < ch.strata.size(); ++s) {
         const Stratum& st = ch.strata[s];
@@ -28,11 +27,10 @@ bool validate_random_phase(const Channel& ch, uint32_t table_size, const std::st
         if (!std::isfinite(st.delta) || st.delta < 0.5f || st.delta > 1.0e6f)
             return fail(error, ws + "delta is outside 0.5..1e6");
         if (st.count < 1 || st.count > kMaxModelCosines)
-            return fail(error, ws + "cosine count " + std::to_string(st.count) +
-                                   " is outside 1.." + std::to_string(kMaxModelCosines));
+            return fail(error, ws + "cosine count " + std::to_string(st.count) + " is outside 1.." +
+                                   std::to_string(kMaxModelCosines));
         if (st.first != next)
-            return fail(error, ws + "cosines are not contiguous (first " +
-                                   std::to_string(st.first) + ", expected " +
+            return fail(error, ws + "cosines are not contiguous (first " + std::to_string(st.first) + ", expected " +
                                    std::to_string(next) + ")");
         if (!std::isfinite(st.effective_bins) || st.effective_bins < 0 ||
             st.effective_bins > float(st.bins) * 1.001f + 1.0f)
@@ -46,11 +44,9 @@ bool validate_random_phase(const Channel& ch, uint32_t table_size, const std::st
                                " entries, strata need " + std::to_string(next));
     if (ch.frequency.size() != size_t(next) * table_size * 2)
         return fail(error, where + "frequency table has " + std::to_string(ch.frequency.size()) +
-                               " entries, expected " +
-                               std::to_string(size_t(next) * table_size * 2));
+                               " entries, expected " + std::to_string(size_t(next) * table_size * 2));
     for (float a : ch.amplitude)
-        if (!std::isfinite(a) || a < 0 || a > kMaxValue)
-            return fail(error, where + "an amplitude is outside 0..1e9");
+        if (!std::isfinite(a) || a < 0 || a > kMaxValue) return fail(error, where + "an amplitude is outside 0..1e9");
     for (float f : ch.frequency)
         if (!std::isfinite(f) || std::fabs(f) > 0.5f)
             return fail(error, where + "a frequency is outside [-0.5, 0.5] cycles/unit");
@@ -86,27 +82,24 @@ bool validate_palette(const Palette& p, size_t channels, std::string& error) {
     if (k > kMaxPaletteColours)
         return fail(error, "palette: " + std::to_string(k) + " colours, at most " + std::to_string(kMaxPaletteColours));
     if (channels != 2) return fail(error, "palette: a colour model needs exactly 2 channels (I, v)");
-    if (p.colour.size() != 3 * k || p.variation.size() != 3 * k || p.v_max.size() != k ||
-        p.index_value.size() != k || p.share.size() != k || p.threshold.size() != k - 1)
-        return fail(error, "palette: table sizes do not match its " + std::to_string(k) +
-                               " colours");
+    if (p.colour.size() != 3 * k || p.variation.size() != 3 * k || p.v_max.size() != k || p.index_value.size() != k ||
+        p.share.size() != k || p.threshold.size() != k - 1)
+        return fail(error, "palette: table sizes do not match its " + std::to_string(k) + " colours");
     auto finite = [](const std::vector<float>& v) {
         for (float x : v)
             if (!std::isfinite(x) || std::fabs(x) > kMaxValue) return false;
         return true;
     };
-    if (!finite(p.colour) || !finite(p.variation) || !finite(p.v_min) || !finite(p.v_max) ||
-        !finite(p.index_value) || !finite(p.threshold) || !finite(p.share))
+    if (!finite(p.colour) || !finite(p.variation) || !finite(p.v_min) || !finite(p.v_max) || !finite(p.index_value) ||
+        !finite(p.threshold) || !finite(p.share))
         return fail(error, "palette: a value is not finite or beyond 1e9 in magnitude");
     for (size_t i = 0; i < k; ++i) {
         if (p.v_min[i] > p.v_max[i]) return fail(error, "palette: v_min > v_max");
         if (p.share[i] < 0 || p.share[i] > 1) return fail(error, "palette: a share is outside [0, 1]");
         if (i > 0 && !(p.index_value[i] > p.index_value[i - 1]))
             return fail(error, "palette: index values are not increasing");
-        if (i > 0 && !(p.threshold[i - 1] > p.index_value[i - 1] &&
-                       p.threshold[i - 1] < p.index_value[i]))
-            return fail(error, "palette: threshold " + std::to_string(i - 1) +
-                                   " is not between its index values");
+        if (i > 0 && !(p.threshold[i - 1] > p.index_value[i - 1] && p.threshold[i - 1] < p.index_value[i]))
+            return fail(error, "palette: threshold " + std::to_string(i - 1) + " is not between its index values");
     }
     if (!p.coordinate.empty()) {
         if (p.coordinate.size() != k)
@@ -126,8 +119,7 @@ bool validate_structure(const Structure& st, const std::string& where, std::stri
     const std::string w = where + "structure: ";
     // The scalar fields are checked whether or not the channel has a structure: a file's header
     // must say what docs/model-format.md allows, not what the evaluator happens to ignore.
-    if (!(st.proportion >= 0 && st.proportion <= 1))
-        return fail(error, w + "proportion r is outside [0, 1]");
+    if (!(st.proportion >= 0 && st.proportion <= 1)) return fail(error, w + "proportion r is outside [0, 1]");
     if (!(st.region_fraction >= 0 && st.region_fraction <= 1))
         return fail(error, w + "region fraction is outside [0, 1]");
     if (!std::isfinite(st.energy) || st.energy < 0 || st.energy > kMaxValue * kMaxValue)
@@ -140,8 +132,7 @@ bool validate_structure(const Structure& st, const std::string& where, std::stri
         return true;
     }
     if (st.samples_x < kMinStructureSide || st.samples_y < kMinStructureSide || st.samples_x > kMaxStructureSide ||
-        st.samples_y > kMaxStructureSide ||
-        uint64_t(st.samples_x) * st.samples_y > kMaxStructureSamples)
+        st.samples_y > kMaxStructureSide || uint64_t(st.samples_x) * st.samples_y > kMaxStructureSamples)
         return fail(error, w + "raster of " + std::to_string(st.samples_x) + "x" + std::to_string(st.samples_y) +
                                " samples is outside " + std::to_string(kMinStructureSide) + ".." +
                                std::to_string(kMaxStructureSide) + " per side or above " +
@@ -224,26 +215,23 @@ uint32_t Model::table_bits() const {
 
 bool validate_model(const Model& m, std::string& error) {
     // Ranges are what the evaluator and the file format can serve, not what the analysis makes.
-    if (m.input_width < 16 || m.input_height < 16 || m.input_width > (1U << 20) ||
-        m.input_height > (1U << 20))
-        return fail(error, "input size " + std::to_string(m.input_width) + "x" +
-                               std::to_string(m.input_height) + " is outside 16..1048576");
+    if (m.input_width < 16 || m.input_height < 16 || m.input_width > (1U << 20) || m.input_height > (1U << 20))
+        return fail(error, "input size " + std::to_string(m.input_width) + "x" + std::to_string(m.input_height) +
+                               " is outside 16..1048576");
     if (!is_pow2(m.welch_block) || m.welch_block < 8 || m.welch_block > 4096)
-        return fail(error, "welch_block " + std::to_string(m.welch_block) +
-                               " is not a power of two in 8..4096");
+        return fail(error, "welch_block " + std::to_string(m.welch_block) + " is not a power of two in 8..4096");
     if (!is_pow2(m.table_size) || m.table_size > kMaxTableSize)
-        return fail(error, "table_size " + std::to_string(m.table_size) +
-                               " is not a power of two in 1.." + std::to_string(kMaxTableSize));
+        return fail(error, "table_size " + std::to_string(m.table_size) + " is not a power of two in 1.." +
+                               std::to_string(kMaxTableSize));
     if (m.cosines < 1 || m.cosines > kMaxModelCosines)
-        return fail(error, "cosines " + std::to_string(m.cosines) + " is outside 1.." +
-                               std::to_string(kMaxModelCosines));
+        return fail(error,
+                    "cosines " + std::to_string(m.cosines) + " is outside 1.." + std::to_string(kMaxModelCosines));
     if (m.strata_asked < 1 || m.strata_asked > 64)
         return fail(error, "strata " + std::to_string(m.strata_asked) + " is outside 1..64");
     if (!std::isfinite(m.delta_scale) || m.delta_scale < 0.01f || m.delta_scale > 100.0f)
         return fail(error, "delta_scale is outside 0.01..100");
     if (m.channels.empty() || m.channels.size() > kMaxChannels)
-        return fail(error, "channel count " + std::to_string(m.channels.size()) +
-                               " is outside 1..4");
+        return fail(error, "channel count " + std::to_string(m.channels.size()) + " is outside 1..4");
     for (size_t c = 0; c < m.channels.size(); ++c) {
         const Channel& ch = m.channels[c];
         const std::string where = "channel " + std::to_string(c) + ": ";
@@ -252,8 +240,7 @@ bool validate_model(const Model& m, std::string& error) {
                                    " printable ASCII characters without spaces");
         for (size_t d = 0; d < c; ++d)
             if (m.channels[d].name == ch.name)
-                return fail(error, where + "name \"" + ch.name + "\" is also channel " +
-                                       std::to_string(d) + "'s");
+                return fail(error, where + "name \"" + ch.name + "\" is also channel " + std::to_string(d) + "'s");
         if (!std::isfinite(ch.mean) || std::fabs(ch.mean) > kMaxValue)
             return fail(error, where + "mean is not a number in -1e9..1e9");
         // A palette's index or coordinate may be constant (one colour, flat colours): it then
@@ -283,11 +270,10 @@ bool validate_model(const Model& m, std::string& error) {
     if (!m.turbulence.strata.empty()) {
         if (m.turbulence.structure.present() || m.turbulence.histogram.present())
             return fail(error, "turbulence: must not have a structure or a value table");
-        if (!validate_random_phase(m.turbulence, m.table_size, "turbulence: ", error))
-            return false;
+        if (!validate_random_phase(m.turbulence, m.table_size, "turbulence: ", error)) return false;
         if (m.turbulence.amplitude.size() > kMaxTurbulenceCosines)
-            return fail(error, "turbulence: " + std::to_string(m.turbulence.amplitude.size()) +
-                                   " cosines, at most " + std::to_string(kMaxTurbulenceCosines));
+            return fail(error, "turbulence: " + std::to_string(m.turbulence.amplitude.size()) + " cosines, at most " +
+                                   std::to_string(kMaxTurbulenceCosines));
     }
     return true;
 }

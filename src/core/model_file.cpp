@@ -22,8 +22,8 @@ namespace {
 using nlohmann::json;
 
 constexpr char kMagic[8] = {'L', 'R', 'P', 'N', 'O', 'I', 'S', 'E'};
-constexpr size_t kPrologue = 24;                   // magic, version, header, payload, crc
-constexpr size_t kMaxFileBytes = 256u << 20;       // far above any real model
+constexpr size_t kPrologue = 24;              // magic, version, header, payload, crc
+constexpr size_t kMaxFileBytes = 256u << 20;  // far above any real model
 
 // Internal only: decode errors unwind to decode_model, which turns them into a return value.
 struct FormatError : std::runtime_error {
@@ -77,8 +77,7 @@ float get_float(const json& obj, const char* key, const std::string& where) {
     const json& v = member(obj, key, where);
     if (!v.is_number()) throw FormatError(where + "\"" + key + "\" is not a number");
     double d = v.get<double>();
-    if (!std::isfinite(d) || std::fabs(d) > 3.0e38)
-        throw FormatError(where + "\"" + key + "\" is out of float range");
+    if (!std::isfinite(d) || std::fabs(d) > 3.0e38) throw FormatError(where + "\"" + key + "\" is out of float range");
     return float(d);
 }
 
@@ -112,15 +111,13 @@ void only_keys(const json& obj, std::initializer_list<const char*> keys, const s
     }
 }
 
-std::vector<float> get_table(const json& obj, const char* key, const std::string& where,
-                             const std::string& payload) {
+std::vector<float> get_table(const json& obj, const char* key, const std::string& where, const std::string& payload) {
     const json& ref = member(obj, key, where);
     std::string w = where + key + ": ";
     only_keys(ref, {"offset", "count"}, w);
     uint64_t offset = get_uint(ref, "offset", w);
     uint64_t count = get_uint(ref, "count", w);
-    if ((offset + count) * 4 > payload.size())
-        throw FormatError(w + "table runs past the end of the payload");
+    if ((offset + count) * 4 > payload.size()) throw FormatError(w + "table runs past the end of the payload");
     std::vector<float> out(count);
     for (size_t i = 0; i < count; ++i) {
         uint32_t u = get_u32(payload, size_t(offset + i) * 4);
@@ -200,12 +197,10 @@ json encode_structure(const Structure& st, size_t& offset, std::string& payload)
     return j;
 }
 
-void decode_random_phase(const json& cj, const std::string& w, const std::string& payload,
-                         Channel& ch) {
+void decode_random_phase(const json& cj, const std::string& w, const std::string& payload, Channel& ch) {
     const json& sj = member(cj, "strata", w);
     if (!sj.is_array() || sj.size() > kMaxChannelStrata)
-        throw FormatError(w + "\"strata\" is not an array of at most " + std::to_string(kMaxChannelStrata) +
-                          " strata");
+        throw FormatError(w + "\"strata\" is not an array of at most " + std::to_string(kMaxChannelStrata) + " strata");
     for (size_t s = 0; s < sj.size(); ++s) {
         std::string ws = w + "stratum " + std::to_string(s) + ": ";
         only_keys(sj[s], {"delta", "first", "count", "bins", "effective_bins", "energy"}, ws);
@@ -294,8 +289,12 @@ json encode_shift(const ShiftGrid& g) {
     if (!g.present()) return nullptr;
     json lattice = json::array();
     for (uint32_t v = 0; v < g.lattice_rank; ++v) lattice.push_back({g.lattice[2 * v], g.lattice[2 * v + 1]});
-    return {{"cell", {g.cell_x, g.cell_y}}, {"origin", {g.origin_x, g.origin_y}}, {"shear", g.shear},
-            {"quantum", g.quantum},        {"fade", {g.fade_x, g.fade_y}},       {"lattice", lattice},
+    return {{"cell", {g.cell_x, g.cell_y}},
+            {"origin", {g.origin_x, g.origin_y}},
+            {"shear", g.shear},
+            {"quantum", g.quantum},
+            {"fade", {g.fade_x, g.fade_y}},
+            {"lattice", lattice},
             {"correlation", {g.correlation_x, g.correlation_y}}};
 }
 
@@ -306,7 +305,8 @@ void get_pair(const json& obj, const char* key, const std::string& where, float&
         throw FormatError(where + "\"" + key + "\" is not a pair of numbers");
     for (int i = 0; i < 2; ++i) {
         const double d = v[i].get<double>();
-        if (!std::isfinite(d) || std::fabs(d) > 3.0e38) throw FormatError(where + "\"" + key + "\" is out of float range");
+        if (!std::isfinite(d) || std::fabs(d) > 3.0e38)
+            throw FormatError(where + "\"" + key + "\" is out of float range");
         (i ? b : a) = float(d);
     }
 }
@@ -357,34 +357,31 @@ std::string encode_model(const Model& m) {
     }
     json palette = nullptr;
     if (m.palette.present()) {
-        palette = {{"colour", m.palette.colour},       {"variation", m.palette.variation},
-                   {"v_min", m.palette.v_min},         {"v_max", m.palette.v_max},
-                   {"index_value", m.palette.index_value}, {"threshold", m.palette.threshold},
-                   {"share", m.palette.share}};
+        palette = {
+            {"colour", m.palette.colour}, {"variation", m.palette.variation},     {"v_min", m.palette.v_min},
+            {"v_max", m.palette.v_max},   {"index_value", m.palette.index_value}, {"threshold", m.palette.threshold},
+            {"share", m.palette.share}};
         if (!m.palette.coordinate.empty()) {
             json tables = json::array();
             for (const ValueTable& t : m.palette.coordinate) tables.push_back(encode_value_table(t, offset, payload));
             palette["coordinate"] = tables;
         }
     }
-    json turbulence = m.turbulence.strata.empty()
-                          ? json(nullptr)
-                          : encode_random_phase(m.turbulence, offset, payload);
-    json header = {
-        {"format", "lrpnoise-model"},
-        {"input", {{"width", m.input_width}, {"height", m.input_height}, {"source", m.source}}},
-        {"analysis",
-         {{"cosines", m.cosines},
-          {"strata", m.strata_asked},
-          {"welch_block", m.welch_block},
-          {"table_size", m.table_size},
-          {"delta_scale", m.delta_scale},
-          {"seed", m.seed},
-          {"choice", m.choice}}},
-        {"channels", channels},
-        {"palette", palette},
-        {"turbulence", turbulence},
-        {"shift", encode_shift(m.shift)}};
+    json turbulence = m.turbulence.strata.empty() ? json(nullptr) : encode_random_phase(m.turbulence, offset, payload);
+    json header = {{"format", "lrpnoise-model"},
+                   {"input", {{"width", m.input_width}, {"height", m.input_height}, {"source", m.source}}},
+                   {"analysis",
+                    {{"cosines", m.cosines},
+                     {"strata", m.strata_asked},
+                     {"welch_block", m.welch_block},
+                     {"table_size", m.table_size},
+                     {"delta_scale", m.delta_scale},
+                     {"seed", m.seed},
+                     {"choice", m.choice}}},
+                   {"channels", channels},
+                   {"palette", palette},
+                   {"turbulence", turbulence},
+                   {"shift", encode_shift(m.shift)}};
     // A source name that is not UTF-8 (a file name's bytes) has its bad bytes replaced by U+FFFD:
     // the header is JSON, which must be UTF-8; the model is the same otherwise.
     std::string text = header.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
@@ -419,8 +416,9 @@ bool decode_prologue(const std::string& bytes, std::string& text, std::string& p
                false;
     const uint32_t version = get_u32(bytes, 8);
     if (version == 1)
-        return error = "model format version 1 (a structure of cosine blocks) is no longer read: analyse the "
-                       "example again",
+        return error =
+                   "model format version 1 (a structure of cosine blocks) is no longer read: analyse the "
+                   "example again",
                false;
     if (version != Model::kFormatVersion)
         return error = "unsupported model format version " + std::to_string(version) + " (this build reads version " +
@@ -548,10 +546,8 @@ bool read_model(const std::string& path, Model& model, std::string& error, ReadF
     ReadFault& at = fault ? *fault : unused;
     at = ReadFault::File;
     std::error_code ec;
-    if (!std::filesystem::exists(path, ec))
-        return error = path + ": model file does not exist", false;
-    if (!std::filesystem::is_regular_file(path, ec))
-        return error = path + ": not a regular file", false;
+    if (!std::filesystem::exists(path, ec)) return error = path + ": model file does not exist", false;
+    if (!std::filesystem::is_regular_file(path, ec)) return error = path + ": not a regular file", false;
     std::ifstream in(path, std::ios::binary);
     if (!in) return error = path + ": cannot open model file: " + std::strerror(errno), false;
     in.seekg(0, std::ios::end);
@@ -559,9 +555,7 @@ bool read_model(const std::string& path, Model& model, std::string& error, ReadF
     if (size < 0) return error = path + ": cannot read model file (not a regular file?)", false;
     if (size_t(size) > kMaxFileBytes) {
         at = ReadFault::Contents;
-        return error = path + ": file of " + std::to_string(size) +
-                       " bytes is too large to be a model",
-               false;
+        return error = path + ": file of " + std::to_string(size) + " bytes is too large to be a model", false;
     }
     in.seekg(0);
     std::string bytes(size_t(size), '\0');

@@ -75,8 +75,7 @@ TEST(ModelIo, EveryTruncationIsRejected) {
     EXPECT_EQ(decode_error(""), "empty file");
     for (size_t len = 1; len < bytes.size(); len += (len < 64 ? 1 : 97)) {
         std::string err = decode_error(bytes.substr(0, len));
-        EXPECT_TRUE(err.find("truncated") != std::string::npos ||
-                    err.find("magic") != std::string::npos)
+        EXPECT_TRUE(err.find("truncated") != std::string::npos || err.find("magic") != std::string::npos)
             << len << ": " << err;
     }
     EXPECT_NE(decode_error(bytes + "x").find("trailing"), std::string::npos);
@@ -109,17 +108,12 @@ TEST(ModelIo, OutOfRangeValuesAreRejectedWithTheirName) {
         mutate(m);
         return decode_error(encode_model(m));  // encode does not validate; decode must
     };
-    EXPECT_NE(with([](Model& m) { m.channels[0].strata[1].delta = -3; }).find("delta"),
-              std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.channels[0].strata[1].delta = -3; }).find("delta"), std::string::npos);
     EXPECT_NE(with([](Model& m) { m.table_size = 33; }).find("table_size"), std::string::npos);
-    EXPECT_NE(with([](Model& m) { m.channels[0].frequency[7] = 0.9f; }).find("frequency"),
-              std::string::npos);
-    EXPECT_NE(with([](Model& m) { m.channels[0].amplitude.pop_back(); }).find("amplitude"),
-              std::string::npos);
-    EXPECT_NE(with([](Model& m) { m.channels[0].strata[1].first += 1; }).find("contiguous"),
-              std::string::npos);
-    EXPECT_NE(with([](Model& m) { m.channels[0].variance = 0; }).find("variance"),
-              std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.channels[0].frequency[7] = 0.9f; }).find("frequency"), std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.channels[0].amplitude.pop_back(); }).find("amplitude"), std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.channels[0].strata[1].first += 1; }).find("contiguous"), std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.channels[0].variance = 0; }).find("variance"), std::string::npos);
     EXPECT_NE(with([](Model& m) { m.input_width = 3; }).find("input size"), std::string::npos);
     EXPECT_NE(with([](Model& m) { m.channels.clear(); }).find("channels"), std::string::npos);
     ASSERT_TRUE(good.channels[0].structure.present());
@@ -159,8 +153,7 @@ TEST(ModelIo, OutOfRangeValuesAreRejectedWithTheirName) {
                   m.shift.lattice[0] = 0.1f, m.shift.lattice[1] = 0;
               }).find("lattice vector"),
               std::string::npos);
-    EXPECT_NE(with([](Model& m) { m.channels[0].structure.proportion = 2; }).find("proportion"),
-              std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.channels[0].structure.proportion = 2; }).find("proportion"), std::string::npos);
     EXPECT_NE(with([](Model& m) {
                   m.channels[0].strata.clear();
                   m.channels[0].amplitude.clear();
@@ -168,8 +161,7 @@ TEST(ModelIo, OutOfRangeValuesAreRejectedWithTheirName) {
                   m.channels[0].structure = Structure{};
               }).find("neither strata nor structure"),
               std::string::npos);
-    EXPECT_NE(with([](Model& m) { m.turbulence.amplitude[0] = -1; }).find("turbulence"),
-              std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.turbulence.amplitude[0] = -1; }).find("turbulence"), std::string::npos);
     // Finite is not enough: squares of a pixel's terms must not overflow (found by fuzz_model).
     EXPECT_NE(with([](Model& m) { m.channels[0].amplitude[0] = 4e30f; }).find("amplitude is outside 0..1e9"),
               std::string::npos);
@@ -192,7 +184,7 @@ TEST(ModelIo, ChannelNamesAreExrNames) {
     std::string err;
     ASSERT_TRUE(validate_model(good, err)) << err;
     for (const std::string& bad : {std::string(1, '\0'), std::string("a\nb"), std::string("two words"), std::string(),
-                                  std::string(33, 'x'), std::string("\x7f"), std::string("caf\xc3\xa9")}) {
+                                   std::string(33, 'x'), std::string("\x7f"), std::string("caf\xc3\xa9")}) {
         Model m = good;
         m.channels[0].name = bad;
         EXPECT_NE(decode_error(encode_model(m)).find("channel 0: name is not"), std::string::npos) << bad;
@@ -293,12 +285,10 @@ TEST(ModelIo, ColourModelRoundTripsAndItsPaletteIsValidated) {
         mutate(m);
         return decode_error(encode_model(m));
     };
-    EXPECT_NE(with([](Model& m) { m.palette.threshold[0] = m.palette.index_value[0] - 1; })
-                  .find("threshold 0"),
+    EXPECT_NE(with([](Model& m) { m.palette.threshold[0] = m.palette.index_value[0] - 1; }).find("threshold 0"),
               std::string::npos);
     EXPECT_NE(with([](Model& m) { m.palette.colour.pop_back(); }).find("palette"), std::string::npos);
-    EXPECT_NE(with([](Model& m) { m.palette.v_min[1] = m.palette.v_max[1] + 1; }).find("v_min"),
-              std::string::npos);
+    EXPECT_NE(with([](Model& m) { m.palette.v_min[1] = m.palette.v_max[1] + 1; }).find("v_min"), std::string::npos);
     EXPECT_NE(with([](Model& m) { m.channels.pop_back(); }).find("2 channels"), std::string::npos);
 }
 

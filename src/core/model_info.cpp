@@ -39,8 +39,12 @@ json model_info(const Model& m, const std::string& file, uint64_t bytes) {
         for (uint32_t v = 0; v < m.shift.lattice_rank; ++v)
             lattice.push_back({m.shift.lattice[2 * v], m.shift.lattice[2 * v + 1]});
         const ShiftGrid& g = m.shift;
-        j["shift"] = {{"cell", {g.cell_x, g.cell_y}}, {"origin", {g.origin_x, g.origin_y}}, {"shear", g.shear},
-                      {"quantum", g.quantum},        {"fade", {g.fade_x, g.fade_y}},       {"lattice", lattice},
+        j["shift"] = {{"cell", {g.cell_x, g.cell_y}},
+                      {"origin", {g.origin_x, g.origin_y}},
+                      {"shear", g.shear},
+                      {"quantum", g.quantum},
+                      {"fade", {g.fade_x, g.fade_y}},
+                      {"lattice", lattice},
                       {"correlation", {g.correlation_x, g.correlation_y}}};
     }
     j["palette"] = nullptr;
@@ -55,9 +59,10 @@ json model_info(const Model& m, const std::string& file, uint64_t bytes) {
                                {"v_min", p.v_min[k]},
                                {"v_max", p.v_max[k]},
                                {"index_value", p.index_value[k]}});
-        j["palette"] = {{"colours", colours},
-                        {"thresholds", p.threshold},
-                        {"coordinate_knots", p.coordinate.empty() ? json(nullptr) : json(p.coordinate.front().y.size())}};
+        j["palette"] = {
+            {"colours", colours},
+            {"thresholds", p.threshold},
+            {"coordinate_knots", p.coordinate.empty() ? json(nullptr) : json(p.coordinate.front().y.size())}};
     }
     json channels = json::array();
     for (const Channel& ch : m.channels) {
@@ -69,8 +74,10 @@ json model_info(const Model& m, const std::string& file, uint64_t bytes) {
                   {"histogram", nullptr},
                   {"structure", nullptr}};
         if (ch.histogram.present())
-            c["histogram"] = {{"knots", ch.histogram.y.size()}, {"z_lo", ch.histogram.z_lo},
-                              {"z_hi", ch.histogram.z_hi},      {"y_lo", ch.histogram.y.front()},
+            c["histogram"] = {{"knots", ch.histogram.y.size()},
+                              {"z_lo", ch.histogram.z_lo},
+                              {"z_hi", ch.histogram.z_hi},
+                              {"y_lo", ch.histogram.y.front()},
                               {"y_hi", ch.histogram.y.back()}};
         const Structure& st = ch.structure;
         if (st.present())
@@ -157,8 +164,9 @@ std::string model_info_text(const Model& model, const std::string& file, uint64_
             std::snprintf(stagger, sizeof stagger, " + a random multiple of %.2f px", num(g["quantum"]));
         else
             std::snprintf(stagger, sizeof stagger, " + a random share of the cell");
-        put(out, "  shift cells    %.1f x %.1f px from (%.2f, %.2f), rows staggered by %.2f px a row%s, fades %.3g x %.3g "
-                 "of a cell for copies correlated %.2f x %.2f; lattice %s\n",
+        put(out,
+            "  shift cells    %.1f x %.1f px from (%.2f, %.2f), rows staggered by %.2f px a row%s, fades %.3g x %.3g "
+            "of a cell for copies correlated %.2f x %.2f; lattice %s\n",
             num(g["cell"][0]), num(g["cell"][1]), num(g["origin"][0]), num(g["origin"][1]), num(g["shear"]), stagger,
             num(g["fade"][0]), num(g["fade"][1]), num(g["correlation"][0]), num(g["correlation"][1]),
             lattice.empty() ? "none" : lattice.c_str());
@@ -197,14 +205,15 @@ std::string model_info_text(const Model& model, const std::string& file, uint64_
             put(out, "    structure: r = %.1f%%, |R| = %.3f%% of the spectrum, energy %.6g (%.1f%%)\n",
                 100.0 * num(st["proportion"]), 100.0 * num(st["region_fraction"]), num(st["energy"]),
                 num(st["share_percent"]));
-            put(out, "    structure raster: %u x %u samples (every %.3g px), 8-bit codes of %zu levels, relative RMS error %.4f\n",
-                whole(st["samples_x"]), whole(st["samples_y"]), num(st["sample_spacing"]),
-                count(st["levels"]), num(st["relative_error"]));
+            put(out,
+                "    structure raster: %u x %u samples (every %.3g px), 8-bit codes of %zu levels, relative RMS error %.4f\n",
+                whole(st["samples_x"]), whole(st["samples_y"]), num(st["sample_spacing"]), count(st["levels"]),
+                num(st["relative_error"]));
         } else {
             put(out, "    structure: none (r = 0)\n");
         }
-        put(out, "    %-8s %10s %6s %10s %10s %12s %8s\n", "stratum", "Delta(px)", "J_S", "bins", "eff.bins",
-            "energy", "share");
+        put(out, "    %-8s %10s %6s %10s %10s %12s %8s\n", "stratum", "Delta(px)", "J_S", "bins", "eff.bins", "energy",
+            "share");
         size_t s = 0;
         for (const json& st : ch["strata"])
             put(out, "    %-8zu %10.3f %6u %10u %10.1f %12.6g %7.1f%%\n", s++, num(st["delta"]), whole(st["count"]),

@@ -76,8 +76,8 @@ inline void shift_window_pair(float t, float inverse, float rho, float& near_w, 
 
 // The same and the derivatives with respect to t (0 on the plateaus; ds/dt = 1 / fade in the
 // fade; with k = (1 + 2 rho n f)^-1/2, k' = -rho (n' f + n f') k^3).
-inline void shift_window_pair_derivative(float t, float inverse, float rho, float& near_w, float& far_w,
-                                         float& near_d, float& far_d) {
+inline void shift_window_pair_derivative(float t, float inverse, float rho, float& near_w, float& far_w, float& near_d,
+                                         float& far_d) {
     const float s = (t - 0.5f) * inverse + 0.5f;
     if (s <= 0.0f) {
         near_w = 1.0f, far_w = 0.0f, near_d = far_d = 0.0f;

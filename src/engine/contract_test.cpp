@@ -26,7 +26,7 @@ using test::TableBound;
 constexpr double kTolerance = 1e-4;
 
 struct Worst {
-    double value = 0, gradient = 0;  // shares of each pixel's tolerance (<= 1 passes)
+    double value = 0, gradient = 0;            // shares of each pixel's tolerance (<= 1 passes)
     double value_sigma = 0, gradient_rms = 0;  // in the plain units, for the record
 };
 
@@ -56,7 +56,8 @@ void compare(const Model& m, const EvalPlan& plan, const View& v, int w, int h, 
     }
     const double delta = kTolerance * std::sqrt(double(m.channels[0].variance));
     for (size_t p = 0; p < size_t(w) * h; ++p) {
-        const TableBound b = z.empty() ? TableBound{} : table_bound(output_table(m, plan, 0), z[p], gz[p], delta, delta_g);
+        const TableBound b =
+            z.empty() ? TableBound{} : table_bound(output_table(m, plan, 0), z[p], gz[p], delta, delta_g);
         for (uint32_t c = 0; c <= colours; ++c) {
             const double d = std::fabs(double(got[p * nc + c]) - ref[p * nc + c]);
             const double unit = c < colours ? sigma : sigma_height;
@@ -113,10 +114,11 @@ TEST_P(Contract, FastEngineAndPointsMatchTheReference) {
         }
         compare(m, level, lv, w, h, ref, got, sigma, sigma_height, points);
     }
-    std::printf("[contract] %-24s fast: values %.2e sigma, gradients %.2e RMS (%.3g, %.3g of the tolerance); "
-                "points: %.2e, %.2e (%.3g, %.3g)\n",
-                GetParam().c_str(), fast.value_sigma, fast.gradient_rms, fast.value, fast.gradient, points.value_sigma,
-                points.gradient_rms, points.value, points.gradient);
+    std::printf(
+        "[contract] %-24s fast: values %.2e sigma, gradients %.2e RMS (%.3g, %.3g of the tolerance); "
+        "points: %.2e, %.2e (%.3g, %.3g)\n",
+        GetParam().c_str(), fast.value_sigma, fast.gradient_rms, fast.value, fast.gradient, points.value_sigma,
+        points.gradient_rms, points.value, points.gradient);
     EXPECT_LE(fast.value, 1.0) << "fast engine, values";
     EXPECT_LE(fast.gradient, 1.0) << "fast engine, gradients";
     EXPECT_LE(points.value, 1.0) << "point evaluator, values";

@@ -25,7 +25,8 @@ void write_tile(const Model& model, const View& view, TileScratch& s, int tw, in
                 size_t out_stride) {
     const uint32_t nc = view_channels(model, view), colours = model.output_channels();
     const EvalPlan& plan = view.plan;
-    const CoordinateLookups coordinate = model.palette.present() ? coordinate_lookups(model, plan) : CoordinateLookups{};
+    const CoordinateLookups coordinate =
+        model.palette.present() ? coordinate_lookups(model, plan) : CoordinateLookups{};
     // Eq. M22 (M23 under a footprint): each grey channel through its value table, if any.
     ValueLookup table[kMaxChannels];
     bool mapped[kMaxChannels] = {};
@@ -42,10 +43,10 @@ void write_tile(const Model& model, const View& view, TileScratch& s, int tw, in
                 s.index[k] = model.channels[0].mean + s.plane[0][row + k],
                 s.coord[k] = model.channels[1].mean + s.plane[1][row + k];
             expected_palette_colours(model.palette, coordinate, tw, s.index.data(), s.coord.data(),
-                                     plan.residual_variance[0], plan.residual_variance[1], s.red.data(),
-                                     s.green.data(), s.blue.data());
-            for (int k = 0; k < tw; ++k) o[size_t(k) * nc] = s.red[k], o[size_t(k) * nc + 1] = s.green[k],
-                                         o[size_t(k) * nc + 2] = s.blue[k];
+                                     plan.residual_variance[0], plan.residual_variance[1], s.red.data(), s.green.data(),
+                                     s.blue.data());
+            for (int k = 0; k < tw; ++k)
+                o[size_t(k) * nc] = s.red[k], o[size_t(k) * nc + 1] = s.green[k], o[size_t(k) * nc + 2] = s.blue[k];
         } else {
             // Channel 0 last, with its slope where the height's gradient needs it (s.coord), so
             // that its row stays in s.index and s.red for the AOVs.
@@ -56,7 +57,8 @@ void write_tile(const Model& model, const View& view, TileScratch& s, int tw, in
                 for (int k = 0; k < tw; ++k) s.index[k] = mean + plane[k];
                 if (c == 0 && slope0) s.coord.resize(size_t(tw));
                 if (mapped[c])
-                    table_values(table[c], tw, s.index.data(), s.red.data(), c == 0 && slope0 ? s.coord.data() : nullptr);
+                    table_values(table[c], tw, s.index.data(), s.red.data(),
+                                 c == 0 && slope0 ? s.coord.data() : nullptr);
                 const float* v = mapped[c] ? s.red.data() : s.index.data();
                 for (int k = 0; k < tw; ++k) o[size_t(k) * nc + c] = v[k];
             }

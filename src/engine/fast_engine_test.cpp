@@ -30,7 +30,6 @@ struct Case {
 // gtest prints a parameter in the test's description: its name, not its bytes.
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
-
 double sigma_of(const Model& m) {
     double v = 0;
     for (const Channel& ch : m.channels) v = std::max(v, double(ch.variance));
@@ -44,8 +43,8 @@ class FastEngine : public ::testing::TestWithParam<Case> {};
 // with and without turbulence, point-sampled and prefiltered.
 TEST_P(FastEngine, MatchesTheReferenceOnEveryLayer) {
     const Case& c = GetParam();
-    const Image im = c.colour ? test::palette_texture(128, 5)
-                              : test::filtered_noise(128, 6, 0.3, 0.08, test::oriented_bandpass);
+    const Image im =
+        c.colour ? test::palette_texture(128, 5) : test::filtered_noise(128, 6, 0.3, 0.08, test::oriented_bandpass);
     AnalysisOptions opt;
     opt.structure = c.r;
     opt.histogram = c.histogram || c.colour;
@@ -108,11 +107,12 @@ TEST_P(FastEngine, MatchesTheReferenceOnEveryLayer) {
                     }
                 }
                 const double gradient_sd = std::sqrt(g2 / (2.0 * w * h));
-                std::printf("[fast] %-10s scale %5.2f layer %d turbulence %.0f: max |fast - ref| = %.3g, height %.3g "
-                            "(tolerance %.3g), gradient %.3g (tolerance %.3g)%s\n",
-                            c.name, scale, int(layer), double(turbulence), worst, worst_height, tol, worst_gradient,
-                            1e-4 * gradient_sd,
-                            c.colour ? (" colour flips " + std::to_string(mismatched_colours)).c_str() : "");
+                std::printf(
+                    "[fast] %-10s scale %5.2f layer %d turbulence %.0f: max |fast - ref| = %.3g, height %.3g "
+                    "(tolerance %.3g), gradient %.3g (tolerance %.3g)%s\n",
+                    c.name, scale, int(layer), double(turbulence), worst, worst_height, tol, worst_gradient,
+                    1e-4 * gradient_sd,
+                    c.colour ? (" colour flips " + std::to_string(mismatched_colours)).c_str() : "");
                 EXPECT_LE(worst, tol) << c.name << " layer " << int(layer);
                 EXPECT_LE(worst_height, tol) << c.name << " layer " << int(layer);
                 EXPECT_LE(worst_gradient, 1e-4 * gradient_sd) << c.name << " layer " << int(layer);

@@ -44,7 +44,8 @@ double fma_peak_gflops(int threads) {
     volatile float sink = 0;
     const auto t0 = std::chrono::steady_clock::now();
     tbb::task_arena(threads).execute([&] {
-        tbb::parallel_for(0, threads, [&](int) { sink = sink + fma_chains(kIterations); }, tbb::simple_partitioner());
+        tbb::parallel_for(
+            0, threads, [&](int) { sink = sink + fma_chains(kIterations); }, tbb::simple_partitioner());
     });
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return 2.0 * kChains * double(kIterations) * threads / s / 1e9;

@@ -75,10 +75,14 @@ bool apply_isa_environment(std::string& error) {
     const std::string name = env ? env : "";
     Isa isa = best_isa();
     bool ok = true;
-    if (name == "avx512") isa = Isa::Avx512;
-    else if (name == "avx2") isa = Isa::Avx2;
-    else if (name == kBaseline) isa = Isa::Sse2;
-    else if (!name.empty()) ok = false, error = "LRP_ISA=" + name + " is not one of avx512, avx2, " + kBaseline;
+    if (name == "avx512")
+        isa = Isa::Avx512;
+    else if (name == "avx2")
+        isa = Isa::Avx2;
+    else if (name == kBaseline)
+        isa = Isa::Sse2;
+    else if (!name.empty())
+        ok = false, error = "LRP_ISA=" + name + " is not one of avx512, avx2, " + kBaseline;
     if (ok && int(isa) > int(best_isa())) {
         ok = false;
         error = "LRP_ISA=" + name + ": this CPU cannot run the " + name + " path (the best it runs is " +

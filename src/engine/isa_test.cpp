@@ -114,8 +114,8 @@ TEST(Isa, PaletteRowsEqualTheScalarTwins) {
                     if (tables && vv > 0) plan.coordinate_tables = std::make_shared<std::vector<ValueTable>>(smoothed);
                     const CoordinateLookups lookups = coordinate_lookups(m, plan);
                     ASSERT_EQ(lookups.present, tables);
-                    expected_palette_colours(p, lookups, len, is.data() + len, vs.data() + len, vi, vv, r.data(), g.data(),
-                                             b.data());
+                    expected_palette_colours(p, lookups, len, is.data() + len, vs.data() + len, vi, vv, r.data(),
+                                             g.data(), b.data());
                     for (int k = 0; k < len; ++k) {
                         float rgb[3];
                         expected_palette_colour(p, lookups, is[len + k], vs[len + k], vi, vv, rgb);

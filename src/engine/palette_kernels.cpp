@@ -72,14 +72,14 @@ LRP_INLINE void expected_body(const Palette& p, const CoordinateLookups& tables,
 
 // One path per ISA and per coordinate rule (clamp, table): the rule is the model's, the same for
 // every pixel, so it is chosen once per row and the loops over lanes stay branch-free.
-#define LRP_BODIES(table)                                                                                        \
-    LRP_PATHS(colours_path_##table,                                                                              \
-              (const Palette& p, const CoordinateLookups& t, int n, const float* index, const float* coord,      \
-               float* r, float* g, float* b),                                                                    \
-              colours_body<table>(p, t, n, index, coord, r, g, b))                                               \
-    LRP_PATHS(expected_path_##table,                                                                             \
-              (const Palette& p, const CoordinateLookups& t, const PaletteSpread& q, int n, const float* index,  \
-               const float* coord, float* r, float* g, float* b),                                                \
+#define LRP_BODIES(table)                                                                                             \
+    LRP_PATHS(colours_path_##table,                                                                                   \
+              (const Palette& p, const CoordinateLookups& t, int n, const float* index, const float* coord, float* r, \
+               float* g, float* b),                                                                                   \
+              colours_body<table>(p, t, n, index, coord, r, g, b))                                                    \
+    LRP_PATHS(expected_path_##table,                                                                                  \
+              (const Palette& p, const CoordinateLookups& t, const PaletteSpread& q, int n, const float* index,       \
+               const float* coord, float* r, float* g, float* b),                                                     \
               expected_body<table>(p, t, q, n, index, coord, r, g, b))
 LRP_BODIES(false)
 LRP_BODIES(true)

@@ -50,7 +50,7 @@ struct PointPlan {
     const float* attenuation[kMaxChannels] = {};
     std::vector<StratumRow> rows[kMaxChannels];
     std::vector<std::vector<float>> split[kMaxChannels];  // StratumRow::split, where it fits
-    ShiftFrame shift;                                      // shift_frame() of the model and footprint
+    ShiftFrame shift;                                     // shift_frame() of the model and footprint
     bool structure = false;  // whether some channel reads the structure (its sites are wanted)
 };
 
@@ -84,7 +84,11 @@ struct PointEvaluator::Level {
 
 PointEvaluator::PointEvaluator(const Model& model, const EvalParams& params)
     : model_(model), params_(params), levels_(new Level[kPointLevels]) {
-    LRP_ASSERT(([&] { std::string e; return validate_model(model, e); })(), "PointEvaluator: the model must validate");
+    LRP_ASSERT(([&] {
+                   std::string e;
+                   return validate_model(model, e);
+               })(),
+               "PointEvaluator: the model must validate");
     params_.footprint = {};
     level(0);
 }
@@ -102,9 +106,7 @@ const PointEvaluator::Level& PointEvaluator::level(int index) const {
     return l;
 }
 
-const EvalPlan& PointEvaluator::plan(int index) const {
-    return level(std::clamp(index, 0, kPointLevels - 1)).plan;
-}
+const EvalPlan& PointEvaluator::plan(int index) const { return level(std::clamp(index, 0, kPointLevels - 1)).plan; }
 
 // ---- One vector of points of one level
 
@@ -168,10 +170,10 @@ void stratum_noise(const Model& model, const PointPlan& l, uint32_t c, uint32_t 
     const int64_t width = x1 - x0 + 1;
     if (double(width) * double(y1 - y0 + 1) > kCrowdedCells * double(visits)) {
         // Scattered: each lane a point, drawing its 2 x 2 cells (the kernel sums from 0).
-        const RowColumns x{s.gx.k.data(), s.gx.t.data(), s.gx.w_near.data(), s.gx.w_far.data(), s.gx.dw_near.data(),
-                           s.gx.dw_far.data()};
-        const RowColumns y{s.gy.k.data(), s.gy.t.data(), s.gy.w_near.data(), s.gy.w_far.data(), s.gy.dw_near.data(),
-                           s.gy.dw_far.data()};
+        const RowColumns x{s.gx.k.data(),     s.gx.t.data(),       s.gx.w_near.data(),
+                           s.gx.w_far.data(), s.gx.dw_near.data(), s.gx.dw_far.data()};
+        const RowColumns y{s.gy.k.data(),     s.gy.t.data(),       s.gy.w_near.data(),
+                           s.gy.w_far.data(), s.gy.dw_near.data(), s.gy.dw_far.data()};
         s.out.assign(pn, 0.0f);
         if (gradient) {
             s.out_x.assign(pn, 0.0f), s.out_y.assign(pn, 0.0f);
@@ -202,7 +204,8 @@ void stratum_noise(const Model& model, const PointPlan& l, uint32_t c, uint32_t 
     s.cell.resize(visits), s.cell_first.assign(box + 1, 0), s.by_cell.resize(visits);
     for (size_t v = 0; v < visits; ++v) {
         const size_t i = v >> 2;
-        const int64_t at = (int64_t(s.gy.k[i]) + int64_t((v >> 1) & 1) - y0) * width + int64_t(s.gx.k[i]) + int64_t(v & 1) - x0;
+        const int64_t at =
+            (int64_t(s.gy.k[i]) + int64_t((v >> 1) & 1) - y0) * width + int64_t(s.gx.k[i]) + int64_t(v & 1) - x0;
         s.cell[v] = int32_t(at);
         ++s.cell_first[size_t(at) + 1];
     }
@@ -381,8 +384,8 @@ void evaluate_run(const Model& model, const PointPlan& l, const uint32_t* order,
             if (gradient) noise_x.assign(n, 0.0f), noise_y.assign(n, 0.0f);
             for (uint32_t si = 0; si < model.channels[c].strata.size(); ++si) {
                 if ((plan.skipped_strata[c] >> si) & 1U) continue;  // negligible (M17) or unresolved (M19)
-                stratum_noise(model, l, c, si, n, px, py, noise[c].data(),
-                              gradient ? noise_x.data() : nullptr, gradient ? noise_y.data() : nullptr, scratch);
+                stratum_noise(model, l, c, si, n, px, py, noise[c].data(), gradient ? noise_x.data() : nullptr,
+                              gradient ? noise_y.data() : nullptr, scratch);
             }
         }
         for (size_t k0 = 0; k0 < n; k0 += kLanes) {

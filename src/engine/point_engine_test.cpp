@@ -45,8 +45,8 @@ class PointEngine : public ::testing::TestWithParam<bool> {};
 // and of the gradient's RMS, on every layer, with turbulence.
 TEST_P(PointEngine, MatchesTheReferenceAtEachLevel) {
     const bool colour = GetParam();
-    const Image im = colour ? test::palette_texture(128, 5)
-                            : test::filtered_noise(128, 6, 0.3, 0.08, test::oriented_bandpass);
+    const Image im =
+        colour ? test::palette_texture(128, 5) : test::filtered_noise(128, 6, 0.3, 0.08, test::oriented_bandpass);
     const Model m = test::analysed(im, 0.3, true);
     const uint32_t nc = m.output_channels();
     const double tol = 1e-4 * sigma_of(m), tol0 = 1e-4 * std::sqrt(double(m.channels[0].variance));
@@ -82,10 +82,11 @@ TEST_P(PointEngine, MatchesTheReferenceAtEachLevel) {
                 EXPECT_LE(worst_g, 1e-4 * g_rms) << int(layer) << " " << turbulence;
             }
             EXPECT_GT(levels_seen, 20);  // the scatter reaches many levels
-            std::printf("[points] %s layer %d turbulence %.0f: max |value| %.3g sigma, height %.3g, gradient %.3g "
-                        "RMS, %d levels\n",
-                        colour ? "colour" : "grey", int(layer), turbulence, worst / sigma_of(m), worst_h / sigma_of(m),
-                        worst_g / g_rms, levels_seen);
+            std::printf(
+                "[points] %s layer %d turbulence %.0f: max |value| %.3g sigma, height %.3g, gradient %.3g "
+                "RMS, %d levels\n",
+                colour ? "colour" : "grey", int(layer), turbulence, worst / sigma_of(m), worst_h / sigma_of(m),
+                worst_g / g_rms, levels_seen);
         }
 }
 
@@ -93,7 +94,8 @@ TEST_P(PointEngine, MatchesTheReferenceAtEachLevel) {
 // levels were prepared in another order, concurrent threads, or asking for the height.
 TEST_P(PointEngine, SameBitsWhateverTheBatch) {
     const bool colour = GetParam();
-    const Image im = colour ? test::palette_texture(96, 8) : test::filtered_noise(96, 2, 0.4, 0.1, test::pink_isotropic);
+    const Image im =
+        colour ? test::palette_texture(96, 8) : test::filtered_noise(96, 2, 0.4, 0.1, test::pink_isotropic);
     const Model m = test::analysed(im, 0.3, true);
     const uint32_t nc = m.output_channels();
     std::vector<double> xy;

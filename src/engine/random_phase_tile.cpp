@@ -34,8 +34,7 @@ StratumRow stratum_row_setup(const Model& model, uint32_t channel, uint32_t si, 
     return row;
 }
 
-void cell_terms(const Model& model, const Channel& ch, const Stratum& st, uint32_t key, const float* kt,
-                CellTerms& t) {
+void cell_terms(const Model& model, const Channel& ch, const Stratum& st, uint32_t key, const float* kt, CellTerms& t) {
     const uint32_t shift = 32U - model.table_bits();
     const float bw = model.bin_width();
     // fy to whole chunks of row_factors (the lanes past a cell's terms compute factors nobody reads).
@@ -70,8 +69,8 @@ constexpr double kPerPixelCells = 2.0;
 // A stratum of cells about a pixel wide or smaller (small strata, coarse MIP levels): per cell,
 // the work would grow with the cells a pixel covers; per pixel it is 2 x 2 cells, as in the
 // reference, vectorised over the pixels of a row.
-void per_pixel_stratum(const Model& model, uint32_t channel, uint32_t si, uint32_t seed,
-                       const float* kt, TileScratch& s, const Planes& p) {
+void per_pixel_stratum(const Model& model, uint32_t channel, uint32_t si, uint32_t seed, const float* kt,
+                       TileScratch& s, const Planes& p) {
     const int tw = int(s.xs.size()), th = int(s.ys.size()), pw = padded(tw);
     const bool gradient = p.gradient();
     // The column grid padded to whole vectors (the padding repeats the last cell, weight 0).
@@ -126,7 +125,8 @@ void per_cell_stratum(const Model& model, const Channel& ch, uint32_t channel, u
     for (int32_t cy = ky0; cy <= ky1; ++cy) {
         cell_run(s.gy, cy, st.delta, s.ry);
         const uint32_t row = cell_row_term(cy);
-        if (!direct) row_segments(s, s.ry, (double(cy) + 0.5) * double(st.delta), s.row_segments);  // centre as grid_point()
+        if (!direct)
+            row_segments(s, s.ry, (double(cy) + 0.5) * double(st.delta), s.row_segments);  // centre as grid_point()
         for (int32_t cx = kx0; cx <= kx1; ++cx) {
             const Run& rx = s.column_runs[cx - kx0];
             const uint32_t key = cell_key_from_base(base, cx, row);

@@ -12,8 +12,8 @@ double ShiftCache::stagger(const ShiftFrame& f, uint32_t seed, int32_t row) {
     return r.stagger;
 }
 
-void ShiftCache::displacement(const ShiftFrame& f, uint32_t seed, int32_t col, int32_t row, double stagger,
-                              double& dx, double& dy) {
+void ShiftCache::displacement(const ShiftFrame& f, uint32_t seed, int32_t col, int32_t row, double stagger, double& dx,
+                              double& dy) {
     Cell& c = cells_[(uint32_t(col) * 31U + uint32_t(row) * 0x9E3779B1U) >> (32 - kCellBits)];
     if (!c.valid || c.col != col || c.row != row) {
         c.col = col, c.row = row, c.valid = true;
@@ -34,8 +34,8 @@ void structure_sites(const Model& model, const EvalParams& p, const ShiftFrame& 
         if (!shifted) continue;
         // Eq. M12 as shifted_structure_value(): the cells about the point. The weights are the
         // same bits with or without their derivatives (window_pair_derivative() calls window_pair()).
-        const ShiftCells sc = shift_cells_with(f, s.qx, s.qy, gradient,
-                                               [&](int32_t row) { return cache.stagger(f, p.seed, row); });
+        const ShiftCells sc =
+            shift_cells_with(f, s.qx, s.qy, gradient, [&](int32_t row) { return cache.stagger(f, p.seed, row); });
         s.copies = 0;
         for (int b = 0; b < 2; ++b) {
             if (sc.wy[b] == 0.0f) continue;  // a plateau

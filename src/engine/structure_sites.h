@@ -31,12 +31,12 @@ struct StructureSite {
 // computed once (direct-mapped caches of shift_row_offset() and shift_displacement(): the same
 // values). For one frame and seed.
 class ShiftCache {
-public:
+  public:
     double stagger(const ShiftFrame& f, uint32_t seed, int32_t row);
     void displacement(const ShiftFrame& f, uint32_t seed, int32_t col, int32_t row, double stagger, double& dx,
                       double& dy);
 
-private:
+  private:
     static constexpr uint32_t kRows = 64, kCellBits = 8;
     struct Row {
         int32_t row = 0;

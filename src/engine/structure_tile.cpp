@@ -118,8 +118,8 @@ class RasterRows {
 // row's taps (taps indexed by tile column and row; table_value()'s and table_gradient()'s bits
 // through RasterRows), times the copy's separable weight (wx, wy from index c0, r0; null: 1) and,
 // with a gradient, its slopes by the product rule.
-void raster_rect(const RasterRef& t, TileScratch& s, int c0, int c1, int r0, int r1, const float* wx,
-                 const float* dwx, const float* wy, const float* dwy, const Planes& p) {
+void raster_rect(const RasterRef& t, TileScratch& s, int c0, int c1, int r0, int r1, const float* wx, const float* dwx,
+                 const float* wy, const float* dwy, const Planes& p) {
     RasterRows rows(t, s, c0, c1, p.gradient(), s.raster_rows);
     const int n = c1 - c0;
     for (int r = r0; r < r1; ++r) {
@@ -152,7 +152,8 @@ void raster_rect(const RasterRef& t, TileScratch& s, int c0, int c1, int r0, int
             const float x = wx ? wx[c] : 1.0f, dx = dwx ? dwx[c] : 0.0f, w = x * y;
             const float val = value(c);
             float gx = 0.0f, gy = 0.0f;  // table_gradient(): x slopes across, y slopes along
-            gx += ty.weight[0] * d0[c], gx += ty.weight[1] * d1[c], gx += ty.weight[2] * d2[c], gx += ty.weight[3] * d3[c];
+            gx += ty.weight[0] * d0[c], gx += ty.weight[1] * d1[c], gx += ty.weight[2] * d2[c],
+                gx += ty.weight[3] * d3[c];
             gy += ty.slope[0] * h0[c], gy += ty.slope[1] * h1[c], gy += ty.slope[2] * h2[c], gy += ty.slope[3] * h3[c];
             v[c] += w * val;
             vx[c] += dx * y * val + w * gx, vy[c] += x * dy * val + w * gy;
@@ -163,8 +164,7 @@ void raster_rect(const RasterRef& t, TileScratch& s, int c0, int c1, int r0, int
 // n_R from the raster, unshifted (`plain`) or shifted (M12): per shift cell, the taps of each
 // column and row of its runs once, then one 4 x 4 interpolation per pixel, times the cell's
 // weights.
-void raster_tile(const RasterRef& t, bool plain, const ShiftFrame& f, uint32_t seed, TileScratch& s,
-                 const Planes& p) {
+void raster_tile(const RasterRef& t, bool plain, const ShiftFrame& f, uint32_t seed, TileScratch& s, const Planes& p) {
     const int tw = int(s.xs.size()), th = int(s.ys.size());
     const bool gradient = p.gradient();
     s.column_taps.resize(size_t(tw)), s.row_taps.resize(size_t(th));
@@ -184,8 +184,8 @@ void raster_tile(const RasterRef& t, bool plain, const ShiftFrame& f, uint32_t s
 
 // Per pixel, structure_layer()'s values through the point evaluator's sites (structure_sites.h):
 // the frame made once, and the tile's shift rows and cells drawn once for its pixels.
-void per_pixel_tile(const Model& model, uint32_t channel, const EvalPlan& plan, const ShiftFrame& f,
-                    TileScratch& s, const Planes& p) {
+void per_pixel_tile(const Model& model, uint32_t channel, const EvalPlan& plan, const ShiftFrame& f, TileScratch& s,
+                    const Planes& p) {
     constexpr int kRun = 16;
     const int tw = int(s.xs.size()), th = int(s.ys.size());
     const bool gradient = p.gradient();

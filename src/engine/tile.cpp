@@ -38,7 +38,8 @@ void axis_grid(const std::vector<double>& pos, double side, AxisGrid& g, bool de
             continue;
         }
         if (shift)
-            shift_window_pair_derivative(p.t, shift_inverse, shift_correlation, g.w_near[i], g.w_far[i], g.dw_near[i], g.dw_far[i]);
+            shift_window_pair_derivative(p.t, shift_inverse, shift_correlation, g.w_near[i], g.w_far[i], g.dw_near[i],
+                                         g.dw_far[i]);
         else
             window_pair_derivative(p.t, g.w_near[i], g.w_far[i], g.dw_near[i], g.dw_far[i]);
         g.dw_near[i] *= per_unit, g.dw_far[i] *= per_unit;
@@ -92,7 +93,7 @@ void row_segments(const TileScratch& s, const Run& ry, double centre, std::vecto
     for (int r = 0, nr = ry.end - ry.begin; r < nr; ++r) {
         const int64_t l = int64_t(std::floor((s.ys[size_t(ry.begin + r)] - centre) * per_row));
         const int64_t anchor_l = (l & ~int64_t(7)) + 4;  // floor to a multiple of 8, negative rows too
-        const int anchor = r - int(l - anchor_l);         // in run rows
+        const int anchor = r - int(l - anchor_l);        // in run rows
         if (!out.empty() && out.back().anchor == anchor && out.back().end == r) {
             out.back().end = r + 1;
             continue;
@@ -127,8 +128,8 @@ void accumulate_cell(TileScratch& s, const Planes& p, const Run& rx, const Run& 
     const size_t at = size_t(ry.begin) * p.stride + rx.begin;
     if (!gradient) {
         cell_factors(terms, pc, amp, fx, ph, rx.weight.data(), rx.offset.data(), s.ar.data(), s.ai.data());
-        row_factors(terms, jstride, fy, step, nseg, segments.data(), ry.weight.data(), nullptr,
-                    s.br.data(), s.bi.data(), nullptr, nullptr);
+        row_factors(terms, jstride, fy, step, nseg, segments.data(), ry.weight.data(), nullptr, s.br.data(),
+                    s.bi.data(), nullptr, nullptr);
         accumulate_terms(p.value + at, p.stride, nr, pc, terms, s.ar.data(), s.ai.data(), s.br.data(), s.bi.data(),
                          jstride);
         return;
@@ -138,15 +139,15 @@ void accumulate_cell(TileScratch& s, const Planes& p, const Run& rx, const Run& 
     std::fill(s.byr.begin() + written, s.byr.end(), 0.0f), std::fill(s.byi.begin() + written, s.byi.end(), 0.0f);
     cell_factors_slope(terms, pc, amp, fx, ph, rx.weight.data(), rx.slope.data(), rx.offset.data(), s.ar.data(),
                        s.ai.data(), s.axr.data(), s.axi.data());
-    row_factors(terms, jstride, fy, step, nseg, segments.data(), ry.weight.data(), ry.slope.data(),
-                s.br.data(), s.bi.data(), s.byr.data(), s.byi.data());
-    const TermFactors f{s.ar.data(), s.ai.data(), s.axr.data(), s.axi.data(),
-                        s.br.data(), s.bi.data(), s.byr.data(), s.byi.data(), jstride};
+    row_factors(terms, jstride, fy, step, nseg, segments.data(), ry.weight.data(), ry.slope.data(), s.br.data(),
+                s.bi.data(), s.byr.data(), s.byi.data());
+    const TermFactors f{s.ar.data(), s.ai.data(),  s.axr.data(), s.axi.data(), s.br.data(),
+                        s.bi.data(), s.byr.data(), s.byi.data(), jstride};
     accumulate_terms_gradient(p.value + at, p.dx + at, p.dy + at, p.stride, nr, pc, terms, f);
 }
 
-void accumulate_cell_direct(TileScratch& s, const Planes& p, const Run& rx, const Run& ry, int terms,
-                            const float* amp, const float* fx, const float* fy, const float* ph) {
+void accumulate_cell_direct(TileScratch& s, const Planes& p, const Run& rx, const Run& ry, int terms, const float* amp,
+                            const float* fx, const float* fy, const float* ph) {
     const int nc = rx.end - rx.begin, nr = ry.end - ry.begin;
     if (nc <= 0 || nr <= 0 || terms <= 0) return;
     const int n = nc * nr, pn = padded(n);

@@ -76,8 +76,7 @@ struct CellTerms {
 // bin; under the K table `kt` (null: none; eq. M17) attenuated by the entry's K and the negligible
 // ones (K = 0) left out, the others in their order (a left-out term adds 0 to the reference's sum,
 // so the sums keep the reference's bits).
-void cell_terms(const Model& model, const Channel& ch, const Stratum& st, uint32_t key, const float* kt,
-                CellTerms& t);
+void cell_terms(const Model& model, const Channel& ch, const Stratum& st, uint32_t key, const float* kt, CellTerms& t);
 
 // Scratch space for one tile, reused across tiles of a thread.
 struct TileScratch {
@@ -93,11 +92,11 @@ struct TileScratch {
     // stratum_row's padded column grid and row outputs.
     std::vector<int32_t> kx;
     std::vector<float> tx, wn, wf, dwn, dwf, row, row_x, row_y;
-    std::vector<float> split;  // StratumRow::split
+    std::vector<float> split;                                  // StratumRow::split
     std::vector<float> plane[kMaxChannels], plane_x, plane_y;  // the accumulators
-    std::vector<float> index, coord, red, green, blue;          // one row of a colour model
-    std::vector<TableTaps> column_taps, row_taps;               // the structure raster
-    std::vector<float> raster_rows;                             // its rows' sums (structure_tile.cpp)
+    std::vector<float> index, coord, red, green, blue;         // one row of a colour model
+    std::vector<TableTaps> column_taps, row_taps;              // the structure raster
+    std::vector<float> raster_rows;                            // its rows' sums (structure_tile.cpp)
 };
 
 // Pads a run's weights, offsets and slopes with zeros to padded(its length) (zero weights make
@@ -118,8 +117,8 @@ void accumulate_cell(TileScratch& s, const Planes& p, const Run& rx, const Run& 
                      const float* fy, const float* ph);
 
 // The same for a small cell, evaluated directly (cell_direct), times the window weights.
-void accumulate_cell_direct(TileScratch& s, const Planes& p, const Run& rx, const Run& ry, int terms,
-                            const float* amp, const float* fx, const float* fy, const float* ph);
+void accumulate_cell_direct(TileScratch& s, const Planes& p, const Run& rx, const Run& ry, int terms, const float* amp,
+                            const float* fx, const float* fy, const float* ph);
 
 // The stratum_row() / stratum_points() set-up of stratum `si` of channel `channel` under `seed`
 // and the view's K table `kt` (null: none): its hash base, cosines and tables, and, where the

@@ -32,8 +32,12 @@ LRP_INLINE void phasor(float p, float& co, float& si) {
     const float s = t * t;
     constexpr const float* kc = kCosCyclesPoly;
     constexpr const float* ks = kSinCyclesPoly;
-    const float c = std::fma(std::fma(std::fma(std::fma(std::fma(std::fma(kc[0], s, kc[1]), s, kc[2]), s, kc[3]), s, kc[4]), s, kc[5]), s, kc[6]);
-    const float n = std::fma(std::fma(std::fma(std::fma(std::fma(std::fma(ks[0], s, ks[1]), s, ks[2]), s, ks[3]), s, ks[4]), s, ks[5]), s, ks[6]);
+    const float c = std::fma(
+        std::fma(std::fma(std::fma(std::fma(std::fma(kc[0], s, kc[1]), s, kc[2]), s, kc[3]), s, kc[4]), s, kc[5]), s,
+        kc[6]);
+    const float n = std::fma(
+        std::fma(std::fma(std::fma(std::fma(std::fma(ks[0], s, ks[1]), s, ks[2]), s, ks[3]), s, ks[4]), s, ks[5]), s,
+        ks[6]);
     const float v = t * n;
     co = -c;
     si = u < 0.0f ? v : -v;
@@ -74,8 +78,8 @@ LRP_INLINE void term_factors(int stride, const float* f, const float* a, const f
 
 template <bool kSlope, bool kPhase>
 LRP_INLINE void cell_factors_terms(int terms, int stride, const float* amp, const float* freq, const float* phase,
-                                   const float* weight, const float* slope, const float* offset, float* re,
-                                   float* im, float* dre, float* dim) {
+                                   const float* weight, const float* slope, const float* offset, float* re, float* im,
+                                   float* dre, float* dim) {
     // Whole AVX2 vectors (stride is a multiple of kFactorLanes); on AVX-512 a last half vector.
     // Terms two at a time, then the odd one.
     int j = 0;
@@ -96,8 +100,8 @@ LRP_INLINE void cell_factors_terms(int terms, int stride, const float* amp, cons
 
 template <bool kSlope>
 LRP_INLINE void cell_factors_body(int terms, int stride, const float* amp, const float* freq, const float* phase,
-                                  const float* weight, const float* slope, const float* offset, float* re,
-                                  float* im, float* dre, float* dim) {
+                                  const float* weight, const float* slope, const float* offset, float* re, float* im,
+                                  float* dre, float* dim) {
     if (phase)
         cell_factors_terms<kSlope, true>(terms, stride, amp, freq, phase, weight, slope, offset, re, im, dre, dim);
     else
@@ -163,9 +167,8 @@ LRP_INLINE void row_factors_body(int terms, int jstride, const float* __restrict
 }
 
 template <bool kGradient>
-LRP_INLINE void cell_direct_body(int terms, int n, const float* amp, const float* fx, const float* fy,
-                                 const float* ph, const float* ox, const float* oy, float* out, float* out_x,
-                                 float* out_y) {
+LRP_INLINE void cell_direct_body(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph,
+                                 const float* ox, const float* oy, float* out, float* out_x, float* out_y) {
     // One vector of pixels at a time, its sums kept in registers across the terms.
     constexpr int kLanes = kAccumulateLanes;
     for (int p0 = 0; p0 < n; p0 += kLanes) {
@@ -384,15 +387,14 @@ LRP_INLINE void cell_lanes_body(const StratumRow& s, int n, const uint32_t* key,
         cell_lanes_filtered<false, kGradient>(s, n, key, dx, dy, local, local_x, local_y, lookup);
 }
 
-
 // Register blocking: kRows rows x kLanes columns stay in registers across all terms; each term's
 // column phasors are loaded once for the rows, and the rows are independent FMA chains (latency
 // hidden). cols is a multiple of kLanes: callers pad the a* rows with zeros and the accumulator
 // rows with slack. Two explicit FMAs per output, so every path rounds the same way and a pixel's
 // value does not depend on its tile, nor on whether the gradient is computed beside it.
 template <bool kGradient, int kRows>
-LRP_INLINE void accumulate_block(float* acc, float* acc_x, float* acc_y, int stride, int r0, int nr, int c0,
-                                 int cols, int terms, const TermFactors& f) {
+LRP_INLINE void accumulate_block(float* acc, float* acc_x, float* acc_y, int stride, int r0, int nr, int c0, int cols,
+                                 int terms, const TermFactors& f) {
     // Rows past nr start from row r0's sums (whole-row loads, no select per lane, so the block
     // stays in registers); they are never stored.
     constexpr int kCols = kAccumulateLanes;
@@ -454,7 +456,8 @@ LRP_PATHS(cell_factors_path,
 LRP_PATHS(row_factors_path,
           (int terms, int jstride, const float* freq, float step, int segments, const RowSegment* segment,
            const float* weight, const float* slope, float* re, float* im, float* dre, float* dim),
-          if (slope) row_factors_body<true>(terms, jstride, freq, step, segments, segment, weight, slope, re, im, dre, dim);
+          if (slope)
+              row_factors_body<true>(terms, jstride, freq, step, segments, segment, weight, slope, re, im, dre, dim);
           else row_factors_body<false>(terms, jstride, freq, step, segments, segment, weight, slope, re, im, dre, dim))
 LRP_PATHS(window_grid_path,
           (int n, const double* pos, double side, float per_unit, int32_t* k, float* t, float* w_near, float* w_far,
@@ -475,30 +478,30 @@ LRP_PATHS(accumulate_path,
 
 // stratum_row, stratum_points and cell_lanes: the AVX-512 path looks its table up with permutes when the stratum
 // has a split table; the lookup only moves data, so every path computes the same values.
-#define LRP_LOOKUP_PATHS(name, params, body)                                       \
-    LRP_TARGET_AVX512 void name##_avx512 params {                                  \
-        if (s.split && s.table_size <= kRowTable) {                                \
-            body(PermuteLookup);                                                   \
-        } else {                                                                   \
-            body(LaneLoads);                                                       \
-        }                                                                          \
-    }                                                                              \
-    LRP_TARGET_AVX2 void name##_avx2 params { body(LaneLoads); }                   \
+#define LRP_LOOKUP_PATHS(name, params, body)                     \
+    LRP_TARGET_AVX512 void name##_avx512 params {                \
+        if (s.split && s.table_size <= kRowTable) {              \
+            body(PermuteLookup);                                 \
+        } else {                                                 \
+            body(LaneLoads);                                     \
+        }                                                        \
+    }                                                            \
+    LRP_TARGET_AVX2 void name##_avx2 params { body(LaneLoads); } \
     void name##_sse2 params { body(LaneLoads); }
-#define LRP_ROW_BODY(lookup)                                                 \
-    if (ox)                                                                  \
+#define LRP_ROW_BODY(lookup)                                                  \
+    if (ox)                                                                   \
         stratum_row_body<true>(s, n, x, LineRows{y}, out, ox, oy, lookup{s}); \
-    else                                                                     \
+    else                                                                      \
         stratum_row_body<false>(s, n, x, LineRows{y}, out, ox, oy, lookup{s})
-#define LRP_POINTS_BODY(lookup)                                              \
-    if (ox)                                                                  \
+#define LRP_POINTS_BODY(lookup)                                               \
+    if (ox)                                                                   \
         stratum_row_body<true>(s, n, x, LaneRows{y}, out, ox, oy, lookup{s}); \
-    else                                                                     \
+    else                                                                      \
         stratum_row_body<false>(s, n, x, LaneRows{y}, out, ox, oy, lookup{s})
-#define LRP_CELL_LANES_BODY(lookup)                                                 \
-    if (local_x)                                                                    \
+#define LRP_CELL_LANES_BODY(lookup)                                                   \
+    if (local_x)                                                                      \
         cell_lanes_body<true>(s, n, key, dx, dy, local, local_x, local_y, lookup{s}); \
-    else                                                                            \
+    else                                                                              \
         cell_lanes_body<false>(s, n, key, dx, dy, local, local_x, local_y, lookup{s})
 LRP_LOOKUP_PATHS(stratum_row_path,
                  (const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out, float* ox, float* oy),
@@ -525,9 +528,12 @@ struct Kernels {
     decltype(&stratum_points_path_sse2) stratum_points;
     decltype(&cell_lanes_path_sse2) cell_lanes;
 };
-#define LRP_KERNELS(isa) \
-    {phasors_path_##isa, cell_factors_path_##isa, row_factors_path_##isa, window_grid_path_##isa, cosine_draws_path_##isa, cell_direct_path_##isa, accumulate_path_##isa, stratum_row_path_##isa, \
-     stratum_points_path_##isa, cell_lanes_path_##isa}
+#define LRP_KERNELS(isa)                                                                                    \
+    {                                                                                                       \
+        phasors_path_##isa, cell_factors_path_##isa, row_factors_path_##isa, window_grid_path_##isa,        \
+            cosine_draws_path_##isa, cell_direct_path_##isa, accumulate_path_##isa, stratum_row_path_##isa, \
+            stratum_points_path_##isa, cell_lanes_path_##isa                                                \
+    }
 const Kernels kKernels[3] = {LRP_KERNELS(sse2), LRP_KERNELS(avx2), LRP_KERNELS(avx512)};
 
 const Kernels& kernels() { return kKernels[active_isa_index()]; }
@@ -536,15 +542,15 @@ const Kernels& kernels() { return kKernels[active_isa_index()]; }
 
 void phasors(const float* p, float* co, float* si, int n) { kernels().phasors(p, co, si, n); }
 
-void cell_factors(int terms, int stride, const float* amp, const float* freq, const float* phase,
-                  const float* weight, const float* offset, float* re, float* im) {
+void cell_factors(int terms, int stride, const float* amp, const float* freq, const float* phase, const float* weight,
+                  const float* offset, float* re, float* im) {
     LRP_ASSERT(terms >= 0 && stride % kFactorLanes == 0, "cell_factors: stride a multiple of kFactorLanes");
     kernels().cell_factors(terms, stride, amp, freq, phase, weight, nullptr, offset, re, im, nullptr, nullptr);
 }
 
 void cell_factors_slope(int terms, int stride, const float* amp, const float* freq, const float* phase,
-                        const float* weight, const float* slope, const float* offset, float* re, float* im,
-                        float* dre, float* dim) {
+                        const float* weight, const float* slope, const float* offset, float* re, float* im, float* dre,
+                        float* dim) {
     LRP_ASSERT(terms >= 0 && stride % kFactorLanes == 0, "cell_factors_slope: stride a multiple of kFactorLanes");
     kernels().cell_factors(terms, stride, amp, freq, phase, weight, slope, offset, re, im, dre, dim);
 }
@@ -565,8 +571,8 @@ void cosine_draws(uint32_t key, uint32_t count, uint32_t* table, float* jx, floa
     kernels().cosine_draws(key, count, table, jx, jy, phase);
 }
 
-void cell_direct(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph,
-                 const float* ox, const float* oy, float* out) {
+void cell_direct(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph, const float* ox,
+                 const float* oy, float* out) {
     LRP_ASSERT(n % kAccumulateLanes == 0, "cell_direct: n a multiple of kAccumulateLanes (padded inputs)");
     kernels().cell_direct(terms, n, amp, fx, fy, ph, ox, oy, out, nullptr, nullptr);
 }
@@ -581,8 +587,8 @@ void stratum_row(const StratumRow& s, int n, const RowColumns& x, const RowLine&
     kernels().stratum_row(s, n, x, y, out, nullptr, nullptr);
 }
 
-void stratum_row_gradient(const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out,
-                          float* out_x, float* out_y) {
+void stratum_row_gradient(const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out, float* out_x,
+                          float* out_y) {
     kernels().stratum_row(s, n, x, y, out, out_x, out_y);
 }
 

@@ -25,15 +25,15 @@ void phasors(const float* p, float* cos_out, float* sin_out, int n);
 //   re + i im [j * stride + c] = amp[j] weight[c] e^{2 pi i (freq[j] offset[c] + phase[j])}
 // (amp or phase null: 1 or 0). `stride` must be a multiple of kFactorLanes; padding entries of
 // `weight` must be 0, which makes their factors 0.
-void cell_factors(int terms, int stride, const float* amp, const float* freq, const float* phase,
-                  const float* weight, const float* offset, float* re, float* im);
+void cell_factors(int terms, int stride, const float* amp, const float* freq, const float* phase, const float* weight,
+                  const float* offset, float* re, float* im);
 
 // The same and their derivatives along the axis (eq. M21): with slope[c] = d weight[c] / dx,
 //   dre + i dim = amp (slope + 2 pi i freq weight) e^{2 pi i (freq offset + phase)}.
 // re and im are those of cell_factors bit for bit.
 void cell_factors_slope(int terms, int stride, const float* amp, const float* freq, const float* phase,
-                        const float* weight, const float* slope, const float* offset, float* re, float* im,
-                        float* dre, float* dim);
+                        const float* weight, const float* slope, const float* offset, float* re, float* im, float* dre,
+                        float* dim);
 
 // The row factors of a cell's terms by a rotation along its rows (docs/engine.md, "Row
 // factors"): for run row r < rows and term j < terms,
@@ -58,8 +58,8 @@ void row_factors(int terms, int jstride, const float* freq, float step, int segm
 //   out[p] = sum_j amp[j] cos(2 pi (fx[j] ox[p] + fy[j] oy[p] + ph[j])).
 // One cosine per term and pixel, no padding to whole rows and columns: cheaper than the
 // separable factors when a cell covers a few pixels only.
-void cell_direct(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph,
-                 const float* ox, const float* oy, float* out);
+void cell_direct(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph, const float* ox,
+                 const float* oy, float* out);
 // The same (out bit for bit) and the derivatives of the sum: out_x[p], out_y[p] = d/dx, d/dy.
 void cell_direct_gradient(int terms, int n, const float* amp, const float* fx, const float* fy, const float* ph,
                           const float* ox, const float* oy, float* out, float* out_x, float* out_y);
@@ -81,10 +81,10 @@ void cosine_draws(uint32_t key, uint32_t count, uint32_t* table, float* jx, floa
 // cells' cosines itself (hash.h, the reference's order). Vectorised over pixels: no per-cell
 // bookkeeping, at the cost of drawing each cell once per pixel.
 struct StratumRow {
-    uint32_t key_base = 0;          // cell_key's rounds that do not depend on the cell
-    uint32_t first = 0, count = 0;  // the stratum's cosines
-    const float* amplitude = nullptr;  // per cosine
-    const float* frequency = nullptr;  // per cosine, table_size (fx, fy) pairs
+    uint32_t key_base = 0;                // cell_key's rounds that do not depend on the cell
+    uint32_t first = 0, count = 0;        // the stratum's cosines
+    const float* amplitude = nullptr;     // per cosine
+    const float* frequency = nullptr;     // per cosine, table_size (fx, fy) pairs
     uint32_t table_size = 1, shift = 32;  // entry = draw >> shift (0 when shift is 32)
     float bin_width = 0, delta = 1;
     const float* attenuation = nullptr;  // per cosine, table_size K values (eq. M17); null: none
@@ -112,8 +112,8 @@ struct RowLine {
 // out[c] += the stratum's value at pixel c of the row.
 void stratum_row(const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out);
 // The same (out bit for bit) and the gradient: out_x[c], out_y[c] += d/dx, d/dy.
-void stratum_row_gradient(const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out,
-                          float* out_x, float* out_y);
+void stratum_row_gradient(const StratumRow& s, int n, const RowColumns& x, const RowLine& y, float* out, float* out_x,
+                          float* out_y);
 
 // The same with a row per lane (points in any order: the point evaluator's scattered batches,
 // point_engine.cpp): lane c is the point (x column c, y column c), its 2 x 2 cells and their

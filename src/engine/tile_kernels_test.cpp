@@ -109,7 +109,8 @@ TEST(TileKernels, FactorSlopesAreTheDerivative) {
     std::vector<float> amp(terms), freq(terms), phase(terms), w(stride), dw(stride), off(stride);
     for (int j = 0; j < terms; ++j) amp[j] = 1 + u(rng), freq[j] = 0.5f * u(rng), phase[j] = 0.5f + 0.5f * u(rng);
     for (int c = 0; c < stride; ++c) w[c] = 0.5f + 0.5f * u(rng), dw[c] = u(rng), off[c] = 20 * u(rng);
-    std::vector<float> re(terms * stride), im(re.size()), re2(re.size()), im2(re.size()), dre(re.size()), dim(re.size());
+    std::vector<float> re(terms * stride), im(re.size()), re2(re.size()), im2(re.size()), dre(re.size()),
+        dim(re.size());
     for_each_isa([&](Isa) {
         cell_factors(terms, stride, amp.data(), freq.data(), phase.data(), w.data(), off.data(), re.data(), im.data());
         cell_factors_slope(terms, stride, amp.data(), freq.data(), phase.data(), w.data(), dw.data(), off.data(),
@@ -120,9 +121,8 @@ TEST(TileKernels, FactorSlopesAreTheDerivative) {
         for (int j = 0; j < terms; ++j)
             for (int c = 0; c < stride; ++c) {
                 const double th = kTwoPiD * (double(freq[j]) * off[c] + phase[j]);
-                const std::complex<double> d = double(amp[j]) *
-                                               std::complex<double>(dw[c], kTwoPiD * freq[j] * w[c]) *
-                                               std::polar(1.0, th);
+                const std::complex<double> d =
+                    double(amp[j]) * std::complex<double>(dw[c], kTwoPiD * freq[j] * w[c]) * std::polar(1.0, th);
                 worst = std::max(worst, std::abs(d - std::complex<double>(dre[j * stride + c], dim[j * stride + c])));
             }
         EXPECT_LT(worst, 2e-5);
@@ -181,7 +181,8 @@ TEST(TileKernels, DirectGradientIsTheDerivative) {
     std::mt19937 rng(9);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
     std::vector<float> amp(terms), fx(terms), fy(terms), ph(terms), ox(n), oy(n);
-    for (int j = 0; j < terms; ++j) amp[j] = 1 + u(rng), fx[j] = 0.5f * u(rng), fy[j] = 0.5f * u(rng), ph[j] = 0.5f + 0.5f * u(rng);
+    for (int j = 0; j < terms; ++j)
+        amp[j] = 1 + u(rng), fx[j] = 0.5f * u(rng), fy[j] = 0.5f * u(rng), ph[j] = 0.5f + 0.5f * u(rng);
     for (int p = 0; p < n; ++p) ox[p] = 6 * u(rng), oy[p] = 6 * u(rng);
     std::vector<float> a(n), b(n), gx(n), gy(n);
     for_each_isa([&](Isa) {
@@ -193,7 +194,8 @@ TEST(TileKernels, DirectGradientIsTheDerivative) {
         for (int p = 0; p < n; ++p) {
             double ex = 0, ey = 0;
             for (int j = 0; j < terms; ++j) {
-                const double s = -kTwoPiD * amp[j] * std::sin(kTwoPiD * (double(fx[j]) * ox[p] + double(fy[j]) * oy[p] + ph[j]));
+                const double s =
+                    -kTwoPiD * amp[j] * std::sin(kTwoPiD * (double(fx[j]) * ox[p] + double(fy[j]) * oy[p] + ph[j]));
                 ex += fx[j] * s, ey += fy[j] * s;
             }
             worst = std::max({worst, std::fabs(ex - gx[p]), std::fabs(ey - gy[p])});
@@ -219,7 +221,8 @@ TEST(TileKernels, AccumulateGradientKeepsTheValue) {
     for_each_isa([&](Isa) {
         std::vector<float> v1(size_t(stride) * rows, 0.5f), v2 = v1, gx(v1.size(), 0.0f), gy(v1.size(), 0.0f);
         accumulate_terms(v1.data(), stride, rows, cols, terms, ar.data(), ai.data(), br.data(), bi.data(), bstride);
-        const TermFactors f{ar.data(), ai.data(), axr.data(), axi.data(), br.data(), bi.data(), byr.data(), byi.data(), bstride};
+        const TermFactors f{ar.data(), ai.data(),  axr.data(), axi.data(), br.data(),
+                            bi.data(), byr.data(), byi.data(), bstride};
         accumulate_terms_gradient(v2.data(), gx.data(), gy.data(), stride, rows, cols, terms, f);
         EXPECT_EQ(v1, v2);
         double worst = 0;
@@ -227,8 +230,10 @@ TEST(TileKernels, AccumulateGradientKeepsTheValue) {
             for (int c = 0; c < cols; ++c) {
                 double ex = 0, ey = 0;
                 for (int j = 0; j < terms; ++j) {
-                    ex += double(axr[j * cols + c]) * br[r * bstride + j] - double(axi[j * cols + c]) * bi[r * bstride + j];
-                    ey += double(ar[j * cols + c]) * byr[r * bstride + j] - double(ai[j * cols + c]) * byi[r * bstride + j];
+                    ex += double(axr[j * cols + c]) * br[r * bstride + j] -
+                          double(axi[j * cols + c]) * bi[r * bstride + j];
+                    ey += double(ar[j * cols + c]) * byr[r * bstride + j] -
+                          double(ai[j * cols + c]) * byi[r * bstride + j];
                 }
                 worst = std::max({worst, std::fabs(ex - gx[r * stride + c]), std::fabs(ey - gy[r * stride + c])});
             }

@@ -31,8 +31,8 @@ float evaluate_channel(const Model& model, const EvalPlan& plan, uint32_t channe
     if (p.layer != Layer::Noise && ch.structure.present() && !plan.structure_left_out[channel]) {
         // Supplement section 3: random shifting and turbulence move where n_R is read.
         float s[2];
-        value += structure_layer(model, p, ch.structure, plan.structure_table[channel].get(), x, y,
-                                 gradient ? s : nullptr);
+        value +=
+            structure_layer(model, p, ch.structure, plan.structure_table[channel].get(), x, y, gradient ? s : nullptr);
         if (gradient) g[0] += s[0], g[1] += s[1];
     }
     if (gradient) gradient[0] = g[0], gradient[1] = g[1];

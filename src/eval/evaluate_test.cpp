@@ -136,9 +136,9 @@ void PrintTo(const GradientCase& c, std::ostream* os) { *os << c.name; }
 class Gradient : public ::testing::TestWithParam<GradientCase> {};
 
 Model gradient_model(const GradientCase& c) {
-    return test::analysed(c.colour ? test::palette_texture(96, 3)
-                                   : test::filtered_noise(96, 4, 0.3, 0.08, test::oriented_bandpass),
-                          c.r, c.histogram);
+    return test::analysed(
+        c.colour ? test::palette_texture(96, 3) : test::filtered_noise(96, 4, 0.3, 0.08, test::oriented_bandpass), c.r,
+        c.histogram);
 }
 
 TEST_P(Gradient, MatchesCentralDifferences) {
@@ -181,9 +181,10 @@ TEST_P(Gradient, MatchesCentralDifferences) {
                     ref2 += double(s.dx) * s.dx + double(s.dy) * s.dy;
                 }
                 const double rms = std::sqrt(ref2 / 800), rel = ref2 > 0 ? std::sqrt(err2 / ref2) : 0.0;
-                std::printf("[gradient] %-9s footprint %4.0f layer %d turbulence %.0f: relative RMS error %.2e "
-                            "(gradient RMS %.3g)\n",
-                            c.name, footprint, int(layer), double(turbulence), rel, rms);
+                std::printf(
+                    "[gradient] %-9s footprint %4.0f layer %d turbulence %.0f: relative RMS error %.2e "
+                    "(gradient RMS %.3g)\n",
+                    c.name, footprint, int(layer), double(turbulence), rel, rms);
                 // Where the footprint leaves the layer flat (gradient under 1e-4 sigma per unit)
                 // the differences are float noise: the error is then bounded absolutely.
                 if (rms < 1e-4 * sigma)

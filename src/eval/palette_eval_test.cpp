@@ -31,17 +31,17 @@ TEST(PaletteEval, ExpectedPaletteColourIsTheMonteCarloMean) {
     ASSERT_TRUE(m.palette.present());
     std::mt19937 rng(3);
     std::normal_distribution<double> g;
-    for (auto [i, v, vi, vv] : {std::array<float, 4>{0.1f, 0.3f, 0.05f, 0.2f},
-                                std::array<float, 4>{-0.6f, -1.5f, 0.3f, 1.0f},
-                                std::array<float, 4>{0.9f, 2.5f, 0.01f, 0.0f},
-                                std::array<float, 4>{0.0f, 0.0f, 0.0f, 0.5f}}) {
+    for (auto [i, v, vi, vv] :
+         {std::array<float, 4>{0.1f, 0.3f, 0.05f, 0.2f}, std::array<float, 4>{-0.6f, -1.5f, 0.3f, 1.0f},
+          std::array<float, 4>{0.9f, 2.5f, 0.01f, 0.0f}, std::array<float, 4>{0.0f, 0.0f, 0.0f, 0.5f}}) {
         float e[3];
         expected_palette_colour(m.palette, CoordinateLookups{}, i, v, vi, vv, e);
         double acc[3] = {0, 0, 0};
         const int n = 400000;
         for (int k = 0; k < n; ++k) {
             float rgb[3];
-            palette_colour(m.palette, CoordinateLookups{}, float(i + std::sqrt(vi) * g(rng)), float(v + std::sqrt(vv) * g(rng)), rgb);
+            palette_colour(m.palette, CoordinateLookups{}, float(i + std::sqrt(vi) * g(rng)),
+                           float(v + std::sqrt(vv) * g(rng)), rgb);
             for (int c = 0; c < 3; ++c) acc[c] += rgb[c];
         }
         for (int c = 0; c < 3; ++c) EXPECT_NEAR(e[c], acc[c] / n, 2e-3) << i << " " << v << " " << c;

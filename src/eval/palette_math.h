@@ -16,9 +16,9 @@ namespace lrp {
 
 // The constants of exp_neg() and normal_cdf_pdf(), named once: the mirrors get them from here
 // (mirror/mirror_constants.cpp).
-constexpr float kExpNegLimit = 80.0f;                          // exp(-80) = 1.8e-35
+constexpr float kExpNegLimit = 80.0f;  // exp(-80) = 1.8e-35
 constexpr float kLog2E = 1.44269504088896341f, kLn2 = 0.69314718055994531f;
-constexpr float kCdfP = 0.3275911f;                            // A&S 7.1.26's p
+constexpr float kCdfP = 0.3275911f;  // A&S 7.1.26's p
 constexpr float kCdfA[5] = {0.254829592f, -0.284496736f, 1.421413741f, -1.453152027f, 1.061405429f};
 constexpr float kInvSqrt2 = 0.70710678118654752f, kInvSqrt2Pi = 0.39894228040143268f;
 
@@ -107,9 +107,9 @@ __attribute__((always_inline)) inline float palette_coordinate(const PaletteEntr
 // or with a coordinate table (kTable) the expectation that table already holds (eq. M23).
 // `below` carries Phi(t_(k-1)) from one colour to the next (0 before the first).
 template <bool kTable>
-__attribute__((always_inline)) inline void expected_colour_term(const PaletteEntry& c, const PaletteSpread& q,
-                                                                float i, float v, float& below, float& acc0,
-                                                                float& acc1, float& acc2) {
+__attribute__((always_inline)) inline void expected_colour_term(const PaletteEntry& c, const PaletteSpread& q, float i,
+                                                                float v, float& below, float& acc0, float& acc1,
+                                                                float& acc2) {
     float upto = 1.0f, unused;
     normal_cdf_pdf((c.t - i) * q.inv_sd_i, upto, unused);
     upto = c.last ? 1.0f : upto;

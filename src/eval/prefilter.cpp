@@ -30,9 +30,8 @@ double structure_variance(const Structure& s) {
     return table_variance(t);
 }
 
-void structure_samples(const Model& model, const Structure& st, Layer layer, uint32_t seed,
-                       const StructureTable* table, Footprint fp, std::vector<float>& point,
-                       std::vector<float>& filtered, uint32_t points) {
+void structure_samples(const Model& model, const Structure& st, Layer layer, uint32_t seed, const StructureTable* table,
+                       Footprint fp, std::vector<float>& point, std::vector<float>& filtered, uint32_t points) {
     point.clear(), filtered.clear();
     const ShiftFrame f = shift_frame(model), ff = shift_frame(model, fp);
     if (!st.present()) return;
@@ -115,7 +114,8 @@ double table_variance(const StructureTable& t) {
 
 std::vector<float> entry_attenuation(const Model& model, const Channel& ch, Footprint fp) {
     std::vector<float> k(ch.frequency.size() / 2);
-    for (size_t e = 0; e < k.size(); ++e) k[e] = footprint_attenuation(fp, ch.frequency[2 * e], ch.frequency[2 * e + 1]);
+    for (size_t e = 0; e < k.size(); ++e)
+        k[e] = footprint_attenuation(fp, ch.frequency[2 * e], ch.frequency[2 * e + 1]);
     return k;
 }
 

@@ -82,9 +82,9 @@ void fade_correlation(const Structure& st, const ShiftFrame& f, uint32_t seed, u
 // and, where `table` is not null, from it (under `footprint`'s shift frame) at the same points
 // into `filtered`. The mean of a value table's expectation under a footprint (prepare_evals(),
 // eq. M23) is measured on them.
-void structure_samples(const Model& model, const Structure& st, Layer layer, uint32_t seed,
-                       const StructureTable* table, Footprint footprint, std::vector<float>& point,
-                       std::vector<float>& filtered, uint32_t points = 16384);
+void structure_samples(const Model& model, const Structure& st, Layer layer, uint32_t seed, const StructureTable* table,
+                       Footprint footprint, std::vector<float>& point, std::vector<float>& filtered,
+                       uint32_t points = 16384);
 
 // Variance of a table's samples, which cover one period evenly: the filtered n_R's variance.
 double table_variance(const StructureTable& table);

@@ -86,8 +86,7 @@ TEST(Prefilter, PrefilteredValueIsTheFilteredTexture) {
         mean /= points;
         for (double a : avg) var += (a - mean) * (a - mean);
         const double rel = std::sqrt(err2 / var);
-        std::printf("[prefilter] footprint %.0f px: RMS(prefiltered - supersampled filter) / std = %.3f\n", w,
-                    rel);
+        std::printf("[prefilter] footprint %.0f px: RMS(prefiltered - supersampled filter) / std = %.3f\n", w, rel);
         EXPECT_LT(rel, 0.05) << w;
     }
 }
@@ -106,8 +105,8 @@ TEST(Prefilter, ResidualVarianceIsTheVarianceRemoved) {
                 s0 += a, q0 += a * a, s1 += b, q1 += b * b;
             }
             const double removed = (q0 / n - (s0 / n) * (s0 / n)) - (q1 / n - (s1 / n) * (s1 / n));
-            std::printf("[prefilter] box %.0f px channel %u: residual %.4f, measured removed %.4f\n", w,
-                        c, box.residual_variance[c], removed);
+            std::printf("[prefilter] box %.0f px channel %u: residual %.4f, measured removed %.4f\n", w, c,
+                        box.residual_variance[c], removed);
             EXPECT_NEAR(box.residual_variance[c], removed, 0.1 * removed + 0.005);
         }
     }
@@ -131,11 +130,12 @@ TEST(Prefilter, UnresolvedStrataAreLeftOut) {
                     kept += 0.5 * ch.amplitude[k] * ch.amplitude[k] * (h < 1e-3 ? 0.0 : h * h) / m.table_size;
                 }
             const bool expected = kept == 0 || (r > 1 && kept < 1e-3 * ch.variance);
-            EXPECT_EQ(stratum_skipped(m, ch, st, fp, entry_attenuation(m, ch, fp)), expected) << st.delta << " " << r << " " << kept;
+            EXPECT_EQ(stratum_skipped(m, ch, st, fp, entry_attenuation(m, ch, fp)), expected)
+                << st.delta << " " << r << " " << kept;
             left_out += expected && kept > 0;
             kept_unresolved += !expected && r > 1;
         }
-    EXPECT_GT(left_out, 0);         // the rule is exercised both ways
+    EXPECT_GT(left_out, 0);  // the rule is exercised both ways
     EXPECT_GT(kept_unresolved, 0);
     EXPECT_FALSE(stratum_skipped(m, ch, ch.strata.back(), Footprint{}, entry_attenuation(m, ch, Footprint{})));
 

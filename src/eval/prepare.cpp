@@ -31,8 +31,8 @@ void prepare_structure(const Model& model, uint32_t c, const EvalParams& base, c
         // what the filter leaves of n_R is also below kUnresolvedShare of the variance, the
         // structure is left out, as an unresolved stratum is. An all-zero table adds nothing.
         const double kept = table_variance(tables[f]);
-        const bool zero = std::all_of(tables[f].values.begin(), tables[f].values.end(),
-                                      [](float v) { return v == 0.0f; });
+        const bool zero =
+            std::all_of(tables[f].values.begin(), tables[f].values.end(), [](float v) { return v == 0.0f; });
         if (zero || (base.layer != Layer::Structure && cell < double(std::max(fps[f].x, fps[f].y)) &&
                      kept < kUnresolvedShare * double(model.channels[c].variance))) {
             out[f].structure_left_out[c] = true;

@@ -8,8 +8,8 @@
 
 namespace lrp {
 
-float stratum_value(const Model& model, const Channel& ch, uint32_t channel, uint32_t s, uint32_t seed,
-                    double x, double y, Footprint fp, float* gradient) {
+float stratum_value(const Model& model, const Channel& ch, uint32_t channel, uint32_t s, uint32_t seed, double x,
+                    double y, Footprint fp, float* gradient) {
     const uint32_t shift = 32U - model.table_bits();
     const float bw = model.bin_width();
     const Stratum& st = ch.strata[s];
@@ -52,8 +52,8 @@ float stratum_value(const Model& model, const Channel& ch, uint32_t channel, uin
     return sum;
 }
 
-float random_phase_value(const Model& model, const Channel& ch, uint32_t channel, uint32_t seed, double x,
-                         double y, Footprint fp, uint64_t skipped, float* gradient) {
+float random_phase_value(const Model& model, const Channel& ch, uint32_t channel, uint32_t seed, double x, double y,
+                         Footprint fp, uint64_t skipped, float* gradient) {
     float sum = 0.0f, g[2] = {0.0f, 0.0f};
     for (uint32_t s = 0; s < ch.strata.size(); ++s) {
         if ((skipped >> s) & 1U) continue;  // negligible (M17) or unresolved (M19)

@@ -7,8 +7,8 @@
 
 namespace lrp {
 
-void render_reference(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h, float* out,
-                      int tile, const std::atomic<bool>* cancel) {
+void render_reference(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h, float* out, int tile,
+                      const std::atomic<bool>* cancel) {
     const size_t nc = view_channels(model, view), colours = model.output_channels();
     const bool aov = view.aovs.height || view.aovs.gradient;
     tbb::parallel_for(

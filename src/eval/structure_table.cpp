@@ -85,7 +85,8 @@ std::vector<StructureTable> make_structure_tables(const Structure& st, uint32_t 
             for (int kx = 0; kx < pw; ++kx) {
                 const int sx = signed_bin(kx, pw);
                 if (2 * std::abs(sx) > nx || (2 * std::abs(sx) == nx && nx < pw)) continue;
-                const float h = footprint_attenuation(footprints[f], float(sx) / float(width), float(sy) / float(height));
+                const float h =
+                    footprint_attenuation(footprints[f], float(sx) / float(width), float(sy) / float(height));
                 if (h == 0.0f) continue;
                 const Complex c = spectrum[size_t(ky) * pw + kx] * (h / float(double(pw) * ph));
                 // A Nyquist bin of the raster stands for +-N/2: in a finer table, half to each.
@@ -111,7 +112,8 @@ std::vector<StructureTable> make_structure_tables(const Structure& st, uint32_t 
 #if defined(__x86_64__)
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
-TableTaps table_taps(double x, uint32_t samples, double period, bool slopes) {
+TableTaps
+table_taps(double x, uint32_t samples, double period, bool slopes) {
     // Sample coordinate, wrapped to the period: sample s sits at 0.5 + s period / samples. The
     // wrap subtracts a whole number of periods, exact in double, so the fraction is unchanged.
     const double n = samples;

@@ -121,13 +121,15 @@ TEST_P(StructureTableSize, FollowsTheFilteredFourierSeries) {
         double at_samples = 0;
         for (uint32_t s = 0; s < t[0].nx; s += 3) {
             const double x = 0.5 + s * double(w) / t[0].nx, y = 0.5 + (s % t[0].ny) * double(h) / t[0].ny;
-            at_samples = std::max(at_samples, std::fabs(structure_table_value(raster_of(t[0]), x, y) - fs.value(fp, x, y)));
+            at_samples =
+                std::max(at_samples, std::fabs(structure_table_value(raster_of(t[0]), x, y) - fs.value(fp, x, y)));
         }
         const bool capped = t[0].nx < std::ceil(8.0 * w / width);
-        std::printf("[table] footprint %6.1f: %u x %u samples%s, rms %.4g, error rms %.3g (%.2g relative), max %.3g, "
-                    "at samples %.3g; unfiltered raster max %.3g; channel sigma %.3g\n",
-                    double(width), t[0].nx, t[0].ny, capped ? " (the raster's)" : "", rms, err,
-                    err / std::max(rms, 1e-30), worst, at_samples, unfiltered, sigma);
+        std::printf(
+            "[table] footprint %6.1f: %u x %u samples%s, rms %.4g, error rms %.3g (%.2g relative), max %.3g, "
+            "at samples %.3g; unfiltered raster max %.3g; channel sigma %.3g\n",
+            double(width), t[0].nx, t[0].ny, capped ? " (the raster's)" : "", rms, err, err / std::max(rms, 1e-30),
+            worst, at_samples, unfiltered, sigma);
         // kissfft in float: exact to 1e-5 of sigma at fast radices; a prime count (61) goes
         // through its generic butterfly, O(n) operations per output, to 1e-4.
         EXPECT_LE(at_samples, (w == 61 ? 1e-4 : 1e-5) * sigma);
@@ -159,7 +161,8 @@ TEST(StructureTable, FootprintWiderThanThePeriodLeavesTheMean) {
     const std::vector<StructureTable> t =
         make_structure_tables(st, m.input_width, m.input_height, {Footprint{5000, 5000}}, {true});
     ASSERT_EQ(t[0].nx, 8U);
-    for (double x : {-1e4, 3.3, 77.7, 1e5}) EXPECT_NEAR(structure_table_value(raster_of(t[0]), x, 0.25 * x), mean, 1e-6);
+    for (double x : {-1e4, 3.3, 77.7, 1e5})
+        EXPECT_NEAR(structure_table_value(raster_of(t[0]), x, 0.25 * x), mean, 1e-6);
 }
 
 // Point samples read the model's raster; every footprint reads a filtered table, no larger than
@@ -175,7 +178,8 @@ TEST(StructureTable, EveryFootprintReadsAFilteredTable) {
         params.footprint = {w, w};
         const EvalPlan p = prepare_eval(m, params);
         ASSERT_TRUE(p.structure_table[0]);
-        EXPECT_EQ(p.structure_table[0]->nx, std::min<uint32_t>(64, std::max<uint32_t>(8, uint32_t(std::ceil(8 * 64 / w)))));
+        EXPECT_EQ(p.structure_table[0]->nx,
+                  std::min<uint32_t>(64, std::max<uint32_t>(8, uint32_t(std::ceil(8 * 64 / w)))));
         EXPECT_FALSE(p.structure_left_out[0]);
     }
 }
@@ -206,8 +210,8 @@ TEST(StructureTable, ShiftedStructureUnderCoarseFootprintsIsLeftOut) {
     // The value: the mean, then the expected palette colour under the whole variance.
     float rgb[3], expected[3];
     evaluate(m, all, 123.4, -567.8, rgb);
-    expected_palette_colour(m.palette, coordinate_lookups(m, all), m.channels[0].mean, m.channels[1].mean, all.residual_variance[0],
-                            all.residual_variance[1], expected);
+    expected_palette_colour(m.palette, coordinate_lookups(m, all), m.channels[0].mean, m.channels[1].mean,
+                            all.residual_variance[0], all.residual_variance[1], expected);
     for (int k = 0; k < 3; ++k) EXPECT_EQ(rgb[k], expected[k]);
 }
 

@@ -56,7 +56,9 @@ ShiftFrame shift_frame(const ShiftGrid& g, uint32_t width, uint32_t height, doub
     // A row's random share of a cell: share_count steps of share_step (the quantum, or 2^-8
     // texel steps, at most 2^kStaggerBits of them).
     const double quantum = on_step(g.quantum);
-    f.share_step = quantum > 0 ? quantum : std::max(kShiftStep, std::ceil(f.cell_x / double(1U << kStaggerBits) / kShiftStep) * kShiftStep);
+    f.share_step =
+        quantum > 0 ? quantum
+                    : std::max(kShiftStep, std::ceil(f.cell_x / double(1U << kStaggerBits) / kShiftStep) * kShiftStep);
     f.share_count = uint32_t(std::clamp(std::floor(f.cell_x / f.share_step + 0.5), 1.0, double(1U << kStaggerBits)));
     f.fade_x = std::min(1.0f, std::max(g.fade_x, fp.x / float(f.cell_x)));
     f.fade_y = std::min(1.0f, std::max(g.fade_y, fp.y / float(f.cell_y)));
@@ -94,8 +96,10 @@ double shift_row_offset(const ShiftFrame& f, uint32_t seed, int32_t row) {
     // remainder's fix-up puts it back.
     double sheared = f.shear * double(row);
     sheared -= f.cell_x * std::floor(sheared / f.cell_x);
-    if (sheared < 0) sheared += f.cell_x;
-    else if (sheared >= f.cell_x) sheared -= f.cell_x;
+    if (sheared < 0)
+        sheared += f.cell_x;
+    else if (sheared >= f.cell_x)
+        sheared -= f.cell_x;
     const double share = f.share_step * double((k * f.share_count) >> kStaggerBits);
     return f.origin_x + sheared + share;
 }
@@ -187,11 +191,11 @@ float structure_layer(const Model& model, const EvalParams& p, const Structure& 
     double tx, ty;
     float jacobian[4], g[2];
     turbulence_offset(model, p.seed, p.turbulence, x, y, tx, ty, gradient ? jacobian : nullptr);
-    const float value = p.layer == Layer::Structure
-                            ? structure_value(st, model.input_width, model.input_height, x + tx, y + ty, table,
-                                              gradient ? g : nullptr)
-                            : shifted_structure_value(st, shift_frame(model, p.footprint), p.seed, x + tx, y + ty, table,
-                                                      gradient ? g : nullptr);
+    const float value =
+        p.layer == Layer::Structure
+            ? structure_value(st, model.input_width, model.input_height, x + tx, y + ty, table, gradient ? g : nullptr)
+            : shifted_structure_value(st, shift_frame(model, p.footprint), p.seed, x + tx, y + ty, table,
+                                      gradient ? g : nullptr);
     if (gradient) {
         // grad n_R(q(x)) = J_q^T (grad n_R)(q), q(x) = x + sigma n_T(x).
         gradient[0] = g[0] * (1.0f + jacobian[0]) + g[1] * jacobian[2];

@@ -115,7 +115,8 @@ ShiftCells shift_cells_with(const ShiftFrame& f, double x, double y, bool deriva
         c.col[b] = gx.k;
         if (derivatives) {
             const float per_unit = float(1.0 / f.cell_x);
-            shift_window_pair_derivative(gx.t, f.inverse_fade_x, f.correlation_x, c.wx[b][0], c.wx[b][1], c.dwx[b][0], c.dwx[b][1]);
+            shift_window_pair_derivative(gx.t, f.inverse_fade_x, f.correlation_x, c.wx[b][0], c.wx[b][1], c.dwx[b][0],
+                                         c.dwx[b][1]);
             c.dwx[b][0] *= per_unit, c.dwx[b][1] *= per_unit;
         } else {
             shift_window_pair(gx.t, f.inverse_fade_x, f.correlation_x, c.wx[b][0], c.wx[b][1]);

@@ -6,8 +6,8 @@
 
 namespace lrp {
 
-void turbulence_offset(const Model& model, uint32_t seed, float sigma, double x, double y, double& dx,
-                       double& dy, float* jacobian) {
+void turbulence_offset(const Model& model, uint32_t seed, float sigma, double x, double y, double& dx, double& dy,
+                       float* jacobian) {
     dx = dy = 0.0;
     if (jacobian) jacobian[0] = jacobian[1] = jacobian[2] = jacobian[3] = 0.0f;
     if (!(sigma > 0.0f) || model.turbulence.strata.empty()) return;

@@ -9,7 +9,7 @@ namespace lrp {
 
 // The displacement sigma (n_T1, n_T2) at (x, y), zero without turbulence. `jacobian`, if not
 // null, receives d(dx)/dx, d(dx)/dy, d(dy)/dx, d(dy)/dy (for the chain rule of eq. M21).
-void turbulence_offset(const Model& model, uint32_t seed, float sigma, double x, double y, double& dx,
-                       double& dy, float* jacobian = nullptr);
+void turbulence_offset(const Model& model, uint32_t seed, float sigma, double x, double y, double& dx, double& dy,
+                       float* jacobian = nullptr);
 
 }  // namespace lrp

@@ -44,13 +44,15 @@ ValueTable smoothed_value_table(const ValueTable& t, double variance, uint32_t k
     double c_sum = 0.0, cz_sum = 0.0;
     for (size_t i = 0; i < m; ++i) {
         const double z = double(out.z_lo) + out_step * double(i);
-        while (below < n && knot[below] < z - 9.0 * s) c_sum += change[below], cz_sum += change[below] * knot[below], ++below;
+        while (below < n && knot[below] < z - 9.0 * s)
+            c_sum += change[below], cz_sum += change[below] * knot[below], ++below;
         until = std::max(until, below);
         while (until < n && knot[until] <= z + 9.0 * s) ++until;
         double e = double(t.y[0]) + c_sum * z - cz_sum;
         for (size_t k = below; k < until; ++k) {
             const double d = (z - knot[k]) / s;
-            e += change[k] * ((z - knot[k]) * 0.5 * std::erfc(-d * inv_sqrt2) + s * inv_sqrt_2pi * std::exp(-0.5 * d * d));
+            e += change[k] *
+                 ((z - knot[k]) * 0.5 * std::erfc(-d * inv_sqrt2) + s * inv_sqrt_2pi * std::exp(-0.5 * d * d));
         }
         out.y[i] = float(std::clamp(e, double(t.y.front()), double(t.y.back())));
     }

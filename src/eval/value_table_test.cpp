@@ -66,9 +66,10 @@ TEST(ValueTable, SlopeIsTheDerivative) {
         jump = std::max(jump, std::fabs(slope_at(std::nextafter(std::nextafter(z, -9.0f), -9.0f)) -
                                         slope_at(std::nextafter(std::nextafter(z, 9.0f), 9.0f))));
     }
-    std::printf("[value table] slope integrated against the value: largest difference %.2e of the range; largest "
-                "change across a knot %.2e of the RMS slope\n",
-                worst / range, jump / rms);
+    std::printf(
+        "[value table] slope integrated against the value: largest difference %.2e of the range; largest "
+        "change across a knot %.2e of the RMS slope\n",
+        worst / range, jump / rms);
     EXPECT_LE(worst, 1e-5 * range);
     EXPECT_LE(jump, 1e-3 * rms);
 }

@@ -37,8 +37,7 @@ bool ColourSpaces::load(std::string& error) {
     path_ = from_env_ ? std::string(env) : shipped_ocio_config();
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path_, ec)) {
-        error = std::string(from_env_ ? "$OCIO" : "shipped OCIO config") + " " + path_ +
-                ": not a readable file";
+        error = std::string(from_env_ ? "$OCIO" : "shipped OCIO config") + " " + path_ + ": not a readable file";
         return false;
     }
     config_ = std::make_unique<OIIO::ColorConfig>(path_);
@@ -66,8 +65,7 @@ std::string ColourSpaces::scene_linear() const {
     return n ? n : "linear";
 }
 
-bool ColourSpaces::apply(const OIIO::ColorProcessorHandle& p, float* px, size_t count, int stride,
-                         int colours) const {
+bool ColourSpaces::apply(const OIIO::ColorProcessorHandle& p, float* px, size_t count, int stride, int colours) const {
     if (!p) return false;
     if (p->isNoOp() || count == 0) return true;  // OCIO refuses an empty buffer
     // In runs of at most kRun pixels: OIIO counts pixels in an int, and a grey run goes through a

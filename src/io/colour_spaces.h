@@ -31,8 +31,8 @@ class ColourSpaces {
     // `count` pixels, in place; the other channels (AOVs: data, not colour) stay as they are. A
     // grey pixel goes through the transform as (v, v, v). False with `error` if no processor
     // exists.
-    bool convert(float* pixels, size_t count, int stride, int colours, const std::string& from,
-                 const std::string& to, std::string& error) const;
+    bool convert(float* pixels, size_t count, int stride, int colours, const std::string& from, const std::string& to,
+                 std::string& error) const;
     // Scene-linear to the config's default display and view (display-referred), in place.
     bool to_display(float* pixels, size_t count, int stride, int colours, std::string& error) const;
 

@@ -65,8 +65,7 @@ std::string library_error(const std::string& error, const std::string& printed) 
 
 }  // namespace
 
-bool load_input_spaces(ColourSpaces& spaces, const std::string& in_colorspace, std::string& error,
-                       ReadFault* fault) {
+bool load_input_spaces(ColourSpaces& spaces, const std::string& in_colorspace, std::string& error, ReadFault* fault) {
     ReadFault unused;
     ReadFault& at = fault ? *fault : unused;
     at = ReadFault::File;
@@ -132,8 +131,8 @@ bool to_scene_linear(const ColourSpaces& spaces, Image& image, const std::string
 
 }  // namespace
 
-bool read_example(const std::string& path, Image& image, std::string& colorspace,
-                  std::string& error, const ReadOptions& options, ReadFault* fault) {
+bool read_example(const std::string& path, Image& image, std::string& colorspace, std::string& error,
+                  const ReadOptions& options, ReadFault* fault) {
     const std::string& shown = path;
     ReadFault unused;
     ReadFault& at = fault ? *fault : unused;
@@ -211,8 +210,8 @@ bool example_from_pixels(const PixelBuffer& px, Image& image, std::string& color
         return false;
     // OpenImageIO's own conversion, the one a file's integer pixels go through in read_image.
     if (!OIIO::convert_image(kept, px.width, px.height, 1, px.data, type, OIIO::stride_t(px.xstride),
-                             OIIO::stride_t(px.ystride), OIIO::AutoStride, out.pixels.data(),
-                             OIIO::TypeDesc::FLOAT, OIIO::AutoStride, OIIO::AutoStride, OIIO::AutoStride))
+                             OIIO::stride_t(px.ystride), OIIO::AutoStride, out.pixels.data(), OIIO::TypeDesc::FLOAT,
+                             OIIO::AutoStride, OIIO::AutoStride, OIIO::AutoStride))
         return error = "cannot convert the pixels: " + one_line(OIIO::geterror()), false;
     if (!to_scene_linear(*spaces, out, colorspace, error)) return false;
     image = std::move(out);

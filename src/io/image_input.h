@@ -59,8 +59,8 @@ bool example_channels(const ExampleLayout& layout, uint64_t max_pixels, int& cha
 // for command-line programs (the plugin never calls it).
 // `fault` (if given) says on failure whether the file was at fault (missing, unreadable, not an
 // image) or what it holds (its size, its colourspace).
-bool read_example(const std::string& path, Image& image, std::string& colorspace,
-                  std::string& error, const ReadOptions& options = {}, ReadFault* fault = nullptr);
+bool read_example(const std::string& path, Image& image, std::string& colorspace, std::string& error,
+                  const ReadOptions& options = {}, ReadFault* fault = nullptr);
 
 // A host's pixels (the Python binding's numpy arrays): `width` x `height` pixels of `nchannels`
 // values of `type`, `xstride` and `ystride` bytes apart, each pixel's values contiguous.

@@ -9,8 +9,8 @@ namespace lrp {
 
 BandedImageWriter::~BandedImageWriter() { abandon(); }
 
-bool BandedImageWriter::open(const std::string& path, const OIIO::ImageSpec& given,
-                             const char* format, std::string& error) {
+bool BandedImageWriter::open(const std::string& path, const OIIO::ImageSpec& given, const char* format,
+                             std::string& error) {
     // OpenImageIO stamps a file with the wall clock ("DateTime") unless the spec holds one; an
     // empty one writes none. The file's bytes are then a function of its inputs alone: the same
     // render gives the same file, as a farm's checks and caches compare them.
@@ -42,16 +42,14 @@ bool BandedImageWriter::open_tiled_exr(const std::string& path, int width, int h
     return open(path, spec, "openexr", error);
 }
 
-bool BandedImageWriter::open_preview(const std::string& path, int width, int height,
-                                     int channels, std::string& error) {
+bool BandedImageWriter::open_preview(const std::string& path, int width, int height, int channels, std::string& error) {
     OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
     spec.attribute("oiio:ColorSpace", "sRGB");
     return open(path, spec, nullptr, error);
 }
 
 bool BandedImageWriter::write_band(int y0, int rows, const float* pixels, std::string& error) {
-    const bool ok = tiled_ ? out_->write_tiles(0, width_, y0, y0 + rows, 0, 1,
-                                               OIIO::TypeDesc::FLOAT, pixels)
+    const bool ok = tiled_ ? out_->write_tiles(0, width_, y0, y0 + rows, 0, 1, OIIO::TypeDesc::FLOAT, pixels)
                            : out_->write_scanlines(y0, y0 + rows, 0, OIIO::TypeDesc::FLOAT, pixels);
     if (!ok) error = pending_->final_path() + ": write failed: " + one_line(out_->geterror());
     return ok;
@@ -100,9 +98,10 @@ bool finished_output(const std::string& path, int width, int height, int channel
         const int y1 = std::min(y + band, spec.y + spec.height);
         pixels.resize(size_t(spec.width) * size_t(y1 - y) * size_t(spec.nchannels));
         // (OpenImageIO 2.4's read_scanlines divides by zero on a tiled file: tiles for those.)
-        same = spec.tile_width > 0 ? in->read_tiles(0, 0, spec.x, spec.x + spec.width, y, y1, spec.z, spec.z + 1, 0,
-                                                    spec.nchannels, OIIO::TypeFloat, pixels.data())
-                                   : in->read_scanlines(0, 0, y, y1, 0, 0, spec.nchannels, OIIO::TypeFloat, pixels.data());
+        same = spec.tile_width > 0
+                   ? in->read_tiles(0, 0, spec.x, spec.x + spec.width, y, y1, spec.z, spec.z + 1, 0, spec.nchannels,
+                                    OIIO::TypeFloat, pixels.data())
+                   : in->read_scanlines(0, 0, y, y1, 0, 0, spec.nchannels, OIIO::TypeFloat, pixels.data());
     }
     in->close();
     (void)in->geterror();

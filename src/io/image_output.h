@@ -20,12 +20,10 @@ class BandedImageWriter {
     ~BandedImageWriter();  // an unfinished file is removed
 
     // The render: a tiled float OpenEXR (tile x tile, zip), `attributes` in its header as given.
-    bool open_tiled_exr(const std::string& path, int width, int height,
-                        const std::vector<std::string>& channel_names, int tile,
-                        const OIIO::ParamValueList& attributes, std::string& error);
+    bool open_tiled_exr(const std::string& path, int width, int height, const std::vector<std::string>& channel_names,
+                        int tile, const OIIO::ParamValueList& attributes, std::string& error);
     // A preview: 8-bit scanlines in the format of the path's extension, tagged sRGB.
-    bool open_preview(const std::string& path, int width, int height, int channels,
-                      std::string& error);
+    bool open_preview(const std::string& path, int width, int height, int channels, std::string& error);
     // Rows [y0, y0 + rows), full width, interleaved float channels (a tiled file takes whole rows
     // of tiles: y0 a multiple of the tile size, rows = the tile size except at the bottom).
     bool write_band(int y0, int rows, const float* pixels, std::string& error);
@@ -39,8 +37,7 @@ class BandedImageWriter {
     void abandon();
 
   private:
-    bool open(const std::string& path, const OIIO::ImageSpec& spec, const char* format,
-              std::string& error);
+    bool open(const std::string& path, const OIIO::ImageSpec& spec, const char* format, std::string& error);
     std::unique_ptr<OIIO::ImageOutput> out_;
     std::unique_ptr<PendingFile> pending_;
     int width_ = 0;

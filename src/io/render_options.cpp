@@ -52,10 +52,14 @@ bool view_request(const RenderOptions& o, ViewRequest& r, std::string& error) {
 
 bool aov_request(const RenderOptions& o, AovRequest& aov, std::string& error) {
     for (const std::string& name : o.aovs) {
-        if (name == "height") aov.height = true;
-        else if (name == "gradient") aov.gradient = true;
-        else if (name == "normal") aov.normal = true;
-        else return error = "--aov \"" + name + "\" is not one of height, gradient, normal", false;
+        if (name == "height")
+            aov.height = true;
+        else if (name == "gradient")
+            aov.gradient = true;
+        else if (name == "normal")
+            aov.normal = true;
+        else
+            return error = "--aov \"" + name + "\" is not one of height, gradient, normal", false;
     }
     if (!std::isfinite(o.bump_scale) || !(o.bump_scale > 0) || o.bump_scale > kMaxBumpScale)
         return error = "--bump-scale must be a finite number in (0, 1e6]", false;

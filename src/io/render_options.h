@@ -20,16 +20,16 @@ constexpr int kMaxThreads = 1024;
 constexpr double kMaxBumpScale = 1.0e6;
 
 struct RenderOptions {
-    std::string size;            // "WxH"
-    std::string origin = "0,0";  // "X,Y", texture units
-    double scale = 1.0;          // texture units per pixel
-    long long seed = -1;         // -1: the model's default seed
-    std::string layer = "all";   // noise | structure | structure+shift | all
-    double turbulence = 0;       // sigma, texture units
-    std::string filter = "box";  // box | none
+    std::string size;               // "WxH"
+    std::string origin = "0,0";     // "X,Y", texture units
+    double scale = 1.0;             // texture units per pixel
+    long long seed = -1;            // -1: the model's default seed
+    std::string layer = "all";      // noise | structure | structure+shift | all
+    double turbulence = 0;          // sigma, texture units
+    std::string filter = "box";     // box | none
     std::vector<std::string> aovs;  // height, gradient, normal
-    double bump_scale = 1.0;     // height units per texture unit, for the normal
-    int threads = 0;             // 0: all cores
+    double bump_scale = 1.0;        // height units per texture unit, for the normal
+    int threads = 0;                // 0: all cores
 };
 
 // The extra planes asked for with --aov.

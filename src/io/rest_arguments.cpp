@@ -6,7 +6,6 @@
 
 #include "src/io/udim.h"
 
-
 namespace lrp {
 
 namespace {
@@ -45,7 +44,8 @@ bool parse_value(const std::string& key, const std::string& value, PluginView& a
     } else if (k == "SEED") {
         if (!parse_int(value, v.seed) || !valid_seed(v.seed)) return bad("a seed in 0..4294967295");
     } else if (k == "SCALE") {
-        if (!parse_double(value, v.scale) || !valid_scale(v.scale)) return bad("a number > 0 (texture units per pixel)");
+        if (!parse_double(value, v.scale) || !valid_scale(v.scale))
+            return bad("a number > 0 (texture units per pixel)");
     } else if (k == "ORIGIN") {
         if (!parse_pair(value, v.origin_x, v.origin_y)) return bad("X,Y");
     } else if (k == "LAYER") {
@@ -116,8 +116,9 @@ bool parse_plugin_name(const std::string& name, std::string& path, PluginView& a
     }
     const ViewRequest& v = args.view;
     if (mip_chain_tiles(v.width, v.height, args.tile) > kMaxViewTiles) {
-        error = path + ": RES=" + std::to_string(v.width) + "x" + std::to_string(v.height) + " in TILE=" +
-                std::to_string(args.tile) + " tiles makes more than 2^31 tiles, beyond a host's tile counters; "
+        error = path + ": RES=" + std::to_string(v.width) + "x" + std::to_string(v.height) +
+                " in TILE=" + std::to_string(args.tile) +
+                " tiles makes more than 2^31 tiles, beyond a host's tile counters; "
                 "use larger tiles";
         return false;
     }

@@ -22,8 +22,8 @@ TEST(RestArguments, TheViewAndItsDefaults) {
     EXPECT_EQ(path, "dir/m.lrp");
     EXPECT_EQ(v.view.width, 4096);
     EXPECT_EQ(v.tile, 64);
-    ASSERT_TRUE(parse_plugin_name("m.lrp?RES=64x32&tile=16&Seed=7&SCALE=0.5&ORIGIN=1,-2&LAYER=noise&TURBULENCE=3&FILTER=none",
-                                  path, v, error))
+    ASSERT_TRUE(parse_plugin_name(
+        "m.lrp?RES=64x32&tile=16&Seed=7&SCALE=0.5&ORIGIN=1,-2&LAYER=noise&TURBULENCE=3&FILTER=none", path, v, error))
         << error;
     EXPECT_EQ(path, "m.lrp");
     EXPECT_EQ(v.view.width, 64);

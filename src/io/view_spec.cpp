@@ -7,8 +7,8 @@
 namespace lrp {
 
 bool within_reach(const ViewRequest& r) {
-    const double reach = std::max(std::fabs(r.origin_x) + double(r.width) * r.scale,
-                                  std::fabs(r.origin_y) + double(r.height) * r.scale);
+    const double reach =
+        std::max(std::fabs(r.origin_x) + double(r.width) * r.scale, std::fabs(r.origin_y) + double(r.height) * r.scale);
     return reach <= kMaxTextureCoordinate;
 }
 
@@ -37,8 +37,8 @@ std::vector<View> make_views(const Model& model, const ViewRequest& r, const std
 
 View make_view(const Model& model, const ViewRequest& request) { return make_views(model, request, {PixelScale{}})[0]; }
 
-void add_view_attributes(OIIO::ParamValueList& a, const Model& model, const std::string& model_id,
-                         const ViewRequest& r, uint32_t seed) {
+void add_view_attributes(OIIO::ParamValueList& a, const Model& model, const std::string& model_id, const ViewRequest& r,
+                         uint32_t seed) {
     a.attribute("software", "lrpnoise " LRP_VERSION);
     a.attribute("lrp:model_id", model_id);
     a.attribute("lrp:source", model.source);

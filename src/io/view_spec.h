@@ -16,16 +16,16 @@
 namespace lrp {
 
 // Limits of a view (each checked by its caller, which names the option or argument at fault).
-constexpr long long kMaxSide = 1LL << 20;      // pixels per side
-constexpr long long kMaxTile = 4096;           // plugin tile side
-constexpr long long kMaxSeed = 4294967295LL;   // seeds are uint32
-constexpr double kMaxTurbulence = 1.0e6;       // texture units
+constexpr long long kMaxSide = 1LL << 20;     // pixels per side
+constexpr long long kMaxTile = 4096;          // plugin tile side
+constexpr long long kMaxSeed = 4294967295LL;  // seeds are uint32
+constexpr double kMaxTurbulence = 1.0e6;      // texture units
 
 struct ViewRequest {
     long long width = 0, height = 0;
     double origin_x = 0, origin_y = 0;
-    double scale = 1;       // texture units per pixel
-    long long seed = -1;    // -1: the model's default seed
+    double scale = 1;     // texture units per pixel
+    long long seed = -1;  // -1: the model's default seed
     Layer layer = Layer::All;
     double turbulence = 0;  // sigma, texture units
     Filter filter = Filter::Box;
@@ -51,7 +51,8 @@ View make_view(const Model& model, const ViewRequest& request);
 struct PixelScale {
     double x = 1, y = 1;
 };
-std::vector<View> make_views(const Model& model, const ViewRequest& request, const std::vector<PixelScale>& pixel_scales);
+std::vector<View> make_views(const Model& model, const ViewRequest& request,
+                             const std::vector<PixelScale>& pixel_scales);
 
 // The header attributes that say which texture an image holds: software, the model (lrp:model_id,
 // which is `model_id` = model_identity(model), lrp:source and its analysis), the view (lrp:seed,

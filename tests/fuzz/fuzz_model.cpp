@@ -26,7 +26,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // mutations reach the header's parser and the validator instead of all stopping at the CRC
     // (whose refusal the unit tests cover).
     if (bytes.size() >= 24) {
-        const uint32_t crc = uint32_t(crc32(0, reinterpret_cast<const Bytef*>(bytes.data() + 24), uInt(bytes.size() - 24)));
+        const uint32_t crc =
+            uint32_t(crc32(0, reinterpret_cast<const Bytef*>(bytes.data() + 24), uInt(bytes.size() - 24)));
         for (int i = 0; i < 4; ++i) bytes[20 + i] = char((crc >> (8 * i)) & 0xff);
     }
     lrp::Model model;

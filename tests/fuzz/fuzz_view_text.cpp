@@ -37,11 +37,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     } else {
         check(d == -7.5);
     }
-    if (lrp::parse_size(text, w, h)) check(w >= 0 && h >= 0);
-    else check(w == -7 && h == -7);
+    if (lrp::parse_size(text, w, h))
+        check(w >= 0 && h >= 0);
+    else
+        check(w == -7 && h == -7);
     double x = -7.5, y = -7.5;
-    if (lrp::parse_pair(text, x, y)) check(std::isfinite(x) && std::isfinite(y));
-    else check(x == -7.5 && y == -7.5);
+    if (lrp::parse_pair(text, x, y))
+        check(std::isfinite(x) && std::isfinite(y));
+    else
+        check(x == -7.5 && y == -7.5);
     lrp::Layer layer = lrp::Layer::All;
     if (lrp::parse_layer(text, layer)) check(text == lrp::layer_name(layer));
     lrp::Filter filter = lrp::Filter::Box;

@@ -28,8 +28,7 @@ std::vector<float> channel0(const Image& image) {
     return out;
 }
 
-Fidelity measure_fidelity(const Image& input, const Image* truth, const AnalysisOptions& options,
-                          int render_size) {
+Fidelity measure_fidelity(const Image& input, const Image* truth, const AnalysisOptions& options, int render_size) {
     Model model;
     std::string error;
     if (!analyze(input, options, model, error)) throw std::runtime_error(error);
@@ -38,8 +37,7 @@ Fidelity measure_fidelity(const Image& input, const Image* truth, const Analysis
 
     auto t0 = std::chrono::steady_clock::now();
     std::vector<float> out = render_channel0(model, EvalParams{1}, render_size, render_size);
-    f.render_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    f.render_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     const Image& ref = truth ? *truth : input;
     const WelchOptions wo = metric_welch_options(input.width, input.height);
@@ -51,8 +49,8 @@ Fidelity measure_fidelity(const Image& input, const Image* truth, const Analysis
     std::vector<double> p_ideal = welch_psd(ideal.pixels.data(), render_size, render_size, wo);
     f.ideal_lsd_db = log_spectral_distance_db(p_ref, p_ideal);
 
-    f.variance_ratio = image_variance(out.data(), out.size()) /
-                       image_variance(input.pixels.data(), input.pixels.size());
+    f.variance_ratio =
+        image_variance(out.data(), out.size()) / image_variance(input.pixels.data(), input.pixels.size());
     return f;
 }
 

@@ -28,7 +28,6 @@ std::vector<float> channel0(const Image& image);
 
 // `input` is analysed (1 channel); the reference PSD is that of `truth` (a large realisation of
 // the same process) or, if null, of `input`. Renders render_size^2 at the origin with seed 1.
-Fidelity measure_fidelity(const Image& input, const Image* truth, const AnalysisOptions& options,
-                          int render_size);
+Fidelity measure_fidelity(const Image& input, const Image* truth, const AnalysisOptions& options, int render_size);
 
 }  // namespace lrp::test

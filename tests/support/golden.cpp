@@ -30,10 +30,9 @@ double coordinate(uint32_t index, uint32_t stream) {
 
 const std::vector<std::string>& golden_models() {
     // The first six cover the method; the last four stress the contract (tests/ref/README.md).
-    static const std::vector<std::string> names = {"grey_r0",          "grey_r03_turbulence", "colour_r03",
-                                                   "grey_hist_auto",   "colour_hist_auto",    "lattice_r1",
-                                                   "grey_steep_table", "grey_skewed",         "colour_tables_turbulence",
-                                                   "shift_large"};
+    static const std::vector<std::string> names = {
+        "grey_r0",    "grey_r03_turbulence", "colour_r03",  "grey_hist_auto",           "colour_hist_auto",
+        "lattice_r1", "grey_steep_table",    "grey_skewed", "colour_tables_turbulence", "shift_large"};
     return names;
 }
 
@@ -54,8 +53,10 @@ const EvalPlan& PlanCache::get(uint32_t seed, const GoldenPoint& p) {
     const auto key = std::make_tuple(seed, int(p.layer), p.footprint, p.turbulence);
     auto it = plans_.find(key);
     if (it == plans_.end())
-        it = plans_.emplace(key, prepare_eval(model_, EvalParams{seed, p.layer, p.turbulence, {p.footprint, p.footprint}}))
-                 .first;
+        it =
+            plans_
+                .emplace(key, prepare_eval(model_, EvalParams{seed, p.layer, p.turbulence, {p.footprint, p.footprint}}))
+                .first;
     return it->second;
 }
 

@@ -90,7 +90,8 @@ inline TableBounds table_bounds(const Model& m, const GoldenFile& f, double valu
     }
     const double delta_g = gradient_tol * std::sqrt(g2 / (2.0 * f.points.size()));
     for (size_t i = 0; i < f.points.size(); ++i) {
-        const TableBound t = table_bound(output_table(m, plans.get(f.seed, f.points[i]), 0), z[i], gz[i], delta, delta_g);
+        const TableBound t =
+            table_bound(output_table(m, plans.get(f.seed, f.points[i]), 0), z[i], gz[i], delta, delta_g);
         b.value.push_back(t.value);
         b.gradient.push_back(t.gradient);
     }
@@ -178,19 +179,23 @@ inline void expect_golden(const char* what, const std::string& name, const Model
         const double dh = std::fabs(a.height.height - b.height.height);
         worst_height = std::max(worst_height, dh);
         height_ratio = std::max(height_ratio, dh / htol);
-        const double dg = std::max(double(std::fabs(a.height.dx - b.height.dx)), double(std::fabs(a.height.dy - b.height.dy)));
+        const double dg =
+            std::max(double(std::fabs(a.height.dx - b.height.dx)), double(std::fabs(a.height.dy - b.height.dy)));
         worst_gradient = std::max(worst_gradient, dg);
         if (dg / gtol > gradient_ratio)
-            gradient_ratio = dg / gtol, worst_at = i, at_gradient = std::hypot(double(a.height.dx), double(a.height.dy));
+            gradient_ratio = dg / gtol, worst_at = i,
+            at_gradient = std::hypot(double(a.height.dx), double(a.height.dy));
     }
-    std::printf("[golden] %s %-20s %zu points: %zu of %zu values bit-exact; max |value| %.3g (tol %.3g), "
-                "height %.3g (tol %.3g), gradient %.3g (tol %.3g), colour flips %zu\n",
-                what, name.c_str(), f.points.size(), exact, values, worst, value_tol * sigma, worst_height,
-                value_tol * sigma0, worst_gradient, gradient_tol * gradient_rms, flipped);
+    std::printf(
+        "[golden] %s %-20s %zu points: %zu of %zu values bit-exact; max |value| %.3g (tol %.3g), "
+        "height %.3g (tol %.3g), gradient %.3g (tol %.3g), colour flips %zu\n",
+        what, name.c_str(), f.points.size(), exact, values, worst, value_tol * sigma, worst_height, value_tol * sigma0,
+        worst_gradient, gradient_tol * gradient_rms, flipped);
     if (!bounds.value.empty())
-        std::printf("[golden] %s %-20s the value table's bound (table_bounds) is the wider at %zu points; worst "
-                    "share of a point's tolerance: values %.3g, heights %.3g, gradients %.3g\n",
-                    what, name.c_str(), derived, value_ratio, height_ratio, gradient_ratio);
+        std::printf(
+            "[golden] %s %-20s the value table's bound (table_bounds) is the wider at %zu points; worst "
+            "share of a point's tolerance: values %.3g, heights %.3g, gradients %.3g\n",
+            what, name.c_str(), derived, value_ratio, height_ratio, gradient_ratio);
     if (gradient_ratio > 1)
         std::printf("[golden] worst gradient at point %zu (layer %d, footprint %g, turbulence %g): |gradient| %.3g\n",
                     worst_at, int(f.points[worst_at].layer), double(f.points[worst_at].footprint),

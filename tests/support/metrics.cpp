@@ -15,8 +15,8 @@ double psnr_db(const float* a, const float* b, size_t n, double peak) {
     return mse > 0 ? 10.0 * std::log10(peak * peak / mse) : std::numeric_limits<double>::infinity();
 }
 
-double best_psnr_db(const std::vector<float>& input, const std::vector<float>& render, int w, int h,
-                    int search, int* best_dx, int* best_dy) {
+double best_psnr_db(const std::vector<float>& input, const std::vector<float>& render, int w, int h, int search,
+                    int* best_dx, int* best_dy) {
     float lo = input[0], hi = input[0];
     for (float v : input) lo = std::min(lo, v), hi = std::max(hi, v);
     double best = -std::numeric_limits<double>::infinity();
@@ -25,8 +25,7 @@ double best_psnr_db(const std::vector<float>& input, const std::vector<float>& r
         for (int dx = -search; dx <= search; ++dx) {
             for (int y = 0; y < h; ++y)
                 for (int x = 0; x < w; ++x)
-                    shifted[size_t(y) * w + x] =
-                        render[size_t((y + dy + h) % h) * w + size_t((x + dx + w) % w)];
+                    shifted[size_t(y) * w + x] = render[size_t((y + dy + h) % h) * w + size_t((x + dx + w) % w)];
             double p = psnr_db(input.data(), shifted.data(), input.size(), double(hi - lo));
             if (p > best) {
                 best = p;
@@ -60,8 +59,8 @@ double max_autocorrelation(const std::vector<float>& image, int w, int h, double
         for (int dx = -w / 2; dx <= w / 2; ++dx) {
             if (std::hypot(dx, dy) < min_lag) continue;
             const double overlap = double(w - std::abs(dx)) * double(h - std::abs(dy));
-            const double c = a[size_t((dy + n) % n) * n + size_t((dx + n) % n)].real() /
-                             (double(n) * n) / overlap / var;
+            const double c =
+                a[size_t((dy + n) % n) * n + size_t((dx + n) % n)].real() / (double(n) * n) / overlap / var;
             best = std::max(best, c);
         }
     return best;

@@ -12,8 +12,8 @@ double psnr_db(const float* a, const float* b, size_t count, double peak);
 
 // Best PSNR of `render` (w x h) against `input` (w x h) over cyclic shifts of up to `search`
 // pixels each way (the "best-matching position"). `best_dx/dy` receive the shift.
-double best_psnr_db(const std::vector<float>& input, const std::vector<float>& render, int w, int h,
-                    int search, int* best_dx = nullptr, int* best_dy = nullptr);
+double best_psnr_db(const std::vector<float>& input, const std::vector<float>& render, int w, int h, int search,
+                    int* best_dx = nullptr, int* best_dy = nullptr);
 
 // Maximum of the normalised autocorrelation of a w x h image over lags of Euclidean length
 // >= min_lag (and at most half the image in each axis), with the linear (zero-padded)

@@ -41,15 +41,13 @@ void normalise(Image& im, double mean, double sigma) {
 
 }  // namespace
 
-Image filtered_noise(int n, uint32_t seed, double mean, double sigma,
-                     double (*shape)(double, double)) {
+Image filtered_noise(int n, uint32_t seed, double mean, double sigma, double (*shape)(double, double)) {
     std::vector<float> wn = white_noise(n, n, seed);
     std::vector<Complex> a(size_t(n) * n), b(a.size());
     for (size_t i = 0; i < a.size(); ++i) a[i] = Complex(wn[i], 0.f);
     Fft2d(n, false).transform(a.data(), b.data());
     for (int y = 0; y < n; ++y)
-        for (int x = 0; x < n; ++x)
-            b[size_t(y) * n + x] *= float(std::sqrt(shape(freq(x, n), freq(y, n))));
+        for (int x = 0; x < n; ++x) b[size_t(y) * n + x] *= float(std::sqrt(shape(freq(x, n), freq(y, n))));
     Fft2d(n, true).transform(b.data(), a.data());
     Image im(n, n, 1);
     for (size_t i = 0; i < a.size(); ++i) im.pixels[i] = a[i].real();
@@ -58,9 +56,7 @@ Image filtered_noise(int n, uint32_t seed, double mean, double sigma,
 }
 
 double oriented_bandpass(double fx, double fy) {
-    auto bump = [](double dx, double dy) {
-        return std::exp(-(dx * dx + dy * dy) / (2 * 0.015 * 0.015));
-    };
+    auto bump = [](double dx, double dy) { return std::exp(-(dx * dx + dy * dy) / (2 * 0.015 * 0.015)); };
     return bump(fx - 0.08, fy - 0.05) + bump(fx + 0.08, fy + 0.05);
 }
 
@@ -79,8 +75,7 @@ Image cosine_sum(int n, uint32_t seed) {
     for (int y = 0; y < n; ++y)
         for (int x = 0; x < n; ++x) {
             double v = 0.4;
-            for (int k = 0; k < 3; ++k)
-                v += amp[k] * std::cos(2 * M_PI * (f[k][0] * x + f[k][1] * y + phase[k]));
+            for (int k = 0; k < 3; ++k) v += amp[k] * std::cos(2 * M_PI * (f[k][0] * x + f[k][1] * y + phase[k]));
             im.at(x, y) = float(v);
         }
     return im;
@@ -130,8 +125,7 @@ Image spot_noise(const Image& input, int n, uint32_t seed) {
     std::vector<Complex> spot(size_t(n) * n, Complex(0, 0)), s_hat(spot.size());
     const float norm = float(1.0 / std::sqrt(double(w) * h));
     for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            spot[size_t(y) * n + x] = Complex(float(input.at(x, y, 0) - mean) * norm, 0.f);
+        for (int x = 0; x < w; ++x) spot[size_t(y) * n + x] = Complex(float(input.at(x, y, 0) - mean) * norm, 0.f);
     Fft2d fwd(n, false), inv(n, true);
     fwd.transform(spot.data(), s_hat.data());
     std::vector<float> wn = white_noise(n, n, seed);

@@ -15,8 +15,7 @@ std::vector<float> white_noise(int w, int h, uint32_t seed);
 
 // A stationary Gaussian texture of side n whose PSD is `shape(fx, fy)` (cycles/px), scaled to
 // standard deviation `sigma` around `mean`: white noise filtered in the Fourier domain.
-Image filtered_noise(int n, uint32_t seed, double mean, double sigma,
-                     double (*shape)(double fx, double fy));
+Image filtered_noise(int n, uint32_t seed, double mean, double sigma, double (*shape)(double fx, double fy));
 
 // Known spectra used by the tests.
 double oriented_bandpass(double fx, double fy);  // Gaussian bumps at +-(0.08, 0.05)

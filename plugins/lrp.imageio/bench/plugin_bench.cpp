@@ -81,9 +81,12 @@ int main(int argc, char** argv) {
     }
     int tiles = 2000, threads = 1, level = 0;
     for (int i = 3; i + 1 < argc; i += 2) {
-        if (!std::strcmp(argv[i], "--tiles")) tiles = std::atoi(argv[i + 1]);
-        else if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
-        else if (!std::strcmp(argv[i], "--level")) level = std::atoi(argv[i + 1]);
+        if (!std::strcmp(argv[i], "--tiles"))
+            tiles = std::atoi(argv[i + 1]);
+        else if (!std::strcmp(argv[i], "--threads"))
+            threads = std::atoi(argv[i + 1]);
+        else if (!std::strcmp(argv[i], "--level"))
+            level = std::atoi(argv[i + 1]);
         else {
             std::fprintf(stderr, "lrp_plugin_bench: unknown option %s\n", argv[i]);
             return 2;
@@ -97,9 +100,11 @@ int main(int argc, char** argv) {
     const Result b = read_tiles(argv[2], tiles, threads, level);
     if (!p.ok || !b.ok) return 1;
     for (const auto& [source, res] : {std::pair{"procedural", p}, std::pair{"baked", b}})
-        std::printf("{\"source\":\"%s\",\"tiles\":%d,\"threads\":%d,\"level\":%d,\"first_tile_ms\":%.2f,"
-                    "\"tiles_per_s\":%.1f}\n",
-                    source, res.tiles, threads, level, res.first_tile_ms, res.tiles_per_s);
-    if (p.tiles > 0 && b.tiles_per_s > 0) std::printf("{\"procedural_over_baked\":%.3f}\n", p.tiles_per_s / b.tiles_per_s);
+        std::printf(
+            "{\"source\":\"%s\",\"tiles\":%d,\"threads\":%d,\"level\":%d,\"first_tile_ms\":%.2f,"
+            "\"tiles_per_s\":%.1f}\n",
+            source, res.tiles, threads, level, res.first_tile_ms, res.tiles_per_s);
+    if (p.tiles > 0 && b.tiles_per_s > 0)
+        std::printf("{\"procedural_over_baked\":%.3f}\n", p.tiles_per_s / b.tiles_per_s);
     return 0;
 }

@@ -135,9 +135,10 @@ TEST(TextureSystem, LookupsReadOnlyTheTilesTheyNeed) {
     int sharp = 0, blurry = 0;
     run(1.0f / 4096, sharp);
     run(1.0f / 32, blurry);
-    std::printf("[texture] 1000 lookups in a 0.05^2 window of 4096^2: %d tiles at width 1/4096, "
-                "%d at width 1/32\n",
-                sharp, blurry);
+    std::printf(
+        "[texture] 1000 lookups in a 0.05^2 window of 4096^2: %d tiles at width 1/4096, "
+        "%d at width 1/32\n",
+        sharp, blurry);
     // 0.05 x 4096 = 205 px: 4 x 4 to 5 x 5 tiles of 64 at level 0, a few more at level 1.
     EXPECT_GE(sharp, 16);
     EXPECT_LE(sharp, 50);

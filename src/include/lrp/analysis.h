@@ -22,8 +22,8 @@ struct AnalysisOptions {
     // r in [0, 1]: share of the energy whose phases are kept; kStructureAuto: chosen for the
     // example by measuring (docs/method.md, section 20), the default.
     double structure = -1.0;
-    uint32_t colors = 5;       // K: dominant colours of a colour example (supplement section 2)
-    bool grey = false;         // analyse a colour example's luminance only
+    uint32_t colors = 5;  // K: dominant colours of a colour example (supplement section 2)
+    bool grey = false;    // analyse a colour example's luminance only
     // Keep the example's value distribution (eq. M22): analyse the Gaussianised example and
     // store the table that maps the synthesised values back; false: Gaussian output.
     bool histogram = true;
@@ -34,7 +34,7 @@ struct AnalysisOptions {
     // Size budget of the model, KB: the structure's raster is coarsened (its finer detail left to
     // the random phase) until the model fits.
     double max_kb = 256.0;
-    std::string source;        // example's file name, recorded in the model
+    std::string source;  // example's file name, recorded in the model
     // Set (from another thread): analyze() stops at its next step (a model built, a candidate
     // measured) and fails with "interrupted". Null: runs to the end.
     const std::atomic<bool>* cancel = nullptr;

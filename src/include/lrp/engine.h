@@ -23,14 +23,14 @@ namespace lrp {
 // Tiles of kFastTile px are the default: a cell cut by a tile border is prepared once per tile it
 // touches, so larger tiles waste less; the values do not depend on the tile size.
 constexpr int kFastTile = 256;
-void render_fast(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h,
-                 float* out, int tile = kFastTile, const std::atomic<bool>* cancel = nullptr);
+void render_fast(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h, float* out,
+                 int tile = kFastTile, const std::atomic<bool>* cancel = nullptr);
 
 // One block of pixels [x0, x0 + w) x [y0, y0 + h) of `view` in the calling thread, no TBB: for
 // hosts that bring their own threads (the OIIO plugin's tiles). Row stride `out_stride` floats.
 // The same values as render_fast for every pixel, whatever the block.
-void render_fast_block(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h,
-                       float* out, size_t out_stride);
+void render_fast_block(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h, float* out,
+                       size_t out_stride);
 
 // Cosine terms per pixel the fast engine evaluates for `view` (for the benchmark's terms/s).
 double terms_per_pixel(const Model& model, const View& view);
@@ -53,7 +53,7 @@ int point_footprint_level(Footprint footprint);
 Footprint point_level_footprint(int level);
 
 class PointEvaluator {
-public:
+  public:
     // `model` must validate and outlive the evaluator; `params`' footprint is ignored (each
     // point brings its own). Prepares level 0 only: the others at their first use.
     PointEvaluator(const Model& model, const EvalParams& params);
@@ -76,7 +76,7 @@ public:
 
     struct Level;
 
-private:
+  private:
     const Level& level(int index) const;
     const Model& model_;
     EvalParams params_;

@@ -109,12 +109,11 @@ constexpr double kMaxTextureCoordinate = 1.0e9;
 // the palette colour (R, G, B) of a colour model; and, if `height` is not null, the height and
 // its gradient. A pure function of (model, plan.params, x, y). `model` must validate and `plan`
 // come from prepare_evals() for it.
-void evaluate(const Model& model, const EvalPlan& plan, double x, double y, float* out,
-              HeightSample* height = nullptr);
+void evaluate(const Model& model, const EvalPlan& plan, double x, double y, float* out, HeightSample* height = nullptr);
 
 // One channel at (x, y), mean included; `gradient`, if not null, receives d/dx and d/dy.
-float evaluate_channel(const Model& model, const EvalPlan& plan, uint32_t channel, double x,
-                       double y, float* gradient = nullptr);
+float evaluate_channel(const Model& model, const EvalPlan& plan, uint32_t channel, double x, double y,
+                       float* gradient = nullptr);
 
 // ---- Pixel grids
 
@@ -136,16 +135,14 @@ struct View {
 uint32_t view_channels(const Model& model, const View& view);
 
 // Texture coordinate of pixel index i (one axis).
-inline double pixel_to_texture(double origin, double scale, int64_t i) {
-    return origin + (double(i) + 0.5) * scale;
-}
+inline double pixel_to_texture(double origin, double scale, int64_t i) { return origin + (double(i) + 0.5) * scale; }
 
 // Renders pixels [x0, x0 + w) x [y0, y0 + h) of `view` with the reference evaluator into `out`
 // (view_channels() interleaved floats per pixel, row stride w of them), in parallel over tiles of
 // `tile` px on the calling TBB arena. Every pixel is computed independently: the result does not
 // depend on the tiling, the region or the thread count. If `cancel` becomes true, remaining tiles
 // are skipped (their pixels are left as they were).
-void render_reference(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h,
-                      float* out, int tile = 64, const std::atomic<bool>* cancel = nullptr);
+void render_reference(const Model& model, const View& view, int64_t x0, int64_t y0, int w, int h, float* out,
+                      int tile = 64, const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace lrp

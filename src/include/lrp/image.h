@@ -14,9 +14,7 @@ struct Image {
     Image() = default;
     Image(int w, int h, int c) : width(w), height(h), channels(c), pixels(size_t(w) * h * c, 0.f) {}
     float& at(int x, int y, int c = 0) { return pixels[(size_t(y) * width + x) * channels + c]; }
-    float at(int x, int y, int c = 0) const {
-        return pixels[(size_t(y) * width + x) * channels + c];
-    }
+    float at(int x, int y, int c = 0) const { return pixels[(size_t(y) * width + x) * channels + c]; }
 };
 
 }  // namespace lrp

@@ -26,7 +26,7 @@ constexpr uint32_t kMaxModelCosines = 1024;
 constexpr uint32_t kMaxTurbulenceCosines = 64;
 constexpr uint64_t kMaxStructureSamples = uint64_t(1) << 22;
 constexpr uint32_t kMinStructureSide = 8, kMaxStructureSide = 2048;  // samples per axis
-constexpr uint32_t kMaxTableSize = 1024;  // pre-sampled frequencies per cosine
+constexpr uint32_t kMaxTableSize = 1024;                             // pre-sampled frequencies per cosine
 // Values are scene-linear and at most kMaxValue in magnitude (means, amplitudes, palette
 // entries; variances and energies at most kMaxValue^2): an HDR example's brightest pixels are
 // ~1e5, and with this bound no sum or square of a pixel's terms overflows a float (fuzzing found
@@ -40,12 +40,12 @@ constexpr size_t kMaxChannelName = 32;
 // One stratum S of the random-phase noise (docs/method.md, "Strata"): a set of frequency bins of
 // roughly equal energy, evaluated on its own grid of cells of side `delta`.
 struct Stratum {
-    float delta = 0;       // cell side Delta_S, texture units (1 unit = 1 input pixel)
-    uint32_t first = 0;    // index of its first cosine (sub-stratum) in Channel tables
-    uint32_t count = 0;    // J_S: cosines per local noise, one per sub-stratum
-    uint32_t bins = 0;     // |S|: half-plane frequency bins of the Welch PSD it covers
+    float delta = 0;           // cell side Delta_S, texture units (1 unit = 1 input pixel)
+    uint32_t first = 0;        // index of its first cosine (sub-stratum) in Channel tables
+    uint32_t count = 0;        // J_S: cosines per local noise, one per sub-stratum
+    uint32_t bins = 0;         // |S|: half-plane frequency bins of the Welch PSD it covers
     float effective_bins = 0;  // |S|_eff = (sum e)^2 / sum e^2: bins its energy really covers
-    float energy = 0;      // variance it carries (sum of its bins' PSD)
+    float energy = 0;          // variance it carries (sum of its bins' PSD)
 };
 
 // The structure n_R of one channel (docs/method.md, sections 10-11): the structure image, the
@@ -88,8 +88,8 @@ struct ShiftGrid {
     // The correlation of neighbouring copies in the fades across x and across y, in [0, 1]: the
     // cross-fade keeps the variance of copies that correlate this much (eq. M12b).
     float correlation_x = 0, correlation_y = 0;
-    uint32_t lattice_rank = 0;         // 0: none, 1: (ax, ay), 2: (ax, ay) and (bx, by)
-    float lattice[4] = {};             // ax, ay, bx, by, texture units
+    uint32_t lattice_rank = 0;  // 0: none, 1: (ax, ay), 2: (ax, ay) and (bx, by)
+    float lattice[4] = {};      // ax, ay, bx, by, texture units
 
     bool present() const { return cell_x > 0; }
 };
@@ -112,12 +112,12 @@ constexpr float kMaxValueTableZ = 40.0f;
 
 // One scalar channel: mean + structure + random-phase noise, mapped through `histogram`.
 struct Channel {
-    std::string name;                // "Y" for luminance
-    float mean = 0;                  // added to the noise: the input's mean, scene-linear
-    float variance = 0;              // the input's variance = structure + strata energies
+    std::string name;    // "Y" for luminance
+    float mean = 0;      // added to the noise: the input's mean, scene-linear
+    float variance = 0;  // the input's variance = structure + strata energies
     Structure structure;
-    std::vector<Stratum> strata;     // random phase: disjoint, in decreasing PSD order
-    std::vector<float> amplitude;    // per cosine: A_k = sqrt(2 E_k), E_k its sub-stratum energy
+    std::vector<Stratum> strata;   // random phase: disjoint, in decreasing PSD order
+    std::vector<float> amplitude;  // per cosine: A_k = sqrt(2 E_k), E_k its sub-stratum energy
     // Per cosine, `table_size` pre-sampled frequencies (fx, fy) in cycles per texture unit,
     // drawn in proportion to the PSD inside the sub-stratum: frequency[(k * table_size + m) * 2].
     std::vector<float> frequency;
@@ -130,8 +130,8 @@ struct Channel {
 // colours D_k, each with a principal variation V_k, sorted by increasing luminance. A colour
 // model renders D_k + v V_k, k chosen by thresholding the index channel (docs/method.md, 13).
 struct Palette {
-    std::vector<float> colour;     // K x 3: D_k, scene-linear RGB
-    std::vector<float> variation;  // K x 3: V_k, so that v has unit variance inside cluster k
+    std::vector<float> colour;        // K x 3: D_k, scene-linear RGB
+    std::vector<float> variation;     // K x 3: V_k, so that v has unit variance inside cluster k
     std::vector<float> v_min, v_max;  // K: the range of v the cluster showed (0.5 / 99.5 %)
     std::vector<float> index_value;   // K: I(k), the value the index channel takes for colour k
     std::vector<float> threshold;     // K - 1: colour k where threshold[k-1] < I <= threshold[k]
@@ -147,15 +147,15 @@ struct Palette {
 struct Model {
     static constexpr uint32_t kFormatVersion = 2;
 
-    uint32_t input_width = 0;    // size of the analysed example, pixels
+    uint32_t input_width = 0;  // size of the analysed example, pixels
     uint32_t input_height = 0;
-    uint32_t welch_block = 0;    // N: side of the Welch blocks; bins are 1/N apart
-    uint32_t table_size = 0;     // M: frequencies per sub-stratum, a power of two
-    uint32_t cosines = 0;        // J asked for (per channel)
-    uint32_t strata_asked = 0;   // L asked for
-    float delta_scale = 1;       // factor applied to the Delta rule at analysis (fig. 9-11)
-    uint32_t seed = 0;           // default render seed
-    std::string source;          // file name of the example (no directory), for `info`
+    uint32_t welch_block = 0;   // N: side of the Welch blocks; bins are 1/N apart
+    uint32_t table_size = 0;    // M: frequencies per sub-stratum, a power of two
+    uint32_t cosines = 0;       // J asked for (per channel)
+    uint32_t strata_asked = 0;  // L asked for
+    float delta_scale = 1;      // factor applied to the Delta rule at analysis (fig. 9-11)
+    uint32_t seed = 0;          // default render seed
+    std::string source;         // file name of the example (no directory), for `info`
     // What `analyze` chose for the example and why (`--structure auto`: r, the shift cell, the
     // lattice), one line for `info`; informative, as `source`.
     std::string choice;

@@ -23,7 +23,7 @@ if(LRP_BUILD_TESTS AND LRP_WITH_OIIO AND lrp_bpy)
   execute_process(COMMAND ${lrp_bpy} -c "import MaterialX.PyMaterialXGenOsl" RESULT_VARIABLE lrp_no_materialx
                   OUTPUT_QUIET ERROR_QUIET)
   if(lrp_no_materialx)
-    message(STATUS "lrpnoise: no MaterialX in ${lrp_bpy} (pip install materialx): the MaterialX test is off")
+    lrp_note_left_out("the MaterialX test (osl.materialx): pip install materialx into ${lrp_bpy}'s environment (tools/quickstart.sh test does)")
   else()
     add_test(NAME osl.materialx COMMAND ${lrp_bpy} ${CMAKE_CURRENT_SOURCE_DIR}/materialx_test.py $<TARGET_FILE:lrpnoise>
                                         ${PROJECT_SOURCE_DIR}/tests/ref --artifacts ${CMAKE_BINARY_DIR}/test_artifacts/materialx)

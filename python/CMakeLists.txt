@@ -52,7 +52,7 @@ if(LRP_BUILD_TESTS)
     set_tests_properties(python.farm PROPERTIES TIMEOUT 600
                          ENVIRONMENT "${lrp_python_env};LRP_REF=${PROJECT_SOURCE_DIR}/tests/ref")
   else()
-    message(STATUS "lrpnoise: no <build>/farm-venv (tools/quickstart.sh test makes it): the farm test is off")
+    lrp_note_left_out("the farm test (python.farm): bash tools/quickstart.sh test makes <build>/farm-venv with pyoutline")
   endif()
   # `pip install .` into a venv, offline, reusing this build tree.
   add_test(NAME python.pip_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.sh ${PROJECT_SOURCE_DIR}

@@ -21,7 +21,7 @@ if(lrp_clang_format_version MATCHES "version 14\\.")
   add_test(NAME layout.clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_format.sh ${PROJECT_SOURCE_DIR}
                                             ${LRP_CLANG_FORMAT})
 else()
-  list(APPEND lrp_left_out "the format check (layout.clang_format): install clang-format (version 14, Debian 12's)")
+  lrp_note_left_out("the format check (layout.clang_format): install clang-format (version 14, Debian 12's)")
 endif()
 
 # The golden vectors' writer (tests/ref/README.md): lrp_golden write|check DIR.
@@ -51,8 +51,8 @@ if(LRP_AARCH64_CXX AND LRP_QEMU_AARCH64 AND EXISTS /usr/lib/aarch64-linux-gnu/li
   # COST: the longest tests start first, so that none is left running alone at the end (-j2).
   set_tests_properties(build.aarch64 PROPERTIES TIMEOUT 1200 COST 150)
 else()
-  list(APPEND lrp_left_out
-       "the aarch64 build and its tests under qemu (build.aarch64): install qemu-user and, after dpkg --add-architecture arm64, libtbb-dev:arm64 libgtest-dev:arm64 libkissfft-dev:arm64 zlib1g-dev:arm64")
+  lrp_note_left_out(
+    "the aarch64 build and its tests under qemu (build.aarch64): install qemu-user and, after dpkg --add-architecture arm64, libtbb-dev:arm64 libgtest-dev:arm64 libkissfft-dev:arm64 zlib1g-dev:arm64")
 endif()
 if(LRP_AARCH64_CXX)
   set(lrp_syntax_parts all)
@@ -63,10 +63,8 @@ if(LRP_AARCH64_CXX)
                                              ${CMAKE_BINARY_DIR} ${LRP_AARCH64_CXX} ${lrp_syntax_parts})
   set_tests_properties(build.aarch64_syntax PROPERTIES TIMEOUT 600 COST 70)
 else()
-  list(APPEND lrp_left_out "the aarch64 compile check (build.aarch64_syntax): install g++-aarch64-linux-gnu")
+  lrp_note_left_out("the aarch64 compile check (build.aarch64_syntax): install g++-aarch64-linux-gnu")
 endif()
-# What was left out, for the configure summary (CMakeLists.txt).
-set(lrp_left_out "${lrp_left_out}" PARENT_SCOPE)
 
 # The core library and its eval tests, configured and built without OpenImageIO (2 cores), where
 # build.aarch64 does not already: it configures without OpenImageIO, checks that the

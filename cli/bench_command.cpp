@@ -30,33 +30,6 @@ constexpr size_t kPointBatch = 4096;
 
 }  // namespace
 
-void add_bench(CLI::App& app, BenchArgs& a) {
-    CLI::App* c = app.add_subcommand("bench", "Measure render speed (prints a JSON line last)");
-    c->add_option("model", a.model, "Model file (.lrp)")->required();
-    c->add_option("--size", a.size, "Frame size WxH")->capture_default_str();
-    std::vector<std::string> engines = engine_names();
-    engines.push_back("points");
-    c->add_option("--engine", a.engine,
-                  "fast, reference, gpu (when built with it), or points: the point evaluator (PointEvaluator) "
-                  "at the frame's pixel centres in a shuffled order, as a ray tracer's hits arrive")
-        ->check(CLI::IsMember(engines))
-        ->capture_default_str();
-    c->add_option("--gpu-device", a.gpu_device, "EGL device of --engine gpu (lrpnoise info --gpu lists them)")
-        ->check(decimal_integer())
-        ->check(CLI::Range(0, 1024));
-    c->add_option("--layer", a.layer, "noise | structure | structure+shift | all")->capture_default_str();
-    c->add_option("--filter", a.filter, "box or none, as render's")->capture_default_str();
-    c->add_flag("--gradient", a.gradient, "Also compute the height's gradient (render --aov gradient)");
-    c->add_option("--threads", a.threads, "Worker threads (0: all cores)")
-        ->check(decimal_integer())
-        ->check(CLI::Range(0, 1024))
-        ->capture_default_str();
-    c->add_option("--seconds", a.seconds, "Minimum time to measure over")
-        ->check(finite_number())
-        ->check(CLI::Range(0.1, 600.0))
-        ->capture_default_str();
-}
-
 int run_bench(const BenchArgs& a) {
     long long w = 0, h = 0;
     if (!parse_size(a.size, w, h) || w < 1 || h < 1 || w > 16384 || h > 16384)

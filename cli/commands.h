@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The lrpnoise subcommands. Each registers its options on a CLI11 subcommand and runs it; a run
-// returns the process exit status and reports errors as one line on stderr.
+// The lrpnoise subcommands: add_X registers X's options on a CLI11 subcommand (all of them in
+// options.cpp), run_X runs it (X_command.cpp); a run returns the process exit status and reports
+// errors as one line on stderr.
 #pragma once
 
-#include <CLI/CLI.hpp>
+// CLI11 itself only where options are declared (options.cpp) and parsed (main.cpp).
+namespace CLI {
+class App;
+class Validator;
+}  // namespace CLI
 
 #include <lrp/analysis.h>
 

@@ -12,18 +12,6 @@
 
 namespace lrp::cli {
 
-void add_export_mtlx(CLI::App& app, ExportMtlxArgs& a) {
-    CLI::App* c =
-        app.add_subcommand("export-mtlx",
-                           "Write a model as a MaterialX node: NAME.mtlx and its OSL implementation NAME_genosl.osl "
-                           "(docs/materialx.md)");
-    c->add_option("model", a.model, "Model file (.lrp)")->required();
-    c->add_option("-o,--output", a.output, "Document to write (.mtlx); the implementation goes beside it")->required();
-    c->add_option("--node-name", a.node_name,
-                  "The node is lrpnoise_NAME (NAME an OSL identifier; default: from the output's file name)")
-        ->each([&a](const std::string&) { a.named = true; });
-}
-
 int run_export_mtlx(const ExportMtlxArgs& a) {
     std::string error;
     if (a.named && !valid_shader_name(a.node_name)) {

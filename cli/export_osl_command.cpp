@@ -12,15 +12,6 @@
 
 namespace lrp::cli {
 
-void add_export_osl(CLI::App& app, ExportOslArgs& a) {
-    CLI::App* c = app.add_subcommand("export-osl", "Write a model as a self-contained OSL shader (docs/osl.md)");
-    c->add_option("model", a.model, "Model file (.lrp)")->required();
-    c->add_option("-o,--output", a.output, "Shader source to write (.osl)")->required();
-    c->add_option("--shader-name", a.shader_name,
-                  "Name of the shader (an OSL identifier; default: from the output's file name)")
-        ->each([&a](const std::string&) { a.named = true; });
-}
-
 int run_export_osl(const ExportOslArgs& a) {
     std::string error;
     if (a.named && !valid_shader_name(a.shader_name)) {

@@ -10,12 +10,6 @@
 
 namespace lrp::cli {
 
-void add_info(CLI::App& app, InfoArgs& a) {
-    CLI::App* c = app.add_subcommand("info", "Print what a model file holds");
-    c->add_option("model", a.model, "Model file (.lrp)");
-    c->add_flag("--gpu", a.gpu, "List the EGL devices that --engine gpu can use (vendor, renderer, OpenGL version)");
-}
-
 int run_info(const InfoArgs& a) {
     std::string error;
     if (a.gpu) {

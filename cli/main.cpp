@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // lrpnoise: the command (docs/cli.md): analyze, render, info, bench, export-osl, export-mtlx and
-// trace, one file per subcommand; this file parses and dispatches.
+// trace, one file per subcommand, their options in options.cpp; this file parses and dispatches.
+#include <CLI/CLI.hpp>
+
 #include <exception>
 #include <iostream>
 

@@ -53,68 +53,6 @@ bool render_request(const RenderArgs& a, ViewRequest& r, AovRequest& aov, std::s
 
 }  // namespace
 
-void add_render(CLI::App& app, RenderArgs& a) {
-    CLI::App* c = app.add_subcommand("render", "Render a model to a tiled float EXR");
-    c->add_option("model", a.model, "Model file (.lrp)")->required();
-    c->add_option("-o,--output", a.output, "EXR file to write; with --udim, <UDIM> is replaced by each tile's number")
-        ->required();
-    CLI::Option* size = c->add_option("--size", a.options.size, "Image size WxH in pixels (each side 1..1048576)");
-    CLI::Option* origin = c->add_option("--origin", a.options.origin,
-                                        "Texture position X,Y of the image's top-left corner (texture units)")
-                              ->capture_default_str();
-    CLI::Option* udim =
-        c->add_option("--udim", a.udim,
-                      "A UDIM set instead of one image: tiles 1001-1010, or a list such as 1001,1002,1011 "
-                      "(docs/udim.md); one EXR per tile")
-            ->excludes(size)
-            ->excludes(origin);
-    c->add_option("--texels", a.texels, "With --udim: texels per UV unit, each tile's EXR N x N (1..65536)")
-        ->check(decimal_integer())
-        ->check(CLI::Range(1LL, 65536LL))
-        ->needs(udim);
-    c->add_flag("--resume", a.resume, "With --udim: keep the tiles whose file is complete (the same render's)")
-        ->needs(udim);
-    c->add_option("--scale", a.options.scale, "Texture units per pixel (> 0)")
-        ->check(finite_number())
-        ->capture_default_str();
-    c->add_option("--filter", a.options.filter,
-                  "box: each pixel shows the texture filtered over its footprint (anti-aliased when "
-                  "--scale > 1); none: point samples")
-        ->capture_default_str();
-    c->add_option("--seed", a.options.seed, "Seed (0..4294967295; default: the model's)")
-        ->check(decimal_integer())
-        ->check(CLI::Range(0LL, kMaxSeed));
-    c->add_option("--layer", a.options.layer, "noise | structure | structure+shift | all (supplement fig. 1)")
-        ->capture_default_str();
-    c->add_option("--turbulence", a.options.turbulence,
-                  "Turbulence sigma in texture units (0: off): structure read at x + sigma n_T(x)")
-        ->check(finite_number())
-        ->capture_default_str();
-    c->add_option("--aov", a.options.aovs,
-                  "Extra channels, comma-separated: height (the value, or a colour model's palette "
-                  "index), gradient (gradient.X, gradient.Y: its derivatives per texture unit), normal "
-                  "(N.X, N.Y, N.Z: tangent-space normal, OpenGL convention)")
-        ->delimiter(',');
-    c->add_option("--bump-scale", a.options.bump_scale, "Height units per texture unit for --aov normal")
-        ->check(finite_number())
-        ->capture_default_str();
-    c->add_option("--out-colorspace", a.out_colorspace,
-                  "OCIO colourspace of the EXR's colour channels (default: the config's scene_linear)");
-    c->add_option("--preview", a.preview, "Also write a display-referred 8-bit preview of the same pixels (e.g. .png)");
-    c->add_option("--engine", a.engine,
-                  "fast (SIMD + TBB, default), reference (scalar) or gpu (the GLSL mirror through headless "
-                  "EGL, when built with it)")
-        ->check(CLI::IsMember(engine_names()))
-        ->capture_default_str();
-    c->add_option("--gpu-device", a.gpu_device, "EGL device of --engine gpu (lrpnoise info --gpu lists them)")
-        ->check(decimal_integer())
-        ->check(CLI::Range(0, 1024));
-    c->add_option("--threads", a.options.threads, "Worker threads (0: all cores)")
-        ->check(decimal_integer())
-        ->check(CLI::Range(0, 1024))
-        ->capture_default_str();
-}
-
 namespace {
 
 // The EXR header: which texture (view_spec.h), its colourspace, the engine, the normal's convention.

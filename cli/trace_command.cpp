@@ -64,30 +64,6 @@ bool parse_frames(const std::string& text, int frames, int& first, int& last, st
 
 }  // namespace
 
-void add_trace(CLI::App& app, TraceArgs& a) {
-    CLI::App* c = app.add_subcommand("trace", "Ray trace a textured mesh (Embree): stills and turntables to EXR");
-    c->add_option("--model", a.model, "Model file (.lrp)")->required();
-    c->add_option("mesh", a.mesh, "Mesh file: OBJ, PLY, glTF 2 (.gltf, .glb), FBX or Collada (default: --shape)");
-    c->add_option("-o,--output", a.output, "Output EXR; with --turntable, #### is replaced by the frame number")
-        ->required();
-    // The frame's options, from the one table (trace/trace_request.h): their ranges are checked
-    // there, for Model.trace() too; here only their spelling (view_text.h's).
-    for (const trace::TraceOptionRow& row : trace::trace_option_table()) {
-        const std::string name = std::string("--") + row.name;
-        CLI::Option* option = row.text ? c->add_option(name, a.request.*row.text, row.help)
-                              : row.integer
-                                  ? c->add_option(name, a.request.*row.integer, row.help)->check(decimal_integer())
-                                  : c->add_option(name, a.request.*row.number, row.help)->check(finite_number());
-        if (row.show_default) option->capture_default_str();
-    }
-    c->add_option("--frames", a.frames, "Frames to render, A-B or A (1-based; default: all)");
-    c->add_flag("--resume", a.resume, "Skip frames whose file is complete (the same render's)");
-    c->add_option("--preview", a.preview,
-                  "Also write an 8-bit preview (PNG, ...) through the OCIO display view; "
-                  "#### as in -o");
-    c->add_flag("--stats", a.stats, "Print one JSON line per frame on stdout: seconds, texture share, rays");
-}
-
 namespace {
 
 // No output may be an input or another output: two frames (or previews) whose paths resolve

@@ -21,19 +21,18 @@ if git rev-parse --is-inside-work-tree > /dev/null 2>&1; then
 else
   mapfile -t files < <(find . -path ./build -prune -o \( -name '*.cpp' -o -name '*.h' \) -print | sed 's|^\./||' | sort)
 fi
-checked=() differ=()
+checked=()
 for f in "${files[@]}"; do
   case "$f" in osl/lrp_eval.h | mirror/lrp_shared.h | build*/*) continue ;; esac
-  [ -f "$f" ] || continue
-  checked+=("$f")
-  if ((fix)); then
-    "$format" -i "$f"
-  elif ! "$format" --dry-run --Werror "$f" > /dev/null 2>&1; then
-    differ+=("$f")
-  fi
+  [ -f "$f" ] && checked+=("$f")
 done
-if ((${#differ[@]})); then
-  printf 'check_format: not formatted (bash tools/check_format.sh --fix): %s\n' "${differ[@]}" >&2
+# One clang-format process for every file (a process per file took 7 s).
+if ((fix)); then
+  "$format" -i "${checked[@]}"
+elif ! report="$("$format" --dry-run --Werror "${checked[@]}" 2>&1)"; then
+  # Its findings are FILE:LINE:COLUMN: error: ...; each file once.
+  printf '%s\n' "$report" | sed -n 's/^\([^:]*\):[0-9]*:[0-9]*: error: .*/\1/p' | sort -u |
+    sed 's/^/check_format: not formatted (bash tools\/check_format.sh --fix): /' >&2
   exit 1
 fi
 echo "check_format: ${#checked[@]} files $( ((fix)) && echo formatted || echo "as .clang-format says")"

@@ -114,10 +114,11 @@ job_asan() {
   #    (grey_r0 plain; structure and turbulence; a skewed value table; colour with tables and
   #    turbulence; the lattice; the shift grid): the four left out (colour_r03, grey_hist_auto,
   #    colour_hist_auto, grey_steep_table) are 45 of the step's 190 test-seconds, the same code
-  #    on other data, and run in the Release suite.
+  #    on other data, and run in the Release suite. The golden vectors' tests (Golden*: stored
+  #    values) are left out too: the contract's tests run the same engines on the same models.
   ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_init_order=1:$common" \
     run_tests asan "$dir" \
-    -E '^(plugin|cli|layout|mirror|package|build|glsl|osl)\.|_NOT_BUILT$|/(colour_r03|grey_hist_auto|colour_hist_auto|grey_steep_table)$'
+    -E '^(plugin|cli|layout|mirror|package|build|glsl|osl)\.|_NOT_BUILT$|/(colour_r03|grey_hist_auto|colour_hist_auto|grey_steep_table)( |$)|/Golden'
 
   # 2. The plugin in an instrumented C++ host (lrp_texture_system_tests), leaks included. OIIO
   #    2.4's TextureSystem::destroy() deletes its TextureSystemImpl through the base class with the
@@ -259,24 +260,46 @@ job_tsan() {
   if [ "$tbb" = build ]; then
     tbb="$(tsan_tbb "$dir")" || { failed+=("tsan: instrumented libtbb"); return; }
   fi
-  local tests='^engine\.FastEngineThreads\.|^engine\.PointEngine\.SameBitsWhateverTheBatch|^plugin\.TextureSystem\.ThreadsSeeTheSameTexture$'
-  local -a pin=()
+  # Two groups of about equal time (under TSan on one CPU: the point evaluator's grey batches 18 s
+  # and FastEngineThreads 4 s; its colour batches 11 s and the TextureSystem 16 s). The
+  # parameterised tests' names end in "  # GetParam() = ...": the patterns do not anchor them.
+  local -a groups=('^engine\.FastEngineThreads\.|^engine\.Models/PointEngine\.SameBitsWhateverTheBatch/grey'
+                   '^engine\.Models/PointEngine\.SameBitsWhateverTheBatch/colour|^plugin\.TextureSystem\.ThreadsSeeTheSameTexture$')
+  local tsan_options="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/tools/tsan.supp:log_path=$dir/sanitizer-logs/tsan"
   if [ -n "$tbb" ]; then
     if ! LD_LIBRARY_PATH="$tbb" ldd "$dir/src/lrp_engine_tests" | grep -q "libtbb.so.12 => $tbb/"; then
       failed+=("tsan: the tests do not load $tbb/libtbb.so.12")
       return
     fi
-    tests="$tests|^engine\.FastEngineDeterminism\."
+    t1=$SECONDS c1=$(cpu)
+    start_logs "$dir"
+    LD_LIBRARY_PATH="$tbb" TSAN_OPTIONS="$tsan_options" \
+      run_tests tsan "$dir" -R "${groups[0]}|${groups[1]}|^engine\.FastEngineDeterminism\."
   else
-    pin=(taskset -c "$(/usr/bin/python3 -c 'import os; print(min(os.sched_getaffinity(0)))')")
+    # Each group pinned to one CPU of its own (TBB then starts no worker), both at once where
+    # there are two CPUs, one after the other where there is one.
+    local -a cpus pids=("" "") rcs=(0 0)
+    read -r -a cpus <<< "$(/usr/bin/python3 -c 'import os; print(*sorted(os.sched_getaffinity(0)))')"
+    t1=$SECONDS c1=$(cpu)
+    start_logs "$dir"
+    local before i
+    before="$(ls "$dir/sanitizer-logs" 2>/dev/null | wc -l)"
+    for i in 0 1; do
+      TSAN_OPTIONS="$tsan_options" taskset -c "${cpus[$((i % ${#cpus[@]}))]}" \
+        ctest --test-dir "$dir" --output-on-failure --no-tests=error -R "${groups[$i]}" > "$dir/tsan-group-$i.log" 2>&1 &
+      pids[$i]=$!
+      if ((${#cpus[@]} < 2)); then
+        wait "${pids[$i]}" || rcs[$i]=$?
+        pids[$i]=""
+      fi
+    done
+    for i in 0 1; do
+      if [ -n "${pids[$i]}" ]; then wait "${pids[$i]}" || rcs[$i]=$?; fi
+      cat "$dir/tsan-group-$i.log"
+      ((rcs[i] == 0)) || failed+=("tsan: ctest -R ${groups[$i]}")
+    done
+    if new_logs "$dir" "$before"; then failed+=("tsan: sanitizer reports"); fi
   fi
-  t1=$SECONDS c1=$(cpu)
-  start_logs "$dir"
-  ctest_prefix=("${pin[@]}")
-  LD_LIBRARY_PATH="$tbb" \
-  TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$root/tools/tsan.supp:log_path=$dir/sanitizer-logs/tsan" \
-    run_tests tsan "$dir" -R "$tests"
-  ctest_prefix=()
   show_logs "$dir"
   report tsan "$t0" "$t1" "$c0" "$c1"
 }

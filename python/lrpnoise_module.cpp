@@ -537,6 +537,13 @@ std::string keyword(const char* option) {
     return k;
 }
 
+// aov= (a name or a sequence of names) as the command's --aov text, comma-separated.
+std::string aov_text(const py::handle& aov) {
+    std::string text;
+    for (const std::string& a : aov_list(aov)) text += (text.empty() ? "" : ",") + a;
+    return text;
+}
+
 // The request of trace()'s arguments: every row of the table (trace/trace_request.h) but the
 // size, which is width and height, by its keyword; anything else is a TypeError.
 trace::TraceRequest trace_request(const py::object& width, const py::object& height, const py::kwargs& kw) {
@@ -550,8 +557,7 @@ trace::TraceRequest trace_request(const py::object& width, const py::object& hei
         if (!kw.contains(name.c_str())) continue;
         const py::handle v = kw[name.c_str()];
         if (name == "aov") {
-            r.aov.clear();
-            for (const std::string& a : aov_list(v)) r.aov += (r.aov.empty() ? "" : ",") + a;
+            r.aov = aov_text(v);
         } else if (row.text) {
             if (name == "out_colorspace" && v.is_none()) continue;
             if (!py::isinstance<py::str>(v)) throw py::type_error(name + " must be a str");
@@ -654,7 +660,7 @@ py::list trace_channel_names_py(const PyModel&, const py::object& aov) {
     throw py::error_already_set();
 #else
     trace::TraceRequest r;
-    for (const std::string& a : aov_list(aov)) r.aov += (r.aov.empty() ? "" : ",") + a;
+    r.aov = aov_text(aov);
     trace::TraceOptions o;
     trace::Shape shape;
     std::string error;
